@@ -1,0 +1,298 @@
+"""The rotor: shaft + discs + imbalances + spin, assembled (MODEL.md §1, paper §2, Fig. 2).
+
+State of the rotor (flat float64 array, see :class:`RotorLayout`)::
+
+    [q_X (n), q_Y (n), θ, q̇_X (n), q̇_Y (n), θ̇]
+
+Equations (Lagrange on T − U of MODEL.md §1, with exact point-mass imbalances)::
+
+    𝕄(q, θ) v̇ = r(q, v, θ) + Q,    v = (q̇_X, q̇_Y, θ̇)
+
+    𝕄 = [[M̃, 0, c_X], [0, M̃, c_Y], [c_Xᵀ, c_Yᵀ, J̃]]     (an "arrow" matrix)
+    M̃ = M + Σ_u m_u y_u y_uᵀ,    J̃ = J_z + Σ_u m_u ε_u²
+    c_X = −Σ_u m_u ε_u sin φ_u y_u,   c_Y = −2 G q_X + Σ_u m_u ε_u cos φ_u y_u,  φ_u = θ + Δθ_u
+    r_X = −K q_X − C q̇_X − 2θ̇ G q̇_Y + Σ_u m_u ε_u θ̇² cos φ_u y_u
+    r_Y = −K q_Y − C q̇_Y + 2θ̇ G q̇_X + Σ_u m_u ε_u θ̇² sin φ_u y_u
+    r_θ = 2 q̇_Xᵀ G q̇_Y
+
+M̃ is constant, so 𝕄 v̇ = f is solved exactly by the Schur complement on the θ row
+(one precomputed M̃⁻¹, no factorisation in the time loop).  This is the paper's
+IC-field with the configuration-dependent inertia kept; energy
+T + U is conserved exactly by the continuous model.
+
+The kernels are pure numba functions over flat arrays; the :class:`Rotor` class owns the
+parameters and the state layout and is what the rest of the code talks to.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+from ..config import RigConfig
+from .shaft import DiscElement, ElementMatrices, ImbalanceElement, ShaftBasis, ShaftElement
+
+__all__ = ["Rotor", "RotorLayout", "RotorParams", "rotor_accelerations", "section_kinematics",
+           "add_section_force", "smooth_speed_profile"]
+
+Array = NDArray[np.float64]
+
+
+class RotorParams(NamedTuple):
+    """Flat arrays the kernels read (built once by :class:`Rotor`)."""
+    M_inv: Array        # (n, n) inverse of M̃ (kg⁻¹)
+    G: Array            # (n, n) gyroscopic matrix (kg m²)
+    K: Array            # (n, n) stiffness (N/m)
+    C: Array            # (n, n) modal damping (N s/m)
+    J: float            # J̃ = J_z + Σ m_u ε_u² (kg m²)
+    gravity_force: Array  # (2, n) generalized gravity force per plane (N)
+    gravity: Array      # (2,) g vector (m/s²)
+    imb_shape: Array    # (k, n) Y(s_u)
+    imb_mass: Array     # (k,) kg
+    imb_radius: Array   # (k,) m
+    imb_phase: Array    # (k,) rad
+    imb_exact: bool     # point mass in T (True) or the paper's force-only eq. 11 (False)
+
+
+@dataclass(frozen=True)
+class RotorLayout:
+    """Index map of the rotor's states inside a (possibly larger) state vector."""
+    n: int              # coordinates per plane
+    offset: int = 0
+
+    @property
+    def size(self) -> int:
+        return 4 * self.n + 2
+
+    @property
+    def qX(self) -> slice:
+        return slice(self.offset, self.offset + self.n)
+
+    @property
+    def qY(self) -> slice:
+        return slice(self.offset + self.n, self.offset + 2 * self.n)
+
+    @property
+    def theta(self) -> int:
+        return self.offset + 2 * self.n
+
+    @property
+    def vX(self) -> slice:
+        return slice(self.offset + 2 * self.n + 1, self.offset + 3 * self.n + 1)
+
+    @property
+    def vY(self) -> slice:
+        return slice(self.offset + 3 * self.n + 1, self.offset + 4 * self.n + 1)
+
+    @property
+    def omega(self) -> int:
+        return self.offset + 4 * self.n + 1
+
+
+# --------------------------------------------------------------------------- kernels
+
+@nb.njit(cache=True)
+def smooth_speed_profile(t: float, w0: float, w1: float, t_ramp: float) -> tuple[float, float]:
+    """Prescribed spin speed: cubic smoothstep from w0 (t = 0) to w1 (t ≥ t_ramp).
+
+    Returns (θ̇, θ̈) in rad/s, rad/s².
+    """
+    if t_ramp <= 0.0 or t >= t_ramp:
+        return w1, 0.0
+    if t <= 0.0:
+        return w0, 0.0
+    x = t / t_ramp
+    return w0 + (w1 - w0) * x * x * (3.0 - 2.0 * x), (w1 - w0) * 6.0 * x * (1.0 - x) / t_ramp
+
+
+@nb.njit(cache=True)
+def section_kinematics(y_b: Array, qX: Array, qY: Array, vX: Array, vY: Array
+                       ) -> tuple[float, float, float, float]:
+    """Centre (x, y) and velocity (ẋ, ẏ) of the shaft section with shape row y_b = Y(s_b)."""
+    return np.dot(y_b, qX), np.dot(y_b, qY), np.dot(y_b, vX), np.dot(y_b, vY)
+
+
+@nb.njit(cache=True)
+def add_section_force(y_b: Array, fx: float, fy: float, QX: Array, QY: Array) -> None:
+    """Q_X += Y(s_b)ᵀ F_X, Q_Y += Y(s_b)ᵀ F_Y: the paper's TF m(z) (MODEL.md §1)."""
+    for i in range(y_b.size):
+        QX[i] += y_b[i] * fx
+        QY[i] += y_b[i] * fy
+
+
+@nb.njit(cache=True)
+def rotor_accelerations(p: RotorParams, qX: Array, qY: Array, theta: float, vX: Array, vY: Array,
+                        omega: float, QX: Array, QY: Array, torque: float, prescribed: bool,
+                        alpha_prescribed: float, aX: Array, aY: Array) -> tuple[float, float]:
+    """Rotor equations of motion (module docstring); writes q̈_X, q̈_Y into aX, aY.
+
+    QX, QY: generalized forces from bearings/supports (N); torque: motor + bearing torque
+    about +Z (N m). With ``prescribed`` the spin acceleration is ``alpha_prescribed`` and
+    the drive supplies whatever extra torque that takes.  Gravity and imbalance act here.
+
+    Returns (θ̈, extra drive torque): the latter is 0 when not prescribed.
+    """
+    n = qX.size
+    rX = np.empty(n)
+    rY = np.empty(n)
+    GvY = np.dot(p.G, vY)
+    GvX = np.dot(p.G, vX)
+    KqX = np.dot(p.K, qX)
+    KqY = np.dot(p.K, qY)
+    CvX = np.dot(p.C, vX)
+    CvY = np.dot(p.C, vY)
+    gx, gy = p.gravity[0], p.gravity[1]
+    for i in range(n):
+        rX[i] = QX[i] - KqX[i] - CvX[i] - 2.0 * omega * GvY[i] + gx * p.gravity_force[0, i]
+        rY[i] = QY[i] - KqY[i] - CvY[i] + 2.0 * omega * GvX[i] + gy * p.gravity_force[1, i]
+    r_th = torque + 2.0 * np.dot(vX, GvY)
+    cX = np.zeros(n)
+    cY = -2.0 * np.dot(p.G, qX)
+    for u in range(p.imb_mass.size):
+        phi = theta + p.imb_phase[u]
+        me = p.imb_mass[u] * p.imb_radius[u]
+        c, s = math.cos(phi), math.sin(phi)
+        y = p.imb_shape[u]
+        w2 = me * omega * omega
+        for i in range(n):
+            rX[i] += w2 * c * y[i]
+            rY[i] += w2 * s * y[i]
+        if p.imb_exact:
+            r_th += me * (-gx * s + gy * c)  # gravity torque on the eccentric mass
+            for i in range(n):
+                cX[i] -= me * s * y[i]
+                cY[i] += me * c * y[i]
+    # Schur complement of the arrow matrix on the θ row.
+    mrX = np.dot(p.M_inv, rX)
+    mrY = np.dot(p.M_inv, rY)
+    mcX = np.dot(p.M_inv, cX)
+    mcY = np.dot(p.M_inv, cY)
+    extra = 0.0
+    if prescribed:
+        alpha = alpha_prescribed
+        # torque the drive must add: J̃α + c·a − r_θ with a = M̃⁻¹(r − c α)
+        extra = (p.J - np.dot(cX, mcX) - np.dot(cY, mcY)) * alpha + np.dot(cX, mrX) + np.dot(cY, mrY) - r_th
+    else:
+        alpha = (r_th - np.dot(cX, mrX) - np.dot(cY, mrY)) / (p.J - np.dot(cX, mcX) - np.dot(cY, mcY))
+    for i in range(n):
+        aX[i] = mrX[i] - mcX[i] * alpha
+        aY[i] = mrY[i] - mcY[i] * alpha
+    return alpha, extra
+
+
+# --------------------------------------------------------------------------- object layer
+
+class Rotor:
+    """Assembled rotor: owns the matrices, the state layout and the kernel parameters.
+
+    Build with :meth:`from_config`; ``n`` is the number of coordinates per plane.
+    """
+
+    def __init__(self, basis: ShaftBasis, shaft: ShaftElement, discs: tuple[DiscElement, ...],
+                 imbalances: tuple[ImbalanceElement, ...], imbalance_model: str,
+                 gravity: tuple[float, float], bearing_positions: tuple[float, ...]) -> None:
+        self.basis, self.shaft, self.discs, self.imbalances = basis, shaft, discs, imbalances
+        self.imbalance_exact = imbalance_model == "exact"
+        self.gravity = np.asarray(gravity, dtype=float)
+        self.bearing_positions = tuple(bearing_positions)
+        parts: ElementMatrices = shaft.matrices(basis)
+        for d in discs:
+            parts = parts + d.matrices(basis)
+        self.matrices = parts
+        self.imb_shape = np.array([u.shape(basis) for u in imbalances]).reshape(len(imbalances), basis.size)
+        M_t = parts.M.copy()
+        J_t = parts.Jz
+        fg = parts.gravity_load.copy()
+        if self.imbalance_exact:
+            for u, y in zip(imbalances, self.imb_shape):
+                M_t += u.mass * np.outer(y, y)
+                J_t += u.mass * u.radius**2
+                fg += u.mass * y
+        self.M_total, self.J_total = M_t, J_t
+        self.M_inv = np.linalg.inv(M_t)
+        self.layout = RotorLayout(basis.size)
+        self.bearing_shapes = basis.shapes(np.array(bearing_positions) / basis.length)
+        self.params = RotorParams(
+            M_inv=np.ascontiguousarray(self.M_inv), G=parts.G, K=parts.K, C=parts.C, J=float(J_t),
+            gravity_force=np.ascontiguousarray(np.vstack([fg, fg])), gravity=self.gravity.copy(),
+            imb_shape=np.ascontiguousarray(self.imb_shape),
+            imb_mass=np.array([u.mass for u in imbalances], dtype=float),
+            imb_radius=np.array([u.radius for u in imbalances], dtype=float),
+            imb_phase=np.array([u.phase for u in imbalances], dtype=float),
+            imb_exact=self.imbalance_exact)
+
+    @classmethod
+    def from_config(cls, cfg: RigConfig, flexible_modes: int | None = None, basis: str | None = None,
+                    gravity: bool = True, imbalance: bool = True) -> Rotor:
+        """Rotor of a scenario; optional overrides of N, the basis kind, gravity, imbalance."""
+        r, mat = cfg.rotor, cfg.material
+        L = r.shaft.length
+        attachments = tuple((z / L, 0, "bearing force") for z in r.bearing_positions)
+        for d in r.discs:
+            attachments += ((d.position / L, 0, "disc force"), (d.position / L, 1, "disc moment"))
+        shaft_basis = ShaftBasis(L, r.shaft.flexible_modes if flexible_modes is None else flexible_modes,
+                                 basis or r.shaft.basis, attachments)
+        shaft = ShaftElement(L, r.shaft.diameter, mat.youngs_modulus, mat.density, r.shaft.modal_damping_ratio)
+        discs = []
+        for d in r.discs:
+            ix, iz = d.inertias(mat.density)
+            discs.append(DiscElement(d.position, d.mass(mat.density), ix, iz))
+        imbs = tuple(ImbalanceElement(u.position, u.mass, u.radius, math.radians(u.phase_deg))
+                     for u in r.imbalances) if imbalance else ()
+        g = cfg.gravity.vector if gravity else (0.0, 0.0)
+        return cls(shaft_basis, shaft, tuple(discs), imbs, r.imbalance_model, g, r.bearing_positions)
+
+    @property
+    def n(self) -> int:
+        return self.basis.size
+
+    def section_shape(self, z: float) -> Array:
+        """Y(s) row of the section at axial position z (m)."""
+        return self.basis.shapes(z / self.basis.length)[0]
+
+    def zero_state(self) -> Array:
+        return np.zeros(self.layout.size)
+
+    # -- energy (plain NumPy; used by tests and diagnostics, not the time loop) --------
+    def coupling(self, qX: Array, theta: float) -> tuple[Array, Array]:
+        """(c_X, c_Y): the θ̇ column of the mass matrix 𝕄."""
+        cX = np.zeros(self.n)
+        cY = -2.0 * self.matrices.G @ qX
+        if self.imbalance_exact:
+            for u, y in zip(self.imbalances, self.imb_shape):
+                me = u.mass * u.radius
+                cX -= me * math.sin(theta + u.phase) * y
+                cY += me * math.cos(theta + u.phase) * y
+        return cX, cY
+
+    def kinetic_energy(self, state: Array) -> float:
+        L = self.layout
+        qX, th, vX, vY, w = state[L.qX], state[L.theta], state[L.vX], state[L.vY], state[L.omega]
+        cX, cY = self.coupling(qX, th)
+        M = self.M_total
+        return float(0.5 * (vX @ M @ vX + vY @ M @ vY + self.J_total * w * w) + w * (cX @ vX + cY @ vY))
+
+    def potential_energy(self, state: Array) -> float:
+        """Strain energy + gravity potential (J)."""
+        L = self.layout
+        qX, qY, th = state[L.qX], state[L.qY], state[L.theta]
+        K = self.matrices.K
+        fg = self.params.gravity_force[0]
+        gx, gy = self.gravity
+        v = 0.5 * (qX @ K @ qX + qY @ K @ qY) - (gx * fg @ qX + gy * fg @ qY)
+        if self.imbalance_exact:
+            for u in self.imbalances:
+                v -= u.mass * u.radius * (gx * math.cos(th + u.phase) + gy * math.sin(th + u.phase))
+        return float(v)
+
+    def dissipation(self, state: Array) -> float:
+        """Modal damping power q̇ᵀCq̇ (both planes), W."""
+        L = self.layout
+        vX, vY = state[L.vX], state[L.vY]
+        C = self.matrices.C
+        return float(vX @ C @ vX + vY @ C @ vY)

@@ -1,0 +1,113 @@
+"""Linear isotropic bearing supports and the rotor-on-supports system.
+
+Used for modal studies (``rotor-rig modes``), for the rotor's own physics checks, and as
+the simplest "bearing" the assembly accepts.  The rolling-element bearing of MODEL.md §2
+replaces these in the full model through the same section mapping
+(:func:`~rotor_rig.model.rotor.section_kinematics` / :func:`~rotor_rig.model.rotor.add_section_force`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+from .rotor import (Rotor, RotorParams, add_section_force, rotor_accelerations, section_kinematics,
+                    smooth_speed_profile)
+
+__all__ = ["LinearSupports", "Drive", "RotorOnSupports", "rotor_on_supports_rhs"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class LinearSupports:
+    """Isotropic spring k (N/m) and damper c (N s/m) at each bearing section."""
+    stiffness: float
+    damping: float = 0.0
+
+
+@dataclass(frozen=True)
+class Drive:
+    """Spin input: ``torque`` (N m, constant motor torque) or a prescribed speed profile
+    (smoothstep from ``speed_start`` to ``speed_end`` rad/s over ``ramp_time`` s)."""
+    mode: str = "torque"   # "torque" | "speed"
+    torque: float = 0.0
+    speed_start: float = 0.0
+    speed_end: float = 0.0
+    ramp_time: float = 0.0
+
+    @classmethod
+    def constant_speed(cls, omega: float) -> Drive:
+        return cls("speed", 0.0, omega, omega, 0.0)
+
+
+@nb.njit(cache=True)
+def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: float, c: float,
+                          prescribed: bool, torque: float, w0: float, w1: float, t_ramp: float,
+                          dy: Array) -> None:
+    """dy/dt of [rotor states, W_in, W_diss]: W_in = ∫ drive torque·θ̇ dt,
+    W_diss = ∫ (q̇ᵀCq̇ + Σ c|v_b|²) dt (J)."""
+    n = p.K.shape[0]
+    qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
+    vX, vY, om = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1], y[4 * n + 1]
+    QX = np.zeros(n)
+    QY = np.zeros(n)
+    diss = 0.0
+    for b in range(shapes.shape[0]):
+        x, yy, vx, vy = section_kinematics(shapes[b], qX, qY, vX, vY)
+        add_section_force(shapes[b], -k * x - c * vx, -k * yy - c * vy, QX, QY)
+        diss += c * (vx * vx + vy * vy)
+    alpha_p = 0.0
+    if prescribed:
+        _, alpha_p = smooth_speed_profile(t, w0, w1, t_ramp)
+    aX = np.empty(n)
+    aY = np.empty(n)
+    alpha, extra = rotor_accelerations(p, qX, qY, th, vX, vY, om, QX, QY, torque, prescribed, alpha_p, aX, aY)
+    dy[0:2 * n + 1] = y[2 * n + 1:4 * n + 2]
+    dy[2 * n + 1:3 * n + 1] = aX
+    dy[3 * n + 1:4 * n + 1] = aY
+    dy[4 * n + 1] = alpha
+    dy[4 * n + 2] = (torque + extra) * om
+    dy[4 * n + 3] = diss + np.dot(vX, np.dot(p.C, vX)) + np.dot(vY, np.dot(p.C, vY))
+
+
+class RotorOnSupports:
+    """A rotor on :class:`LinearSupports` at its bearing sections, driven by a :class:`Drive`.
+
+    State: the rotor's (see :class:`~rotor_rig.model.rotor.RotorLayout`) then W_in, W_diss.
+    """
+
+    def __init__(self, rotor: Rotor, supports: LinearSupports, drive: Drive = Drive()) -> None:
+        self.rotor, self.supports, self.drive = rotor, supports, drive
+        self.size = rotor.layout.size + 2
+        self._shapes = np.ascontiguousarray(rotor.bearing_shapes)
+
+    def initial_state(self, omega: float = 0.0) -> Array:
+        y = np.zeros(self.size)
+        y[self.rotor.layout.omega] = omega
+        return y
+
+    def rhs(self, t: float, y: Array) -> Array:
+        dy = np.empty_like(y)
+        d = self.drive
+        rotor_on_supports_rhs(t, y, self.rotor.params, self._shapes, self.supports.stiffness,
+                              self.supports.damping, d.mode == "speed", d.torque, d.speed_start,
+                              d.speed_end, d.ramp_time, dy)
+        return dy
+
+    def energy(self, y: Array) -> float:
+        """T + U_s + gravity potential + support springs (J)."""
+        r = self.rotor
+        L = r.layout
+        k = self.supports.stiffness
+        u = self._shapes @ y[L.qX], self._shapes @ y[L.qY]
+        return r.kinetic_energy(y) + r.potential_energy(y) + 0.5 * k * float(u[0] @ u[0] + u[1] @ u[1])
+
+    def work_in(self, y: Array) -> float:
+        return float(y[self.rotor.layout.size])
+
+    def work_dissipated(self, y: Array) -> float:
+        return float(y[self.rotor.layout.size + 1])
