@@ -1,0 +1,117 @@
+"""``rotor-rig`` command line (also ``python -m rotor_rig``).
+
+Bad input (unreadable or invalid config, bad option values) ends with exit code 2 and
+one line on stderr, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from typing import NoReturn
+
+from .config import ConfigError, default_config_path, load_config
+
+__all__ = ["main"]
+
+EXIT_BAD_INPUT = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:  # one line, exit 2
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _speeds(text: str) -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--speeds must be comma-separated rpm values, got {text!r}") from None
+    if not values or any(not (v == v and abs(v) < 1e6) for v in values):
+        raise argparse.ArgumentTypeError(f"--speeds must be finite rpm values, got {text!r}")
+    return values
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (v > 0 and v < float("inf")):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+    return v
+
+
+def _mode_count(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if not 0 <= v <= 200:
+        raise argparse.ArgumentTypeError(f"must be 0 … 200, got {v}")
+    return v
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="rotor-rig", description="Rotor–bearing test-rig emulator (Torsvik & Pedersen 2020).")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    m = sub.add_parser("modes", help="free-free shaft frequencies and rotor whirl modes on linear supports")
+    m.add_argument("--config", default=None, help="scenario YAML (default: config/paper.yaml)")
+    m.add_argument("--json", action="store_true", help="machine-readable output")
+    m.add_argument("--support-stiffness", type=_positive_float, default=1e7, metavar="K",
+                   help="isotropic linear support stiffness at each bearing, N/m (default 1e7)")
+    m.add_argument("--speeds", type=_speeds, default=[0.0, 3600.0], metavar="RPM,RPM,…",
+                   help="spin speeds in rpm (default 0,3600)")
+    m.add_argument("--shaft-modes", type=_mode_count, default=None, metavar="N",
+                   help="override the number of flexible free-free shaft modes")
+    m.add_argument("--basis", choices=["free_free", "free_free_attachment"], default=None,
+                   help="override the shaft basis")
+    m.add_argument("--count", type=_mode_count, default=8, help="whirl modes listed per speed (default 8)")
+    m.add_argument("--undamped", action="store_true", help="drop the shaft's modal damping")
+    m.add_argument("--no-imbalance", action="store_true", help="leave the imbalance masses out of the inertia")
+    return p
+
+
+def _cmd_modes(args: argparse.Namespace) -> int:
+    from .analysis.modes import campbell, shaft_free_free_hz
+    from .model.rotor import Rotor
+
+    cfg = load_config(args.config or default_config_path())
+    rotor = Rotor.from_config(cfg, flexible_modes=args.shaft_modes, basis=args.basis,
+                              imbalance=not args.no_imbalance)
+    result = {
+        "shaft_free_free_hz": shaft_free_free_hz(rotor),
+        "basis": {"kind": rotor.basis.kind, "coordinates_per_plane": rotor.n,
+                  "flexible_modes": rotor.basis.flexible_modes},
+        "rotor": campbell(rotor, args.support_stiffness, args.speeds, args.count, damped=not args.undamped),
+    }
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    print(f"rotor-rig modes: basis {rotor.basis.kind}, {rotor.n} coordinates per plane")
+    print("bare shaft free-free flexible modes (Hz): " +
+          ", ".join(f"{f:.2f}" for f in result["shaft_free_free_hz"]))
+    for block in result["rotor"]:
+        print(f"\n{block['rpm']:.0f} rpm on {block['support_stiffness']:.3g} N/m supports:")
+        print("   Hz        whirl      damping ratio")
+        for mode in block["modes"]:
+            print(f"  {mode['hz']:9.2f}  {mode['whirl']:<9}  {mode['damping_ratio']:.4f}")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the process exit code."""
+    args = _build_parser().parse_args(argv)
+    try:
+        if args.command == "modes":
+            return _cmd_modes(args)
+    except ConfigError as exc:
+        print(f"rotor-rig: config error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    return EXIT_BAD_INPUT  # pragma: no cover - argparse requires a command
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,31 @@
+"""ament_python package definition: ``colcon build`` installs the executables into
+``lib/rotor_rig/`` (setup.cfg), where ``ros2 run rotor_rig <exe>`` looks for them."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "rotor_rig"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test", "test.*", "benchmarks"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml"))),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=False,
+    maintainer="rotor_rig developers",
+    maintainer_email="rotor_rig@example.com",
+    description="Rotor-bearing test-rig emulator publishing ROS 2 sensor topics",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "rotor-rig = rotor_rig.cli:main",
+        ],
+    },
+)

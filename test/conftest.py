@@ -1,0 +1,46 @@
+"""Shared fixtures. ROS isolation is set before anything can initialise rclpy."""
+
+from __future__ import annotations
+
+import copy
+import os
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+
+REPO = Path(__file__).resolve().parents[1]
+PAPER_YAML = REPO / "config" / "paper.yaml"
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # test helpers (fe_rotor)
+
+
+@pytest.fixture(scope="session")
+def paper_dict() -> dict:
+    from rotor_rig.config import _Loader
+
+    with open(PAPER_YAML) as fh:
+        return yaml.load(fh, Loader=_Loader)  # noqa: S506 - SafeLoader subclass
+
+
+@pytest.fixture()
+def config_dict(paper_dict: dict) -> dict:
+    """A fresh, mutable copy of the paper configuration."""
+    return copy.deepcopy(paper_dict)
+
+
+def make_config(data: dict, **edits):
+    """Config from a dict with dotted-path edits, e.g. make_config(d, **{"rotor.shaft.modal_damping_ratio": 0})."""
+    from rotor_rig.config import config_from_dict
+
+    data = copy.deepcopy(data)
+    for path, value in edits.items():
+        node = data
+        keys = path.split(".")
+        for k in keys[:-1]:
+            node = node[int(k)] if isinstance(node, list) else node[k]
+        node[keys[-1]] = value
+    return config_from_dict(data)

@@ -1,0 +1,121 @@
+"""Configuration: the paper file loads, derived values are computed, bad input is rejected
+with the key path named."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import pytest
+from conftest import PAPER_YAML, REPO, make_config
+
+from rotor_rig.config import ConfigError, config_from_dict, load_config
+
+
+def test_paper_config_loads_with_derived_quantities():
+    cfg = load_config(PAPER_YAML)
+    b, c = cfg.bearing, cfg.contact
+    # MODEL.md §2 checks: preload approach δ0 = (F_p/κ)^(2/3)
+    assert c.preload_approach_inner == pytest.approx(1.567e-6, rel=1e-3)
+    assert c.preload_approach_outer == pytest.approx(1.368e-6, rel=1e-3)
+    # 6202 geometry: d/D = ball diameter / pitch diameter
+    assert b.ball_diameter / b.pitch_diameter == pytest.approx(0.23530, abs=5e-5)
+    rho = cfg.material.density
+    assert b.ball_mass(rho) == pytest.approx(rho * math.pi / 6 * 0.005953**3)
+    disc = cfg.rotor.discs[0]
+    assert disc.mass(rho) == pytest.approx(rho * math.pi * 0.1**2 * 0.01)
+    ix, iz = disc.inertias(rho)
+    assert iz == pytest.approx(disc.mass(rho) * 0.1**2 / 2)
+    assert ix == pytest.approx(disc.mass(rho) * (3 * 0.1**2 + 0.01**2) / 12)
+    assert cfg.gravity.vector == pytest.approx((0.0, -9.81))
+
+
+BAD = [
+    # (edit path, value, key path that the message must name, words that must appear)
+    ("rotor.shaft.diameter", -0.015, "rotor.shaft.diameter", "> 0"),
+    ("rotor.shaft.length", 0.0, "rotor.shaft.length", "> 0"),
+    ("material.poisson_ratio", 0.5, "material.poisson_ratio", "< 0.5"),
+    ("material.youngs_modulus", "steel", "material.youngs_modulus", "number"),
+    ("material.density", float("nan"), "material.density", "finite"),
+    ("material.density", float("inf"), "material.density", "finite"),
+    ("rotor.shaft.flexible_modes", 5.5, "rotor.shaft.flexible_modes", "integer"),
+    ("rotor.shaft.basis", "chebyshev", "rotor.shaft.basis", "one of"),
+    ("rotor.bearing_positions", [0.01, 0.65], "rotor.bearing_positions[1]", "on the shaft"),
+    ("rotor.bearing_positions", [0.01], "rotor.bearing_positions", "2 items"),
+    ("rotor.bearing_positions", [0.59, 0.01], "rotor.bearing_positions", "increasing"),
+    ("rotor.discs.0.position", 0.61, "rotor.discs[0].position", "on the shaft"),
+    ("rotor.discs.0.bore_diameter", 0.25, "rotor.discs[0].bore_diameter", "< diameter"),
+    ("rotor.imbalances.0.mass", -0.05, "rotor.imbalances[0].mass", "≥ 0"),
+    ("rotor.imbalance_model", "approx", "rotor.imbalance_model", "exact"),
+    ("bearing.ball_diameter", 0.0062, "bearing.ball_diameter", "does not fit between the races"),
+    ("bearing.ball_count", 14, "bearing.ball_count", "does not fit around the pitch circle"),
+    ("bearing.ball_count", 2, "bearing.ball_count", "≥ 3"),
+    ("bearing.inner_groove_radius", 0.002, "bearing.inner_groove_radius", "ball radius"),
+    ("bearing.cage.pocket_clearance", 0.0, "bearing.cage.pocket_clearance", "> 0"),
+    ("contact.damping_model", "always", "contact.damping_model", "in_contact"),
+    ("contact.friction.c", -1.0, "contact.friction.c", "> 0"),
+    ("damage.bearing", 2, "damage.bearing", "≤ 1"),
+    ("damage.enabled", "yes", "damage.enabled", "true or false"),
+    ("damage.depth", 0.004, "damage.depth", "ball radius"),
+    ("outer_ring.orders", [2, 2, 3], "outer_ring.orders", "distinct"),
+    ("outer_ring.orders", [1, 2], "outer_ring.orders[0]", "≥ 2"),
+    ("outer_ring.mean_radius", 0.0160, "outer_ring.mean_radius", "outer race"),
+    ("outer_ring.thickness", 0.004, "outer_ring.mean_radius", "outer race"),
+    ("gravity.direction", [0.0, -2.0], "gravity.direction", "unit vector"),
+    ("scenario.start", "hot", "scenario.start", "paper"),
+    ("rotor.discs", {"position": 0.3}, "rotor.discs", "list"),
+]
+
+
+@pytest.mark.parametrize(("path", "value", "key", "words"), BAD, ids=[f"{b[0]}={b[1]!r}" for b in BAD])
+def test_bad_value_is_rejected_naming_the_key(config_dict, path, value, key, words):
+    with pytest.raises(ConfigError) as err:
+        make_config(config_dict, **{path: value})
+    assert err.value.path == key
+    message = str(err.value)
+    assert message.startswith(f"{key} = ")
+    assert words in message
+
+
+def test_unknown_key_rejected(config_dict):
+    config_dict["rotor"]["shaft"]["colour"] = "blue"
+    with pytest.raises(ConfigError, match=r"rotor\.shaft\.colour = 'blue': unknown key; allowed keys: diameter"):
+        config_from_dict(config_dict)
+
+
+def test_missing_key_rejected_no_default(config_dict):
+    del config_dict["contact"]["stiffness_outer"]
+    with pytest.raises(ConfigError, match=r"contact\.stiffness_outer = <missing>: required key"):
+        config_from_dict(config_dict)
+
+
+def test_missing_section_and_wrong_document():
+    with pytest.raises(ConfigError, match="<top level>"):
+        config_from_dict([1, 2])
+
+
+def test_yaml_exponent_floats_are_numbers(tmp_path):
+    text = PAPER_YAML.read_text().replace("210.0e9", "2.1e11")
+    p = tmp_path / "c.yaml"
+    p.write_text(text)
+    assert load_config(p).material.youngs_modulus == 2.1e11
+
+
+def test_error_value_is_shown_and_values_are_not_clamped(config_dict):
+    with pytest.raises(ConfigError) as err:
+        make_config(config_dict, **{"rotor.shaft.modal_damping_ratio": 1.5})
+    assert "1.5" in str(err.value) and "< 1" in str(err.value)
+
+
+@pytest.mark.parametrize("content", ["rotor: [1, 2", "material: {youngs_modulus: 1}\n"])
+def test_cli_bad_config_exit_2_one_line(tmp_path, content):
+    p = tmp_path / "bad.yaml"
+    p.write_text(content)
+    proc = subprocess.run([sys.executable, "-m", "rotor_rig", "modes", "--config", str(p)],
+                          capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    assert len(proc.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in proc.stderr
+    assert "config error" in proc.stderr
