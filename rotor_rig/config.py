@@ -24,10 +24,25 @@ from typing import Any, Literal, get_args, get_origin
 import yaml
 
 __all__ = [
-    "ConfigError", "RigConfig", "load_config", "config_from_dict", "default_config_path",
-    "MaterialConfig", "GravityConfig", "ShaftConfig", "DiscConfig", "ImbalanceConfig",
-    "RotorConfig", "CageConfig", "BearingConfig", "ContactConfig", "FrictionConfig",
-    "DamageConfig", "OuterRingConfig", "ScenarioConfig",
+    "BearingConfig",
+    "CageConfig",
+    "ConfigError",
+    "ContactConfig",
+    "DamageConfig",
+    "DiscConfig",
+    "FrictionConfig",
+    "GravityConfig",
+    "ImbalanceConfig",
+    "MaterialConfig",
+    "OuterRingConfig",
+    "RigConfig",
+    "RotorConfig",
+    "ScenarioConfig",
+    "ShaftConfig",
+    "config_from_dict",
+    "default_config_path",
+    "load_config",
+    "read_yaml",
 ]
 
 
@@ -368,11 +383,10 @@ def _convert(path: str, value: Any, tp: Any, rule: dict[str, Any]) -> Any:
 
 
 def _build(path: str, data: Any, cls: type) -> Any:
-    where = path or "<top level>"
-    if not isinstance(data, dict):
-        raise ConfigError(where, data, f"must be a mapping with keys {', '.join(f.name for f in dataclasses.fields(cls))}")
-    hints = typing.get_type_hints(cls)
     names = [f.name for f in dataclasses.fields(cls)]
+    if not isinstance(data, dict):
+        raise ConfigError(path or "<top level>", data, f"must be a mapping with keys {', '.join(names)}")
+    hints = typing.get_type_hints(cls)
     for key in data:
         if key not in names:
             raise ConfigError(f"{path}.{key}" if path else str(key), data[key],
@@ -409,18 +423,23 @@ def config_from_dict(data: Any) -> RigConfig:
     return _build("", data, RigConfig)
 
 
-def load_config(path: str | Path) -> RigConfig:
-    """Read and validate a scenario file; raises :class:`ConfigError` on any bad value."""
+def read_yaml(path: str | Path) -> Any:
+    """Parse a scenario file into plain Python data (no validation); ConfigError if unreadable."""
     p = Path(path)
     try:
         text = p.read_text()
     except OSError as exc:
         raise ConfigError("<file>", str(p), f"cannot be read ({exc.strerror})") from None
     try:
-        data = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+        data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
     except yaml.YAMLError as exc:
         raise ConfigError("<file>", str(p), f"is not valid YAML ({exc})".replace("\n", " ")) from None
-    return config_from_dict(data)
+    return data
+
+
+def load_config(path: str | Path) -> RigConfig:
+    """Read and validate a scenario file; raises :class:`ConfigError` on any bad value."""
+    return config_from_dict(read_yaml(path))
 
 
 def default_config_path() -> Path:
@@ -430,7 +449,7 @@ def default_config_path() -> Path:
     try:
         from ament_index_python.packages import get_package_share_directory
         candidates.append(Path(get_package_share_directory("rotor_rig")) / "config" / "paper.yaml")
-    except Exception:  # noqa: BLE001 - no ament index: fall through to the prefix
+    except Exception:
         pass
     import sys
     candidates.append(Path(sys.prefix) / "share" / "rotor_rig" / "config" / "paper.yaml")

@@ -8,7 +8,6 @@ import sys
 from pathlib import Path
 
 import pytest
-import yaml
 
 os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
@@ -20,10 +19,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))  # test helpers (fe_rot
 
 @pytest.fixture(scope="session")
 def paper_dict() -> dict:
-    from rotor_rig.config import _Loader
+    from rotor_rig.config import read_yaml
 
-    with open(PAPER_YAML) as fh:
-        return yaml.load(fh, Loader=_Loader)  # noqa: S506 - SafeLoader subclass
+    return read_yaml(PAPER_YAML)
 
 
 @pytest.fixture()

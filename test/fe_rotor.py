@@ -41,7 +41,7 @@ def fe_whirl_hz(length, diameter, E, rho, discs, springs, stiffness, rpm, elemen
         K[idx, idx] += ke
 
     def node(z):
-        i = int(round(z / le))
+        i = round(z / le)
         assert abs(z_nodes[i] - z) < 1e-9 * length, "FE mesh must have a node at every attachment"
         return i
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..model.rotor import Rotor
 
-__all__ = ["WhirlMode", "rotor_modes", "shaft_free_free_hz", "campbell"]
+__all__ = ["WhirlMode", "campbell", "rotor_modes", "shaft_free_free_hz"]
 
 
 @dataclass(frozen=True)

@@ -37,8 +37,15 @@ from numpy.typing import NDArray
 from ..config import RigConfig
 from .shaft import DiscElement, ElementMatrices, ImbalanceElement, ShaftBasis, ShaftElement
 
-__all__ = ["Rotor", "RotorLayout", "RotorParams", "rotor_accelerations", "section_kinematics",
-           "add_section_force", "smooth_speed_profile"]
+__all__ = [
+    "Rotor",
+    "RotorLayout",
+    "RotorParams",
+    "add_section_force",
+    "rotor_accelerations",
+    "section_kinematics",
+    "smooth_speed_profile",
+]
 
 Array = NDArray[np.float64]
 
@@ -209,7 +216,7 @@ class Rotor:
         J_t = parts.Jz
         fg = parts.gravity_load.copy()
         if self.imbalance_exact:
-            for u, y in zip(imbalances, self.imb_shape):
+            for u, y in zip(imbalances, self.imb_shape, strict=False):
                 M_t += u.mass * np.outer(y, y)
                 J_t += u.mass * u.radius**2
                 fg += u.mass * y
@@ -264,7 +271,7 @@ class Rotor:
         cX = np.zeros(self.n)
         cY = -2.0 * self.matrices.G @ qX
         if self.imbalance_exact:
-            for u, y in zip(self.imbalances, self.imb_shape):
+            for u, y in zip(self.imbalances, self.imb_shape, strict=False):
                 me = u.mass * u.radius
                 cX -= me * math.sin(theta + u.phase) * y
                 cY += me * math.cos(theta + u.phase) * y

@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from .beam import free_free_betas, free_free_shapes, gauss_legendre_01
 
-__all__ = ["ShaftBasis", "ShaftElement", "DiscElement", "ImbalanceElement", "ElementMatrices"]
+__all__ = ["DiscElement", "ElementMatrices", "ImbalanceElement", "ShaftBasis", "ShaftElement"]
 
 Array = NDArray[np.float64]
 
@@ -94,7 +94,7 @@ class ShaftBasis:
     @cached_property
     def quadrature(self) -> tuple[Array, Array]:
         """Composite Gauss–Legendre rule on [0, 1] resolving the highest mode kept."""
-        panels = max(64, int(math.ceil(self.betas_ext[-1] / 1.5)))
+        panels = max(64, math.ceil(self.betas_ext[-1] / 1.5))
         return gauss_legendre_01(panels, 10)
 
     def integral(self, da: int, db: int) -> Array:

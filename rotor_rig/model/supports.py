@@ -14,10 +14,9 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from .rotor import (Rotor, RotorParams, add_section_force, rotor_accelerations, section_kinematics,
-                    smooth_speed_profile)
+from .rotor import Rotor, RotorParams, add_section_force, rotor_accelerations, section_kinematics, smooth_speed_profile
 
-__all__ = ["LinearSupports", "Drive", "RotorOnSupports", "rotor_on_supports_rhs"]
+__all__ = ["Drive", "LinearSupports", "RotorOnSupports", "rotor_on_supports_rhs"]
 
 Array = NDArray[np.float64]
 
