@@ -1,0 +1,56 @@
+"""``rotor-rig modes`` output shape and bad-input handling."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+from conftest import PAPER_YAML, REPO
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "rotor_rig", *args], capture_output=True, text=True,
+                          cwd=REPO, timeout=300)
+
+
+def test_modes_json_shape():
+    proc = run("modes", "--config", str(PAPER_YAML), "--json", "--support-stiffness", "1e7",
+               "--speeds", "0,3600", "--shaft-modes", "10", "--count", "6")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert len(out["shaft_free_free_hz"]) == 10
+    assert out["shaft_free_free_hz"][0] == pytest.approx(192.34, rel=5e-4)
+    assert [b["rpm"] for b in out["rotor"]] == [0.0, 3600.0]
+    for block in out["rotor"]:
+        assert block["support_stiffness"] == 1e7
+        assert len(block["modes"]) == 6
+        for m in block["modes"]:
+            assert m["whirl"] in ("forward", "backward")
+            assert m["hz"] > 0 and 0 <= m["damping_ratio"] < 1
+    fw = [m["hz"] for m in out["rotor"][1]["modes"] if m["whirl"] == "forward"]
+    bw = [m["hz"] for m in out["rotor"][1]["modes"] if m["whirl"] == "backward"]
+    assert fw[1] > bw[1]  # the rocking mode split at 3600 rpm
+
+
+def test_modes_text_summary():
+    proc = run("modes")
+    assert proc.returncode == 0, proc.stderr
+    assert "free-free" in proc.stdout and "forward" in proc.stdout
+
+
+@pytest.mark.parametrize("args", [
+    ["modes", "--support-stiffness", "-5"],
+    ["modes", "--speeds", "fast"],
+    ["modes", "--shaft-modes", "x"],
+    ["modes", "--basis", "chebyshev"],
+    ["modes", "--config", "/nonexistent.yaml"],
+    ["bogus"],
+    [],
+])
+def test_bad_input_exit_2_one_line(args):
+    proc = run(*args)
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
