@@ -66,8 +66,10 @@ def rotor_modes(rotor: Rotor, support_stiffness: float, rpm: float, support_damp
         if abs(lv.imag) < 1e-9 * scale:
             continue  # rigid-body or overdamped (no whirl)
         mag = abs(lv)
+        zeta = float(-lv.real / mag)
+        zeta = 0.0 if abs(zeta) < 1e-10 else zeta  # round-off of an undamped system
         modes.append(WhirlMode(abs(lv.imag) / (2 * math.pi), mag / (2 * math.pi),
-                               "forward" if lv.imag > 0 else "backward", float(-lv.real / mag)))
+                               "forward" if lv.imag > 0 else "backward", zeta))
     modes.sort(key=lambda m: (m.hz, m.whirl))
     return modes[:count] if count else modes
 
