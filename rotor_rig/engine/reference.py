@@ -31,7 +31,7 @@ def integrate_reference(rhs: Callable[[float, Array], Array], y0: Array, t_end: 
                         t_eval: Array | None = None, method: str = "DOP853", rtol: float = 1e-11,
                         atol: float | Array = 1e-15, max_step: float = np.inf) -> ReferenceResult:
     """Integrate ``rhs`` from 0 to ``t_end``; raises RuntimeError when the solver fails."""
-    sol = solve_ivp(rhs, (0.0, t_end), np.asarray(y0, dtype=float), method=method, t_eval=t_eval,
+    sol = solve_ivp(rhs, (0.0, t_end), np.ascontiguousarray(y0, dtype=float), method=method, t_eval=t_eval,
                     rtol=rtol, atol=atol, max_step=max_step)
     if not sol.success:
         raise RuntimeError(f"reference integration failed: {sol.message}")

@@ -101,6 +101,25 @@ class RotorLayout:
         return self.offset + 4 * self.n + 1
 
 
+@dataclass(frozen=True)
+class Drive:
+    """Spin input: ``torque`` (N m, constant motor torque) or a prescribed speed profile
+    (cubic smoothstep from ``speed_start`` to ``speed_end`` rad/s over ``ramp_time`` s)."""
+    mode: str = "torque"   # "torque" | "speed"
+    torque: float = 0.0
+    speed_start: float = 0.0
+    speed_end: float = 0.0
+    ramp_time: float = 0.0
+
+    @classmethod
+    def constant_speed(cls, omega: float) -> Drive:
+        return cls("speed", 0.0, omega, omega, 0.0)
+
+    @property
+    def prescribed(self) -> bool:
+        return self.mode == "speed"
+
+
 # --------------------------------------------------------------------------- kernels
 
 @nb.njit(cache=True)

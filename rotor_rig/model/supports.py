@@ -14,9 +14,17 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from .rotor import Rotor, RotorParams, add_section_force, rotor_accelerations, section_kinematics, smooth_speed_profile
+from .rotor import (
+    Drive,
+    Rotor,
+    RotorParams,
+    add_section_force,
+    rotor_accelerations,
+    section_kinematics,
+    smooth_speed_profile,
+)
 
-__all__ = ["Drive", "LinearSupports", "RotorOnSupports", "rotor_on_supports_rhs"]
+__all__ = ["Drive", "LinearSupports", "RotorOnSupports", "rotor_on_supports_rhs"]  # Drive re-exported
 
 Array = NDArray[np.float64]
 
@@ -26,21 +34,6 @@ class LinearSupports:
     """Isotropic spring k (N/m) and damper c (N s/m) at each bearing section."""
     stiffness: float
     damping: float = 0.0
-
-
-@dataclass(frozen=True)
-class Drive:
-    """Spin input: ``torque`` (N m, constant motor torque) or a prescribed speed profile
-    (smoothstep from ``speed_start`` to ``speed_end`` rad/s over ``ramp_time`` s)."""
-    mode: str = "torque"   # "torque" | "speed"
-    torque: float = 0.0
-    speed_start: float = 0.0
-    speed_end: float = 0.0
-    ramp_time: float = 0.0
-
-    @classmethod
-    def constant_speed(cls, omega: float) -> Drive:
-        return cls("speed", 0.0, omega, omega, 0.0)
 
 
 @nb.njit(cache=True)
@@ -79,8 +72,8 @@ class RotorOnSupports:
     State: the rotor's (see :class:`~rotor_rig.model.rotor.RotorLayout`) then W_in, W_diss.
     """
 
-    def __init__(self, rotor: Rotor, supports: LinearSupports, drive: Drive = Drive()) -> None:
-        self.rotor, self.supports, self.drive = rotor, supports, drive
+    def __init__(self, rotor: Rotor, supports: LinearSupports, drive: Drive | None = None) -> None:
+        self.rotor, self.supports, self.drive = rotor, supports, drive or Drive()
         self.size = rotor.layout.size + 2
         self._shapes = np.ascontiguousarray(rotor.bearing_shapes)
 

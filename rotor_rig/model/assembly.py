@@ -1,0 +1,231 @@
+"""Assembled systems (MODEL.md §4, paper §5): the rotor on its two ball bearings, and a
+single bearing on a rigid inner-ring body (the bearing's own test stand).
+
+Both are a flat state vector, a layout, and one numba right-hand side that wires the
+bodies and contacts together exactly as the bond graph does: the rotor's bearing sections
+give the inner-ring flows (:func:`~rotor_rig.model.rotor.section_kinematics`), the bearing
+kernels return the efforts, and :func:`~rotor_rig.model.rotor.add_section_force` maps them
+back to the modal coordinates.  Two accounting states close each state vector:
+W_in (work of the drive and of external loads) and W_diss (all dissipation), so the power
+balance E(t) − E(0) = W_in − W_diss is integrated at the solver's accuracy.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+from ..config import RigConfig
+from .bearing import Bearing, BearingParams, bearing_dynamics
+from .rotor import (
+    Drive,
+    Rotor,
+    RotorParams,
+    add_section_force,
+    rotor_accelerations,
+    section_kinematics,
+    smooth_speed_profile,
+)
+
+__all__ = ["BearingRig", "Drive", "RotorBearingSystem", "assembly_rhs", "bearing_rig_rhs"]
+
+Array = NDArray[np.float64]
+
+
+# --------------------------------------------------------------------------- rotor + bearings
+
+@nb.njit(cache=True)
+def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: tuple, offsets: NDArray[np.int64],
+                 damaged: NDArray[np.bool_], prescribed: bool, torque: float, w0: float, w1: float, t_ramp: float,
+                 dy: Array, contacts: Array, bearing_out: Array) -> None:
+    """dy/dt of [rotor, bearing 0, bearing 1, W_in, W_diss].
+
+    ``contacts`` (n_bearings, Z, 4, 4) and ``bearing_out`` (n_bearings, 4: F_x, F_y on the
+    shaft, torque on the rotor, dissipated power) receive the per-step outputs.
+    """
+    n = rp.K.shape[0]
+    qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
+    vX, vY, om = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1], y[4 * n + 1]
+    QX = np.zeros(n)
+    QY = np.zeros(n)
+    tq = torque
+    no_ring_i = np.zeros(0, dtype=np.int64)   # rigid outer rings
+    no_ring_f = np.zeros(0)
+    diss = np.dot(vX, np.dot(rp.C, vX)) + np.dot(vY, np.dot(rp.C, vY))
+    for b in range(len(bearings)):
+        p = bearings[b]
+        o = offsets[b]
+        size = 6 * p.Z + 6
+        x, yy, vx, vy = section_kinematics(shapes[b], qX, qY, vX, vY)
+        fx, fy, tb, d = bearing_dynamics(p, y[o:o + size], x, yy, vx, vy, th, om, damaged[b], no_ring_i,
+                                         no_ring_i, no_ring_f, no_ring_f, no_ring_f, dy[o:o + size], contacts[b])
+        add_section_force(shapes[b], fx, fy, QX, QY)
+        tq += tb
+        diss += d
+        bearing_out[b, 0] = fx
+        bearing_out[b, 1] = fy
+        bearing_out[b, 2] = tb
+        bearing_out[b, 3] = d
+    alpha_p = 0.0
+    if prescribed:
+        _, alpha_p = smooth_speed_profile(t, w0, w1, t_ramp)
+    aX = np.empty(n)
+    aY = np.empty(n)
+    alpha, extra = rotor_accelerations(rp, qX, qY, th, vX, vY, om, QX, QY, tq, prescribed, alpha_p, aX, aY)
+    dy[0:2 * n + 1] = y[2 * n + 1:4 * n + 2]
+    dy[2 * n + 1:3 * n + 1] = aX
+    dy[3 * n + 1:4 * n + 1] = aY
+    dy[4 * n + 1] = alpha
+    m = y.size
+    dy[m - 2] = (torque + extra) * om
+    dy[m - 1] = diss
+
+
+class RotorBearingSystem:
+    """The rotor on its two rolling-element bearings (rigid outer rings).
+
+    State: rotor (:class:`~rotor_rig.model.rotor.RotorLayout`), bearing 0, bearing 1
+    (:class:`~rotor_rig.model.bearing.BearingLayout`), W_in, W_diss.
+    ``damaged`` (bool per bearing) is the run-time spall switch; the spall sits on bearing
+    ``cfg.damage.bearing``.
+    """
+
+    def __init__(self, cfg: RigConfig, rotor: Rotor | None = None, drive: Drive | None = None,
+                 gravity: bool = True) -> None:
+        self.cfg = cfg
+        self.rotor = rotor or Rotor.from_config(cfg, gravity=gravity)
+        off = self.rotor.layout.size
+        self.bearings = []
+        for i in range(len(cfg.rotor.bearing_positions)):
+            b = Bearing(cfg, i, gravity=gravity, offset=off)
+            self.bearings.append(b)
+            off += b.layout.size
+        self.size = off + 2
+        self.drive = drive or Drive()
+        self.damaged = np.array([b.has_damage_site and cfg.damage.enabled for b in self.bearings], dtype=np.bool_)
+        self._shapes = np.ascontiguousarray(self.rotor.bearing_shapes)
+        self._bparams = tuple(b.params for b in self.bearings)
+        self._offsets = np.array([b.layout.offset for b in self.bearings], dtype=np.int64)
+        Z = cfg.bearing.ball_count
+        self.contacts = np.zeros((len(self.bearings), Z, 4, 4))
+        self.bearing_out = np.zeros((len(self.bearings), 4))
+
+    def set_damage(self, on: bool) -> None:
+        """Switch the spall on/off (only the bearing that carries the damage site)."""
+        for i, b in enumerate(self.bearings):
+            self.damaged[i] = bool(on) and b.has_damage_site
+
+    def paper_start(self, omega: float = 0.0) -> Array:
+        """Paper §5: everything at rest and undeformed, preloaded contacts, centred pockets."""
+        y = np.zeros(self.size)
+        y[self.rotor.layout.omega] = omega
+        for b in self.bearings:
+            b.paper_start(y)
+        return y
+
+    def rhs(self, t: float, y: Array) -> Array:
+        dy = np.empty_like(y)
+        d = self.drive
+        assembly_rhs(t, y, self.rotor.params, self._shapes, self._bparams, self._offsets, self.damaged,
+                     d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_time, dy, self.contacts,
+                     self.bearing_out)
+        return dy
+
+    def outputs(self, t: float, y: Array) -> tuple[Array, Array]:
+        """(contacts (n_b, Z, 4, 4), bearing_out (n_b, 4)) at state y: copies."""
+        self.rhs(t, y)
+        return self.contacts.copy(), self.bearing_out.copy()
+
+    def inner_ring_centres(self, y: Array) -> list[tuple[float, float]]:
+        L = self.rotor.layout
+        return [(float(s @ y[L.qX]), float(s @ y[L.qY])) for s in self._shapes]
+
+    def energy(self, t: float, y: Array) -> float:
+        """Rotor T + U + gravity, balls and cage kinetic, Hertz potentials, guidance springs,
+        bearing gravity (J)."""
+        contacts, _ = self.outputs(t, y)
+        e = self.rotor.kinetic_energy(y) + self.rotor.potential_energy(y)
+        for b, c, ir in zip(self.bearings, contacts, self.inner_ring_centres(y), strict=True):
+            e += b.kinetic_energy(y) + b.potential_energy(y, c, ir)
+        return e
+
+    def work_in(self, y: Array) -> float:
+        return float(y[-2])
+
+    def work_dissipated(self, y: Array) -> float:
+        return float(y[-1])
+
+
+# --------------------------------------------------------------------------- single bearing rig
+
+@nb.njit(cache=True)
+def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: float, fx_ext: float, fy_ext: float,
+                    gx: float, gy: float, w0: float, w1: float, t_ramp: float, damaged: bool,
+                    dy: Array, contacts: Array) -> None:
+    """dy/dt of [bearing, inner ring x, y, θ, ẋ, ẏ, θ̇, W_in, W_diss]: a rigid inner-ring body
+    (mass m_ir, damper c_ir to ground, external force, gravity) with a prescribed spin."""
+    size = 6 * p.Z + 6
+    o = size
+    rx, ry, th, rvx, rvy, om = y[o], y[o + 1], y[o + 2], y[o + 3], y[o + 4], y[o + 5]
+    no_ring_i = np.zeros(0, dtype=np.int64)   # rigid outer ring
+    no_ring_f = np.zeros(0)
+    fx, fy, tb, d = bearing_dynamics(p, y[0:size], rx, ry, rvx, rvy, th, om, damaged, no_ring_i, no_ring_i,
+                                     no_ring_f, no_ring_f, no_ring_f, dy[0:size], contacts)
+    _, alpha = smooth_speed_profile(t, w0, w1, t_ramp)
+    dy[o] = rvx
+    dy[o + 1] = rvy
+    dy[o + 2] = om
+    dy[o + 3] = (fx + fx_ext + m_ir * gx - c_ir * rvx) / m_ir
+    dy[o + 4] = (fy + fy_ext + m_ir * gy - c_ir * rvy) / m_ir
+    dy[o + 5] = alpha
+    # the drive holds the prescribed spin against the bearing torque (massless spin)
+    dy[o + 6] = -tb * om + fx_ext * rvx + fy_ext * rvy
+    dy[o + 7] = d + c_ir * (rvx * rvx + rvy * rvy)
+
+
+class BearingRig:
+    """One bearing on a rigid inner-ring body with prescribed spin and a constant external
+    load (N) — the bearing's own test stand (MODEL.md §2 checks).
+
+    State: bearing (:class:`~rotor_rig.model.bearing.BearingLayout`), inner ring x, y, θ,
+    ẋ, ẏ, θ̇, W_in, W_diss.
+    """
+
+    def __init__(self, cfg: RigConfig, load: tuple[float, float] = (0.0, 0.0), inner_ring_mass: float = 0.5,
+                 inner_ring_damping: float = 0.0, drive: Drive | None = None, gravity: bool = False,
+                 bearing_index: int | None = None, damaged: bool | None = None) -> None:
+        index = cfg.damage.bearing if bearing_index is None else bearing_index
+        self.bearing = Bearing(cfg, index, gravity=gravity)
+        self.load = load
+        self.m_ir = inner_ring_mass
+        self.c_ir = inner_ring_damping
+        self.gravity = cfg.gravity.vector if gravity else (0.0, 0.0)
+        drive = drive or Drive.constant_speed(0.0)
+        if not drive.prescribed:
+            raise ValueError("BearingRig needs a prescribed spin (Drive mode 'speed')")
+        self.drive = drive
+        self.damaged = cfg.damage.enabled if damaged is None else damaged
+        self.ir = self.bearing.layout.size
+        self.size = self.ir + 8
+        Z = cfg.bearing.ball_count
+        self.contacts = np.zeros((Z, 4, 4))
+
+    def paper_start(self) -> Array:
+        y = np.zeros(self.size)
+        self.bearing.paper_start(y)
+        y[self.ir + 5] = self.drive.speed_start
+        return y
+
+    def rhs(self, t: float, y: Array) -> Array:
+        dy = np.empty_like(y)
+        d = self.drive
+        bearing_rig_rhs(t, y, self.bearing.params, self.m_ir, self.c_ir, self.load[0], self.load[1],
+                        self.gravity[0], self.gravity[1], d.speed_start, d.speed_end, d.ramp_time, self.damaged,
+                        dy, self.contacts)
+        return dy
+
+    def outputs(self, t: float, y: Array) -> Array:
+        """Contact table (Z, 4, 4) at state y: a copy."""
+        self.rhs(t, y)
+        return self.contacts.copy()
