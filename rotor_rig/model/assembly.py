@@ -124,6 +124,62 @@ class RotorBearingSystem:
             b.paper_start(y)
         return y
 
+    def static_start(self, tol: float = 1e-10) -> Array:
+        """Static equilibrium under gravity and preload, at rest (MODEL.md §4).
+
+        Solved for the rotor coordinates, every ball's radial position (on its nominal
+        pocket angle) and each cage centre, with SciPy's hybrid Newton on the model's own
+        force kernels. The balls' tangential equilibrium is not imposed: at rest μ(0) = 0, so
+        the tangential weight of a ball (m_b g ≈ 8.5 mN against the 10 N preload) can only be
+        carried by a pocket wall 0.1 mm away; the balls start centred in their pockets and
+        settle onto a wall in the first milliseconds, as on a real rig at standstill.
+        The rotor's spin angle is set so that the resultant imbalance hangs along gravity
+        (the stable rest position; MODEL.md's body angles are relative to it).
+        Raises RuntimeError if the solve fails.
+        """
+        from scipy.optimize import root
+
+        y0 = self.paper_start()
+        L = self.rotor.layout
+        y0[L.theta] = self.rotor.hanging_angle()
+        n = L.n
+        rad = []  # (bearing, unit radial vectors) of the balls
+        for b in self.bearings:
+            ang = b.params.pocket_angle
+            rad.append((b, np.cos(ang), np.sin(ang)))
+        Z = self.cfg.bearing.ball_count
+        nb_ = len(self.bearings)
+        M = self.rotor.M_total
+
+        def unpack(u: Array) -> Array:
+            y = y0.copy()
+            y[L.qX] = u[:n] * 1e-3
+            y[L.qY] = u[n:2 * n] * 1e-3
+            k = 2 * n
+            for b, c, s_ in rad:
+                r = b.pitch_radius + u[k:k + Z] * 1e-6
+                y[b.layout.x] = r * c
+                y[b.layout.y] = r * s_
+                y[b.layout.cage.start:b.layout.cage.start + 2] = u[k + Z:k + Z + 2] * 1e-6
+                k += Z + 2
+            return y
+
+        def residual(u: Array) -> Array:
+            y = unpack(u)
+            dy = self.rhs(0.0, y)
+            out = [M @ dy[L.vX], M @ dy[L.vY]]  # generalized forces (N)
+            for b, c, s_ in rad:
+                p = b.params
+                out.append(p.m_b * (dy[b.layout.vx] * c + dy[b.layout.vy] * s_))
+                cv = b.layout.cage_vel
+                out.append(p.m_c * dy[cv.start:cv.start + 2])
+            return np.concatenate(out)
+
+        sol = root(residual, np.zeros(2 * n + nb_ * (Z + 2)), method="hybr", tol=tol)
+        if not sol.success or np.abs(residual(sol.x)).max() > 1e-6:
+            raise RuntimeError(f"static equilibrium not found: {sol.message}")
+        return unpack(sol.x)
+
     def rhs(self, t: float, y: Array) -> Array:
         dy = np.empty_like(y)
         d = self.drive
@@ -136,6 +192,14 @@ class RotorBearingSystem:
         """(contacts (n_b, Z, 4, 4), bearing_out (n_b, 4)) at state y: copies."""
         self.rhs(t, y)
         return self.contacts.copy(), self.bearing_out.copy()
+
+    def state_scale(self) -> Array:
+        """Typical state magnitudes (finite-difference Jacobian steps of the reference solver)."""
+        out = np.ones(self.size)
+        self.rotor.state_scale(out)
+        for b in self.bearings:
+            b.state_scale(out)
+        return out
 
     def inner_ring_centres(self, y: Array) -> list[tuple[float, float]]:
         L = self.rotor.layout
@@ -224,6 +288,13 @@ class BearingRig:
                         self.gravity[0], self.gravity[1], d.speed_start, d.speed_end, d.ramp_time, self.damaged,
                         dy, self.contacts)
         return dy
+
+    def state_scale(self) -> Array:
+        out = np.ones(self.size)
+        self.bearing.state_scale(out)
+        out[self.ir:self.ir + 2] = 1e-5
+        out[self.ir + 3:self.ir + 5] = 1e-3
+        return out
 
     def outputs(self, t: float, y: Array) -> Array:
         """Contact table (Z, 4, 4) at state y: a copy."""

@@ -534,6 +534,13 @@ class Bearing:
         y[L.vx] = y[L.vy] = y[L.phid] = 0.0
         y[L.cage_vel] = 0.0
 
+    def state_scale(self, out: Array) -> None:
+        """Typical magnitudes of this bearing's states (for finite-difference Jacobians), in place."""
+        L = self.layout
+        for sl, v in ((L.x, 1e-3), (L.y, 1e-3), (L.phi, 1.0), (L.cage, 1e-3), (L.vx, 1e-2), (L.vy, 1e-2),
+                      (L.phid, 1.0), (L.cage_vel, 1e-2)):
+            out[sl] = v
+
     def kinetic_energy(self, y: Array) -> float:
         L, p = self.layout, self.params
         cv = y[L.cage_vel]

@@ -281,8 +281,24 @@ class Rotor:
         """Y(s) row of the section at axial position z (m)."""
         return self.basis.shapes(z / self.basis.length)[0]
 
+    def hanging_angle(self) -> float:
+        """Spin angle θ at which the resultant imbalance Σ m ε e^{iΔθ} points along gravity
+        (the stable rest position; 0 without imbalance or gravity)."""
+        resultant = sum(u.mass * u.radius * complex(math.cos(u.phase), math.sin(u.phase)) for u in self.imbalances)
+        if abs(resultant) == 0.0 or not np.any(self.gravity) or not self.imbalance_exact:
+            return 0.0
+        return math.atan2(self.gravity[1], self.gravity[0]) - math.atan2(resultant.imag, resultant.real)
+
     def zero_state(self) -> Array:
         return np.zeros(self.layout.size)
+
+    def state_scale(self, out: Array) -> None:
+        """Typical magnitudes of the rotor's states (for finite-difference Jacobians), in place."""
+        L = self.layout
+        out[L.qX] = out[L.qY] = 1e-5
+        out[L.vX] = out[L.vY] = 1e-3
+        out[L.theta] = 1.0
+        out[L.omega] = 1.0
 
     # -- energy (plain NumPy; used by tests and diagnostics, not the time loop) --------
     def coupling(self, qX: Array, theta: float) -> tuple[Array, Array]:

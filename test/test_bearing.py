@@ -1,0 +1,397 @@
+"""Rolling-element bearing physics (MODEL.md §2, paper §3): constitutive laws, contact
+kernels against the gradient of their potential, statics, kinematics, slip, power balance
+and the spall."""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import math
+
+import numpy as np
+import pytest
+from conftest import PAPER_YAML
+from scipy.optimize import brentq, minimize_scalar
+
+from rotor_rig.config import load_config
+from rotor_rig.engine.reference import integrate_reference
+from rotor_rig.model.assembly import BearingRig, Drive, RotorBearingSystem
+from rotor_rig.model.bearing import (
+    CONTACT_INNER,
+    CONTACT_OUTER,
+    DAMAGE_BALL,
+    DAMAGE_INNER,
+    DAMAGE_OUTER,
+    OUT_DELTA,
+    OUT_FRICTION,
+    OUT_NORMAL,
+    OUT_SLIP,
+    Bearing,
+    inner_race_contact,
+    kragelsky,
+    outer_race_contact,
+    pit_depth,
+    pocket_contact,
+    ring_deformation,
+)
+
+RPM = 2 * math.pi / 60
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    return load_config(PAPER_YAML)
+
+
+def with_damage(cfg, **kw):
+    return dc.replace(cfg, damage=dc.replace(cfg.damage, **kw))
+
+
+def radau(system, y0, t_end, t_eval=None, rtol=1e-8):
+    sc = system.state_scale()
+    return integrate_reference(system.rhs, y0, t_end, t_eval=t_eval, method="Radau", rtol=rtol,
+                               atol=1e-8 * sc, scale=sc)
+
+
+# --------------------------------------------------------------------------- laws
+
+def test_kragelsky_friction_law(cfg):
+    f = cfg.contact.friction
+    mu = lambda s: kragelsky(s, f.a, f.b, f.c, f.d)  # noqa: E731
+    best = minimize_scalar(lambda s: -mu(s), bounds=(1e-5, 0.1), method="bounded", options={"xatol": 1e-9})
+    assert -best.fun == pytest.approx(0.1200, abs=5e-5)
+    assert best.x == pytest.approx(0.0100, abs=5e-5)
+    h = 1e-7
+    assert (mu(h) - mu(-h)) / (2 * h) == pytest.approx(40.42, abs=0.01)
+    for s in (1e-4, 3e-3, 0.05, 1.0):
+        assert mu(-s) == -mu(s)
+    assert mu(0.0) == 0.0
+    assert mu(10.0) == pytest.approx(0.1, abs=1e-12)
+    assert mu(0.2) == pytest.approx(0.1, abs=1e-4)
+
+
+def test_pit_profile_matches_model_numbers(cfg):
+    """Defaults: the ball drops over 1.19 mm, touches the 0.25 mm bottom for 0.61 mm."""
+    d, r_b = cfg.damage, cfg.bearing.ball_radius
+    x = np.linspace(-2e-3, 2e-3, 400001)
+    D = np.array([pit_depth(v, r_b, d.depth, d.width)[0] for v in x])
+    dx = x[1] - x[0]
+    bottom = np.sum(D >= d.depth) * dx
+    inside = np.sum(D > 0) * dx
+    assert D.max() == d.depth
+    assert bottom == pytest.approx(0.61e-3, abs=0.01e-3)
+    assert (inside - bottom) / 2 == pytest.approx(1.19e-3, abs=0.01e-3)
+    # the returned slope is the derivative of the returned depth
+    for v in (-1.4e-3, -0.9e-3, 0.5e-3, 1.2e-3):
+        h = 1e-9
+        num = (pit_depth(v + h, r_b, d.depth, d.width)[0] - pit_depth(v - h, r_b, d.depth, d.width)[0]) / (2 * h)
+        assert pit_depth(v, r_b, d.depth, d.width)[1] == pytest.approx(num, rel=1e-5, abs=1e-9)
+
+
+# --------------------------------------------------------------------------- kernels = −∇V
+
+def _hertz(kappa, delta):
+    return 0.4 * kappa * max(delta, 0.0) ** 2.5
+
+
+def _grad(fun, x, h):
+    x = np.asarray(x, float)
+    g = np.empty_like(x)
+    for i in range(x.size):
+        e = np.zeros_like(x)
+        e[i] = h[i]
+        g[i] = (fun(x + e) - fun(x - e)) / (2 * h[i])
+    return g
+
+
+@pytest.mark.parametrize("location", [0, DAMAGE_INNER, DAMAGE_BALL])
+def test_inner_contact_force_is_gradient_of_its_potential(cfg, location):
+    """At rest (no damping, no friction) the kernel's forces and torques equal −∂V/∂(P_ball, P_ring, θ, φ)
+    with V = (2/5) κ δ^2.5: the damage's tangential components included."""
+    b = Bearing(with_damage(cfg, enabled=True, location={0: "inner_race", DAMAGE_INNER: "inner_race",
+                                                          DAMAGE_BALL: "ball"}[location]), 0)
+    p = b.params
+    a = math.radians(40.0)
+    # ball at 40° on the pit's slope 1.2 mm from its centre (pit on the ring) or on the
+    # ball defect's slope; then moved radially so that δ = +1 µm
+    th = a - p.dmg_phase + 1.2e-3 / p.r_i
+    bphi = a + math.pi - p.dmg_phase - 0.9e-3 / p.r_b
+    ring = np.array([2e-6, -1e-6])
+    damaged = location != 0
+    out = np.zeros(4)
+
+    def contact(x):
+        return inner_race_contact(p, x[0], x[1], 0, 0, x[5], 0, x[2], x[3], 0, 0, x[4], 0, damaged, out)
+
+    x0 = np.r_[ring + b.pitch_radius * np.array([math.cos(a), math.sin(a)]), ring, th, bphi]
+    contact(x0)
+    x0[:2] += (out[OUT_DELTA] - 1e-6) * np.array([math.cos(a), math.sin(a)])
+
+    def V(x):
+        contact(x)
+        return _hertz(p.k_i, out[OUT_DELTA])
+
+    fx, fy, tq_ball, tq_rotor, _ = contact(x0)
+    assert out[OUT_DELTA] == pytest.approx(1e-6, rel=1e-6)
+    g = _grad(V, x0, np.array([1e-9, 1e-9, 1e-9, 1e-9, 1e-7, 1e-7]))
+    np.testing.assert_allclose([fx, fy, -fx, -fy, tq_rotor, tq_ball], -g, rtol=2e-5, atol=1e-6)
+    if location == DAMAGE_INNER:
+        assert abs(tq_rotor) > 1e-3  # the tangential damage force the paper drops is really there
+
+
+@pytest.mark.parametrize("location", [0, DAMAGE_OUTER, DAMAGE_BALL])
+def test_outer_contact_with_ring_deformation_is_gradient_of_its_potential(cfg, location):
+    """Ball–outer race with a deformed ring (orders 0, 2, 3; radial and circumferential
+    coordinates): force on the ball = −∂V/∂P (the moving-load term ∂u_R/∂α included) and
+    the ring's generalized forces = −∂V/∂q."""
+    b = Bearing(with_damage(cfg, enabled=True, location={0: "outer_race", DAMAGE_OUTER: "outer_race",
+                                                          DAMAGE_BALL: "ball"}[location],
+                            phase_deg=38.0), 0)
+    p = b.params
+    order = np.array([0, 2, 2, 2, 2, 3, 3], dtype=np.int64)
+    kind = np.array([0, 0, 1, 2, 3, 0, 1], dtype=np.int64)
+    q = np.array([0.4e-6, 0.8e-6, -0.5e-6, 0.3e-6, 0.2e-6, -0.3e-6, 0.6e-6])
+    a = math.radians(40.0)   # ball 0.55 mm from the pit centre (38°), on its slope
+    bphi = a - math.radians(38.0) - 0.9e-3 / p.r_b
+    damaged = location != 0
+    out = np.zeros(4)
+
+    def contact(x, Q):
+        return outer_race_contact(p, x[0], x[1], 0, 0, x[2], 0, damaged, order, kind, x[3:], np.zeros(q.size), Q, out)
+
+    x0 = np.concatenate([b.pitch_radius * np.array([math.cos(a), math.sin(a)]), [bphi], q])
+    contact(x0, np.zeros(q.size))
+    x0[:2] -= (out[OUT_DELTA] - 1e-6) * np.array([math.cos(a), math.sin(a)])
+
+    def V(x):
+        contact(x, np.zeros(q.size))
+        return _hertz(p.k_o, out[OUT_DELTA])
+
+    Q = np.zeros(q.size)
+    fx, fy, tq_ball, _ = contact(x0, Q)
+    assert out[OUT_DELTA] == pytest.approx(1e-6, rel=1e-6)
+    r_p = math.hypot(x0[0], x0[1])
+    g = _grad(V, x0, np.r_[1e-9, 1e-9, 1e-7, np.full(q.size, 1e-10)])
+    np.testing.assert_allclose(np.r_[fx, fy, tq_ball, Q], -g, rtol=2e-5, atol=1e-6)
+    # without the ∂u_R/∂α term the ball force would differ: the moving-load coupling matters
+    _, dur, _, _ = ring_deformation(a, order, kind, q, q * 0)
+    assert abs(out[OUT_NORMAL] * dur / r_p) > 100 * 1e-6  # far above the tolerance above
+
+
+def test_pocket_contact_is_gradient_of_its_potential(cfg):
+    p = Bearing(cfg, 0).params
+    # cage rotated and shifted, ball pushed against the + wall
+    cx, cy, cth = 3e-6, -2e-6, 0.05
+    psi = cth + p.pocket_angle[1]
+    r_p = Bearing(cfg, 0).pitch_radius
+    bx = cx + r_p * math.cos(psi) - (0.5 * p.c_p + 3e-6) * math.sin(psi)
+    by = cy + r_p * math.sin(psi) + (0.5 * p.c_p + 3e-6) * math.cos(psi)
+    out = np.zeros(4)
+
+    def V(x):
+        pocket_contact(p, 1.0, x[0], x[1], 0, 0, 0, x[2], x[3], 0, 0, x[4] + p.pocket_angle[1], 0, out)
+        return _hertz(p.k_c, out[OUT_DELTA])
+
+    x0 = np.array([bx, by, cx, cy, cth])
+    fx, fy, _, tq_cage, _, _ = pocket_contact(p, 1.0, bx, by, 0, 0, 0, cx, cy, 0, 0, psi, 0, out)
+    assert out[OUT_DELTA] == pytest.approx(3e-6, rel=1e-6)
+    g = _grad(V, x0, np.array([1e-9, 1e-9, 1e-9, 1e-9, 1e-8]))
+    np.testing.assert_allclose([fx, fy, -fx, -fy, tq_cage], -g, rtol=2e-5, atol=1e-6)
+
+
+# --------------------------------------------------------------------------- statics
+
+def test_paper_start_preload_in_every_contact(cfg):
+    system = RotorBearingSystem(cfg)
+    contacts, _ = system.outputs(0.0, system.paper_start())
+    np.testing.assert_allclose(contacts[:, :, CONTACT_INNER, OUT_NORMAL], cfg.contact.preload, rtol=1e-9)
+    np.testing.assert_allclose(contacts[:, :, CONTACT_OUTER, OUT_NORMAL], cfg.contact.preload, rtol=1e-9)
+    np.testing.assert_allclose(contacts[:, :, 2:, OUT_DELTA], -cfg.bearing.cage.pocket_clearance / 2, atol=1e-15)
+    np.testing.assert_allclose(contacts[:, :, 2:, OUT_NORMAL], 0.0, atol=1e-12)
+
+
+def series_spring_solution(bearing: Bearing, load: float) -> tuple[float, np.ndarray]:
+    """Independent quasi-static model: each ball two Hertz springs in series along its radial
+    line, inner ring displaced by e along the load; Σ N_j cos ψ_j = F (brentq)."""
+    p = bearing.params
+    cos_psi = np.cos(p.pocket_angle + math.pi / 2)  # load along −Y
+    compliance = p.k_i ** (-2 / 3) + p.k_o ** (-2 / 3)
+
+    def loads(e):
+        dt = p.d0_i + p.d0_o + e * cos_psi
+        return (np.maximum(dt, 0.0) / compliance) ** 1.5
+
+    e = brentq(lambda e: loads(e) @ cos_psi - load, 0.0, 1e-3, xtol=1e-18)
+    return e, loads(e)
+
+
+def test_radial_load_statics_match_springs_in_series(cfg):
+    load = 500.0
+    rig = BearingRig(cfg, load=(0.0, -load), inner_ring_mass=0.5, inner_ring_damping=3000.0, damaged=False)
+    res = radau(rig, rig.paper_start(), 0.03, t_eval=[0.02, 0.03], rtol=1e-9)
+    y20, y30 = res.y[:, 0], res.y[:, 1]
+    c20, c30 = rig.outputs(0.02, y20), rig.outputs(0.03, y30)
+    np.testing.assert_allclose(c30[:, :, OUT_NORMAL], c20[:, :, OUT_NORMAL], rtol=1e-3, atol=1e-3)  # settled
+    e_ref, n_ref = series_spring_solution(rig.bearing, load)
+    e_model = -y30[rig.ir + 1]
+    print(f"\ninner-ring deflection {e_model * 1e6:.4f} µm (series springs {e_ref * 1e6:.4f}); ball loads "
+          f"{np.round(c30[:, CONTACT_INNER, OUT_NORMAL], 2).tolist()} N (series {np.round(n_ref, 2).tolist()})")
+    assert e_model == pytest.approx(e_ref, rel=1e-2)
+    loaded = n_ref > 1.0
+    np.testing.assert_allclose(c30[loaded, CONTACT_INNER, OUT_NORMAL], n_ref[loaded], rtol=1e-2)
+    np.testing.assert_allclose(c30[loaded, CONTACT_OUTER, OUT_NORMAL], n_ref[loaded], rtol=1e-2)
+    assert np.all(c30[~loaded, :2, OUT_NORMAL] < 0.05 * load)
+
+
+def test_static_equilibrium_start_stays_at_rest(cfg):
+    system = RotorBearingSystem(cfg)
+    y0 = system.static_start()
+    L = system.rotor.layout
+    disc = system.rotor.section_shape(cfg.rotor.discs[0].position)
+    sag = disc @ y0[L.qY]
+    _, forces = system.outputs(0.0, y0)
+    assert sag < -1e-4  # the shaft hangs
+    # the bearings carry the rotor's weight (the imbalance hangs straight down: no spin torque)
+    assert forces[:, 1].sum() == pytest.approx(9.81 * system.rotor.M_total[0, 0], rel=1e-9)
+    assert abs(forces[:, 0].sum()) < 1e-9
+    theta = y0[L.theta] + system.rotor.imbalances[0].phase
+    assert math.cos(theta) == pytest.approx(0.0, abs=1e-12) and math.sin(theta) == pytest.approx(-1.0)
+    res = radau(system, y0, 0.005)
+    moved = abs(disc @ res.y[L.qY, -1] - sag)
+    paper = radau(system, system.paper_start(), 0.005)
+    fell = abs(disc @ paper.y[L.qY, -1])
+    assert moved < 1e-3 * abs(sag)
+    assert fell > 0.2 * abs(sag)
+
+
+# --------------------------------------------------------------------------- dynamics
+
+def test_rolling_kinematics_under_radial_load(cfg):
+    """Prescribed inner-ring spin (1500 rpm, after a 10 ms ramp), 500 N radial: the cage
+    turns at the fundamental train frequency and loaded balls spin at the rolling value."""
+    w = 1500 * RPM
+    rig = BearingRig(cfg, load=(0.0, -500.0), inner_ring_mass=0.5, inner_ring_damping=3000.0,
+                     drive=Drive("speed", 0.0, 0.0, w, 0.01), damaged=False)
+    t_eval = np.linspace(0.03, 0.05, 41)
+    res = radau(rig, rig.paper_start(), 0.05, t_eval=t_eval)
+    L = rig.bearing.layout
+    p = rig.bearing.params
+    ratio = res.y[L.cage_vel][2].mean() / w
+    kinematic = p.r_i / (p.r_i + p.r_o)
+    assert kinematic == pytest.approx(0.38235, abs=5e-6)
+    rolling = -w * p.r_i / (2 * p.r_b)  # spin without slip on both races
+    spins = []
+    for i in range(t_eval.size):
+        c = rig.outputs(t_eval[i], res.y[:, i])
+        loaded = c[:, CONTACT_INNER, OUT_NORMAL] > 50.0
+        spins.extend(res.y[L.phid, i][loaded] / rolling)
+    print(f"\ncage/shaft {ratio:.5f} (kinematic {kinematic:.5f}); loaded-ball spin / rolling "
+          f"{min(spins):.5f}…{max(spins):.5f}")
+    assert ratio == pytest.approx(kinematic, rel=5e-3)
+    assert len(spins) > 40
+    np.testing.assert_allclose(spins, 1.0, rtol=1e-2)
+
+
+def test_slip_under_light_load_and_fast_speed_change(cfg):
+    """Preload only, 0 → 3000 rpm in 1 ms: the cage lags, slip velocities grow far past the
+    friction peak, and no friction force ever exceeds μ_max·N."""
+    w = 3000 * RPM
+    rig = BearingRig(cfg, load=(0.0, 0.0), inner_ring_mass=0.5, inner_ring_damping=3000.0,
+                     drive=Drive("speed", 0.0, 0.0, w, 0.001), damaged=False)
+    t_eval = np.linspace(0.0, 0.008, 161)
+    res = radau(rig, rig.paper_start(), 0.008, t_eval=t_eval)
+    f = cfg.contact.friction
+    mu_max = -minimize_scalar(lambda s: -kragelsky(s, f.a, f.b, f.c, f.d), bounds=(1e-5, 0.1), method="bounded").fun
+    L = rig.bearing.layout
+    worst = 0.0
+    max_slip = 0.0
+    lag = []
+    for i, t in enumerate(t_eval):
+        c = rig.outputs(t, res.y[:, i])
+        bound = mu_max * np.maximum(c[:, :, OUT_NORMAL], 0.0)
+        worst = max(worst, float(np.max(np.abs(c[:, :, OUT_FRICTION]) - bound)))
+        max_slip = max(max_slip, float(np.abs(c[:, CONTACT_INNER, OUT_SLIP]).max()))
+        if 0.0005 < t <= 0.001:  # during the ramp
+            wir = res.y[rig.ir + 5, i]
+            lag.append(res.y[L.cage_vel][2][i] / wir)
+    print(f"\npeak inner-race slip {max_slip:.3f} m/s; cage/shaft during the ramp {min(lag):.3f}…{max(lag):.3f}")
+    assert worst <= 1e-9
+    assert max_slip > 0.1   # ten times the friction peak's slip
+    assert max(lag) < 0.38235 * 0.95
+
+
+def test_power_balance_full_model_50ms(cfg):
+    """Rotor + 2 bearings, everything on (motor torque, gravity, exact imbalance, modal and
+    contact damping, friction, cage guidance, the spall): E(t) − E(0) = W_in − W_diss."""
+    system = RotorBearingSystem(with_damage(cfg, enabled=True), drive=Drive(torque=0.3))
+    y0 = system.paper_start(omega=1200 * RPM)
+    t_eval = np.linspace(0.0, 0.05, 11)
+    res = radau(system, y0, 0.05, t_eval=t_eval)
+    e0 = system.energy(0.0, y0)
+    worst = 0.0
+    for i, t in enumerate(t_eval[1:], start=1):
+        y = res.y[:, i]
+        w_in, w_d = system.work_in(y), system.work_dissipated(y)
+        worst = max(worst, abs(system.energy(t, y) - e0 - (w_in - w_d)) / max(w_in, w_d))
+    y = res.y[:, -1]
+    print(f"\n50 ms: W_in {system.work_in(y):.5f} J, W_diss {system.work_dissipated(y):.5f} J, "
+          f"max |ΔE − (W_in − W_diss)| / W = {worst:.2e}")
+    assert system.work_dissipated(y) > 0.1 * system.work_in(y) > 0
+    assert worst < 1e-6
+
+
+def test_spall_impulse_rate_equals_ball_pass_frequency(cfg):
+    """Constant 3600 rpm, preload only (every ball loaded), spall on: each ball loses contact
+    over the pit and hits its exit edge; the pass rate over 0.1 s equals Z(ω_s − ω_c)/2π
+    with the simulated cage speed."""
+    w = 3600 * RPM
+    spin_up = BearingRig(cfg, inner_ring_mass=0.5, inner_ring_damping=3000.0, drive=Drive("speed", 0, 0, w, 0.01),
+                         damaged=False)
+    y1 = radau(spin_up, spin_up.paper_start(), 0.03).y[:, -1]
+    rig = BearingRig(with_damage(cfg, enabled=True), inner_ring_mass=0.5, inner_ring_damping=3000.0,
+                     drive=Drive.constant_speed(w))
+    t_eval = np.linspace(0.0, 0.1, 50001)
+    res = radau(rig, y1, 0.1, t_eval=t_eval)
+    N = np.array([rig.outputs(t, res.y[:, i])[:, CONTACT_INNER, OUT_NORMAL] for i, t in enumerate(t_eval)])
+    preload = cfg.contact.preload
+    passes = []
+    for j in range(N.shape[1]):
+        low = N[:, j] < 0.1 * preload
+        starts = t_eval[1:][low[1:] & ~low[:-1]]
+        # one pass = the loss of contact over the pit plus its bounces (a ball returns every ~27 ms)
+        group = starts[np.r_[True, np.diff(starts) > 5e-3]] if starts.size else starts
+        passes.extend(group)
+    passes = np.sort(passes)
+    omega_cage = res.y[rig.bearing.layout.cage_vel][2].mean()
+    expected = cfg.bearing.ball_count * (w - omega_cage) / (2 * math.pi)
+    rate = (passes.size - 1) / (passes[-1] - passes[0])
+    print(f"\n{passes.size} passes in 0.1 s, rate {rate:.2f}/s vs Z(ω_s − ω_c)/2π = {expected:.2f}/s "
+          f"(cage/shaft {omega_cage / w:.5f}); peak inner contact force {N.max():.1f} N")
+    assert 25 <= passes.size <= 35
+    assert rate == pytest.approx(expected, rel=1e-2)
+    assert N.max() > 2 * preload  # the exit-edge impact
+    # the same run without the spall has no such events
+    rig.damaged = False
+    quiet = radau(rig, y1, 0.01, t_eval=np.linspace(0, 0.01, 1001))
+    n_quiet = np.array([rig.outputs(0, quiet.y[:, i])[:, CONTACT_INNER, OUT_NORMAL] for i in range(1001)])
+    assert n_quiet.min() > 0.5 * preload
+
+
+def test_damage_switch_is_model_state(cfg):
+    system = RotorBearingSystem(with_damage(cfg, enabled=False))
+    y = system.paper_start()
+    idx = cfg.damage.bearing
+    b = system.bearings[idx]
+    # put ball 0 over the pit centre (θ = 0, pit at body angle θ_D)
+    ang = math.radians(cfg.damage.phase_deg)
+    y[b.layout.x][0] = b.pitch_radius * math.cos(ang)
+    y[b.layout.y][0] = b.pitch_radius * math.sin(ang)
+    off, _ = system.outputs(0.0, y)
+    system.set_damage(True)
+    on, _ = system.outputs(0.0, y)
+    assert off[idx, 0, CONTACT_INNER, OUT_DELTA] - on[idx, 0, CONTACT_INNER, OUT_DELTA] == pytest.approx(
+        cfg.damage.depth, rel=1e-9)
+    other = 1 - idx
+    np.testing.assert_array_equal(on[other], off[other])  # only the chosen bearing carries the spall
+    system.set_damage(False)
+    again, _ = system.outputs(0.0, y)
+    np.testing.assert_array_equal(again, off)
