@@ -39,7 +39,9 @@ RPM = 2 * math.pi / 60
 
 @pytest.fixture(scope="module")
 def cfg():
-    return load_config(PAPER_YAML)
+    """The paper's bearing with rigid outer rings (the flexible ring is tested on its own)."""
+    c = load_config(PAPER_YAML)
+    return dc.replace(c, outer_ring=dc.replace(c.outer_ring, model="rigid"))
 
 
 def with_damage(cfg, **kw):
@@ -148,7 +150,8 @@ def test_outer_contact_with_ring_deformation_is_gradient_of_its_potential(cfg, l
                             phase_deg=38.0), 0)
     p = b.params
     order = np.array([0, 2, 2, 2, 2, 3, 3], dtype=np.int64)
-    kind = np.array([0, 0, 1, 2, 3, 0, 1], dtype=np.int64)
+    kind = np.array([0, 0, 1, 2, 3, 0, 1])
+    coef = np.eye(4)[kind]   # pure uR cos / uR sin / uθ cos / uθ sin coordinates
     q = np.array([0.4e-6, 0.8e-6, -0.5e-6, 0.3e-6, 0.2e-6, -0.3e-6, 0.6e-6])
     a = math.radians(40.0)   # ball 0.55 mm from the pit centre (38°), on its slope
     bphi = a - math.radians(38.0) - 0.9e-3 / p.r_b
@@ -156,7 +159,8 @@ def test_outer_contact_with_ring_deformation_is_gradient_of_its_potential(cfg, l
     out = np.zeros(4)
 
     def contact(x, Q):
-        return outer_race_contact(p, x[0], x[1], 0, 0, x[2], 0, damaged, order, kind, x[3:], np.zeros(q.size), Q, out)
+        return outer_race_contact(p, x[0], x[1], 0, 0, x[2], 0, damaged, order, coef, 0.0, x[3:], np.zeros(q.size), Q,
+                                  out)
 
     x0 = np.concatenate([b.pitch_radius * np.array([math.cos(a), math.sin(a)]), [bphi], q])
     contact(x0, np.zeros(q.size))
@@ -167,13 +171,13 @@ def test_outer_contact_with_ring_deformation_is_gradient_of_its_potential(cfg, l
         return _hertz(p.k_o, out[OUT_DELTA])
 
     Q = np.zeros(q.size)
-    fx, fy, tq_ball, _ = contact(x0, Q)
+    fx, fy, tq_ball, _, _ = contact(x0, Q)
     assert out[OUT_DELTA] == pytest.approx(1e-6, rel=1e-6)
     r_p = math.hypot(x0[0], x0[1])
     g = _grad(V, x0, np.r_[1e-9, 1e-9, 1e-7, np.full(q.size, 1e-10)])
     np.testing.assert_allclose(np.r_[fx, fy, tq_ball, Q], -g, rtol=2e-5, atol=1e-6)
     # without the ∂u_R/∂α term the ball force would differ: the moving-load coupling matters
-    _, dur, _, _ = ring_deformation(a, order, kind, q, q * 0)
+    _, dur, _, _ = ring_deformation(a, order, coef, q, q * 0)
     assert abs(out[OUT_NORMAL] * dur / r_p) > 100 * 1e-6  # far above the tolerance above
 
 

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from ..config import RigConfig
 from .bearing import Bearing, BearingParams, bearing_dynamics
+from .ring import OuterRing, ring_accelerations, ring_point_values
 from .rotor import (
     Drive,
     Rotor,
@@ -37,12 +38,15 @@ Array = NDArray[np.float64]
 
 @nb.njit(cache=True)
 def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: tuple, offsets: NDArray[np.int64],
-                 damaged: NDArray[np.bool_], prescribed: bool, torque: float, w0: float, w1: float, t_ramp: float,
-                 dy: Array, contacts: Array, bearing_out: Array) -> None:
-    """dy/dt of [rotor, bearing 0, bearing 1, W_in, W_diss].
+                 rings: tuple, ring_offsets: NDArray[np.int64], damaged: NDArray[np.bool_], prescribed: bool,
+                 torque: float, w0: float, w1: float, t_ramp: float, sensor_angles: Array,
+                 dy: Array, contacts: Array, bearing_out: Array, sensors: Array) -> None:
+    """dy/dt of [rotor, bearings, outer rings (q, q̇ each), W_in, W_diss].
 
-    ``contacts`` (n_bearings, Z, 4, 4) and ``bearing_out`` (n_bearings, 4: F_x, F_y on the
-    shaft, torque on the rotor, dissipated power) receive the per-step outputs.
+    Per-step outputs: ``contacts`` (n_b, Z, 4, 4: δ, N, F_t, s of every contact),
+    ``bearing_out`` (n_b, 4: F_x, F_y on the shaft, torque on the rotor, dissipated
+    power), ``sensors`` (n_b, n_sensors, 2: outer-ring radial and circumferential
+    acceleration at each sensor angle, m/s²).
     """
     n = rp.K.shape[0]
     qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
@@ -50,19 +54,32 @@ def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: t
     QX = np.zeros(n)
     QY = np.zeros(n)
     tq = torque
-    no_ring_i = np.zeros(0, dtype=np.int64)   # rigid outer rings
-    no_ring_f = np.zeros(0)
+    p_in = 0.0
     diss = np.dot(vX, np.dot(rp.C, vX)) + np.dot(vY, np.dot(rp.C, vY))
     for b in range(len(bearings)):
         p = bearings[b]
+        rg = rings[b]
         o = offsets[b]
         size = 6 * p.Z + 6
+        m = rg.order.size
+        ro = ring_offsets[b]
+        q = y[ro:ro + m]
+        qd = y[ro + m:ro + 2 * m]
+        Q = np.zeros(m)
         x, yy, vx, vy = section_kinematics(shapes[b], qX, qY, vX, vY)
-        fx, fy, tb, d = bearing_dynamics(p, y[o:o + size], x, yy, vx, vy, th, om, damaged[b], no_ring_i,
-                                         no_ring_i, no_ring_f, no_ring_f, no_ring_f, dy[o:o + size], contacts[b])
+        fx, fy, tb, d, pr = bearing_dynamics(p, y[o:o + size], x, yy, vx, vy, th, om, damaged[b], rg.order, rg.coef,
+                                             p.ring_speed * t, q, qd, Q, dy[o:o + size], contacts[b])
         add_section_force(shapes[b], fx, fy, QX, QY)
         tq += tb
-        diss += d
+        p_in += pr
+        qdd = np.zeros(m)
+        diss += d + ring_accelerations(rg, q, qd, Q, qdd)
+        dy[ro:ro + m] = qd
+        dy[ro + m:ro + 2 * m] = qdd
+        for k in range(sensor_angles.size):
+            a_r, a_t = ring_point_values(rg, sensor_angles[k] - p.ring_speed * t, qdd)
+            sensors[b, k, 0] = a_r
+            sensors[b, k, 1] = a_t
         bearing_out[b, 0] = fx
         bearing_out[b, 1] = fy
         bearing_out[b, 2] = tb
@@ -77,22 +94,24 @@ def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: t
     dy[2 * n + 1:3 * n + 1] = aX
     dy[3 * n + 1:4 * n + 1] = aY
     dy[4 * n + 1] = alpha
-    m = y.size
-    dy[m - 2] = (torque + extra) * om
-    dy[m - 1] = diss
+    last = y.size
+    dy[last - 2] = (torque + extra) * om + p_in
+    dy[last - 1] = diss
 
 
 class RotorBearingSystem:
-    """The rotor on its two rolling-element bearings (rigid outer rings).
+    """The rotor on its two rolling-element bearings with their outer rings (flexible or
+    rigid, as configured).
 
     State: rotor (:class:`~rotor_rig.model.rotor.RotorLayout`), bearing 0, bearing 1
-    (:class:`~rotor_rig.model.bearing.BearingLayout`), W_in, W_diss.
+    (:class:`~rotor_rig.model.bearing.BearingLayout`), ring 0 (q, q̇), ring 1, W_in, W_diss.
+    ``sensor_angles`` (deg, ring frame) are where the outer-ring accelerations are output.
     ``damaged`` (bool per bearing) is the run-time spall switch; the spall sits on bearing
     ``cfg.damage.bearing``.
     """
 
     def __init__(self, cfg: RigConfig, rotor: Rotor | None = None, drive: Drive | None = None,
-                 gravity: bool = True) -> None:
+                 gravity: bool = True, sensor_angles: tuple[float, ...] = (0.0, 90.0)) -> None:
         self.cfg = cfg
         self.rotor = rotor or Rotor.from_config(cfg, gravity=gravity)
         off = self.rotor.layout.size
@@ -101,7 +120,14 @@ class RotorBearingSystem:
             b = Bearing(cfg, i, gravity=gravity, offset=off)
             self.bearings.append(b)
             off += b.layout.size
+        self.rings = [OuterRing(cfg) for _ in self.bearings]
+        self.ring_offsets = np.zeros(len(self.rings), dtype=np.int64)
+        for i, r in enumerate(self.rings):
+            self.ring_offsets[i] = off
+            off += 2 * r.size
         self.size = off + 2
+        self.sensor_angles = np.radians(np.asarray(sensor_angles, dtype=float))
+        self._rparams = tuple(r.params for r in self.rings)
         self.drive = drive or Drive()
         self.damaged = np.array([b.has_damage_site and cfg.damage.enabled for b in self.bearings], dtype=np.bool_)
         self._shapes = np.ascontiguousarray(self.rotor.bearing_shapes)
@@ -110,6 +136,12 @@ class RotorBearingSystem:
         Z = cfg.bearing.ball_count
         self.contacts = np.zeros((len(self.bearings), Z, 4, 4))
         self.bearing_out = np.zeros((len(self.bearings), 4))
+        self.sensors = np.zeros((len(self.bearings), self.sensor_angles.size, 2))
+
+    def ring_slices(self, i: int) -> tuple[slice, slice]:
+        """(q, q̇) slices of ring i in the state vector."""
+        o, m = int(self.ring_offsets[i]), self.rings[i].size
+        return slice(o, o + m), slice(o + m, o + 2 * m)
 
     def set_damage(self, on: bool) -> None:
         """Switch the spall on/off (only the bearing that carries the damage site)."""
@@ -183,9 +215,9 @@ class RotorBearingSystem:
     def rhs(self, t: float, y: Array) -> Array:
         dy = np.empty_like(y)
         d = self.drive
-        assembly_rhs(t, y, self.rotor.params, self._shapes, self._bparams, self._offsets, self.damaged,
-                     d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_time, dy, self.contacts,
-                     self.bearing_out)
+        assembly_rhs(t, y, self.rotor.params, self._shapes, self._bparams, self._offsets, self._rparams,
+                     self.ring_offsets, self.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_time,
+                     self.sensor_angles, dy, self.contacts, self.bearing_out, self.sensors)
         return dy
 
     def outputs(self, t: float, y: Array) -> tuple[Array, Array]:
@@ -193,12 +225,21 @@ class RotorBearingSystem:
         self.rhs(t, y)
         return self.contacts.copy(), self.bearing_out.copy()
 
+    def ring_accelerations_at_sensors(self, t: float, y: Array) -> Array:
+        """Outer-ring (radial, circumferential) acceleration (n_b, n_sensors, 2) at state y, m/s²."""
+        self.rhs(t, y)
+        return self.sensors.copy()
+
     def state_scale(self) -> Array:
         """Typical state magnitudes (finite-difference Jacobian steps of the reference solver)."""
         out = np.ones(self.size)
         self.rotor.state_scale(out)
         for b in self.bearings:
             b.state_scale(out)
+        for i in range(len(self.rings)):
+            sq, sqd = self.ring_slices(i)
+            out[sq] = 1e-7
+            out[sqd] = 1e-3
         return out
 
     def inner_ring_centres(self, y: Array) -> list[tuple[float, float]]:
@@ -212,6 +253,9 @@ class RotorBearingSystem:
         e = self.rotor.kinetic_energy(y) + self.rotor.potential_energy(y)
         for b, c, ir in zip(self.bearings, contacts, self.inner_ring_centres(y), strict=True):
             e += b.kinetic_energy(y) + b.potential_energy(y, c, ir)
+        for i, r in enumerate(self.rings):
+            sq, sqd = self.ring_slices(i)
+            e += r.energy(y[sq], y[sqd])
         return e
 
     def work_in(self, y: Array) -> float:
@@ -232,10 +276,11 @@ def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: flo
     size = 6 * p.Z + 6
     o = size
     rx, ry, th, rvx, rvy, om = y[o], y[o + 1], y[o + 2], y[o + 3], y[o + 4], y[o + 5]
-    no_ring_i = np.zeros(0, dtype=np.int64)   # rigid outer ring
-    no_ring_f = np.zeros(0)
-    fx, fy, tb, d = bearing_dynamics(p, y[0:size], rx, ry, rvx, rvy, th, om, damaged, no_ring_i, no_ring_i,
-                                     no_ring_f, no_ring_f, no_ring_f, dy[0:size], contacts)
+    no_order = np.zeros(0, dtype=np.int64)   # rigid outer ring
+    no_coef = np.zeros((0, 4))
+    no_q = np.zeros(0)
+    fx, fy, tb, d, _ = bearing_dynamics(p, y[0:size], rx, ry, rvx, rvy, th, om, damaged, no_order, no_coef, 0.0,
+                                        no_q, no_q, no_q, dy[0:size], contacts)
     _, alpha = smooth_speed_profile(t, w0, w1, t_ramp)
     dy[o] = rvx
     dy[o + 1] = rvy
@@ -249,8 +294,8 @@ def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: flo
 
 
 class BearingRig:
-    """One bearing on a rigid inner-ring body with prescribed spin and a constant external
-    load (N) — the bearing's own test stand (MODEL.md §2 checks).
+    """One bearing (rigid outer ring) on a rigid inner-ring body with prescribed spin and a
+    constant external load (N) — the bearing's own test stand (MODEL.md §2 checks).
 
     State: bearing (:class:`~rotor_rig.model.bearing.BearingLayout`), inner ring x, y, θ,
     ẋ, ẏ, θ̇, W_in, W_diss.

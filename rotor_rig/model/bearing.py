@@ -216,13 +216,14 @@ def pit_depth(x: float, radius: float, depth: float, width: float) -> tuple[floa
 
 
 @nb.njit(cache=True)
-def ring_deformation(alpha: float, order: NDArray[np.int64], kind: NDArray[np.int64], q: Array, qd: Array
+def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Array, qd: Array
                      ) -> tuple[float, float, float, float]:
-    """Outer-ring deformation at angle α from its modal coordinates (MODEL.md §3).
+    """Outer-ring deformation at ring angle θ from its modal coordinates (MODEL.md §3).
 
-    Coordinate k has order n = order[k] and kind 0/1 = radial cos/sin nα, 2/3 =
-    circumferential cos/sin nα. Returns (u_R, ∂u_R/∂α, ∂u_R/∂t, ∂u_θ/∂t) at α.
-    An empty table is the rigid ring.
+    Coordinate k has order n = order[k] and shape coefficients coef[k] = (rc, rs, tc, ts):
+    u_R += q_k (rc cos nθ + rs sin nθ), u_θ += q_k (tc cos nθ + ts sin nθ) — one table
+    serves the full, inextensional and stationary variants; an empty table is the rigid
+    ring.  Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ.
     """
     uR = 0.0
     duR = 0.0
@@ -230,33 +231,26 @@ def ring_deformation(alpha: float, order: NDArray[np.int64], kind: NDArray[np.in
     uthd = 0.0
     for k in range(q.size):
         n = order[k]
-        c = math.cos(n * alpha)
-        s = math.sin(n * alpha)
-        kd = kind[k]
-        if kd == 0:
-            uR += c * q[k]
-            duR -= n * s * q[k]
-            uRd += c * qd[k]
-        elif kd == 1:
-            uR += s * q[k]
-            duR += n * c * q[k]
-            uRd += s * qd[k]
-        elif kd == 2:
-            uthd += c * qd[k]
-        else:
-            uthd += s * qd[k]
+        c = math.cos(n * theta)
+        s = math.sin(n * theta)
+        rad = coef[k, 0] * c + coef[k, 1] * s
+        uR += rad * q[k]
+        duR += n * (coef[k, 1] * c - coef[k, 0] * s) * q[k]
+        uRd += rad * qd[k]
+        uthd += (coef[k, 2] * c + coef[k, 3] * s) * qd[k]
     return uR, duR, uRd, uthd
 
 
 @nb.njit(cache=True)
-def ring_load(alpha: float, order: NDArray[np.int64], kind: NDArray[np.int64], f_radial: float,
-              f_tangential: float, Q: Array) -> None:
-    """Generalized forces of a point load (F_R outward, F_θ) at α on the ring coordinates."""
+def ring_load(theta: float, order: NDArray[np.int64], coef: Array, f_radial: float, f_tangential: float,
+              Q: Array) -> None:
+    """Generalized forces Q_k += shape_k(θ)·(F_R, F_θ) of a point load at ring angle θ
+    (F_R outward, F_θ along +θ); Q·q̇ = F·u̇ (MODEL.md §3)."""
     for k in range(Q.size):
         n = order[k]
-        kd = kind[k]
-        shape = math.cos(n * alpha) if kd == 0 or kd == 2 else math.sin(n * alpha)
-        Q[k] += shape * (f_radial if kd < 2 else f_tangential)
+        c = math.cos(n * theta)
+        s = math.sin(n * theta)
+        Q[k] += (coef[k, 0] * c + coef[k, 1] * s) * f_radial + (coef[k, 2] * c + coef[k, 3] * s) * f_tangential
 
 
 # --------------------------------------------------------------------------- contacts
@@ -318,11 +312,16 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
 
 @nb.njit(cache=True)
 def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
-                       damaged: bool, ring_order: NDArray[np.int64], ring_kind: NDArray[np.int64],
+                       damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
                        ring_q: Array, ring_qd: Array, ring_Q: Array, out: Array
-                       ) -> tuple[float, float, float, float]:
-    """Ball–outer race (ring centre fixed at O). Returns (F_x, F_y, torque on the ball,
-    dissipated power); adds the reaction (radial N outward, tangential −F_t) to ``ring_Q``."""
+                       ) -> tuple[float, float, float, float, float]:
+    """Ball–outer race (ring centre fixed at O, ring turned by ``ring_angle`` = Ωt).
+
+    The ring deformation is evaluated at the material angle θ_c = α − Ωt (MODEL.md §2–3).
+    Returns (F_x, F_y, torque on the ball, dissipated power, ring-drive power); adds the
+    reaction (radial N outward, tangential −F_t) to ``ring_Q``.  The ring-drive power
+    Ω (N ∂u_R/∂θ + F_t r_o) is what keeps a loaded ring turning at Ω (0 for Ω = 0).
+    """
     rho = math.sqrt(bx * bx + by * by)
     nx = bx / rho
     ny = by / rho
@@ -331,9 +330,10 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     alpha = math.atan2(ny, nx)
     vt = bvx * tx + bvy * ty
     alphad = vt / rho
-    uR, duR, uRd, uthd = ring_deformation(alpha, ring_order, ring_kind, ring_q, ring_qd)
+    theta_c = alpha - ring_angle
+    uR, duR, uRd, uthd = ring_deformation(theta_c, ring_order, ring_coef, ring_q, ring_qd)
     delta = p.d0_o + rho + p.r_b - p.r_o - uR
-    ddelta = (bvx * nx + bvy * ny) - uRd - duR * alphad
+    ddelta = (bvx * nx + bvy * ny) - uRd - duR * (alphad - p.ring_speed)
     g_t = duR / rho   # the moving-load term (paper MTF2)
     dmg_ball = 0.0
     if damaged and p.dmg_location == DAMAGE_OUTER:   # pit fixed in the outer race
@@ -356,7 +356,7 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     fx = -N * nx + ft_total * tx
     fy = -N * ny + ft_total * ty
     if ring_Q.size > 0:
-        ring_load(alpha, ring_order, ring_kind, N, -Ft, ring_Q)
+        ring_load(theta_c, ring_order, ring_coef, N, -Ft, ring_Q)
     diss = -Ft * s
     if damping_applies(delta, p.damp_in_contact):
         diss += p.c_n * ddelta * ddelta
@@ -364,7 +364,7 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     out[OUT_NORMAL] = N
     out[OUT_FRICTION] = Ft
     out[OUT_SLIP] = s
-    return fx, fy, p.r_b * Ft + N * dmg_ball, diss
+    return fx, fy, p.r_b * Ft + N * dmg_ball, diss, p.ring_speed * (N * duR + Ft * p.r_o)
 
 
 @nb.njit(cache=True)
@@ -428,14 +428,16 @@ def cage_guidance(p: BearingParams, cx: float, cy: float, cvx: float, cvy: float
 
 @nb.njit(cache=True)
 def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: float, rvy: float, th: float,
-                     om: float, damaged: bool, ring_order: NDArray[np.int64], ring_kind: NDArray[np.int64],
+                     om: float, damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
                      ring_q: Array, ring_qd: Array, ring_Q: Array, dy: Array, contacts: Array
-                     ) -> tuple[float, float, float, float]:
+                     ) -> tuple[float, float, float, float, float]:
     """Time derivative of one bearing's state ``y`` (layout in the module docstring) into ``dy``.
 
     Inner ring: centre (rx, ry), velocity (rvx, rvy), spin angle th and speed om.
-    ``contacts`` (Z, 4, 4) receives δ, N, F_t, s of every contact.  Returns the force on the
-    inner ring (F_x, F_y), the torque on the rotor, and the power dissipated in the bearing.
+    ``contacts`` (Z, 4, 4) receives δ, N, F_t, s of every contact; ``ring_Q`` the generalized
+    forces on the outer-ring coordinates (table ``ring_order``/``ring_coef``, empty for a
+    rigid ring).  Returns the force on the inner ring (F_x, F_y), the torque on the rotor,
+    the power dissipated in the bearing and the ring-drive power.
     """
     Z = p.Z
     npos = 3 * Z + 3
@@ -446,6 +448,7 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
     f_irx = -fcx
     f_iry = -fcy
     tq_rotor = -tq_c
+    p_ring = 0.0
     fcx += p.m_c * p.gx
     fcy += p.m_c * p.gy
     for j in range(Z):
@@ -460,12 +463,13 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
         fbx = fx + p.m_b * p.gx
         fby = fy + p.m_b * p.gy
         tqb = tq_b
-        fx, fy, tq_b, d = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, damaged, ring_order, ring_kind,
-                                             ring_q, ring_qd, ring_Q, contacts[j, CONTACT_OUTER])
+        fx, fy, tq_b, d, pr = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, damaged, ring_order, ring_coef,
+                                                 ring_angle, ring_q, ring_qd, ring_Q, contacts[j, CONTACT_OUTER])
         fbx += fx
         fby += fy
         tqb += tq_b
         diss += d
+        p_ring += pr
         psi = cth + p.pocket_angle[j]
         for k in range(2):
             side = 1.0 if k == 0 else -1.0
@@ -484,7 +488,7 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
     dy[npos + 3 * Z] = fcx / p.m_c
     dy[npos + 3 * Z + 1] = fcy / p.m_c
     dy[npos + 3 * Z + 2] = tq_c / p.I_c
-    return f_irx, f_iry, tq_rotor, diss
+    return f_irx, f_iry, tq_rotor, diss, p_ring
 
 
 # --------------------------------------------------------------------------- object layer

@@ -1,0 +1,212 @@
+"""Flexible outer ring: thin Euler–Bernoulli ring in Fourier modal coordinates
+(MODEL.md §3, paper §4, the IC-field of Fig. 8).
+
+Per order n the full model has q = (q1, q2, q3, q4) with
+u_R = q1 cos nθ + q2 sin nθ, u_θ = q3 cos nθ + q4 sin nθ, and per unit area (eqs 51–53)::
+
+    ρh (q̈ + Ĝ q̇) + Λ q̇ + K_n q = T_n,   T_n = Y_n γ [F_R, F_θ] / (a ν w)
+
+Multiplying by the coordinate's area a w ν (ν = π, or 2π for n = 0) gives the generalized
+form used here, M q̈ + (M Ĝ + C) q̇ + K q = Q with Q = Y_n γ F, so that Q·q̇ = F·u̇.
+
+Variants (one component, one coordinate table each; the contact kernel sees only the
+table, see :func:`rotor_rig.model.bearing.ring_deformation`):
+
+- ``rotating`` — the general form above, ring spin Ω (Coriolis Ĝ, centrifugal terms).
+- ``inextensional`` (§4.8) — two coordinates per order under u_R = −∂u_θ/∂θ, i.e.
+  q3 = q2/n, q4 = −q1/n; the matrices are the full ones projected on that constraint
+  (a Rayleigh–Ritz reduction: power-consistent, Q_r = Pᵀ Q), damping on its own root.
+- ``stationary`` (§4.9) — Ω = 0, each order's modal pairs (q1, q4) and (q2, q3) in their own
+  eigenbasis (amplitude ratio C_nk), uncoupled, with ζ_r applied per eigenmode.
+- rigid (``outer_ring.model: rigid``) — no coordinates.
+
+The n = 0 "breathing" coordinate q10 (radial) is kept when configured; the rigid-body
+n = 1 and n = 0 circumferential coordinates are never included.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+from ..config import RigConfig
+
+__all__ = ["OuterRing", "RingParams", "order_matrices", "ring_accelerations", "ring_point_values"]
+
+Array = NDArray[np.float64]
+
+
+class RingParams(NamedTuple):
+    """Generalized ring matrices and the coordinate table (m coordinates)."""
+    order: NDArray[np.int64]   # (m,) Fourier order of each coordinate
+    coef: Array                # (m, 4) shape coefficients (rc, rs, tc, ts), see ring_deformation
+    M_inv: Array               # (m, m) inverse generalized mass (1/kg)
+    D: Array                   # (m, m) velocity matrix: gyroscopic M Ĝ (skew) + damping C (N s/m)
+    K: Array                   # (m, m) stiffness (N/m)
+
+
+@nb.njit(cache=True)
+def ring_accelerations(p: RingParams, q: Array, qd: Array, Q: Array, qdd: Array) -> float:
+    """q̈ = M⁻¹ (Q − D q̇ − K q); returns the dissipated power q̇ᵀ D q̇ (the skew part adds 0)."""
+    m = q.size
+    if m == 0:
+        return 0.0
+    r = Q - np.dot(p.D, qd) - np.dot(p.K, q)
+    qdd[:] = np.dot(p.M_inv, r)
+    return np.dot(qd, np.dot(p.D, qd))
+
+
+@nb.njit(cache=True)
+def ring_point_values(p: RingParams, theta: float, v: Array) -> tuple[float, float]:
+    """Radial and circumferential values Σ shape_k(θ) v_k at ring angle θ (v = q, q̇ or q̈):
+    with v = q̈ this is the accelerometer signal at θ (m/s²)."""
+    a_r = 0.0
+    a_t = 0.0
+    for k in range(v.size):
+        n = p.order[k]
+        c = math.cos(n * theta)
+        s = math.sin(n * theta)
+        a_r += (p.coef[k, 0] * c + p.coef[k, 1] * s) * v[k]
+        a_t += (p.coef[k, 2] * c + p.coef[k, 3] * s) * v[k]
+    return a_r, a_t
+
+
+def order_matrices(n: int, E: float, rho: float, h: float, a: float, omega: float = 0.0, k_r: float = 0.0,
+                   k_t: float = 0.0) -> tuple[float, Array, Array]:
+    """Per-area matrices of order n ≥ 1 (MODEL.md §3): (ρh, Ĝ, K_n) in (q1, q2, q3, q4)."""
+    D, K = E * h**3 / 12.0, E * h
+    rh = rho * h
+    at = n * n * D / a**4 + K / a**2 + 2 * rh * omega**2
+    bt = n * n * (D / a**4 + K / a**2) + rh * omega**2 + k_t
+    ct = n**4 * D / a**4 + K / a**2 + rh * n * n * omega**2 + k_r
+    G = 2 * omega * np.array([[0, 0, -1, 0], [0, 0, 0, -1], [1, 0, 0, 0], [0, 1, 0, 0]], dtype=float)
+    Kn = np.array([[ct, 0, 0, n * at], [0, ct, -n * at, 0], [0, -n * at, bt, 0], [n * at, 0, 0, bt]])
+    return rh, G, Kn
+
+
+def _roots(M: Array, G: Array, K: Array) -> Array:
+    """Undamped natural frequencies (rad/s, ascending) of M q̈ + G q̇ + K q = 0."""
+    m = M.shape[0]
+    A = np.zeros((2 * m, 2 * m))
+    A[:m, m:] = np.eye(m)
+    Mi = np.linalg.inv(M)
+    A[m:, :m] = -Mi @ K
+    A[m:, m:] = -Mi @ G
+    lam = np.linalg.eigvals(A)
+    return np.sort(lam.imag[lam.imag > 0])
+
+
+class OuterRing:
+    """The flexible outer ring of one bearing, built from a scenario.
+
+    ``size`` coordinates (state: q then q̇). ``params`` feeds the kernels; ``table`` lists
+    (order, kind) per coordinate for humans.
+    """
+
+    def __init__(self, cfg: RigConfig) -> None:
+        ring, mat = cfg.outer_ring, cfg.material
+        self.variant = ring.variant if ring.model == "flexible" else "rigid"
+        self.E, self.rho = mat.youngs_modulus, mat.density
+        self.h, self.a, self.w = ring.thickness, ring.mean_radius, cfg.bearing.width
+        self.omega = ring.angular_velocity if self.variant != "stationary" else 0.0
+        self.k_r, self.k_t = ring.transverse_stiffness, ring.circumferential_stiffness
+        self.zeta = ring.modal_damping_ratio
+        orders, coefs, labels = [], [], []
+        blocks: list[tuple[Array, Array, Array, Array]] = []   # per block: M, G, C, K (generalized)
+        if self.variant != "rigid":
+            if ring.breathing_mode:
+                area = self.a * self.w * 2 * math.pi
+                rh = self.rho * self.h
+                k0 = self.E * self.h / self.a**2 + self.k_r
+                w0 = math.sqrt(k0 / rh)
+                orders.append(0)
+                coefs.append([1.0, 0.0, 0.0, 0.0])
+                labels.append("n=0 breathing")
+                blocks.append((np.array([[rh * area]]), np.zeros((1, 1)), np.array([[2 * self.zeta * w0 * rh * area]]),
+                               np.array([[k0 * area]])))
+            for n in ring.orders:
+                o, c, lab, blk = self._order_block(n)
+                orders += o
+                coefs += c
+                labels += lab
+                blocks.append(blk)
+        m = len(orders)
+        self.size = m
+        self.labels = tuple(labels)
+        M = np.zeros((m, m))
+        G = np.zeros((m, m))
+        C = np.zeros((m, m))
+        K = np.zeros((m, m))
+        i = 0
+        for bM, bG, bC, bK in blocks:
+            j = i + bM.shape[0]
+            M[i:j, i:j], G[i:j, i:j], C[i:j, i:j], K[i:j, i:j] = bM, bG, bC, bK
+            i = j
+        self.M, self.G, self.C, self.K = M, G, C, K
+        self.params = RingParams(order=np.array(orders, dtype=np.int64),
+                                 coef=np.array(coefs, dtype=float).reshape(m, 4),
+                                 M_inv=np.linalg.inv(M) if m else np.zeros((0, 0)),
+                                 D=np.ascontiguousarray(G + C), K=np.ascontiguousarray(K))
+
+    def _order_block(self, n: int) -> tuple[list[int], list[list[float]], list[str], tuple[Array, Array, Array, Array]]:
+        area = self.a * self.w * math.pi
+        rh, Gh, Kn = order_matrices(n, self.E, self.rho, self.h, self.a, self.omega, self.k_r, self.k_t)
+        M4 = rh * np.eye(4) * area
+        G4 = rh * Gh * area
+        K4 = Kn * area
+        # bending (lower) and extensional roots of the order at Ω = 0
+        _, _, K0 = order_matrices(n, self.E, self.rho, self.h, self.a, 0.0, self.k_r, self.k_t)
+        pair = K0[np.ix_([0, 3], [0, 3])]
+        w2, vec = np.linalg.eigh(pair / rh)
+        w_b, w_e = math.sqrt(w2[0]), math.sqrt(w2[1])
+        if self.variant == "rotating":
+            C4 = np.diag([w_b, w_b, w_e, w_e]) * 2 * self.zeta * rh * area
+            coef = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+            labels = [f"n={n} {k}" for k in ("uR cos", "uR sin", "uθ cos", "uθ sin")]
+            return [n] * 4, coef, labels, (M4, G4, C4, K4)
+        if self.variant == "inextensional":
+            P = np.array([[1, 0], [0, 1], [0, 1 / n], [-1 / n, 0]], dtype=float)
+            M2, G2, K2 = P.T @ M4 @ P, P.T @ G4 @ P, P.T @ K4 @ P
+            w_i = _roots(M2, np.zeros((2, 2)), P.T @ (K0 * area) @ P)[0]
+            C2 = 2 * self.zeta * w_i * M2
+            coef = [[1, 0, 0, -1 / n], [0, 1, 1 / n, 0]]
+            return [n] * 2, coef, [f"n={n} inext cos", f"n={n} inext sin"], (M2, G2, C2, K2)
+        # stationary: eigenbasis of the (q1, q4) and (q2, q3) pairs, radial amplitude 1
+        ratio = vec[1] / vec[0]   # C_nk = u_θ/u_R amplitude of eigenmode k
+        P = np.zeros((4, 4))
+        coef, labels = [], []
+        for k in range(2):
+            P[0, k] = 1.0
+            P[3, k] = ratio[k]
+            P[1, 2 + k] = 1.0
+            P[2, 2 + k] = -ratio[k]
+        for k in range(2):
+            coef.append([1.0, 0.0, 0.0, ratio[k]])
+            labels.append(f"n={n} {'bending' if k == 0 else 'extensional'} cos")
+        for k in range(2):
+            coef.append([0.0, 1.0, -ratio[k], 0.0])
+            labels.append(f"n={n} {'bending' if k == 0 else 'extensional'} sin")
+        M4r, K4r = P.T @ M4 @ P, P.T @ K4 @ P
+        roots = np.sqrt(np.diag(K4r) / np.diag(M4r))
+        C4r = np.diag(2 * self.zeta * roots * np.diag(M4r))
+        return [n] * 4, coef, labels, (np.diag(np.diag(M4r)), np.zeros((4, 4)), C4r, np.diag(np.diag(K4r)))
+
+    # -- analysis ---------------------------------------------------------------------
+    def natural_frequencies_hz(self) -> dict[str, list[float]]:
+        """Undamped natural frequencies per order (Hz, ascending) of this ring at its Ω."""
+        out: dict[str, list[float]] = {}
+        order = self.params.order
+        for n in sorted(set(order.tolist())):
+            idx = np.nonzero(order == n)[0]
+            ix = np.ix_(idx, idx)
+            w = _roots(self.M[ix], self.G[ix], self.K[ix])
+            out[f"n={n}"] = [float(v) / (2 * math.pi) for v in w]
+        return out
+
+    def energy(self, q: Array, qd: Array) -> float:
+        """½ q̇ᵀMq̇ + ½ qᵀKq (J); in the ring's frame for Ω ≠ 0."""
+        return float(0.5 * qd @ self.M @ qd + 0.5 * q @ self.K @ q)
