@@ -77,8 +77,8 @@ outer_ring:
   thickness: 1.8735e-3          # m
   mean_radius: 16.56325e-3      # m
   angular_velocity: 0.0         # rad/s
-  circumferential_stiffness: 0.0  # N/m
-  transverse_stiffness: 0.0     # N/m
+  circumferential_stiffness: 0.0  # N/m^3, distributed (k_θ)
+  transverse_stiffness: 0.0     # N/m^3, distributed (k_R)
   modal_damping_ratio: 0.02     # -
   orders: [2, 3, 4, 5]          # bending orders n
   breathing_mode: true          # n = 0 transverse coordinate

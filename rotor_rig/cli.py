@@ -75,7 +75,7 @@ def _build_parser() -> argparse.ArgumentParser:
 
 
 def _cmd_modes(args: argparse.Namespace) -> int:
-    from .analysis.modes import campbell, shaft_free_free_hz
+    from .analysis.modes import campbell, ring_summary, shaft_free_free_hz
     from .model.rotor import Rotor
 
     cfg = load_config(args.config or default_config_path())
@@ -86,6 +86,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         "basis": {"kind": rotor.basis.kind, "coordinates_per_plane": rotor.n,
                   "flexible_modes": rotor.basis.flexible_modes},
         "rotor": campbell(rotor, args.support_stiffness, args.speeds, args.count, damped=not args.undamped),
+        "ring": ring_summary(cfg),
     }
     if args.json:
         print(json.dumps(result, indent=2))
@@ -98,6 +99,11 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         print("   Hz        whirl      damping ratio")
         for mode in block["modes"]:
             print(f"  {mode['hz']:9.2f}  {mode['whirl']:<9}  {mode['damping_ratio']:.4f}")
+    ring = result["ring"]
+    print(f"\nouter ring ({ring['model']}, {ring['variant']}, Ω = {ring['angular_velocity']} rad/s), free-ring "
+          "natural frequencies (Hz):")
+    for order, hz in ring["hz"].items():
+        print(f"  {order:<5} " + ", ".join(f"{f:.1f}" for f in hz))
     return 0
 
 

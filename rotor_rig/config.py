@@ -279,8 +279,8 @@ class OuterRingConfig:
     thickness: float = num("m", gt=0, doc="h")
     mean_radius: float = num("m", gt=0, doc="a, reference-plane radius")
     angular_velocity: float = num("rad/s", doc="Ω")
-    circumferential_stiffness: float = num("N/m", ge=0, doc="k_θ, distributed")
-    transverse_stiffness: float = num("N/m", ge=0, doc="k_R, distributed")
+    circumferential_stiffness: float = num("N/m^3", ge=0, doc="k_θ, distributed per unit mid-surface area")
+    transverse_stiffness: float = num("N/m^3", ge=0, doc="k_R, distributed per unit mid-surface area")
     modal_damping_ratio: float = num("-", ge=0, lt=1)
     orders: tuple[int, ...] = num("-", ge=2, le=40, doc="bending orders n")
     breathing_mode: bool = num(doc="include the n = 0 transverse coordinate")
@@ -320,6 +320,9 @@ class RigConfig:
         if self.damage.width >= 2 * brg.ball_radius * 0.999:
             raise ConfigError(f"{path}damage.width", self.damage.width,
                               f"must be < ball diameter ({brg.ball_diameter:.6g} m)")
+        if ring.variant == "stationary" and ring.angular_velocity != 0.0:
+            raise ConfigError(f"{path}outer_ring.angular_velocity", ring.angular_velocity,
+                              "must be 0 for the stationary variant (use rotating or inextensional)")
         if len(set(ring.orders)) != len(ring.orders):
             raise ConfigError(f"{path}outer_ring.orders", list(ring.orders), "orders must be distinct")
 

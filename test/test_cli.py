@@ -32,6 +32,11 @@ def test_modes_json_shape():
     fw = [m["hz"] for m in out["rotor"][1]["modes"] if m["whirl"] == "forward"]
     bw = [m["hz"] for m in out["rotor"][1]["modes"] if m["whirl"] == "backward"]
     assert fw[1] > bw[1]  # the rocking mode split at 3600 rpm
+    ring = out["ring"]
+    assert ring["variant"] == "rotating" and ring["angular_velocity"] == 0.0
+    assert ring["hz"]["n=2"][0] == pytest.approx(4359.6, rel=1e-3)
+    assert set(ring["variants"]) == {"rotating", "inextensional", "stationary"}
+    assert len(ring["variants"]["inextensional"]["n=3"]) == 2
 
 
 def test_modes_text_summary():

@@ -63,6 +63,7 @@ BAD = [
     ("outer_ring.mean_radius", 0.0160, "outer_ring.mean_radius", "outer race"),
     ("outer_ring.thickness", 0.004, "outer_ring.mean_radius", "outer race"),
     ("gravity.direction", [0.0, -2.0], "gravity.direction", "unit vector"),
+    ("outer_ring.variant", "floppy", "outer_ring.variant", "inextensional"),
     ("scenario.start", "hot", "scenario.start", "paper"),
     ("rotor.discs", {"position": 0.3}, "rotor.discs", "list"),
 ]
@@ -76,6 +77,13 @@ def test_bad_value_is_rejected_naming_the_key(config_dict, path, value, key, wor
     message = str(err.value)
     assert message.startswith(f"{key} = ")
     assert words in message
+
+
+def test_stationary_ring_cannot_spin(config_dict):
+    config_dict["outer_ring"]["variant"] = "stationary"
+    config_dict["outer_ring"]["angular_velocity"] = 10.0
+    with pytest.raises(ConfigError, match=r"outer_ring\.angular_velocity = 10\.0: must be 0 for the stationary"):
+        config_from_dict(config_dict)
 
 
 def test_unknown_key_rejected(config_dict):

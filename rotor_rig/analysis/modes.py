@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..config import RigConfig
+from ..model.ring import OuterRing
 from ..model.rotor import Rotor
 
 __all__ = ["WhirlMode", "campbell", "rotor_modes", "shaft_free_free_hz"]
@@ -81,3 +83,18 @@ def campbell(rotor: Rotor, support_stiffness: float, rpms: list[float], count: i
              "modes": [m.as_dict() for m in rotor_modes(rotor, support_stiffness, rpm, damped=damped,
                                                          count=count)]}
             for rpm in rpms]
+
+
+def ring_summary(cfg: RigConfig) -> dict[str, object]:
+    """The ``ring`` block of ``rotor-rig modes --json``: undamped natural frequencies (Hz) per
+    order of the free outer ring, for the configured variant and Ω, and for every variant
+    at that Ω (the stationary form is Ω = 0 by construction)."""
+    import dataclasses
+
+    ring = cfg.outer_ring
+    variants = {}
+    for v in ("rotating", "inextensional", "stationary"):
+        c = dataclasses.replace(cfg, outer_ring=dataclasses.replace(ring, model="flexible", variant=v))
+        variants[v] = OuterRing(c).natural_frequencies_hz()
+    return {"model": ring.model, "variant": ring.variant, "angular_velocity": ring.angular_velocity,
+            "hz": OuterRing(cfg).natural_frequencies_hz(), "variants": variants}

@@ -112,7 +112,7 @@ class OuterRing:
         self.variant = ring.variant if ring.model == "flexible" else "rigid"
         self.E, self.rho = mat.youngs_modulus, mat.density
         self.h, self.a, self.w = ring.thickness, ring.mean_radius, cfg.bearing.width
-        self.omega = ring.angular_velocity if self.variant != "stationary" else 0.0
+        self.omega = ring.angular_velocity   # 0 for the stationary variant (validated)
         self.k_r, self.k_t = ring.transverse_stiffness, ring.circumferential_stiffness
         self.zeta = ring.modal_damping_ratio
         orders, coefs, labels = [], [], []
