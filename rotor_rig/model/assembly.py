@@ -24,7 +24,7 @@ from .rotor import (
     Rotor,
     RotorParams,
     add_section_force,
-    rotor_accelerations,
+    rotor_state_derivative,
     section_kinematics,
     smooth_speed_profile,
 )
@@ -40,13 +40,14 @@ Array = NDArray[np.float64]
 def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: tuple, offsets: NDArray[np.int64],
                  rings: tuple, ring_offsets: NDArray[np.int64], damaged: NDArray[np.bool_], prescribed: bool,
                  torque: float, w0: float, w1: float, t_ramp: float, sensor_angles: Array,
-                 dy: Array, contacts: Array, bearing_out: Array, sensors: Array) -> None:
+                 dy: Array, contacts: Array, bearing_out: Array, sensors: Array, ring_forces: Array) -> None:
     """dy/dt of [rotor, bearings, outer rings (q, q̇ each), W_in, W_diss].
 
     Per-step outputs: ``contacts`` (n_b, Z, 4, 4: δ, N, F_t, s of every contact),
     ``bearing_out`` (n_b, 4: F_x, F_y on the shaft, torque on the rotor, dissipated
     power), ``sensors`` (n_b, n_sensors, 2: outer-ring radial and circumferential
-    acceleration at each sensor angle, m/s²).
+    acceleration at each sensor angle, m/s²), ``ring_forces`` (n_b, m_max: generalized
+    forces on each ring's coordinates).
     """
     n = rp.K.shape[0]
     qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
@@ -74,6 +75,7 @@ def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: t
         p_in += pr
         qdd = np.zeros(m)
         diss += d + ring_accelerations(rg, q, qd, Q, qdd)
+        ring_forces[b, :m] = Q
         dy[ro:ro + m] = qd
         dy[ro + m:ro + 2 * m] = qdd
         for k in range(sensor_angles.size):
@@ -84,16 +86,7 @@ def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: t
         bearing_out[b, 1] = fy
         bearing_out[b, 2] = tb
         bearing_out[b, 3] = d
-    alpha_p = 0.0
-    if prescribed:
-        _, alpha_p = smooth_speed_profile(t, w0, w1, t_ramp)
-    aX = np.empty(n)
-    aY = np.empty(n)
-    alpha, extra = rotor_accelerations(rp, qX, qY, th, vX, vY, om, QX, QY, tq, prescribed, alpha_p, aX, aY)
-    dy[0:2 * n + 1] = y[2 * n + 1:4 * n + 2]
-    dy[2 * n + 1:3 * n + 1] = aX
-    dy[3 * n + 1:4 * n + 1] = aY
-    dy[4 * n + 1] = alpha
+    extra = rotor_state_derivative(rp, t, y, QX, QY, tq, prescribed, w0, w1, t_ramp, dy)
     last = y.size
     dy[last - 2] = (torque + extra) * om + p_in
     dy[last - 1] = diss
@@ -137,6 +130,7 @@ class RotorBearingSystem:
         self.contacts = np.zeros((len(self.bearings), Z, 4, 4))
         self.bearing_out = np.zeros((len(self.bearings), 4))
         self.sensors = np.zeros((len(self.bearings), self.sensor_angles.size, 2))
+        self.ring_forces = np.zeros((len(self.rings), max([r.size for r in self.rings] + [1])))
 
     def ring_slices(self, i: int) -> tuple[slice, slice]:
         """(q, q̇) slices of ring i in the state vector."""
@@ -217,7 +211,7 @@ class RotorBearingSystem:
         d = self.drive
         assembly_rhs(t, y, self.rotor.params, self._shapes, self._bparams, self._offsets, self._rparams,
                      self.ring_offsets, self.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_time,
-                     self.sensor_angles, dy, self.contacts, self.bearing_out, self.sensors)
+                     self.sensor_angles, dy, self.contacts, self.bearing_out, self.sensors, self.ring_forces)
         return dy
 
     def outputs(self, t: float, y: Array) -> tuple[Array, Array]:

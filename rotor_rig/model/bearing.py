@@ -220,7 +220,8 @@ def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Arr
                      ) -> tuple[float, float, float, float]:
     """Outer-ring deformation at ring angle θ from its modal coordinates (MODEL.md §3).
 
-    Coordinate k has order n = order[k] and shape coefficients coef[k] = (rc, rs, tc, ts):
+    Coordinate k has order n = order[k] (ascending fastest; any order is correct) and shape
+    coefficients coef[k] = (rc, rs, tc, ts):
     u_R += q_k (rc cos nθ + rs sin nθ), u_θ += q_k (tc cos nθ + ts sin nθ) — one table
     serves the full, inextensional and stationary variants; an empty table is the rigid
     ring.  Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ.
@@ -229,10 +230,18 @@ def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Arr
     duR = 0.0
     uRd = 0.0
     uthd = 0.0
+    c1 = math.cos(theta)
+    s1 = math.sin(theta)
+    n_cur = 0
+    c = 1.0
+    s = 0.0
     for k in range(q.size):
         n = order[k]
-        c = math.cos(n * theta)
-        s = math.sin(n * theta)
+        while n_cur < n:   # cos nθ, sin nθ by angle addition (orders ascending)
+            c, s = c * c1 - s * s1, s * c1 + c * s1
+            n_cur += 1
+        if n_cur > n:      # out of order: start again
+            c, s = math.cos(n * theta), math.sin(n * theta)
         rad = coef[k, 0] * c + coef[k, 1] * s
         uR += rad * q[k]
         duR += n * (coef[k, 1] * c - coef[k, 0] * s) * q[k]
@@ -246,10 +255,18 @@ def ring_load(theta: float, order: NDArray[np.int64], coef: Array, f_radial: flo
               Q: Array) -> None:
     """Generalized forces Q_k += shape_k(θ)·(F_R, F_θ) of a point load at ring angle θ
     (F_R outward, F_θ along +θ); Q·q̇ = F·u̇ (MODEL.md §3)."""
+    c1 = math.cos(theta)
+    s1 = math.sin(theta)
+    n_cur = 0
+    c = 1.0
+    s = 0.0
     for k in range(Q.size):
         n = order[k]
-        c = math.cos(n * theta)
-        s = math.sin(n * theta)
+        while n_cur < n:
+            c, s = c * c1 - s * s1, s * c1 + c * s1
+            n_cur += 1
+        if n_cur > n:
+            c, s = math.cos(n * theta), math.sin(n * theta)
         Q[k] += (coef[k, 0] * c + coef[k, 1] * s) * f_radial + (coef[k, 2] * c + coef[k, 3] * s) * f_tangential
 
 
@@ -427,6 +444,47 @@ def cage_guidance(p: BearingParams, cx: float, cy: float, cvx: float, cvy: float
 # --------------------------------------------------------------------------- one bearing
 
 @nb.njit(cache=True)
+def ball_contacts(p: BearingParams, j: int, bx: float, by: float, bphi: float, bvx: float, bvy: float, bw: float,
+                  cx: float, cy: float, cth: float, cvx: float, cvy: float, cw: float, rx: float, ry: float,
+                  rvx: float, rvy: float, th: float, om: float, damaged: bool, ring_order: NDArray[np.int64],
+                  ring_coef: Array, ring_angle: float, ring_q: Array, ring_qd: Array, ring_Q: Array, out: Array
+                  ) -> tuple[float, float, float, float, float, float, float, float, float, float, float]:
+    """All contacts of ball j (inner race, outer race, both pocket sides; the 0-junctions of
+    Fig. 4). Returns, in this order: force and torque on the ball (incl. gravity), force on
+    the inner ring, torque on the rotor, force and torque on the cage, dissipated power,
+    ring-drive power. ``out`` (4, 4) receives δ, N, F_t, s per contact."""
+    fx, fy, tq_b, tq_r, diss = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, damaged,
+                                                  out[CONTACT_INNER])
+    f_irx = -fx
+    f_iry = -fy
+    fbx = fx + p.m_b * p.gx
+    fby = fy + p.m_b * p.gy
+    tqb = tq_b
+    fx, fy, tq_b, d, p_ring = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, damaged, ring_order, ring_coef,
+                                                 ring_angle, ring_q, ring_qd, ring_Q, out[CONTACT_OUTER])
+    fbx += fx
+    fby += fy
+    tqb += tq_b
+    diss += d
+    psi = cth + p.pocket_angle[j]
+    fcx = 0.0
+    fcy = 0.0
+    tq_c = 0.0
+    for k in range(2):
+        side = 1.0 if k == 0 else -1.0
+        fx, fy, tq_b, tq_cage, d, _ = pocket_contact(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, psi, cw,
+                                                     out[CONTACT_POCKET_PLUS + k])
+        fbx += fx
+        fby += fy
+        tqb += tq_b
+        fcx -= fx
+        fcy -= fy
+        tq_c += tq_cage
+        diss += d
+    return fbx, fby, tqb, f_irx, f_iry, tq_r, fcx, fcy, tq_c, diss, p_ring
+
+
+@nb.njit(cache=True)
 def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: float, rvy: float, th: float,
                      om: float, damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
                      ring_q: Array, ring_qd: Array, ring_Q: Array, dy: Array, contacts: Array
@@ -452,36 +510,18 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
     fcx += p.m_c * p.gx
     fcy += p.m_c * p.gy
     for j in range(Z):
-        bx, by, bphi = y[j], y[Z + j], y[2 * Z + j]
-        bvx, bvy, bw = y[npos + j], y[npos + Z + j], y[npos + 2 * Z + j]
-        fx, fy, tq_b, tq_r, d = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om,
-                                                   damaged, contacts[j, CONTACT_INNER])
-        f_irx -= fx
-        f_iry -= fy
-        tq_rotor += tq_r
-        diss += d
-        fbx = fx + p.m_b * p.gx
-        fby = fy + p.m_b * p.gy
-        tqb = tq_b
-        fx, fy, tq_b, d, pr = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, damaged, ring_order, ring_coef,
-                                                 ring_angle, ring_q, ring_qd, ring_Q, contacts[j, CONTACT_OUTER])
-        fbx += fx
-        fby += fy
-        tqb += tq_b
+        fbx, fby, tqb, fx, fy, tr, cfx, cfy, ctq, d, pr = ball_contacts(
+            p, j, y[j], y[Z + j], y[2 * Z + j], y[npos + j], y[npos + Z + j], y[npos + 2 * Z + j], cx, cy, cth,
+            cvx, cvy, cw, rx, ry, rvx, rvy, th, om, damaged, ring_order, ring_coef, ring_angle, ring_q, ring_qd,
+            ring_Q, contacts[j])
+        f_irx += fx
+        f_iry += fy
+        tq_rotor += tr
+        fcx += cfx
+        fcy += cfy
+        tq_c += ctq
         diss += d
         p_ring += pr
-        psi = cth + p.pocket_angle[j]
-        for k in range(2):
-            side = 1.0 if k == 0 else -1.0
-            fx, fy, tq_b, tq_cage, d, _ = pocket_contact(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, psi, cw,
-                                                         contacts[j, CONTACT_POCKET_PLUS + k])
-            fbx += fx
-            fby += fy
-            tqb += tq_b
-            fcx -= fx
-            fcy -= fy
-            tq_c += tq_cage
-            diss += d
         dy[npos + j] = fbx / p.m_b
         dy[npos + Z + j] = fby / p.m_b
         dy[npos + 2 * Z + j] = tqb / p.I_b

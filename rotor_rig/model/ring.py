@@ -128,7 +128,7 @@ class OuterRing:
                 labels.append("n=0 breathing")
                 blocks.append((np.array([[rh * area]]), np.zeros((1, 1)), np.array([[2 * self.zeta * w0 * rh * area]]),
                                np.array([[k0 * area]])))
-            for n in ring.orders:
+            for n in sorted(ring.orders):
                 o, c, lab, blk = self._order_block(n)
                 orders += o
                 coefs += c

@@ -211,6 +211,29 @@ def rotor_accelerations(p: RotorParams, qX: Array, qY: Array, theta: float, vX: 
     return alpha, extra
 
 
+@nb.njit(cache=True)
+def rotor_state_derivative(p: RotorParams, t: float, y: Array, QX: Array, QY: Array, torque: float, prescribed: bool,
+                           w0: float, w1: float, t_ramp: float, dy: Array) -> float:
+    """d/dt of the rotor's states (the first 4n+2 entries of ``y``) into ``dy``, given the
+    generalized forces of whatever carries it and the torque on the spin; with
+    ``prescribed`` the spin follows :func:`smooth_speed_profile`. Returns the extra torque
+    the prescribed drive supplies (0 otherwise)."""
+    n = p.K.shape[0]
+    alpha_p = 0.0
+    if prescribed:
+        _, alpha_p = smooth_speed_profile(t, w0, w1, t_ramp)
+    aX = np.empty(n)
+    aY = np.empty(n)
+    alpha, extra = rotor_accelerations(p, y[0:n], y[n:2 * n], y[2 * n], y[2 * n + 1:3 * n + 1],
+                                       y[3 * n + 1:4 * n + 1], y[4 * n + 1], QX, QY, torque, prescribed, alpha_p,
+                                       aX, aY)
+    dy[0:2 * n + 1] = y[2 * n + 1:4 * n + 2]
+    dy[2 * n + 1:3 * n + 1] = aX
+    dy[3 * n + 1:4 * n + 1] = aY
+    dy[4 * n + 1] = alpha
+    return extra
+
+
 # --------------------------------------------------------------------------- object layer
 
 class Rotor:

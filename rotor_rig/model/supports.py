@@ -19,9 +19,8 @@ from .rotor import (
     Rotor,
     RotorParams,
     add_section_force,
-    rotor_accelerations,
+    rotor_state_derivative,
     section_kinematics,
-    smooth_speed_profile,
 )
 
 __all__ = ["Drive", "LinearSupports", "RotorOnSupports", "rotor_on_supports_rhs"]  # Drive re-exported
@@ -43,8 +42,8 @@ def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: 
     """dy/dt of [rotor states, W_in, W_diss]: W_in = ∫ drive torque·θ̇ dt,
     W_diss = ∫ (q̇ᵀCq̇ + Σ c|v_b|²) dt (J)."""
     n = p.K.shape[0]
-    qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
-    vX, vY, om = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1], y[4 * n + 1]
+    qX, qY = y[0:n], y[n:2 * n]
+    vX, vY = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1]
     QX = np.zeros(n)
     QY = np.zeros(n)
     diss = 0.0
@@ -52,17 +51,8 @@ def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: 
         x, yy, vx, vy = section_kinematics(shapes[b], qX, qY, vX, vY)
         add_section_force(shapes[b], -k * x - c * vx, -k * yy - c * vy, QX, QY)
         diss += c * (vx * vx + vy * vy)
-    alpha_p = 0.0
-    if prescribed:
-        _, alpha_p = smooth_speed_profile(t, w0, w1, t_ramp)
-    aX = np.empty(n)
-    aY = np.empty(n)
-    alpha, extra = rotor_accelerations(p, qX, qY, th, vX, vY, om, QX, QY, torque, prescribed, alpha_p, aX, aY)
-    dy[0:2 * n + 1] = y[2 * n + 1:4 * n + 2]
-    dy[2 * n + 1:3 * n + 1] = aX
-    dy[3 * n + 1:4 * n + 1] = aY
-    dy[4 * n + 1] = alpha
-    dy[4 * n + 2] = (torque + extra) * om
+    extra = rotor_state_derivative(p, t, y, QX, QY, torque, prescribed, w0, w1, t_ramp, dy)
+    dy[4 * n + 2] = (torque + extra) * y[4 * n + 1]
     dy[4 * n + 3] = diss + np.dot(vX, np.dot(p.C, vX)) + np.dot(vY, np.dot(p.C, vY))
 
 

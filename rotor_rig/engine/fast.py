@@ -1,0 +1,194 @@
+"""The fast fixed-step integrator for the assembled model (MODEL.md §5).
+
+One step of length h, everything inside one numba loop (no Python per step):
+
+1. Evaluate the assembled right-hand side once (:func:`~rotor_rig.model.assembly.assembly_rhs`):
+   accelerations, contact outputs, ring forces, accelerometer values.
+2. **Balls — linearly implicit in their own velocities.** The stiff local terms are the
+   friction (dμ/ds = 40 s/m: eigenvalues down to −2e7 1/s) and the contact damping, both
+   acting on a ball's (ẋ, ẏ, φ̇). Per ball, J = ∂a/∂(ẋ, ẏ, φ̇) by finite differences of that
+   ball's own contacts (:func:`~rotor_rig.model.bearing.ball_contacts`), then
+   (I − hJ) Δv = h a: L-stable for the friction modes, and a fixed point of the step is an
+   exact zero of f — the steady slip and drag torque are the model's, not an artefact of
+   the step (the RK4 trap of MODEL.md §5). Positions follow with the new velocity.
+3. **Rotor, cages — symplectic Euler** (v += h a, q += h v); their fastest modes (shaft
+   modes ≤ 2.6 kHz, guidance 1.3 kHz) are well inside the step's stability.
+4. **Rings — exact for the linear modal system** over the step with the contact forces
+   held (zero-order hold): z⁺ = Φ z + Γ Q with Φ = e^{Ah}; the 50 kHz breathing mode and the
+   111–255 kHz extensional roots need no small steps.
+5. The accounting states integrate the input and dissipated power (rectangle rule).
+
+The Hertz contact modes (20–40 kHz) are resolved explicitly: h ≈ 2 µs keeps ωh ≤ 0.5.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+from scipy.linalg import expm
+
+from ..model.assembly import RotorBearingSystem, assembly_rhs
+from ..model.bearing import ball_contacts
+from ..model.ring import OuterRing
+from ..model.rotor import section_kinematics, smooth_speed_profile
+
+__all__ = ["fast_steps", "ring_step_matrices", "system_step_arrays"]
+
+Array = NDArray[np.float64]
+
+
+def ring_step_matrices(ring: OuterRing, h: float) -> tuple[Array, Array]:
+    """(Φ, Γ) of the ring's linear modal system over a step h with forces held:
+    [q; q̇]⁺ = Φ [q; q̇] + Γ Q (exact for piecewise-constant Q)."""
+    m = ring.size
+    if m == 0:
+        return np.zeros((0, 0)), np.zeros((0, 0))
+    Mi = ring.params.M_inv
+    A = np.zeros((2 * m + m, 2 * m + m))
+    A[:m, m:2 * m] = np.eye(m)
+    A[m:2 * m, :m] = -Mi @ ring.params.K
+    A[m:2 * m, m:2 * m] = -Mi @ ring.params.D
+    A[m:2 * m, 2 * m:] = Mi
+    E = expm(A * h)
+    return np.ascontiguousarray(E[:2 * m, :2 * m]), np.ascontiguousarray(E[:2 * m, 2 * m:])
+
+
+@nb.njit(cache=True)
+def _solve3(A: Array, b: Array) -> Array:
+    """3×3 solve by Cramer's rule (no allocation-heavy LAPACK call per ball)."""
+    det = (A[0, 0] * (A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1]) - A[0, 1] * (A[1, 0] * A[2, 2] - A[1, 2] * A[2, 0])
+           + A[0, 2] * (A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]))
+    x = np.empty(3)
+    for k in range(3):
+        M = A.copy()
+        for i in range(3):
+            M[i, k] = b[i]
+        x[k] = (M[0, 0] * (M[1, 1] * M[2, 2] - M[1, 2] * M[2, 1]) - M[0, 1] * (M[1, 0] * M[2, 2] - M[1, 2] * M[2, 0])
+                + M[0, 2] * (M[1, 0] * M[2, 1] - M[1, 1] * M[2, 0])) / det
+    return x
+
+
+@nb.njit(cache=True)
+def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, bearings: tuple,
+               offsets: NDArray[np.int64], rings: tuple, ring_offsets: NDArray[np.int64], ring_phi: tuple,
+               ring_gamma: tuple, damaged: NDArray[np.bool_], prescribed: bool, torque: float, w0: float, w1: float,
+               t_ramp: float, sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array,
+               rec_speed: Array) -> bool:
+    """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
+
+    Records, for every step (at its start time): ``rec_acc`` (nsteps, n_b·n_s·2) outer-ring
+    accelerations; ``rec_disp`` (nsteps, 2·n_probes) x, y of the probe sections
+    (``probe_shapes``, rows Y(s)); ``rec_speed`` (nsteps, 3 + 2 n_b) rotor θ, θ̇, applied
+    torque, then θ_c, θ̇_c of each cage. Returns False (and stops) on a non-finite state.
+    """
+    n_b = len(bearings)
+    n = rp.K.shape[0]
+    Z = bearings[0].Z
+    ns = sensor_angles.size
+    m_max = 1
+    for b in range(n_b):
+        m_max = max(m_max, rings[b].order.size)
+    dy = np.empty_like(y)
+    contacts = np.empty((n_b, Z, 4, 4))
+    bearing_out = np.empty((n_b, 4))
+    sensors = np.empty((n_b, ns, 2))
+    ring_forces = np.zeros((n_b, m_max))
+    scratch_out = np.empty((4, 4))
+    Jm = np.empty((3, 3))
+    a0 = np.empty(3)
+    t = t0
+    last = y.size
+    for step in range(nsteps):
+        assembly_rhs(t, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, prescribed, torque, w0, w1,
+                     t_ramp, sensor_angles, dy, contacts, bearing_out, sensors, ring_forces)
+        # -- record (values at the start of the step)
+        k = 0
+        for b in range(n_b):
+            for s in range(ns):
+                rec_acc[step, k] = sensors[b, s, 0]
+                rec_acc[step, k + 1] = sensors[b, s, 1]
+                k += 2
+        for pi in range(probe_shapes.shape[0]):
+            rec_disp[step, 2 * pi] = np.dot(probe_shapes[pi], y[0:n])
+            rec_disp[step, 2 * pi + 1] = np.dot(probe_shapes[pi], y[n:2 * n])
+        rec_speed[step, 0] = y[2 * n]
+        rec_speed[step, 1] = y[4 * n + 1]
+        rec_speed[step, 2] = torque
+        # -- balls: linearly implicit in their own velocities (before anything moves)
+        qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
+        vX, vY, om = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1], y[4 * n + 1]
+        for b in range(n_b):
+            p = bearings[b]
+            o = offsets[b]
+            npos = 3 * Z + 3
+            rx, ry, rvx, rvy = section_kinematics(shapes[b], qX, qY, vX, vY)
+            rg = rings[b]
+            m = rg.order.size
+            ro = ring_offsets[b]
+            rq = y[ro:ro + m]
+            rqd = y[ro + m:ro + 2 * m]
+            dummy_Q = np.zeros(m)
+            c0 = o + 3 * Z
+            cx, cy, cth = y[c0], y[c0 + 1], y[c0 + 2]
+            cvx, cvy, cw = y[c0 + npos], y[c0 + npos + 1], y[c0 + npos + 2]
+            rec_speed[step, 3 + 2 * b] = cth
+            rec_speed[step, 4 + 2 * b] = cw
+            for j in range(Z):
+                ix = o + j
+                iy = o + Z + j
+                ip = o + 2 * Z + j
+                v = np.array([y[ix + npos], y[iy + npos], y[ip + npos]])
+                a0[0] = dy[ix + npos]
+                a0[1] = dy[iy + npos]
+                a0[2] = dy[ip + npos]
+                for kk in range(3):
+                    e = 1e-7 * max(abs(v[kk]), 1e-2 if kk < 2 else 1.0)
+                    vp = v.copy()
+                    vp[kk] += e
+                    fbx, fby, tqb, _, _, _, _, _, _, _, _ = ball_contacts(
+                        p, j, y[ix], y[iy], y[ip], vp[0], vp[1], vp[2], cx, cy, cth, cvx, cvy, cw, rx, ry, rvx, rvy,
+                        th, om, damaged[b], rg.order, rg.coef, p.ring_speed * t, rq, rqd, dummy_Q, scratch_out)
+                    Jm[0, kk] = -h * (fbx / p.m_b - a0[0]) / e
+                    Jm[1, kk] = -h * (fby / p.m_b - a0[1]) / e
+                    Jm[2, kk] = -h * (tqb / p.I_b - a0[2]) / e
+                for kk in range(3):
+                    Jm[kk, kk] += 1.0
+                dv = _solve3(Jm, a0 * h)
+                y[ix + npos] += dv[0]
+                y[iy + npos] += dv[1]
+                y[ip + npos] += dv[2]
+                y[ix] += h * y[ix + npos]
+                y[iy] += h * y[iy + npos]
+                y[ip] += h * y[ip + npos]
+            for kk in range(3):   # cage: symplectic Euler
+                y[c0 + npos + kk] += h * dy[c0 + npos + kk]
+                y[c0 + kk] += h * y[c0 + npos + kk]
+            if m > 0:   # ring: exact over the step, forces held
+                z = np.empty(2 * m)
+                z[:m] = rq
+                z[m:] = rqd
+                znew = np.dot(ring_phi[b], z) + np.dot(ring_gamma[b], ring_forces[b, :m])
+                y[ro:ro + 2 * m] = znew
+        # -- rotor: symplectic Euler (spin prescribed or free)
+        for i in range(2 * n):
+            y[2 * n + 1 + i] += h * dy[2 * n + 1 + i]
+        if prescribed:
+            w_new, _ = smooth_speed_profile(t + h, w0, w1, t_ramp)
+            y[4 * n + 1] = w_new
+        else:
+            y[4 * n + 1] += h * dy[4 * n + 1]
+        for i in range(2 * n + 1):
+            y[i] += h * y[2 * n + 1 + i]
+        y[last - 2] += h * dy[last - 2]
+        y[last - 1] += h * dy[last - 1]
+        t = t0 + (step + 1) * h
+        if not np.all(np.isfinite(y)):
+            return False
+    return True
+
+
+def system_step_arrays(system: RotorBearingSystem, h: float) -> tuple[tuple, tuple]:
+    """(Φ, Γ) tuples for every ring of ``system`` (see :func:`ring_step_matrices`)."""
+    mats = [ring_step_matrices(r, h) for r in system.rings]
+    return tuple(m[0] for m in mats), tuple(m[1] for m in mats)
