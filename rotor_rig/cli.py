@@ -71,6 +71,14 @@ def _build_parser() -> argparse.ArgumentParser:
     m.add_argument("--count", type=_mode_count, default=8, help="whirl modes listed per speed (default 8)")
     m.add_argument("--undamped", action="store_true", help="drop the shaft's modal damping")
     m.add_argument("--no-imbalance", action="store_true", help="leave the imbalance masses out of the inertia")
+    r = sub.add_parser("run", help="run the scenario on the fast engine (run-up, then constant speed)")
+    r.add_argument("--config", default=None, help="scenario YAML (default: config/paper.yaml)")
+    r.add_argument("--duration", type=_positive_float, default=None, help="simulated seconds (default: the scenario's)")
+    r.add_argument("--case", choices=["undamaged", "damaged", "config"], default="config",
+                   help="spall off, on, or as in the config (default)")
+    r.add_argument("--ramp-time", type=_positive_float, default=1.0, help="run-up time to the target speed, s")
+    r.add_argument("--out", default=None, help="folder for streams.npz (all sensor streams)")
+    r.add_argument("--quiet", action="store_true", help="no progress lines")
     return p
 
 
@@ -107,12 +115,69 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_run(args: argparse.Namespace) -> int:
+    import math
+    import time
+    from pathlib import Path
+
+    import numpy as np
+
+    from .engine.engine import Engine, NumericalFailure
+
+    cfg = load_config(args.config or default_config_path())
+    duration = args.duration or cfg.scenario.duration
+    engine = Engine(cfg)
+    if args.case != "config":
+        engine.set_damage(args.case == "damaged")
+    engine.set_speed_profile(cfg.scenario.target_speed_rpm * 2 * math.pi / 60, args.ramp_time)
+    chunk_steps = max(1, round(0.01 / engine.h))
+    total = max(1, round(duration / engine.h))
+    streams: dict[str, list] = {}
+    tic = time.perf_counter()
+    last_report = tic
+    done = 0
+    while done < total:
+        n = min(chunk_steps, total - done)
+        try:
+            chunk = engine.advance(n * engine.h)
+        except NumericalFailure as exc:
+            print(f"rotor-rig: numerical failure: {exc}", file=sys.stderr)
+            return 1
+        done += n
+        for name, block in chunk.blocks.items():
+            streams.setdefault(name, []).append(block)
+        now = time.perf_counter()
+        if not args.quiet and (now - last_report > 2.0 or done == total):
+            wall = now - tic
+            rtf = engine.t / wall
+            eta = (total - done) * engine.h / rtf if rtf > 0 else float("inf")
+            speed = chunk.blocks["speed"].data
+            rpm = speed[-1, 1] * 60 / (2 * math.pi) if speed.shape[0] else float("nan")
+            print(f"t = {engine.t:8.4f} s of {duration:g} s | {rpm:7.1f} rpm | real-time factor {rtf:.3f} | "
+                  f"ETA {eta:7.1f} s", flush=True)
+            last_report = now
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        arrays = {}
+        for name, blocks in streams.items():
+            arrays[f"{name}_data"] = np.vstack([b.data for b in blocks])
+            arrays[f"{name}_t0"] = np.array(blocks[0].t0)
+            arrays[f"{name}_rate"] = np.array(blocks[0].rate)
+            arrays[f"{name}_names"] = np.array(blocks[0].names)
+        np.savez_compressed(out / "streams.npz", **arrays)
+        print(f"wrote {out / 'streams.npz'}")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the process exit code."""
     args = _build_parser().parse_args(argv)
     try:
         if args.command == "modes":
             return _cmd_modes(args)
+        if args.command == "run":
+            return _cmd_run(args)
     except ConfigError as exc:
         print(f"rotor-rig: config error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -295,6 +295,21 @@ class ScenarioConfig:
 
 
 @dataclass(frozen=True)
+class SimulationConfig:
+    """Fast integrator and sensor sampling (the engine, issue 5)."""
+    accelerometer_rate: float = num("Hz", ge=1000, le=200000, doc="outer-ring accelerometer sample rate")
+    oversampling: int = num("-", ge=2, le=64, doc="integrator steps per accelerometer sample: h = 1/(rate·this)")
+    displacement_decimation: int = num("-", ge=1, le=1000, doc="accelerometer samples per displacement sample")
+    speed_decimation: int = num("-", ge=1, le=10000, doc="accelerometer samples per speed/angle sample")
+    sensor_angles_deg: tuple[float, ...] = num("deg", ge=-360, le=360, doc="accelerometer angles on each ring")
+
+    @property
+    def step(self) -> float:
+        """Integrator step h (s)."""
+        return 1.0 / (self.accelerometer_rate * self.oversampling)
+
+
+@dataclass(frozen=True)
 class RigConfig:
     material: MaterialConfig
     gravity: GravityConfig
@@ -304,6 +319,7 @@ class RigConfig:
     damage: DamageConfig
     outer_ring: OuterRingConfig
     scenario: ScenarioConfig
+    simulation: SimulationConfig
 
     def check(self, path: str) -> None:
         ring, brg = self.outer_ring, self.bearing
@@ -323,6 +339,12 @@ class RigConfig:
         if ring.variant == "stationary" and ring.angular_velocity != 0.0:
             raise ConfigError(f"{path}outer_ring.angular_velocity", ring.angular_velocity,
                               "must be 0 for the stationary variant (use rotating or inextensional)")
+        if self.simulation.step > 5e-6:
+            raise ConfigError(f"{path}simulation.oversampling", self.simulation.oversampling,
+                              f"gives a step of {self.simulation.step * 1e6:.3g} µs; the Hertz contact modes "
+                              "(20–40 kHz) need h ≤ 5 µs: raise the oversampling")
+        if not self.simulation.sensor_angles_deg:
+            raise ConfigError(f"{path}simulation.sensor_angles_deg", [], "needs at least one angle")
         if len(set(ring.orders)) != len(ring.orders):
             raise ConfigError(f"{path}outer_ring.orders", list(ring.orders), "orders must be distinct")
 

@@ -73,8 +73,8 @@ def _solve3(A: Array, b: Array) -> Array:
 def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, bearings: tuple,
                offsets: NDArray[np.int64], rings: tuple, ring_offsets: NDArray[np.int64], ring_phi: tuple,
                ring_gamma: tuple, damaged: NDArray[np.bool_], prescribed: bool, torque: float, w0: float, w1: float,
-               t_ramp: float, sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array,
-               rec_speed: Array) -> bool:
+               t_start: float, t_ramp: float, sensor_angles: Array, probe_shapes: Array, rec_acc: Array,
+               rec_disp: Array, rec_speed: Array) -> bool:
     """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
 
     Records, for every step (at its start time): ``rec_acc`` (nsteps, n_b·n_s·2) outer-ring
@@ -101,7 +101,7 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
     last = y.size
     for step in range(nsteps):
         assembly_rhs(t, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, prescribed, torque, w0, w1,
-                     t_ramp, sensor_angles, dy, contacts, bearing_out, sensors, ring_forces)
+                     t_start, t_ramp, sensor_angles, dy, contacts, bearing_out, sensors, ring_forces)
         # -- record (values at the start of the step)
         k = 0
         for b in range(n_b):
@@ -174,7 +174,7 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
         for i in range(2 * n):
             y[2 * n + 1 + i] += h * dy[2 * n + 1 + i]
         if prescribed:
-            w_new, _ = smooth_speed_profile(t + h, w0, w1, t_ramp)
+            w_new, _ = smooth_speed_profile(t0 + (step + 1) * h, w0, w1, t_start, t_ramp)
             y[4 * n + 1] = w_new
         else:
             y[4 * n + 1] += h * dy[4 * n + 1]

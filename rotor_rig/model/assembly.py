@@ -39,7 +39,7 @@ Array = NDArray[np.float64]
 @nb.njit(cache=True)
 def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: tuple, offsets: NDArray[np.int64],
                  rings: tuple, ring_offsets: NDArray[np.int64], damaged: NDArray[np.bool_], prescribed: bool,
-                 torque: float, w0: float, w1: float, t_ramp: float, sensor_angles: Array,
+                 torque: float, w0: float, w1: float, t_start: float, t_ramp: float, sensor_angles: Array,
                  dy: Array, contacts: Array, bearing_out: Array, sensors: Array, ring_forces: Array) -> None:
     """dy/dt of [rotor, bearings, outer rings (q, q̇ each), W_in, W_diss].
 
@@ -86,7 +86,7 @@ def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: t
         bearing_out[b, 1] = fy
         bearing_out[b, 2] = tb
         bearing_out[b, 3] = d
-    extra = rotor_state_derivative(rp, t, y, QX, QY, tq, prescribed, w0, w1, t_ramp, dy)
+    extra = rotor_state_derivative(rp, t, y, QX, QY, tq, prescribed, w0, w1, t_start, t_ramp, dy)
     last = y.size
     dy[last - 2] = (torque + extra) * om + p_in
     dy[last - 1] = diss
@@ -210,7 +210,8 @@ class RotorBearingSystem:
         dy = np.empty_like(y)
         d = self.drive
         assembly_rhs(t, y, self.rotor.params, self._shapes, self._bparams, self._offsets, self._rparams,
-                     self.ring_offsets, self.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_time,
+                     self.ring_offsets, self.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start,
+                     d.ramp_time,
                      self.sensor_angles, dy, self.contacts, self.bearing_out, self.sensors, self.ring_forces)
         return dy
 
@@ -263,7 +264,7 @@ class RotorBearingSystem:
 
 @nb.njit(cache=True)
 def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: float, fx_ext: float, fy_ext: float,
-                    gx: float, gy: float, w0: float, w1: float, t_ramp: float, damaged: bool,
+                    gx: float, gy: float, w0: float, w1: float, t_start: float, t_ramp: float, damaged: bool,
                     dy: Array, contacts: Array) -> None:
     """dy/dt of [bearing, inner ring x, y, θ, ẋ, ẏ, θ̇, W_in, W_diss]: a rigid inner-ring body
     (mass m_ir, damper c_ir to ground, external force, gravity) with a prescribed spin."""
@@ -275,7 +276,7 @@ def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: flo
     no_q = np.zeros(0)
     fx, fy, tb, d, _ = bearing_dynamics(p, y[0:size], rx, ry, rvx, rvy, th, om, damaged, no_order, no_coef, 0.0,
                                         no_q, no_q, no_q, dy[0:size], contacts)
-    _, alpha = smooth_speed_profile(t, w0, w1, t_ramp)
+    _, alpha = smooth_speed_profile(t, w0, w1, t_start, t_ramp)
     dy[o] = rvx
     dy[o + 1] = rvy
     dy[o + 2] = om
@@ -324,7 +325,8 @@ class BearingRig:
         dy = np.empty_like(y)
         d = self.drive
         bearing_rig_rhs(t, y, self.bearing.params, self.m_ir, self.c_ir, self.load[0], self.load[1],
-                        self.gravity[0], self.gravity[1], d.speed_start, d.speed_end, d.ramp_time, self.damaged,
+                        self.gravity[0], self.gravity[1], d.speed_start, d.speed_end, d.ramp_start, d.ramp_time,
+                        self.damaged,
                         dy, self.contacts)
         return dy
 

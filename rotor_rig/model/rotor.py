@@ -104,12 +104,14 @@ class RotorLayout:
 @dataclass(frozen=True)
 class Drive:
     """Spin input: ``torque`` (N m, constant motor torque) or a prescribed speed profile
-    (cubic smoothstep from ``speed_start`` to ``speed_end`` rad/s over ``ramp_time`` s)."""
+    (cubic smoothstep from ``speed_start`` to ``speed_end`` rad/s over ``ramp_time`` s,
+    beginning at ``ramp_start`` s)."""
     mode: str = "torque"   # "torque" | "speed"
     torque: float = 0.0
     speed_start: float = 0.0
     speed_end: float = 0.0
     ramp_time: float = 0.0
+    ramp_start: float = 0.0
 
     @classmethod
     def constant_speed(cls, omega: float) -> Drive:
@@ -123,11 +125,12 @@ class Drive:
 # --------------------------------------------------------------------------- kernels
 
 @nb.njit(cache=True)
-def smooth_speed_profile(t: float, w0: float, w1: float, t_ramp: float) -> tuple[float, float]:
-    """Prescribed spin speed: cubic smoothstep from w0 (t = 0) to w1 (t ≥ t_ramp).
+def smooth_speed_profile(t: float, w0: float, w1: float, t_start: float, t_ramp: float) -> tuple[float, float]:
+    """Prescribed spin speed: cubic smoothstep from w0 (t ≤ t_start) to w1 (t ≥ t_start + t_ramp).
 
     Returns (θ̇, θ̈) in rad/s, rad/s².
     """
+    t = t - t_start
     if t_ramp <= 0.0 or t >= t_ramp:
         return w1, 0.0
     if t <= 0.0:
@@ -213,7 +216,7 @@ def rotor_accelerations(p: RotorParams, qX: Array, qY: Array, theta: float, vX: 
 
 @nb.njit(cache=True)
 def rotor_state_derivative(p: RotorParams, t: float, y: Array, QX: Array, QY: Array, torque: float, prescribed: bool,
-                           w0: float, w1: float, t_ramp: float, dy: Array) -> float:
+                           w0: float, w1: float, t_start: float, t_ramp: float, dy: Array) -> float:
     """d/dt of the rotor's states (the first 4n+2 entries of ``y``) into ``dy``, given the
     generalized forces of whatever carries it and the torque on the spin; with
     ``prescribed`` the spin follows :func:`smooth_speed_profile`. Returns the extra torque
@@ -221,7 +224,7 @@ def rotor_state_derivative(p: RotorParams, t: float, y: Array, QX: Array, QY: Ar
     n = p.K.shape[0]
     alpha_p = 0.0
     if prescribed:
-        _, alpha_p = smooth_speed_profile(t, w0, w1, t_ramp)
+        _, alpha_p = smooth_speed_profile(t, w0, w1, t_start, t_ramp)
     aX = np.empty(n)
     aY = np.empty(n)
     alpha, extra = rotor_accelerations(p, y[0:n], y[n:2 * n], y[2 * n], y[2 * n + 1:3 * n + 1],

@@ -37,7 +37,7 @@ class LinearSupports:
 
 @nb.njit(cache=True)
 def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: float, c: float,
-                          prescribed: bool, torque: float, w0: float, w1: float, t_ramp: float,
+                          prescribed: bool, torque: float, w0: float, w1: float, t_start: float, t_ramp: float,
                           dy: Array) -> None:
     """dy/dt of [rotor states, W_in, W_diss]: W_in = ∫ drive torque·θ̇ dt,
     W_diss = ∫ (q̇ᵀCq̇ + Σ c|v_b|²) dt (J)."""
@@ -51,7 +51,7 @@ def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: 
         x, yy, vx, vy = section_kinematics(shapes[b], qX, qY, vX, vY)
         add_section_force(shapes[b], -k * x - c * vx, -k * yy - c * vy, QX, QY)
         diss += c * (vx * vx + vy * vy)
-    extra = rotor_state_derivative(p, t, y, QX, QY, torque, prescribed, w0, w1, t_ramp, dy)
+    extra = rotor_state_derivative(p, t, y, QX, QY, torque, prescribed, w0, w1, t_start, t_ramp, dy)
     dy[4 * n + 2] = (torque + extra) * y[4 * n + 1]
     dy[4 * n + 3] = diss + np.dot(vX, np.dot(p.C, vX)) + np.dot(vY, np.dot(p.C, vY))
 
@@ -77,7 +77,7 @@ class RotorOnSupports:
         d = self.drive
         rotor_on_supports_rhs(t, y, self.rotor.params, self._shapes, self.supports.stiffness,
                               self.supports.damping, d.mode == "speed", d.torque, d.speed_start,
-                              d.speed_end, d.ramp_time, dy)
+                              d.speed_end, d.ramp_start, d.ramp_time, dy)
         return dy
 
     def energy(self, y: Array) -> float:

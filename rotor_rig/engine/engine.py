@@ -1,0 +1,194 @@
+"""The simulation engine: owns the state of the assembled rig and advances it in chunks.
+
+``Engine.advance(duration)`` runs the fast integrator (:mod:`rotor_rig.engine.fast`) for a
+whole number of steps and returns the sensor samples produced in that chunk, already
+anti-aliased and decimated (:mod:`rotor_rig.engine.sensors`). Inputs (motor torque, a
+prescribed speed profile, the spall switch) may change between chunks. Runs are
+deterministic: the same config and inputs give bit-identical outputs, whatever the
+chunking. A numerical failure (non-finite state) raises :class:`NumericalFailure` and
+leaves the engine exactly as it was before the chunk.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..config import RigConfig
+from ..model.assembly import RotorBearingSystem
+from ..model.rotor import Drive
+from .fast import fast_steps, system_step_arrays
+from .sensors import Decimator, SampleBlock
+
+__all__ = ["Chunk", "Engine", "EngineSnapshot", "NumericalFailure"]
+
+Array = NDArray[np.float64]
+
+
+class NumericalFailure(RuntimeError):
+    """The state became non-finite; the engine was rolled back to the start of the chunk."""
+
+
+@dataclass
+class EngineSnapshot:
+    y: Array
+    step: int
+    drive: Drive
+    damaged: Array
+    decimators: list = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """What one ``advance`` produced: sample blocks by stream name, and the time reached."""
+    t_end: float
+    blocks: dict[str, SampleBlock]
+
+
+class Engine:
+    """Assembled rig (rotor + 2 bearings + outer rings) on the fast integrator.
+
+    Streams: ``accelerometer`` (each bearing, each sensor angle, radial and circumferential,
+    m/s², ``simulation.accelerometer_rate``), ``displacement`` (disc and both inner rings, x
+    and y, m), ``speed`` (rotor angle, speed, applied torque; each cage angle and speed).
+    """
+
+    def __init__(self, cfg: RigConfig, start: str | None = None) -> None:
+        self.cfg = cfg
+        sim = cfg.simulation
+        self.system = RotorBearingSystem(cfg, drive=Drive(), sensor_angles=sim.sensor_angles_deg)
+        self.h = sim.step
+        self.rate_internal = sim.accelerometer_rate * sim.oversampling
+        start = start or cfg.scenario.start
+        self._y0 = self.system.static_start() if start == "static_equilibrium" else self.system.paper_start()
+        self._phi, self._gamma = system_step_arrays(self.system, self.h)
+        rotor = self.system.rotor
+        self._probes = np.ascontiguousarray(np.vstack([rotor.section_shape(cfg.rotor.discs[0].position),
+                                                       rotor.bearing_shapes]))
+        nb = len(self.system.bearings)
+        acc_names, acc_units = [], []
+        for b in range(nb):
+            for ang in sim.sensor_angles_deg:
+                acc_names += [f"bearing{b + 1}_{ang:g}deg_radial", f"bearing{b + 1}_{ang:g}deg_tangential"]
+                acc_units += ["m/s^2", "m/s^2"]
+        disp_names = ["disc_x", "disc_y"] + [f"inner_ring{b + 1}_{a}" for b in range(nb) for a in "xy"]
+        speed_names = ["rotor_angle", "rotor_speed", "motor_torque"] + [
+            f"cage{b + 1}_{q}" for b in range(nb) for q in ("angle", "speed")]
+        speed_units = ["rad", "rad/s", "N m"] + ["rad", "rad/s"] * nb
+        self.streams = {
+            "accelerometer": (tuple(acc_names), tuple(acc_units)),
+            "displacement": (tuple(disp_names), ("m",) * len(disp_names)),
+            "speed": (tuple(speed_names), tuple(speed_units)),
+        }
+        k = sim.oversampling
+        self._dec = {
+            "accelerometer": [Decimator(self.rate_internal, k, len(acc_names))],
+            "displacement": [Decimator(self.rate_internal, k, len(disp_names)),
+                             Decimator(sim.accelerometer_rate, sim.displacement_decimation, len(disp_names))],
+            "speed": [Decimator(self.rate_internal, k, len(speed_names)),
+                      Decimator(sim.accelerometer_rate, sim.speed_decimation, len(speed_names))],
+        }
+        self.reset()
+
+    # -- state ---------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Back to the initial state (t = 0), inputs cleared, the spall as configured."""
+        self.y = self._y0.copy()
+        self.step = 0
+        self.system.drive = Drive()
+        self.system.set_damage(self.cfg.damage.enabled)
+        first = self._record_now()
+        for name, chain in self._dec.items():
+            v = first[name]
+            for d in chain:
+                d.reset(v)
+
+    @property
+    def t(self) -> float:
+        """Simulated time (s)."""
+        return self.step * self.h
+
+    def snapshot(self) -> EngineSnapshot:
+        return EngineSnapshot(self.y.copy(), self.step, self.system.drive, self.system.damaged.copy(),
+                              [[d.state() for d in chain] for chain in self._dec.values()])
+
+    def restore(self, snap: EngineSnapshot) -> None:
+        self.y = snap.y.copy()
+        self.step = snap.step
+        self.system.drive = snap.drive
+        self.system.damaged[:] = snap.damaged
+        for chain, states in zip(self._dec.values(), snap.decimators, strict=True):
+            for d, st in zip(chain, states, strict=True):
+                d.set_state(copy.deepcopy(st))
+
+    # -- inputs --------------------------------------------------------------------------
+    def set_motor_torque(self, torque: float) -> None:
+        """Constant motor torque (N m) from now on; the spin is free."""
+        if not math.isfinite(torque):
+            raise ValueError(f"motor torque must be finite, got {torque!r}")
+        self.system.drive = Drive(torque=float(torque))
+
+    def set_speed_profile(self, w_end: float, ramp_time: float) -> None:
+        """Prescribe the spin: smoothstep from the present speed to ``w_end`` rad/s over
+        ``ramp_time`` s, starting now."""
+        w_now = float(self.y[self.system.rotor.layout.omega])
+        self.system.drive = Drive("speed", 0.0, w_now, float(w_end), float(ramp_time), self.t)
+
+    def set_damage(self, on: bool) -> None:
+        self.system.set_damage(on)
+
+    @property
+    def damaged(self) -> bool:
+        return bool(self.system.damaged.any())
+
+    # -- running -------------------------------------------------------------------------
+    def steps_for(self, duration: float) -> int:
+        n = round(duration / self.h)
+        if n < 0 or abs(n * self.h - duration) > 1e-9 * max(duration, self.h):
+            raise ValueError(f"duration {duration!r} s is not a whole number of steps of {self.h!r} s")
+        return n
+
+    def advance(self, duration: float) -> Chunk:
+        """Advance by ``duration`` (a whole number of steps); returns the samples produced."""
+        n = self.steps_for(duration)
+        snap = self.snapshot()
+        sysm = self.system
+        d = sysm.drive
+        nacc = len(self.streams["accelerometer"][0])
+        rec_acc = np.empty((n, nacc))
+        rec_disp = np.empty((n, 2 * self._probes.shape[0]))
+        rec_speed = np.empty((n, len(self.streams["speed"][0])))
+        ok = fast_steps(n, self.h, self.t, self.y, sysm.rotor.params, sysm._shapes, sysm._bparams, sysm._offsets,
+                        sysm._rparams, sysm.ring_offsets, self._phi, self._gamma, sysm.damaged, d.prescribed,
+                        d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time, sysm.sensor_angles,
+                        self._probes, rec_acc, rec_disp, rec_speed)
+        if not ok or not np.all(np.isfinite(rec_acc)):
+            self.restore(snap)
+            raise NumericalFailure(f"non-finite state within [{self.t:.6f}, {self.t + duration:.6f}] s; "
+                                   "rolled back to the start of the chunk")
+        self.step += n
+        blocks = {}
+        for name, rec in (("accelerometer", rec_acc), ("displacement", rec_disp), ("speed", rec_speed)):
+            data = rec
+            first = 0
+            for dec in self._dec[name]:
+                first, data = dec.push(data)
+            rate = self._dec[name][-1].rate_out
+            names, units = self.streams[name]
+            blocks[name] = SampleBlock(first / rate, rate, names, units, data, first)
+        return Chunk(self.t, blocks)
+
+    def _record_now(self) -> dict[str, Array]:
+        """Sensor values at the present state (to prime the filters)."""
+        sysm = self.system
+        acc = sysm.ring_accelerations_at_sensors(self.t, self.y).reshape(-1)
+        L = sysm.rotor.layout
+        disp = np.ravel([[s @ self.y[L.qX], s @ self.y[L.qY]] for s in self._probes])
+        sp = [self.y[L.theta], self.y[L.omega], sysm.drive.torque]
+        for b in sysm.bearings:
+            sp += [self.y[b.layout.cage][2], self.y[b.layout.cage_vel][2]]
+        return {"accelerometer": acc, "displacement": disp, "speed": np.array(sp)}

@@ -1,0 +1,92 @@
+"""Anti-aliased sensor decimation (streaming, chunk-exact).
+
+The integrator runs at f_in = accelerometer_rate × oversampling. Each output stream is a
+linear-phase Kaiser FIR low-pass followed by decimation by an integer factor k; the
+passband ends at 0.4 f_out and the stopband (−80 dB) starts at the output Nyquist 0.5 f_out,
+so nothing above the output Nyquist (the 50 kHz breathing mode, the ring's extensional
+roots) folds into the band. The filter history is carried between chunks, so feeding the
+samples in any chunking gives bit-identical output; the group delay is compensated in the
+time stamps (the output sample i is the signal at t = i/f_out).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.signal import firwin, kaiserord
+
+__all__ = ["Decimator", "SampleBlock"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SampleBlock:
+    """``data`` (samples, channels) at ``rate`` Hz; row i is the signal at t0 + i/rate."""
+    t0: float
+    rate: float
+    names: tuple[str, ...]
+    units: tuple[str, ...]
+    data: Array
+    first_index: int   # running sample index of row 0 (gaps are detectable)
+
+
+class Decimator:
+    """Low-pass + decimate by ``factor`` for ``channels`` signals sampled at ``rate_in``."""
+
+    def __init__(self, rate_in: float, factor: int, channels: int, attenuation_db: float = 80.0) -> None:
+        self.rate_in, self.factor, self.channels = float(rate_in), int(factor), int(channels)
+        self.rate_out = self.rate_in / self.factor
+        if factor == 1:
+            self.taps = np.ones(1)
+        else:
+            width = 0.1 * self.rate_out / (0.5 * self.rate_in)   # transition 0.4 → 0.5 of f_out
+            numtaps, beta = kaiserord(attenuation_db, width)
+            half = math.ceil((numtaps - 1) / (2 * factor))       # delay a whole number of output samples
+            numtaps = 2 * half * factor + 1
+            self.taps = firwin(numtaps, 0.45 * self.rate_out, window=("kaiser", beta), fs=self.rate_in)
+        self.delay_out = (self.taps.size - 1) // (2 * self.factor)   # group delay in output samples
+        self.reset()
+
+    def reset(self, first: Array | None = None) -> None:
+        """Start a new stream; the history is filled with ``first`` (or zeros)."""
+        fill = np.zeros(self.channels) if first is None else np.asarray(first, dtype=float)
+        self._hist = np.tile(fill, (self.taps.size - 1, 1))
+        self._count = 0          # input samples consumed
+        self._next_out = -self.delay_out  # index of the next output sample
+
+    def state(self) -> tuple[Array, int, int]:
+        return self._hist.copy(), self._count, self._next_out
+
+    def set_state(self, state: tuple[Array, int, int]) -> None:
+        self._hist, self._count, self._next_out = state[0].copy(), state[1], state[2]
+
+    def push(self, x: Array) -> tuple[int, Array]:
+        """Feed input rows ``x`` (n, channels); returns (index of the first output row, rows).
+        Output row j of the stream is the filtered signal at input sample j·factor."""
+        x = np.asarray(x, dtype=float).reshape(-1, self.channels)
+        full = np.vstack([self._hist, x])
+        L = self.taps.size
+        # input sample (global) g sits at full row g − count + L − 1; an output is produced
+        # when the newest sample g ≡ 0 (mod factor), covering g − L + 1 … g
+        g0 = self._count
+        first_g = g0 + (-g0) % self.factor
+        gs = np.arange(first_g, g0 + x.shape[0], self.factor)
+        rows = gs - g0 + L - 1
+        out = np.zeros((gs.size, self.channels))
+        for lag in range(L):   # out[w] = Σ_l taps[l] · x[g_w − l]
+            out += self.taps[lag] * full[rows - lag]
+        self._hist = full[full.shape[0] - (L - 1):]
+        self._count += x.shape[0]
+        first_out = self._next_out
+        self._next_out += gs.size
+        if first_out < 0:   # drop the start-up rows that stand for t < 0
+            drop = min(-first_out, out.shape[0])
+            out = out[drop:]
+            first_out += drop
+        if out.shape[0] == 0:
+            first_out = max(self._next_out, 0)
+        return first_out, out

@@ -1,0 +1,163 @@
+"""The engine's contracts (issue 5): chunking, snapshot/restore, determinism, anti-aliasing,
+numerical-failure handling, and the fast integrator against the stiff reference."""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import REPO
+
+from rotor_rig.config import load_config
+from rotor_rig.engine.engine import Engine, NumericalFailure
+from rotor_rig.engine.reference import integrate_reference
+from rotor_rig.engine.sensors import Decimator
+
+FAST = REPO / "config" / "fast.yaml"
+PAPER = REPO / "config" / "paper.yaml"
+
+
+@pytest.fixture(scope="module")
+def fast_cfg():
+    return load_config(FAST)
+
+
+def spun_up(cfg, t=0.004):
+    e = Engine(cfg)
+    e.set_speed_profile(1800 * 2 * math.pi / 60, 0.003)
+    e.advance(e.h * round(t / e.h))
+    return e
+
+
+def concat(chunks, name):
+    return np.vstack([c.blocks[name].data for c in chunks])
+
+
+def test_chunked_advance_equals_one_long_advance(fast_cfg):
+    a = spun_up(fast_cfg)
+    b = spun_up(fast_cfg)
+    total = round(0.006 / a.h)
+    one = a.advance(a.h * total)
+    parts = [b.advance(b.h * n) for n in (1, 7, 300, total - 308)]
+    np.testing.assert_array_equal(a.y, b.y)
+    for name in ("accelerometer", "displacement", "speed"):
+        np.testing.assert_array_equal(one.blocks[name].data, concat(parts, name))
+        # blocks are contiguous: each starts where the previous ended
+        idx = [p.blocks[name].first_index for p in parts]
+        sizes = [p.blocks[name].data.shape[0] for p in parts]
+        assert all(i2 == i1 + s1 for i1, s1, i2 in zip(idx, sizes, idx[1:], strict=False))
+
+
+def test_snapshot_restore_and_determinism(fast_cfg):
+    e = spun_up(fast_cfg)
+    snap = e.snapshot()
+    dur = e.h * round(0.002 / e.h)
+    first = e.advance(dur)
+    e.set_damage(True)
+    e.advance(dur)
+    e.restore(snap)
+    assert not e.damaged
+    again = e.advance(dur)
+    for name in first.blocks:
+        np.testing.assert_array_equal(first.blocks[name].data, again.blocks[name].data)
+    fresh = spun_up(fast_cfg)
+    third = fresh.advance(dur)
+    np.testing.assert_array_equal(third.blocks["accelerometer"].data, first.blocks["accelerometer"].data)
+
+
+def test_stream_layout(fast_cfg):
+    e = Engine(fast_cfg)
+    chunk = e.advance(e.h * 2048)
+    acc = chunk.blocks["accelerometer"]
+    assert acc.rate == fast_cfg.simulation.accelerometer_rate
+    assert len(acc.names) == acc.data.shape[1] == 2 * 2 * len(fast_cfg.simulation.sensor_angles_deg)
+    assert all(u == "m/s^2" for u in acc.units)
+    sp = chunk.blocks["speed"]
+    assert sp.names[:3] == ("rotor_angle", "rotor_speed", "motor_torque")
+    assert sp.rate == fast_cfg.simulation.accelerometer_rate / fast_cfg.simulation.speed_decimation
+    for block in chunk.blocks.values():
+        assert block.t0 == pytest.approx(block.first_index / block.rate)
+        assert np.all(np.isfinite(block.data))
+
+
+@pytest.mark.parametrize(("tone", "passes"), [(5_000.0, True), (30_000.0, False), (50_000.0, False)])
+def test_decimator_passes_the_band_and_stops_above_nyquist(tone, passes):
+    """512 kHz → 51.2 kHz: a 5 kHz tone passes unchanged and on time; tones above the
+    output Nyquist (25.6 kHz; 50 kHz is the ring's breathing mode) are stopped, not folded."""
+    fs = 512_000.0
+    t = np.arange(0, 0.02, 1 / fs)
+    x = np.sin(2 * np.pi * tone * t)[:, None]
+    d = Decimator(fs, 10, 1)
+    first, y = d.push(x)
+    ty = (first + np.arange(y.shape[0])) / d.rate_out
+    settled = ty > 0.002
+    if passes:
+        np.testing.assert_allclose(y[settled, 0], np.sin(2 * np.pi * tone * ty[settled]), atol=1e-3)
+    else:
+        assert np.abs(y[settled, 0]).max() < 1e-3   # ≥ 60 dB down: nothing folds into the band
+
+
+def test_numerical_failure_rolls_back_and_engine_stays_usable(fast_cfg):
+    e = spun_up(fast_cfg, 0.001)
+    before = e.y.copy()
+    step = e.step
+    with pytest.raises(ValueError, match="finite"):
+        e.set_motor_torque(float("nan"))
+    e.y[e.system.rotor.layout.omega] = 1e300   # poison the state: the chunk must fail
+    poisoned = e.y.copy()
+    with pytest.raises(NumericalFailure, match="rolled back"):
+        e.advance(e.h * 200)
+    np.testing.assert_array_equal(e.y, poisoned)
+    assert e.step == step
+    e.y[:] = before
+    e.advance(e.h * 200)   # and it carries on
+    e.reset()
+    assert e.step == 0
+
+
+def test_fast_integrator_tracks_the_reference(fast_cfg):
+    """3 ms from a spun-up state (1800 rpm, spall on) against SciPy Radau at rtol 1e-8:
+    displacements, cage speed, slip, drag torque (the MODEL.md §5 trap)."""
+    cfg = dc.replace(fast_cfg, damage=dc.replace(fast_cfg.damage, enabled=True))
+    e = spun_up(cfg, 0.01)
+    e.set_motor_torque(0.0)
+    sysm = e.system
+    y0 = e.y.copy()
+    n = round(0.003 / 30 / e.h)
+    t_end = 30 * n * e.h
+    sc = sysm.state_scale()
+    ref = integrate_reference(sysm.rhs, y0, t_end, method="Radau", rtol=1e-8, atol=1e-8 * sc, scale=sc,
+                              t_eval=np.linspace(0, t_end, 31))
+    fast = [y0.copy()]
+    for _ in range(30):
+        e.advance(n * e.h)
+        fast.append(e.y.copy())
+    fast = np.array(fast).T
+    L = sysm.rotor.layout
+    probes = np.vstack([sysm.rotor.section_shape(cfg.rotor.discs[0].position), sysm.rotor.bearing_shapes])
+    for P in probes:
+        for sl in (L.qX, L.qY):
+            r, f = P @ ref.y[sl], P @ fast[sl]
+            assert np.abs(f - r).max() < 1e-2 * np.ptp(r) + 1e-9
+    for b in sysm.bearings:
+        wc_r = ref.y[b.layout.cage_vel][2]
+        wc_f = fast[b.layout.cage_vel][2]
+        assert np.abs(wc_f - wc_r).max() < 1e-3 * np.abs(wc_r).max()
+    slip_r, slip_f, drag_r, drag_f = [], [], [], []
+    for i in range(1, 31):
+        cr, br = sysm.outputs(ref.t[i], ref.y[:, i])
+        cf, bf = sysm.outputs(ref.t[i], fast[:, i])
+        slip_r.append(cr[:, :, :2, 3].mean())
+        slip_f.append(cf[:, :, :2, 3].mean())
+        drag_r.append(br[:, 2].sum())
+        drag_f.append(bf[:, 2].sum())
+    assert np.mean(drag_f) == pytest.approx(np.mean(drag_r), rel=2e-2)
+    assert np.mean(slip_f) == pytest.approx(np.mean(slip_r), rel=2e-2, abs=2e-5)
+
+
+def test_presets_exist_and_load():
+    for p in (PAPER, FAST):
+        assert load_config(Path(p)).simulation.step <= 5e-6
