@@ -24,6 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine
 from rotor_rig.engine.reference import integrate_reference
+from rotor_rig.engine.sensors import Decimator
 
 
 def main() -> None:
@@ -45,7 +46,7 @@ def main() -> None:
     n_out = 400
     n = round(args.window / n_out / e.h)
     window = n_out * n * e.h
-    # fast: record the state at n_out points, and the accelerometer at its rate
+    # fast: record the state at n_out points, and the accelerometer stream
     states = [y0.copy()]
     acc = []
     tic = time.perf_counter()
@@ -55,17 +56,21 @@ def main() -> None:
         acc.append(c.blocks["accelerometer"].data)
     wall_fast = time.perf_counter() - tic
     fast = np.array(states).T
-    # reference: same window from the same state (the drive's profile is finished: constant speed)
+    # reference: same window from the same state, sampled at every integrator step so that its
+    # accelerometer signal can go through the same anti-aliasing decimator as the engine's
     sc = sysm.state_scale()
     tic = time.perf_counter()
-    t_eval = t0 + np.linspace(0, window, n_out + 1)
-
-    def rhs(t, y):
-        return sysm.rhs(t, y)
-
-    ref = integrate_reference(lambda t, y: rhs(t0 + t, y), y0, window, method="Radau", rtol=args.rtol,
-                              atol=args.rtol * sc, scale=sc, t_eval=t_eval - t0)
+    steps = n_out * n
+    t_dense = np.arange(steps + 1) * e.h
+    ref = integrate_reference(lambda t, y: sysm.rhs(t0 + t, y), y0, window, method="Radau", rtol=args.rtol,
+                              atol=args.rtol * sc, scale=sc, t_eval=t_dense)
     wall_ref = time.perf_counter() - tic
+    dense_acc = np.array([sysm.ring_accelerations_at_sensors(t0 + ref.t[i], ref.y[:, i]).reshape(-1)
+                          for i in range(ref.t.size)])
+    dec = Decimator(1 / e.h, cfg.simulation.oversampling, dense_acc.shape[1])
+    dec.reset(dense_acc[0])
+    _, acc_ref = dec.push(dense_acc)
+    ref_states = ref.y[:, ::n]
     L = sysm.rotor.layout
     probes = {"disc": sysm.rotor.section_shape(cfg.rotor.discs[0].position),
               "inner ring 1": sysm.rotor.bearing_shapes[0], "inner ring 2": sysm.rotor.bearing_shapes[1]}
@@ -73,50 +78,45 @@ def main() -> None:
           f"reference (Radau rtol {args.rtol:g}) {wall_ref:.1f} s")
     for name, P in probes.items():
         for ax, sl in (("x", L.qX), ("y", L.qY)):
-            r, f = P @ ref.y[sl], P @ fast[sl]
+            r, f = P @ ref_states[sl], P @ fast[sl]
             print(f"  {name} {ax}: max error {np.abs(f - r).max() / np.ptp(r) * 100:.3f} % of peak-to-peak "
                   f"({np.ptp(r) * 1e6:.3f} µm)   [target 1 %]")
     for i, b in enumerate(sysm.bearings):
-        wr, wf = ref.y[b.layout.cage_vel][2], fast[b.layout.cage_vel][2]
+        wr, wf = ref_states[b.layout.cage_vel][2], fast[b.layout.cage_vel][2]
         print(f"  cage {i + 1} speed: max error {np.abs(wf - wr).max() / np.abs(wr).mean() * 100:.4f} % "
               f"(mean {wr.mean():.3f} rad/s)   [target 0.1 %]")
-    # accelerometer: both at the n_out+1 comparison instants (RMS, spectra at that rate)
-    acc_fast = np.vstack(acc)
-    sr = []
-    for i in range(ref.t.size):
-        sr.append(sysm.ring_accelerations_at_sensors(t0 + ref.t[i], ref.y[:, i]).reshape(-1))
-    sr = np.array(sr)   # at n_out+1 instants (spacing n·h): compare RMS and spectra at that rate
-    fs_r = 1 / (n * e.h)
+    # accelerometer: the engine's stream against the reference through the same decimator,
+    # aligned by time stamp, start-up of the fresh filter skipped
+    fs = cfg.simulation.accelerometer_rate
+    blocks = np.vstack(acc)
+    skip = 2 * dec.delay_out
+    m = min(blocks.shape[0], acc_ref.shape[0]) - skip
+    eng = blocks[skip:skip + m]
+    rf = acc_ref[skip:skip + m]
     slip_r, slip_f, drag_r, drag_f = [], [], [], []
-    sf = []
-    for i in range(1, ref.t.size):
-        cr, br = sysm.outputs(t0 + ref.t[i], ref.y[:, i])
-        cf, bf = sysm.outputs(t0 + ref.t[i], fast[:, i])
-        sf.append(sysm.ring_accelerations_at_sensors(t0 + ref.t[i], fast[:, i]).reshape(-1))
+    t_cmp = t_dense[::n]
+    for i in range(1, t_cmp.size):
+        cr, br = sysm.outputs(t0 + t_cmp[i], ref_states[:, i])
+        cf, bf = sysm.outputs(t0 + t_cmp[i], fast[:, i])
         slip_r.append(np.abs(cr[:, :, :2, 3]).mean())
         slip_f.append(np.abs(cf[:, :, :2, 3]).mean())
         drag_r.append(br[:, 2].sum())
         drag_f.append(bf[:, 2].sum())
-    sf = np.array(sf)
-    rms_r, rms_f = sr[1:].std(0), sf.std(0)
-    print(f"  outer-ring acceleration RMS (radial, bearing 1, 0°): fast {rms_f[0]:.2f}, "
-          f"reference {rms_r[0]:.2f} m/s² "
-          f"({(rms_f[0] / rms_r[0] - 1) * 100:+.2f} %)   [target 5 %] (sampled at {fs_r:.0f} Hz)")
-    for k in (0, 4):
-        fr = np.fft.rfftfreq(sr.shape[0] - 1, 1 / fs_r)
-        pr = np.abs(np.fft.rfft(sr[1:, k] - sr[1:, k].mean()))
-        pf = np.abs(np.fft.rfft(sf[:, k] - sf[:, k].mean()))
+    names = e.streams["accelerometer"][0]
+    for k in (0, 2):
+        rms_f, rms_r = eng[:, k].std(), rf[:, k].std()
+        fr = np.fft.rfftfreq(m, 1 / fs)
+        pr = np.abs(np.fft.rfft((rf[:, k] - rf[:, k].mean()) * np.hanning(m)))
+        pf = np.abs(np.fft.rfft((eng[:, k] - eng[:, k].mean()) * np.hanning(m)))
         top_r = np.sort(fr[np.argsort(pr)[-3:]])
         top_f = np.sort(fr[np.argsort(pf)[-3:]])
-        print(f"  spectrum peaks channel {k}: fast {top_f.round(0).tolist()} Hz, "
+        print(f"  accelerometer {names[k]}: RMS fast {rms_f:.2f}, reference {rms_r:.2f} m/s² "
+              f"({(rms_f / rms_r - 1) * 100:+.2f} %) [target 5 %]; spectral peaks fast {top_f.round(0).tolist()} Hz, "
               f"reference {top_r.round(0).tolist()} Hz")
     print(f"  mean |slip| at the races: fast {np.mean(slip_f) * 1e3:.4f}, reference {np.mean(slip_r) * 1e3:.4f} mm/s "
           f"({(np.mean(slip_f) / np.mean(slip_r) - 1) * 100:+.2f} %)   [target 2 %]")
     print(f"  bearing drag torque on the rotor: fast {np.mean(drag_f) * 1e3:.4f}, reference "
           f"{np.mean(drag_r) * 1e3:.4f} mN m ({(np.mean(drag_f) / np.mean(drag_r) - 1) * 100:+.2f} %)   [target 2 %]")
-    print(f"  accelerometer stream from the engine: {acc_fast.shape[0]} samples at "
-          f"{cfg.simulation.accelerometer_rate:.0f} Hz, RMS ch0 {acc_fast[:, 0].std():.2f} m/s²")
-
 
 if __name__ == "__main__":
     main()

@@ -37,6 +37,7 @@ class NumericalFailure(RuntimeError):
 class EngineSnapshot:
     y: Array
     step: int
+    ring_q_prev: Array
     drive: Drive
     damaged: Array
     decimators: list = field(default_factory=list)
@@ -65,7 +66,7 @@ class Engine:
         self.rate_internal = sim.accelerometer_rate * sim.oversampling
         start = start or cfg.scenario.start
         self._y0 = self.system.static_start() if start == "static_equilibrium" else self.system.paper_start()
-        self._phi, self._gamma = system_step_arrays(self.system, self.h)
+        self._phi, self._gamma, self._gamma1 = system_step_arrays(self.system, self.h)
         rotor = self.system.rotor
         self._probes = np.ascontiguousarray(np.vstack([rotor.section_shape(cfg.rotor.discs[0].position),
                                                        rotor.bearing_shapes]))
@@ -99,6 +100,7 @@ class Engine:
         """Back to the initial state (t = 0), inputs cleared, the spall as configured."""
         self.y = self._y0.copy()
         self.step = 0
+        self._ring_q_prev = None
         self.system.drive = Drive()
         self.system.set_damage(self.cfg.damage.enabled)
         first = self._record_now()
@@ -113,12 +115,14 @@ class Engine:
         return self.step * self.h
 
     def snapshot(self) -> EngineSnapshot:
-        return EngineSnapshot(self.y.copy(), self.step, self.system.drive, self.system.damaged.copy(),
+        return EngineSnapshot(self.y.copy(), self.step, self._ring_forces_prev().copy(), self.system.drive,
+                              self.system.damaged.copy(),
                               [[d.state() for d in chain] for chain in self._dec.values()])
 
     def restore(self, snap: EngineSnapshot) -> None:
         self.y = snap.y.copy()
         self.step = snap.step
+        self._ring_q_prev = snap.ring_q_prev.copy()
         self.system.drive = snap.drive
         self.system.damaged[:] = snap.damaged
         for chain, states in zip(self._dec.values(), snap.decimators, strict=True):
@@ -146,6 +150,13 @@ class Engine:
         return bool(self.system.damaged.any())
 
     # -- running -------------------------------------------------------------------------
+    def _ring_forces_prev(self) -> Array:
+        """Ring forces of the previous step (the start state's own, before the first step)."""
+        if self._ring_q_prev is None:
+            self.system.rhs(self.t, self.y)
+            self._ring_q_prev = self.system.ring_forces.copy()
+        return self._ring_q_prev
+
     def steps_for(self, duration: float) -> int:
         n = round(duration / self.h)
         if n < 0 or abs(n * self.h - duration) > 1e-9 * max(duration, self.h):
@@ -163,7 +174,8 @@ class Engine:
         rec_disp = np.empty((n, 2 * self._probes.shape[0]))
         rec_speed = np.empty((n, len(self.streams["speed"][0])))
         ok = fast_steps(n, self.h, self.t, self.y, sysm.rotor.params, sysm._shapes, sysm._bparams, sysm._offsets,
-                        sysm._rparams, sysm.ring_offsets, self._phi, self._gamma, sysm.damaged, d.prescribed,
+                        sysm._rparams, sysm.ring_offsets, self._phi, self._gamma, self._gamma1,
+                        self._ring_forces_prev(), sysm.damaged, d.prescribed,
                         d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time, sysm.sensor_angles,
                         self._probes, rec_acc, rec_disp, rec_speed)
         if not ok or not np.all(np.isfinite(rec_acc)):

@@ -13,9 +13,10 @@ One step of length h, everything inside one numba loop (no Python per step):
    the step (the RK4 trap of MODEL.md §5). Positions follow with the new velocity.
 3. **Rotor, cages — symplectic Euler** (v += h a, q += h v); their fastest modes (shaft
    modes ≤ 2.6 kHz, guidance 1.3 kHz) are well inside the step's stability.
-4. **Rings — exact for the linear modal system** over the step with the contact forces
-   held (zero-order hold): z⁺ = Φ z + Γ Q with Φ = e^{Ah}; the 50 kHz breathing mode and the
-   111–255 kHz extensional roots need no small steps.
+4. **Rings — exact for the linear modal system** over the step, the contact forces taken
+   linear in time with the slope of the last step (first-order hold, extrapolated):
+   z⁺ = Φ z + Γ0 Q + Γ1 ΔQ; the bending modes and the 50 kHz breathing mode exactly, the
+   111–255 kHz extensional roots (ωh ≈ 3) quasi-statically (:func:`ring_step_matrices`).
 5. The accounting states integrate the input and dissipated power (rectangle rule).
 
 The Hertz contact modes (20–40 kHz) are resolved explicitly: h ≈ 2 µs keeps ωh ≤ 0.5.
@@ -38,20 +39,59 @@ __all__ = ["fast_steps", "ring_step_matrices", "system_step_arrays"]
 Array = NDArray[np.float64]
 
 
-def ring_step_matrices(ring: OuterRing, h: float) -> tuple[Array, Array]:
-    """(Φ, Γ) of the ring's linear modal system over a step h with forces held:
-    [q; q̇]⁺ = Φ [q; q̇] + Γ Q (exact for piecewise-constant Q)."""
+def _foh_matrices(A: Array, B: Array, h: float) -> tuple[Array, Array, Array]:
+    """Exact step of ż = A z + B u(t) with u linear over the step: (Φ, Γ0, Γ1)."""
+    n, m = B.shape
+    big = np.zeros((n + 2 * m, n + 2 * m))
+    big[:n, :n] = A
+    big[:n, n:n + m] = B
+    big[n:n + m, n + m:] = np.eye(m) / h
+    E = expm(big * h)
+    return E[:n, :n], E[:n, n:n + m], E[:n, n + m:]
+
+
+def ring_step_matrices(ring: OuterRing, h: float, quasi_static_above_hz: float | None = None
+                       ) -> tuple[Array, Array, Array]:
+    """(Φ, Γ0, Γ1) of the ring over a step h: [q; q̇]⁺ = Φ [q; q̇] + Γ0 Q_n + Γ1 ΔQ, the
+    contact forces taken linear in time with the last step's slope ΔQ = Q_n − Q_{n−1}.
+
+    Modes (of M, K) below ``quasi_static_above_hz`` (default 0.2/h) are integrated exactly;
+    those above — the 111–255 kHz extensional roots — follow the forces quasi-statically,
+    q = φ φᵀ(Q_n + ΔQ)/ω². Those roots lie far above any sensor band, respond quasi-statically
+    to the smooth contact forces, and resolved dynamically at ωh ≈ 3 they put spurious
+    circumferential velocity into the contact slip.
+    """
+    from scipy.linalg import eigh
+
     m = ring.size
     if m == 0:
-        return np.zeros((0, 0)), np.zeros((0, 0))
-    Mi = ring.params.M_inv
-    A = np.zeros((2 * m + m, 2 * m + m))
-    A[:m, m:2 * m] = np.eye(m)
-    A[m:2 * m, :m] = -Mi @ ring.params.K
-    A[m:2 * m, m:2 * m] = -Mi @ ring.params.D
-    A[m:2 * m, 2 * m:] = Mi
-    E = expm(A * h)
-    return np.ascontiguousarray(E[:2 * m, :2 * m]), np.ascontiguousarray(E[:2 * m, 2 * m:])
+        return np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0))
+    f_cut = 0.2 / h if quasi_static_above_hz is None else quasi_static_above_hz
+    w2, V = eigh(ring.K, ring.M)          # VᵀMV = I, VᵀKV = diag(ω²)
+    slow = np.sqrt(np.maximum(w2, 0.0)) < 2 * np.pi * f_cut
+    Vr, Vf = V[:, slow], V[:, ~slow]
+    r = Vr.shape[1]
+    A = np.zeros((2 * r, 2 * r))
+    A[:r, r:] = np.eye(r)
+    A[r:, :r] = -np.diag(w2[slow])
+    A[r:, r:] = -Vr.T @ ring.params.D @ Vr
+    B = np.zeros((2 * r, r))
+    B[r:, :] = np.eye(r)
+    Pr, G0r, G1r = _foh_matrices(A, B, h)
+    to_modal = np.zeros((2 * r, 2 * m))
+    to_modal[:r, :m] = Vr.T @ ring.M
+    to_modal[r:, m:] = Vr.T @ ring.M
+    from_modal = np.zeros((2 * m, 2 * r))
+    from_modal[:m, :r] = Vr
+    from_modal[m:, r:] = Vr
+    S = Vf @ np.diag(1.0 / w2[~slow]) @ Vf.T if Vf.shape[1] else np.zeros((m, m))
+    phi = from_modal @ Pr @ to_modal
+    gam0 = from_modal @ G0r @ Vr.T
+    gam1 = from_modal @ G1r @ Vr.T
+    gam0[:m] += S
+    gam1[:m] += S
+    gam1[m:] += S / h
+    return np.ascontiguousarray(phi), np.ascontiguousarray(gam0), np.ascontiguousarray(gam1)
 
 
 @nb.njit(cache=True)
@@ -72,12 +112,13 @@ def _solve3(A: Array, b: Array) -> Array:
 @nb.njit(cache=True)
 def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, bearings: tuple,
                offsets: NDArray[np.int64], rings: tuple, ring_offsets: NDArray[np.int64], ring_phi: tuple,
-               ring_gamma: tuple, damaged: NDArray[np.bool_], prescribed: bool, torque: float, w0: float, w1: float,
-               t_start: float, t_ramp: float, sensor_angles: Array, probe_shapes: Array, rec_acc: Array,
-               rec_disp: Array, rec_speed: Array) -> bool:
+               ring_gamma: tuple, ring_gamma1: tuple, ring_q_prev: Array, damaged: NDArray[np.bool_],
+               prescribed: bool, torque: float, w0: float, w1: float, t_start: float, t_ramp: float,
+               sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array, rec_speed: Array) -> bool:
     """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
 
-    Records, for every step (at its start time): ``rec_acc`` (nsteps, n_b·n_s·2) outer-ring
+    ``ring_q_prev`` (n_b, m_max) holds the previous step's ring forces (for the slope ΔQ)
+    and is updated. Records, for every step (at its start time): ``rec_acc`` (nsteps, n_b·n_s·2) outer-ring
     accelerations; ``rec_disp`` (nsteps, 2·n_probes) x, y of the probe sections
     (``probe_shapes``, rows Y(s)); ``rec_speed`` (nsteps, 3 + 2 n_b) rotor θ, θ̇, applied
     torque, then θ_c, θ̇_c of each cage. Returns False (and stops) on a non-finite state.
@@ -168,7 +209,10 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                 z = np.empty(2 * m)
                 z[:m] = rq
                 z[m:] = rqd
-                znew = np.dot(ring_phi[b], z) + np.dot(ring_gamma[b], ring_forces[b, :m])
+                Qn = ring_forces[b, :m]
+                znew = np.dot(ring_phi[b], z) + np.dot(ring_gamma[b], Qn) + np.dot(ring_gamma1[b],
+                                                                                   Qn - ring_q_prev[b, :m])
+                ring_q_prev[b, :m] = Qn
                 y[ro:ro + 2 * m] = znew
         # -- rotor: symplectic Euler (spin prescribed or free)
         for i in range(2 * n):
@@ -188,7 +232,7 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
     return True
 
 
-def system_step_arrays(system: RotorBearingSystem, h: float) -> tuple[tuple, tuple]:
-    """(Φ, Γ) tuples for every ring of ``system`` (see :func:`ring_step_matrices`)."""
+def system_step_arrays(system: RotorBearingSystem, h: float) -> tuple[tuple, tuple, tuple]:
+    """(Φ, Γ0, Γ1) tuples for every ring of ``system`` (see :func:`ring_step_matrices`)."""
     mats = [ring_step_matrices(r, h) for r in system.rings]
-    return tuple(m[0] for m in mats), tuple(m[1] for m in mats)
+    return tuple(m[0] for m in mats), tuple(m[1] for m in mats), tuple(m[2] for m in mats)
