@@ -3,7 +3,6 @@ numerical-failure handling, and the fast integrator against the stiff reference.
 
 from __future__ import annotations
 
-import dataclasses as dc
 import math
 from pathlib import Path
 
