@@ -1,0 +1,120 @@
+"""Benchmarks (a), (b), (d): real-time factor of the fast engine, and how its cost scales.
+
+(a) paper preset at 3600 rpm with the spall on, accelerometers at 51.2 kHz, ≥ 1 s
+    simulated, median of 3 runs, one core;
+(b) the same for the fast preset;
+(d) wall time per simulated second for Z = 4, 8, 16 balls and for 2, 4, 8 ring orders;
+plus a profile of one step (right-hand side vs the balls' implicit solves).
+
+    .venv/bin/python benchmarks/realtime.py [--seconds 1.0] [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses as dc
+import math
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numba as nb
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from rotor_rig.config import RigConfig, load_config  # noqa: E402
+from rotor_rig.engine.engine import Engine  # noqa: E402
+from rotor_rig.model.assembly import assembly_rhs  # noqa: E402
+
+RPM = 2 * math.pi / 60
+
+
+def spun_up(cfg: RigConfig) -> Engine:
+    e = Engine(cfg)
+    e.set_speed_profile(3600 * RPM, 0.02)
+    e.advance(e.h * round(0.03 / e.h))
+    e.set_damage(True)
+    return e
+
+
+def rtf(cfg: RigConfig, seconds: float, repeats: int) -> tuple[float, list[float]]:
+    runs = []
+    for _ in range(repeats):
+        e = spun_up(cfg)
+        chunk = round(0.01 / e.h)
+        n_chunks = max(1, round(seconds / (chunk * e.h)))
+        tic = time.perf_counter()
+        for _ in range(n_chunks):
+            e.advance(chunk * e.h)
+        wall = time.perf_counter() - tic
+        runs.append(n_chunks * chunk * e.h / wall)
+    return statistics.median(runs), runs
+
+
+@nb.njit(cache=True)
+def _rhs_loop(n, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, sa, dy, c, bo, s, rf):
+    for _ in range(n):
+        assembly_rhs(0.0, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, False, 0.0, 0.0, 0.0,
+                     0.0, 0.0, sa, dy, c, bo, s, rf)
+
+
+def profile(cfg: RigConfig) -> tuple[float, float]:
+    """(µs per integrator step, µs per right-hand-side evaluation) on the spun-up rig."""
+    e = spun_up(cfg)
+    n = round(0.01 / e.h)
+    tic = time.perf_counter()
+    e.advance(n * e.h)
+    per_step = (time.perf_counter() - tic) / n * 1e6
+    sy = e.system
+    dy = np.empty_like(e.y)
+    args = (e.y.copy(), sy.rotor.params, sy._shapes, sy._bparams, sy._offsets, sy._rparams, sy.ring_offsets,
+            sy.damaged, sy.sensor_angles, dy, sy.contacts, sy.bearing_out, sy.sensors, sy.ring_forces)
+    _rhs_loop(1, *args)
+    tic = time.perf_counter()
+    _rhs_loop(2000, *args)
+    per_rhs = (time.perf_counter() - tic) / 2000 * 1e6
+    return per_step, per_rhs
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per run for (a), (b)")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--scaling-seconds", type=float, default=0.05, help="simulated seconds per point of (d)")
+    args = ap.parse_args()
+    paper = load_config(ROOT / "config" / "paper.yaml")
+    fast = load_config(ROOT / "config" / "fast.yaml")
+    print(f"one core (NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']}); 3600 rpm, spall on; "
+          f"{args.seconds:g} s simulated per run, median of {args.repeats}")
+    for name, cfg, target in (("(a) paper", paper, 1.0), ("(b) fast", fast, 20.0)):
+        med, runs = rtf(cfg, args.seconds, args.repeats)
+        step, rhs = profile(cfg)
+        sim = cfg.simulation
+        print(f"{name:10s} real-time factor {med:.4f} (runs {', '.join(f'{r:.4f}' for r in runs)}) "
+              f"[target {target:g}]; h = {sim.step * 1e6:.3f} µs, accelerometers {sim.accelerometer_rate:.0f} Hz")
+        print(f"{'':10s} profile: {step:.1f} µs per step, of which one right-hand side {rhs:.1f} µs; the rest is "
+              f"the {2 * cfg.bearing.ball_count} balls' implicit velocity solves (3 extra contact evaluations each), "
+              f"ring update and bookkeeping")
+    print("(d) wall seconds per simulated second (paper preset):")
+    for Z in (4, 8, 16):
+        cfg = dc.replace(paper, bearing=dc.replace(paper.bearing, ball_count=Z))
+        if Z == 16:   # 16 balls of this size do not fit the 6202: scale the ball down to fit
+            cfg = dc.replace(cfg, bearing=dc.replace(cfg.bearing, ball_diameter=0.0042))
+        med, _ = rtf(cfg, args.scaling_seconds, 1)
+        print(f"    Z = {Z:2d} balls: {1 / med:8.1f} s")
+    for orders in ((2, 3), (2, 3, 4, 5), (2, 3, 4, 5, 6, 7, 8, 9)):
+        cfg = dc.replace(paper, outer_ring=dc.replace(paper.outer_ring, orders=orders))
+        med, _ = rtf(cfg, args.scaling_seconds, 1)
+        print(f"    {len(orders)} ring orders: {1 / med:8.1f} s")
+
+
+if __name__ == "__main__":
+    main()
