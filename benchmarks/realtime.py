@@ -105,9 +105,9 @@ def main() -> None:
               f"ring update and bookkeeping")
     print("(d) wall seconds per simulated second (paper preset):")
     for Z in (4, 8, 16):
+        # cost only: 16 balls of this size overlap in a 6202 (the model has no ball–ball contact,
+        # so they simply share the races)
         cfg = dc.replace(paper, bearing=dc.replace(paper.bearing, ball_count=Z))
-        if Z == 16:   # 16 balls of this size do not fit the 6202: scale the ball down to fit
-            cfg = dc.replace(cfg, bearing=dc.replace(cfg.bearing, ball_diameter=0.0042))
         med, _ = rtf(cfg, args.scaling_seconds, 1)
         print(f"    Z = {Z:2d} balls: {1 / med:8.1f} s")
     for orders in ((2, 3), (2, 3, 4, 5), (2, 3, 4, 5, 6, 7, 8, 9)):
