@@ -90,7 +90,7 @@ scenario:                       # the paper's run-up (§5)
 
 simulation:                     # fast integrator and sensor sampling
   accelerometer_rate: 51200.0   # Hz
-  oversampling: 10              # integrator steps per accelerometer sample (h = 1.953 µs)
+  oversampling: 20              # integrator steps per accelerometer sample (h = 0.977 µs)
   displacement_decimation: 5    # -> shaft displacements at 10240 Hz
   speed_decimation: 50          # -> speeds and angles at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
