@@ -96,3 +96,4 @@ simulation:                     # fast integrator and sensor sampling
   displacement_decimation: 5    # -> shaft displacements at 5120 Hz
   speed_decimation: 25          # -> speeds and angles at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
+  jacobian_every: 4              # steps between rebuilds of each ball's implicit (I − hJ)

@@ -94,3 +94,4 @@ simulation:                     # fast integrator and sensor sampling
   displacement_decimation: 5    # -> shaft displacements at 10240 Hz
   speed_decimation: 50          # -> speeds and angles at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
+  jacobian_every: 4              # steps between rebuilds of each ball's implicit (I − hJ)

@@ -302,6 +302,7 @@ class SimulationConfig:
     displacement_decimation: int = num("-", ge=1, le=1000, doc="accelerometer samples per displacement sample")
     speed_decimation: int = num("-", ge=1, le=10000, doc="accelerometer samples per speed/angle sample")
     sensor_angles_deg: tuple[float, ...] = num("deg", ge=-360, le=360, doc="accelerometer angles on each ring")
+    jacobian_every: int = num("-", ge=1, le=100, doc="steps between rebuilds of each ball's implicit matrix")
 
     @property
     def step(self) -> float:

@@ -65,6 +65,9 @@ BAD = [
     ("gravity.direction", [0.0, -2.0], "gravity.direction", "unit vector"),
     ("outer_ring.variant", "floppy", "outer_ring.variant", "inextensional"),
     ("scenario.start", "hot", "scenario.start", "paper"),
+    ("simulation.oversampling", 2, "simulation.oversampling", "h ≤ 5 µs"),
+    ("simulation.jacobian_every", 0, "simulation.jacobian_every", "≥ 1"),
+    ("simulation.sensor_angles_deg", [], "simulation.sensor_angles_deg", "at least one"),
     ("rotor.discs", {"position": 0.3}, "rotor.discs", "list"),
 ]
 

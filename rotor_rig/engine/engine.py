@@ -38,6 +38,7 @@ class EngineSnapshot:
     y: Array
     step: int
     ring_q_prev: Array
+    ball_mats: Array
     drive: Drive
     damaged: Array
     decimators: list = field(default_factory=list)
@@ -101,6 +102,7 @@ class Engine:
         self.y = self._y0.copy()
         self.step = 0
         self._ring_q_prev = None
+        self._ball_mats = np.zeros((len(self.system.bearings), self.cfg.bearing.ball_count, 3, 3))
         self.system.drive = Drive()
         self.system.set_damage(self.cfg.damage.enabled)
         first = self._record_now()
@@ -115,7 +117,8 @@ class Engine:
         return self.step * self.h
 
     def snapshot(self) -> EngineSnapshot:
-        return EngineSnapshot(self.y.copy(), self.step, self._ring_forces_prev().copy(), self.system.drive,
+        return EngineSnapshot(self.y.copy(), self.step, self._ring_forces_prev().copy(), self._ball_mats.copy(),
+                              self.system.drive,
                               self.system.damaged.copy(),
                               [[d.state() for d in chain] for chain in self._dec.values()])
 
@@ -123,6 +126,7 @@ class Engine:
         self.y = snap.y.copy()
         self.step = snap.step
         self._ring_q_prev = snap.ring_q_prev.copy()
+        self._ball_mats = snap.ball_mats.copy()
         self.system.drive = snap.drive
         self.system.damaged[:] = snap.damaged
         for chain, states in zip(self._dec.values(), snap.decimators, strict=True):
@@ -177,7 +181,8 @@ class Engine:
                         sysm._rparams, sysm.ring_offsets, self._phi, self._gamma, self._gamma1,
                         self._ring_forces_prev(), sysm.damaged, d.prescribed,
                         d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time, sysm.sensor_angles,
-                        self._probes, rec_acc, rec_disp, rec_speed)
+                        self._probes, rec_acc, rec_disp, rec_speed, self.step, self.cfg.simulation.jacobian_every,
+                        self._ball_mats)
         if not ok or not np.all(np.isfinite(rec_acc)):
             self.restore(snap)
             raise NumericalFailure(f"non-finite state within [{self.t:.6f}, {self.t + duration:.6f}] s; "

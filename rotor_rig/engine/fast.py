@@ -7,10 +7,11 @@ One step of length h, everything inside one numba loop (no Python per step):
 2. **Balls — linearly implicit in their own velocities.** The stiff local terms are the
    friction (dμ/ds = 40 s/m: eigenvalues down to −2e7 1/s) and the contact damping, both
    acting on a ball's (ẋ, ẏ, φ̇). Per ball, J = ∂a/∂(ẋ, ẏ, φ̇) by finite differences of that
-   ball's own contacts (:func:`~rotor_rig.model.bearing.ball_contacts`), then
-   (I − hJ) Δv = h a: L-stable for the friction modes, and a fixed point of the step is an
-   exact zero of f — the steady slip and drag torque are the model's, not an artefact of
-   the step (the RK4 trap of MODEL.md §5). Positions follow with the new velocity.
+   ball's own contacts (:func:`~rotor_rig.model.bearing.ball_contacts`), rebuilt every
+   ``jac_every`` steps, then (I − hJ) Δv = h a: L-stable for the friction modes, and a fixed
+   point of the step is an exact zero of f — the steady slip and drag torque are the
+   model's, not an artefact of the step (the RK4 trap of MODEL.md §5). Positions follow
+   with the new velocity.
 3. **Rotor, cages — symplectic Euler** (v += h a, q += h v); their fastest modes (shaft
    modes ≤ 2.6 kHz, guidance 1.3 kHz) are well inside the step's stability.
 4. **Rings — exact for the linear modal system** over the step, the contact forces taken
@@ -114,11 +115,15 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                offsets: NDArray[np.int64], rings: tuple, ring_offsets: NDArray[np.int64], ring_phi: tuple,
                ring_gamma: tuple, ring_gamma1: tuple, ring_q_prev: Array, damaged: NDArray[np.bool_],
                prescribed: bool, torque: float, w0: float, w1: float, t_start: float, t_ramp: float,
-               sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array, rec_speed: Array) -> bool:
+               sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array, rec_speed: Array,
+               step0: int, jac_every: int, ball_mats: Array) -> bool:
     """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
 
     ``ring_q_prev`` (n_b, m_max) holds the previous step's ring forces (for the slope ΔQ)
-    and is updated. Records, for every step (at its start time): ``rec_acc`` (nsteps, n_b·n_s·2) outer-ring
+    and is updated. ``ball_mats`` (n_b, Z, 3, 3) holds each ball's I − hJ; it is rebuilt when
+    the global step index (``step0`` + step) is a multiple of ``jac_every`` and reused in
+    between (a stale J changes neither the fixed points nor the chunking invariance).
+    Records, for every step (at its start time): ``rec_acc`` (nsteps, n_b·n_s·2) outer-ring
     accelerations; ``rec_disp`` (nsteps, 2·n_probes) x, y of the probe sections
     (``probe_shapes``, rows Y(s)); ``rec_speed`` (nsteps, 3 + 2 n_b) rotor θ, θ̇, applied
     torque, then θ_c, θ̇_c of each cage. Returns False (and stops) on a non-finite state.
@@ -136,7 +141,6 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
     sensors = np.empty((n_b, ns, 2))
     ring_forces = np.zeros((n_b, m_max))
     scratch_out = np.empty((4, 4))
-    Jm = np.empty((3, 3))
     a0 = np.empty(3)
     t = t0
     last = y.size
@@ -183,18 +187,21 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                 a0[0] = dy[ix + npos]
                 a0[1] = dy[iy + npos]
                 a0[2] = dy[ip + npos]
-                for kk in range(3):
-                    e = 1e-7 * max(abs(v[kk]), 1e-2 if kk < 2 else 1.0)
-                    vp = v.copy()
-                    vp[kk] += e
-                    fbx, fby, tqb, _, _, _, _, _, _, _, _ = ball_contacts(
-                        p, j, y[ix], y[iy], y[ip], vp[0], vp[1], vp[2], cx, cy, cth, cvx, cvy, cw, rx, ry, rvx, rvy,
-                        th, om, damaged[b], rg.order, rg.coef, p.ring_speed * t, rq, rqd, dummy_Q, scratch_out)
-                    Jm[0, kk] = -h * (fbx / p.m_b - a0[0]) / e
-                    Jm[1, kk] = -h * (fby / p.m_b - a0[1]) / e
-                    Jm[2, kk] = -h * (tqb / p.I_b - a0[2]) / e
-                for kk in range(3):
-                    Jm[kk, kk] += 1.0
+                Jm = ball_mats[b, j]
+                if (step0 + step) % jac_every == 0:
+                    for kk in range(3):
+                        e = 1e-7 * max(abs(v[kk]), 1e-2 if kk < 2 else 1.0)
+                        vp = v.copy()
+                        vp[kk] += e
+                        fbx, fby, tqb, _, _, _, _, _, _, _, _ = ball_contacts(
+                            p, j, y[ix], y[iy], y[ip], vp[0], vp[1], vp[2], cx, cy, cth, cvx, cvy, cw, rx, ry, rvx,
+                            rvy, th, om, damaged[b], rg.order, rg.coef, p.ring_speed * t, rq, rqd, dummy_Q,
+                            scratch_out)
+                        Jm[0, kk] = -h * (fbx / p.m_b - a0[0]) / e
+                        Jm[1, kk] = -h * (fby / p.m_b - a0[1]) / e
+                        Jm[2, kk] = -h * (tqb / p.I_b - a0[2]) / e
+                    for kk in range(3):
+                        Jm[kk, kk] += 1.0
                 dv = _solve3(Jm, a0 * h)
                 y[ix + npos] += dv[0]
                 y[iy + npos] += dv[1]
