@@ -67,12 +67,14 @@ def _rhs_loop(n, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged,
 
 
 def profile(cfg: RigConfig) -> tuple[float, float]:
-    """(µs per integrator step, µs per right-hand-side evaluation) on the spun-up rig."""
+    """(wall µs per step in 0.1 s of 10 ms chunks, sensor filtering included; µs per
+    right-hand-side evaluation) on the spun-up rig."""
     e = spun_up(cfg)
     n = round(0.01 / e.h)
     tic = time.perf_counter()
-    e.advance(n * e.h)
-    per_step = (time.perf_counter() - tic) / n * 1e6
+    for _ in range(10):
+        e.advance(n * e.h)
+    per_step = (time.perf_counter() - tic) / (10 * n) * 1e6
     sy = e.system
     dy = np.empty_like(e.y)
     args = (e.y.copy(), sy.rotor.params, sy._shapes, sy._bparams, sy._offsets, sy._rparams, sy.ring_offsets,
@@ -100,9 +102,10 @@ def main() -> None:
         sim = cfg.simulation
         print(f"{name:10s} real-time factor {med:.4f} (runs {', '.join(f'{r:.4f}' for r in runs)}) "
               f"[target {target:g}]; h = {sim.step * 1e6:.3f} µs, accelerometers {sim.accelerometer_rate:.0f} Hz")
-        print(f"{'':10s} profile: {step:.1f} µs per step, of which one right-hand side {rhs:.1f} µs; the rest is "
-              f"the {2 * cfg.bearing.ball_count} balls' implicit velocity solves (3 extra contact evaluations each), "
-              f"ring update and bookkeeping")
+        print(f"{'':10s} profile: {step:.1f} µs per step (chunks and sensor filtering included), of which one "
+              f"right-hand side {rhs:.1f} µs; the rest: the {2 * cfg.bearing.ball_count} balls' implicit solves "
+              f"(3 extra contact evaluations each, every {cfg.simulation.jacobian_every} steps), ring update, "
+              f"filters")
     print("(d) wall seconds per simulated second (paper preset):")
     for Z in (4, 8, 16):
         # cost only: 16 balls of this size overlap in a 6202 (the model has no ball–ball contact,
