@@ -96,18 +96,16 @@ def ring_step_matrices(ring: OuterRing, h: float, quasi_static_above_hz: float |
 
 
 @nb.njit(cache=True)
-def _solve3(A: Array, b: Array) -> Array:
-    """3×3 solve by Cramer's rule (no allocation-heavy LAPACK call per ball)."""
-    det = (A[0, 0] * (A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1]) - A[0, 1] * (A[1, 0] * A[2, 2] - A[1, 2] * A[2, 0])
-           + A[0, 2] * (A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]))
-    x = np.empty(3)
-    for k in range(3):
-        M = A.copy()
-        for i in range(3):
-            M[i, k] = b[i]
-        x[k] = (M[0, 0] * (M[1, 1] * M[2, 2] - M[1, 2] * M[2, 1]) - M[0, 1] * (M[1, 0] * M[2, 2] - M[1, 2] * M[2, 0])
-                + M[0, 2] * (M[1, 0] * M[2, 1] - M[1, 1] * M[2, 0])) / det
-    return x
+def _solve3(A: Array, b0: float, b1: float, b2: float) -> tuple[float, float, float]:
+    """3×3 solve by Cramer's rule, no allocation."""
+    c00 = A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1]
+    c01 = A[1, 2] * A[2, 0] - A[1, 0] * A[2, 2]
+    c02 = A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]
+    det = A[0, 0] * c00 + A[0, 1] * c01 + A[0, 2] * c02
+    x0 = (b0 * c00 + A[0, 1] * (A[1, 2] * b2 - b1 * A[2, 2]) + A[0, 2] * (b1 * A[2, 1] - A[1, 1] * b2)) / det
+    x1 = (A[0, 0] * (b1 * A[2, 2] - A[1, 2] * b2) + b0 * c01 + A[0, 2] * (A[1, 0] * b2 - b1 * A[2, 0])) / det
+    x2 = (A[0, 0] * (A[1, 1] * b2 - b1 * A[2, 1]) + A[0, 1] * (b1 * A[2, 0] - A[1, 0] * b2) + b0 * c02) / det
+    return x0, x1, x2
 
 
 @nb.njit(cache=True)
@@ -183,18 +181,25 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                 ix = o + j
                 iy = o + Z + j
                 ip = o + 2 * Z + j
-                v = np.array([y[ix + npos], y[iy + npos], y[ip + npos]])
+                vx0, vy0, w0b = y[ix + npos], y[iy + npos], y[ip + npos]
                 a0[0] = dy[ix + npos]
                 a0[1] = dy[iy + npos]
                 a0[2] = dy[ip + npos]
                 Jm = ball_mats[b, j]
                 if (step0 + step) % jac_every == 0:
                     for kk in range(3):
-                        e = 1e-7 * max(abs(v[kk]), 1e-2 if kk < 2 else 1.0)
-                        vp = v.copy()
-                        vp[kk] += e
+                        vx, vy, wb = vx0, vy0, w0b
+                        if kk == 0:
+                            e = 1e-7 * max(abs(vx0), 1e-2)
+                            vx += e
+                        elif kk == 1:
+                            e = 1e-7 * max(abs(vy0), 1e-2)
+                            vy += e
+                        else:
+                            e = 1e-7 * max(abs(w0b), 1.0)
+                            wb += e
                         fbx, fby, tqb, _, _, _, _, _, _, _, _ = ball_contacts(
-                            p, j, y[ix], y[iy], y[ip], vp[0], vp[1], vp[2], cx, cy, cth, cvx, cvy, cw, rx, ry, rvx,
+                            p, j, y[ix], y[iy], y[ip], vx, vy, wb, cx, cy, cth, cvx, cvy, cw, rx, ry, rvx,
                             rvy, th, om, damaged[b], rg.order, rg.coef, p.ring_speed * t, rq, rqd, dummy_Q,
                             scratch_out)
                         Jm[0, kk] = -h * (fbx / p.m_b - a0[0]) / e
@@ -202,10 +207,10 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                         Jm[2, kk] = -h * (tqb / p.I_b - a0[2]) / e
                     for kk in range(3):
                         Jm[kk, kk] += 1.0
-                dv = _solve3(Jm, a0 * h)
-                y[ix + npos] += dv[0]
-                y[iy + npos] += dv[1]
-                y[ip + npos] += dv[2]
+                d0, d1, d2 = _solve3(Jm, a0[0] * h, a0[1] * h, a0[2] * h)
+                y[ix + npos] += d0
+                y[iy + npos] += d1
+                y[ip + npos] += d2
                 y[ix] += h * y[ix + npos]
                 y[iy] += h * y[iy + npos]
                 y[ip] += h * y[ip + npos]
