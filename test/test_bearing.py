@@ -31,8 +31,8 @@ from rotor_rig.model.bearing import (
     outer_race_contact,
     pit_depth,
     pocket_contact,
-    ring_deformation,
 )
+from rotor_rig.model.ring import ring_deformation
 
 RPM = 2 * math.pi / 60
 

@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..config import RigConfig
+from .ring import ring_deformation, ring_load
 
 __all__ = [
     "CONTACT_INNER",
@@ -213,61 +214,6 @@ def pit_depth(x: float, radius: float, depth: float, width: float) -> tuple[floa
         return depth, 0.0
     slope = u / root  # dD/du
     return sag, (-slope if x > 0.0 else slope)
-
-
-@nb.njit(cache=True)
-def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Array, qd: Array
-                     ) -> tuple[float, float, float, float]:
-    """Outer-ring deformation at ring angle θ from its modal coordinates (MODEL.md §3).
-
-    Coordinate k has order n = order[k] (ascending fastest; any order is correct) and shape
-    coefficients coef[k] = (rc, rs, tc, ts):
-    u_R += q_k (rc cos nθ + rs sin nθ), u_θ += q_k (tc cos nθ + ts sin nθ) — one table
-    serves the full, inextensional and stationary variants; an empty table is the rigid
-    ring.  Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ.
-    """
-    uR = 0.0
-    duR = 0.0
-    uRd = 0.0
-    uthd = 0.0
-    c1 = math.cos(theta)
-    s1 = math.sin(theta)
-    n_cur = 0
-    c = 1.0
-    s = 0.0
-    for k in range(q.size):
-        n = order[k]
-        while n_cur < n:   # cos nθ, sin nθ by angle addition (orders ascending)
-            c, s = c * c1 - s * s1, s * c1 + c * s1
-            n_cur += 1
-        if n_cur > n:      # out of order: start again
-            c, s = math.cos(n * theta), math.sin(n * theta)
-        rad = coef[k, 0] * c + coef[k, 1] * s
-        uR += rad * q[k]
-        duR += n * (coef[k, 1] * c - coef[k, 0] * s) * q[k]
-        uRd += rad * qd[k]
-        uthd += (coef[k, 2] * c + coef[k, 3] * s) * qd[k]
-    return uR, duR, uRd, uthd
-
-
-@nb.njit(cache=True)
-def ring_load(theta: float, order: NDArray[np.int64], coef: Array, f_radial: float, f_tangential: float,
-              Q: Array) -> None:
-    """Generalized forces Q_k += shape_k(θ)·(F_R, F_θ) of a point load at ring angle θ
-    (F_R outward, F_θ along +θ); Q·q̇ = F·u̇ (MODEL.md §3)."""
-    c1 = math.cos(theta)
-    s1 = math.sin(theta)
-    n_cur = 0
-    c = 1.0
-    s = 0.0
-    for k in range(Q.size):
-        n = order[k]
-        while n_cur < n:
-            c, s = c * c1 - s * s1, s * c1 + c * s1
-            n_cur += 1
-        if n_cur > n:
-            c, s = math.cos(n * theta), math.sin(n * theta)
-        Q[k] += (coef[k, 0] * c + coef[k, 1] * s) * f_radial + (coef[k, 2] * c + coef[k, 3] * s) * f_tangential
 
 
 # --------------------------------------------------------------------------- contacts

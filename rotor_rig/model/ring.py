@@ -49,6 +49,60 @@ class RingParams(NamedTuple):
     K: Array                   # (m, m) stiffness (N/m)
 
 
+@nb.njit(cache=True, inline="always")
+def _harmonic(n: int, n_cur: int, c: float, s: float, c1: float, s1: float, theta: float
+              ) -> tuple[int, float, float]:
+    """Advance (cos n_cur θ, sin n_cur θ) to order n by angle addition (orders ascending is
+    the fast path; any order is correct)."""
+    if n < n_cur:
+        return n, math.cos(n * theta), math.sin(n * theta)
+    while n_cur < n:
+        c, s = c * c1 - s * s1, s * c1 + c * s1
+        n_cur += 1
+    return n_cur, c, s
+
+
+@nb.njit(cache=True)
+def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Array, qd: Array
+                     ) -> tuple[float, float, float, float]:
+    """Outer-ring deformation at ring angle θ from its modal coordinates (MODEL.md §3).
+
+    Coordinate k has order n = order[k] and shape coefficients coef[k] = (rc, rs, tc, ts):
+    u_R += q_k (rc cos nθ + rs sin nθ), u_θ += q_k (tc cos nθ + ts sin nθ) — one table
+    serves the full, inextensional and stationary variants; an empty table is the rigid
+    ring.  Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ.
+    """
+    uR = 0.0
+    duR = 0.0
+    uRd = 0.0
+    uthd = 0.0
+    c1 = math.cos(theta)
+    s1 = math.sin(theta)
+    n_cur, c, s = 0, 1.0, 0.0
+    for k in range(q.size):
+        n = order[k]
+        n_cur, c, s = _harmonic(n, n_cur, c, s, c1, s1, theta)
+        rad = coef[k, 0] * c + coef[k, 1] * s
+        uR += rad * q[k]
+        duR += n * (coef[k, 1] * c - coef[k, 0] * s) * q[k]
+        uRd += rad * qd[k]
+        uthd += (coef[k, 2] * c + coef[k, 3] * s) * qd[k]
+    return uR, duR, uRd, uthd
+
+
+@nb.njit(cache=True)
+def ring_load(theta: float, order: NDArray[np.int64], coef: Array, f_radial: float, f_tangential: float,
+              Q: Array) -> None:
+    """Generalized forces Q_k += shape_k(θ)·(F_R, F_θ) of a point load at ring angle θ
+    (F_R outward, F_θ along +θ); Q·q̇ = F·u̇ (MODEL.md §3)."""
+    c1 = math.cos(theta)
+    s1 = math.sin(theta)
+    n_cur, c, s = 0, 1.0, 0.0
+    for k in range(Q.size):
+        n_cur, c, s = _harmonic(order[k], n_cur, c, s, c1, s1, theta)
+        Q[k] += (coef[k, 0] * c + coef[k, 1] * s) * f_radial + (coef[k, 2] * c + coef[k, 3] * s) * f_tangential
+
+
 @nb.njit(cache=True)
 def ring_accelerations(p: RingParams, q: Array, qd: Array, Q: Array, qdd: Array) -> float:
     """q̈ = M⁻¹ (Q − D q̇ − K q); returns the dissipated power q̇ᵀ D q̇ (the skew part adds 0)."""
@@ -66,10 +120,11 @@ def ring_point_values(p: RingParams, theta: float, v: Array) -> tuple[float, flo
     with v = q̈ this is the accelerometer signal at θ (m/s²)."""
     a_r = 0.0
     a_t = 0.0
+    c1 = math.cos(theta)
+    s1 = math.sin(theta)
+    n_cur, c, s = 0, 1.0, 0.0
     for k in range(v.size):
-        n = p.order[k]
-        c = math.cos(n * theta)
-        s = math.sin(n * theta)
+        n_cur, c, s = _harmonic(p.order[k], n_cur, c, s, c1, s1, theta)
         a_r += (p.coef[k, 0] * c + p.coef[k, 1] * s) * v[k]
         a_t += (p.coef[k, 2] * c + p.coef[k, 3] * s) * v[k]
     return a_r, a_t
