@@ -59,3 +59,27 @@ def test_bad_input_exit_2_one_line(args):
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+
+
+def test_run_writes_streams_and_reports_progress(tmp_path):
+    import numpy as np
+
+    proc = run("run", "--config", str(PAPER_YAML.parent / "fast.yaml"), "--duration", "0.02", "--case", "damaged",
+               "--ramp-time", "0.01", "--out", str(tmp_path))
+    assert proc.returncode == 0, proc.stderr
+    assert "real-time factor" in proc.stdout and "ETA" in proc.stdout
+    data = np.load(tmp_path / "streams.npz")
+    acc = data["accelerometer_data"]
+    assert float(data["accelerometer_rate"]) == 25600.0
+    assert acc.shape[1] == len(data["accelerometer_names"]) == 8
+    assert acc.shape[0] > 0.015 * 25600 and np.all(np.isfinite(acc))
+    speed = data["speed_data"]
+    names = list(data["speed_names"])
+    assert speed[-1, names.index("rotor_speed")] == pytest.approx(3600 * 2 * 3.141592653589793 / 60, rel=1e-3)
+
+
+@pytest.mark.parametrize("args", [["run", "--duration", "-1"], ["run", "--case", "broken"]])
+def test_run_bad_input_exit_2(args):
+    proc = run(*args)
+    assert proc.returncode == 2
+    assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr

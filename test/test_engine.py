@@ -99,6 +99,18 @@ def test_decimator_passes_the_band_and_stops_above_nyquist(tone, passes):
         assert np.abs(y[settled, 0]).max() < 1e-3   # ≥ 60 dB down: nothing folds into the band
 
 
+def test_speed_stream_has_one_sample_latency(fast_cfg):
+    """The speed stream (what a controller reads) lags by about one output period, not by a
+    sharp filter's tens of milliseconds; its values are the interval-averaged speed."""
+    e = spun_up(fast_cfg)
+    chunk = e.advance(e.h * round(0.01 / e.h))
+    sp = chunk.blocks["speed"]
+    t_last = (sp.first_index + sp.data.shape[0] - 1) / sp.rate
+    assert e.t - t_last <= 2.0 / sp.rate + 1e-12
+    w = e.y[e.system.rotor.layout.omega]
+    assert sp.data[-1, sp.names.index("rotor_speed")] == pytest.approx(w, rel=1e-3)
+
+
 def test_numerical_failure_rolls_back_and_engine_stays_usable(fast_cfg):
     e = spun_up(fast_cfg, 0.001)
     before = e.y.copy()

@@ -91,8 +91,8 @@ class Engine:
             "accelerometer": [Decimator(self.rate_internal, k, len(acc_names))],
             "displacement": [Decimator(self.rate_internal, k, len(disp_names)),
                              Decimator(sim.accelerometer_rate, sim.displacement_decimation, len(disp_names))],
-            "speed": [Decimator(self.rate_internal, k, len(speed_names)),
-                      Decimator(sim.accelerometer_rate, sim.speed_decimation, len(speed_names))],
+            "speed": [Decimator(self.rate_internal, k, len(speed_names), window="bartlett"),
+                      Decimator(sim.accelerometer_rate, sim.speed_decimation, len(speed_names), window="bartlett")],
         }
         self.reset()
 

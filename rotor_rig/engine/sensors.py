@@ -1,12 +1,15 @@
 """Anti-aliased sensor decimation (streaming, chunk-exact).
 
 The integrator runs at f_in = accelerometer_rate × oversampling. Each output stream is a
-linear-phase Kaiser FIR low-pass followed by decimation by an integer factor k; the
-passband ends at 0.4 f_out and the stopband (−80 dB) starts at the output Nyquist 0.5 f_out,
-so nothing above the output Nyquist (the 50 kHz breathing mode, the ring's extensional
-roots) folds into the band. The filter history is carried between chunks, so feeding the
-samples in any chunking gives bit-identical output; the group delay is compensated in the
-time stamps (the output sample i is the signal at t = i/f_out).
+linear-phase FIR low-pass followed by decimation by an integer factor k. For the
+accelerometer and displacement streams a Kaiser design: passband to 0.4 f_out, stopband
+(−80 dB) from the output Nyquist 0.5 f_out, so nothing above it (the 50 kHz breathing mode,
+the ring's extensional roots) folds into the band. For the speed/angle stream, which a
+controller reads, a triangle over ± one output period (encoder-like interval averaging,
+one sample of delay instead of the sharp filter's tens of milliseconds). The filter
+history is carried between chunks, so feeding the samples in any chunking gives
+bit-identical output; the group delay is compensated in the time stamps (the output
+sample i is the signal at t = i/f_out).
 """
 
 from __future__ import annotations
@@ -37,11 +40,17 @@ class SampleBlock:
 class Decimator:
     """Low-pass + decimate by ``factor`` for ``channels`` signals sampled at ``rate_in``."""
 
-    def __init__(self, rate_in: float, factor: int, channels: int, attenuation_db: float = 80.0) -> None:
+    def __init__(self, rate_in: float, factor: int, channels: int, attenuation_db: float = 80.0,
+                 window: str = "kaiser") -> None:
         self.rate_in, self.factor, self.channels = float(rate_in), int(factor), int(channels)
         self.rate_out = self.rate_in / self.factor
         if factor == 1:
             self.taps = np.ones(1)
+        elif window == "bartlett":
+            # triangle over ± one output period: the average of two consecutive interval means
+            # (what an encoder's pulse count gives), sinc² alias suppression, one sample of delay
+            taps = np.bartlett(2 * factor + 1)
+            self.taps = taps / taps.sum()
         else:
             width = 0.1 * self.rate_out / (0.5 * self.rate_in)   # transition 0.4 → 0.5 of f_out
             numtaps, beta = kaiserord(attenuation_db, width)
