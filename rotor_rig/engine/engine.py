@@ -11,7 +11,6 @@ leaves the engine exactly as it was before the chunk.
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass, field
 
@@ -131,7 +130,7 @@ class Engine:
         self.system.damaged[:] = snap.damaged
         for chain, states in zip(self._dec.values(), snap.decimators, strict=True):
             for d, st in zip(chain, states, strict=True):
-                d.set_state(copy.deepcopy(st))
+                d.set_state(st)   # set_state copies
 
     # -- inputs --------------------------------------------------------------------------
     def set_motor_torque(self, torque: float) -> None:

@@ -139,6 +139,7 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
     sensors = np.empty((n_b, ns, 2))
     ring_forces = np.zeros((n_b, m_max))
     scratch_out = np.empty((4, 4))
+    scratch_Q = np.zeros(m_max)   # ring forces of the Jacobian probes (discarded)
     a0 = np.empty(3)
     t = t0
     last = y.size
@@ -171,7 +172,7 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
             ro = ring_offsets[b]
             rq = y[ro:ro + m]
             rqd = y[ro + m:ro + 2 * m]
-            dummy_Q = np.zeros(m)
+            dummy_Q = scratch_Q[:m]
             c0 = o + 3 * Z
             cx, cy, cth = y[c0], y[c0 + 1], y[c0 + 2]
             cvx, cvy, cw = y[c0 + npos], y[c0 + npos + 1], y[c0 + npos + 2]
@@ -217,13 +218,10 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
             for kk in range(3):   # cage: symplectic Euler
                 y[c0 + npos + kk] += h * dy[c0 + npos + kk]
                 y[c0 + kk] += h * y[c0 + npos + kk]
-            if m > 0:   # ring: exact over the step, forces held
-                z = np.empty(2 * m)
-                z[:m] = rq
-                z[m:] = rqd
+            if m > 0:   # ring: exact over the step, forces linear in time ([q; q̇] is contiguous)
                 Qn = ring_forces[b, :m]
-                znew = np.dot(ring_phi[b], z) + np.dot(ring_gamma[b], Qn) + np.dot(ring_gamma1[b],
-                                                                                   Qn - ring_q_prev[b, :m])
+                znew = np.dot(ring_phi[b], y[ro:ro + 2 * m]) + np.dot(ring_gamma[b], Qn) + np.dot(
+                    ring_gamma1[b], Qn - ring_q_prev[b, :m])
                 ring_q_prev[b, :m] = Qn
                 y[ro:ro + 2 * m] = znew
         # -- rotor: symplectic Euler (spin prescribed or free)

@@ -315,9 +315,6 @@ class Rotor:
             return 0.0
         return math.atan2(self.gravity[1], self.gravity[0]) - math.atan2(resultant.imag, resultant.real)
 
-    def zero_state(self) -> Array:
-        return np.zeros(self.layout.size)
-
     def state_scale(self, out: Array) -> None:
         """Typical magnitudes of the rotor's states (for finite-difference Jacobians), in place."""
         L = self.layout
@@ -357,10 +354,3 @@ class Rotor:
             for u in self.imbalances:
                 v -= u.mass * u.radius * (gx * math.cos(th + u.phase) + gy * math.sin(th + u.phase))
         return float(v)
-
-    def dissipation(self, state: Array) -> float:
-        """Modal damping power q̇ᵀCq̇ (both planes), W."""
-        L = self.layout
-        vX, vY = state[L.vX], state[L.vY]
-        C = self.matrices.C
-        return float(vX @ C @ vX + vY @ C @ vY)
