@@ -82,6 +82,9 @@ def main() -> None:
             print(f"  {name} {ax}: max error {np.abs(f - r).max() / np.ptp(r) * 100:.3f} % of peak-to-peak "
                   f"({np.ptp(r) * 1e6:.3f} µm)   [target 1 %]")
     for i, b in enumerate(sysm.bearings):
+        if b.quasi_static:
+            print(f"  cage {i + 1} speed: kinematic (quasi-static bearing), exact by construction")
+            continue
         wr, wf = ref_states[b.layout.cage_vel][2], fast[b.layout.cage_vel][2]
         print(f"  cage {i + 1} speed: max error {np.abs(wf - wr).max() / np.abs(wr).mean() * 100:.4f} % "
               f"(mean {wr.mean():.3f} rad/s)   [target 0.1 %]")
@@ -113,6 +116,8 @@ def main() -> None:
         print(f"  accelerometer {names[k]}: RMS fast {rms_f:.2f}, reference {rms_r:.2f} m/s² "
               f"({(rms_f / rms_r - 1) * 100:+.2f} %) [target 5 %]; spectral peaks fast {top_f.round(0).tolist()} Hz, "
               f"reference {top_r.round(0).tolist()} Hz")
+    if sysm.quasi_static:   # no slip in the quasi-static bearing
+        slip_f = slip_r = [float("nan")]
     print(f"  mean |slip| at the races: fast {np.mean(slip_f) * 1e3:.4f}, reference {np.mean(slip_r) * 1e3:.4f} mm/s "
           f"({(np.mean(slip_f) / np.mean(slip_r) - 1) * 100:+.2f} %)   [target 2 %]")
     print(f"  bearing drag torque on the rotor: fast {np.mean(drag_f) * 1e3:.4f}, reference "

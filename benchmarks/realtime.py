@@ -4,7 +4,7 @@
     simulated, median of 3 runs, one core;
 (b) the same for the fast preset;
 (d) wall time per simulated second for Z = 4, 8, 16 balls and for 2, 4, 8 ring orders;
-plus a profile of one step (right-hand side vs the balls' implicit solves).
+plus a profile of one step (right-hand side vs the rest of the step).
 
     .venv/bin/python benchmarks/realtime.py [--seconds 1.0] [--repeats 3]
 """
@@ -60,10 +60,10 @@ def rtf(cfg: RigConfig, seconds: float, repeats: int) -> tuple[float, list[float
 
 
 @nb.njit(cache=True)
-def _rhs_loop(n, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, sa, dy, c, bo, s, rf):
+def _rhs_loop(n, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, sa, dy, c, bo, s, rf, work):
     for _ in range(n):
         assembly_rhs(0.0, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, False, 0.0, 0.0, 0.0,
-                     0.0, 0.0, sa, dy, c, bo, s, rf)
+                     0.0, 0.0, sa, dy, c, bo, s, rf, work)
 
 
 def profile(cfg: RigConfig) -> tuple[float, float]:
@@ -78,7 +78,7 @@ def profile(cfg: RigConfig) -> tuple[float, float]:
     sy = e.system
     dy = np.empty_like(e.y)
     args = (e.y.copy(), sy.rotor.params, sy._shapes, sy._bparams, sy._offsets, sy._rparams, sy.ring_offsets,
-            sy.damaged, sy.sensor_angles, dy, sy.contacts, sy.bearing_out, sy.sensors, sy.ring_forces)
+            sy.damaged, sy.sensor_angles, dy, sy.contacts, sy.bearing_out, sy.sensors, sy.ring_forces, sy.work)
     _rhs_loop(1, *args)
     tic = time.perf_counter()
     _rhs_loop(2000, *args)
@@ -102,10 +102,14 @@ def main() -> None:
         sim = cfg.simulation
         print(f"{name:10s} real-time factor {med:.4f} (runs {', '.join(f'{r:.4f}' for r in runs)}) "
               f"[target {target:g}]; h = {sim.step * 1e6:.3f} µs, accelerometers {sim.accelerometer_rate:.0f} Hz")
-        print(f"{'':10s} profile: {step:.1f} µs per step (chunks and sensor filtering included), of which one "
-              f"right-hand side {rhs:.1f} µs; the rest: the {2 * cfg.bearing.ball_count} balls' implicit solves "
-              f"(3 extra contact evaluations each, every {cfg.simulation.jacobian_every} steps), ring update, "
-              f"filters")
+        if cfg.bearing.ball_model == "dynamic":
+            rest = (f"the {2 * cfg.bearing.ball_count} balls' implicit solves (3 extra contact evaluations each, "
+                    f"every {cfg.simulation.jacobian_every} steps), ring update, filters")
+        else:
+            rest = (f"the rings' implicit update (ball-spring Jacobian and LU every {cfg.simulation.jacobian_every} "
+                    f"steps), filters")
+        print(f"{'':10s} profile: {step:.2f} µs per step (chunks and sensor filtering included), of which one "
+              f"right-hand side {rhs:.2f} µs; the rest: {rest}")
     print("(d) wall seconds per simulated second (paper preset):")
     for Z in (4, 8, 16):
         # cost only: 16 balls of this size overlap in a 6202 (the model has no ball–ball contact,

@@ -1,6 +1,7 @@
 # rotor_rig 'fast' preset: the paper's rig (Table 1) with a lighter model for quick runs —
-# inextensional outer ring with orders 2-4 and no breathing mode, accelerometers at 25.6 kHz.
-# Everything else as config/paper.yaml.
+# quasi-static bearings (massless balls on a kinematic cage, one Hertz pair in series per
+# ball: no ball slip, no cage dynamics), inextensional outer ring with orders 2-4 and no
+# breathing mode, accelerometers at 25.6 kHz, h = 9.8 µs. Everything else as config/paper.yaml.
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is
 # required; derived quantities (masses, inertias, contact radii, preload approach δ0)
 # are computed by the loader, not stated here.
@@ -44,6 +45,7 @@ bearing:
   outer_race_contact_diameter: 0.031253 # m
   inner_groove_radius: 0.0030465        # m
   outer_groove_radius: 0.0032165        # m
+  ball_model: quasi_static           # dynamic (paper: every ball a rigid body) | quasi_static
   cage:
     mass: 0.014                 # kg
     moment_of_inertia: 2.24e-6  # kg m^2
@@ -92,7 +94,7 @@ scenario:                       # the paper's run-up (§5)
 
 simulation:                     # fast integrator and sensor sampling
   accelerometer_rate: 25600.0   # Hz
-  oversampling: 8               # integrator steps per accelerometer sample (h = 4.883 µs)
+  oversampling: 4               # integrator steps per accelerometer sample (h = 9.766 µs)
   displacement_decimation: 5    # -> shaft displacements at 5120 Hz
   speed_decimation: 25          # -> speeds and angles at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring

@@ -42,6 +42,7 @@ bearing:
   outer_race_contact_diameter: 0.031253 # m
   inner_groove_radius: 0.0030465        # m
   outer_groove_radius: 0.0032165        # m
+  ball_model: dynamic                # dynamic (paper: every ball a rigid body) | quasi_static
   cage:
     mass: 0.014                 # kg
     moment_of_inertia: 2.24e-6  # kg m^2

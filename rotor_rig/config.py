@@ -182,6 +182,9 @@ class BearingConfig:
     outer_race_contact_diameter: float = num("m", gt=0)
     inner_groove_radius: float = num("m", gt=0)
     outer_groove_radius: float = num("m", gt=0)
+    ball_model: Literal["dynamic", "quasi_static"] = num(
+        doc="dynamic: every ball a planar rigid body (the paper); quasi_static: massless balls on a "
+            "kinematic cage, one Hertz contact pair in series per ball (the fast preset)")
     cage: CageConfig
 
     def check(self, path: str) -> None:
@@ -310,6 +313,12 @@ class SimulationConfig:
         return 1.0 / (self.accelerometer_rate * self.oversampling)
 
 
+# largest integrator step per bearing model: the dynamic balls' Hertz contact modes
+# (20–40 kHz) with the explicit contact forces; the quasi-static bearing's stiffest coupled
+# modes (shaft and outer ring on the ball springs, ≤ 10 kHz; MODEL.md §5, docs/engine.md)
+MAX_STEP = {"dynamic": 5e-6, "quasi_static": 25e-6}
+
+
 @dataclass(frozen=True)
 class RigConfig:
     material: MaterialConfig
@@ -340,10 +349,16 @@ class RigConfig:
         if ring.variant == "stationary" and ring.angular_velocity != 0.0:
             raise ConfigError(f"{path}outer_ring.angular_velocity", ring.angular_velocity,
                               "must be 0 for the stationary variant (use rotating or inextensional)")
-        if self.simulation.step > 5e-6:
+        h_max = MAX_STEP[brg.ball_model]
+        if self.simulation.step > h_max:
             raise ConfigError(f"{path}simulation.oversampling", self.simulation.oversampling,
-                              f"gives a step of {self.simulation.step * 1e6:.3g} µs; the Hertz contact modes "
-                              "(20–40 kHz) need h ≤ 5 µs: raise the oversampling")
+                              f"gives a step of {self.simulation.step * 1e6:.3g} µs; with bearing.ball_model "
+                              f"{brg.ball_model} the stiffest modes need h ≤ {h_max * 1e6:g} µs: "
+                              "raise the oversampling")
+        if brg.ball_model == "quasi_static" and self.damage.location == "ball":
+            raise ConfigError(f"{path}damage.location", self.damage.location,
+                              "must be inner_race or outer_race with bearing.ball_model quasi_static "
+                              "(massless balls have no spin angle to carry a defect)")
         if not self.simulation.sensor_angles_deg:
             raise ConfigError(f"{path}simulation.sensor_angles_deg", [], "needs at least one angle")
         if len(set(ring.orders)) != len(ring.orders):

@@ -69,6 +69,7 @@ BAD = [
     ("simulation.jacobian_every", 0, "simulation.jacobian_every", "≥ 1"),
     ("simulation.sensor_angles_deg", [], "simulation.sensor_angles_deg", "at least one"),
     ("rotor.discs", {"position": 0.3}, "rotor.discs", "list"),
+    ("bearing.ball_model", "massless", "bearing.ball_model", "quasi_static"),
 ]
 
 
@@ -80,6 +81,21 @@ def test_bad_value_is_rejected_naming_the_key(config_dict, path, value, key, wor
     message = str(err.value)
     assert message.startswith(f"{key} = ")
     assert words in message
+
+
+def test_quasi_static_bearing_rules(config_dict):
+    config_dict["bearing"]["ball_model"] = "quasi_static"
+    config_dict["damage"]["location"] = "ball"
+    with pytest.raises(ConfigError, match=r"damage\.location = 'ball': must be inner_race or outer_race"):
+        config_from_dict(config_dict)
+    config_dict["damage"]["location"] = "inner_race"
+    config_dict["simulation"]["oversampling"] = 1
+    with pytest.raises(ConfigError, match=r"simulation\.oversampling = 1: must be ≥ 2"):
+        config_from_dict(config_dict)
+    config_dict["simulation"]["oversampling"] = 2   # 9.8 µs: fine without ball dynamics
+    config_dict["simulation"]["accelerometer_rate"] = 12000.0   # 41.7 µs: not
+    with pytest.raises(ConfigError, match=r"h ≤ 25 µs"):
+        config_from_dict(config_dict)
 
 
 def test_stationary_ring_cannot_spin(config_dict):

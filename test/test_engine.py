@@ -35,9 +35,11 @@ def concat(chunks, name):
     return np.vstack([c.blocks[name].data for c in chunks])
 
 
-def test_chunked_advance_equals_one_long_advance(fast_cfg):
-    a = spun_up(fast_cfg)
-    b = spun_up(fast_cfg)
+@pytest.mark.parametrize("preset", ["fast", "paper"])
+def test_chunked_advance_equals_one_long_advance(preset):
+    cfg = load_config(FAST if preset == "fast" else PAPER)
+    a = spun_up(cfg)
+    b = spun_up(cfg)
     total = round(0.006 / a.h)
     one = a.advance(a.h * total)
     parts = [b.advance(b.h * n) for n in (1, 7, 300, total - 308)]
@@ -176,5 +178,9 @@ def test_fast_integrator_tracks_the_reference():
 
 
 def test_presets_exist_and_load():
-    for p in (PAPER, FAST):
-        assert load_config(Path(p)).simulation.step <= 5e-6
+    from rotor_rig.config import MAX_STEP
+
+    paper, fast = load_config(Path(PAPER)), load_config(Path(FAST))
+    assert paper.bearing.ball_model == "dynamic" and fast.bearing.ball_model == "quasi_static"
+    for c in (paper, fast):
+        assert c.simulation.step <= MAX_STEP[c.bearing.ball_model]

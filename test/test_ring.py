@@ -142,7 +142,7 @@ def moving_load_run(cfg, with_coupling: bool):
             fx -= out[OUT_NORMAL] * dur / r * (-y / r)
             fy -= out[OUT_NORMAL] * dur / r * (x / r)
         qdd = np.zeros(m)
-        diss += ring_accelerations(rp, q, qd, Q, qdd)
+        diss += ring_accelerations(rp, q, qd, Q, qdd, np.empty(m))
         driver = -(fx * vx + fy * vy + tq * spin)   # power the prescribed motion puts in
         return np.concatenate([qd, qdd, [driver, diss]])
 

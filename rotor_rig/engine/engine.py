@@ -38,6 +38,8 @@ class EngineSnapshot:
     step: int
     ring_q_prev: Array
     ball_mats: Array
+    ring_mats: Array
+    ring_piv: Array
     drive: Drive
     damaged: Array
     decimators: list = field(default_factory=list)
@@ -101,7 +103,11 @@ class Engine:
         self.y = self._y0.copy()
         self.step = 0
         self._ring_q_prev = None
-        self._ball_mats = np.zeros((len(self.system.bearings), self.cfg.bearing.ball_count, 3, 3))
+        nb_ = len(self.system.bearings)
+        self._ball_mats = np.zeros((nb_, self.cfg.bearing.ball_count, 3, 3))
+        m2 = 2 * self.system.ring_forces.shape[1]
+        self._ring_mats = np.zeros((nb_, m2, m2))
+        self._ring_piv = np.zeros((nb_, m2), dtype=np.int64)
         self.system.drive = Drive()
         self.system.set_damage(self.cfg.damage.enabled)
         first = self._record_now()
@@ -117,7 +123,7 @@ class Engine:
 
     def snapshot(self) -> EngineSnapshot:
         return EngineSnapshot(self.y.copy(), self.step, self._ring_forces_prev().copy(), self._ball_mats.copy(),
-                              self.system.drive,
+                              self._ring_mats.copy(), self._ring_piv.copy(), self.system.drive,
                               self.system.damaged.copy(),
                               [[d.state() for d in chain] for chain in self._dec.values()])
 
@@ -126,6 +132,8 @@ class Engine:
         self.step = snap.step
         self._ring_q_prev = snap.ring_q_prev.copy()
         self._ball_mats = snap.ball_mats.copy()
+        self._ring_mats = snap.ring_mats.copy()
+        self._ring_piv = snap.ring_piv.copy()
         self.system.drive = snap.drive
         self.system.damaged[:] = snap.damaged
         for chain, states in zip(self._dec.values(), snap.decimators, strict=True):
@@ -181,7 +189,7 @@ class Engine:
                         self._ring_forces_prev(), sysm.damaged, d.prescribed,
                         d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time, sysm.sensor_angles,
                         self._probes, rec_acc, rec_disp, rec_speed, self.step, self.cfg.simulation.jacobian_every,
-                        self._ball_mats)
+                        self._ball_mats, self._ring_mats, self._ring_piv)
         if not ok or not np.all(np.isfinite(rec_acc)):
             self.restore(snap)
             raise NumericalFailure(f"non-finite state within [{self.t:.6f}, {self.t + duration:.6f}] s; "
@@ -206,5 +214,5 @@ class Engine:
         disp = np.ravel([[s @ self.y[L.qX], s @ self.y[L.qY]] for s in self._probes])
         sp = [self.y[L.theta], self.y[L.omega], sysm.drive.torque]
         for b in sysm.bearings:
-            sp += [self.y[b.layout.cage][2], self.y[b.layout.cage_vel][2]]
+            sp += list(b.cage(self.y, self.y[L.theta], self.y[L.omega]))
         return {"accelerometer": acc, "displacement": disp, "speed": np.array(sp)}

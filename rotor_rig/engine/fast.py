@@ -18,9 +18,20 @@ One step of length h, everything inside one numba loop (no Python per step):
    linear in time with the slope of the last step (first-order hold, extrapolated):
    z⁺ = Φ z + Γ0 Q + Γ1 ΔQ; the bending modes and the 50 kHz breathing mode exactly, the
    111–255 kHz extensional roots (ωh ≈ 3) quasi-statically (:func:`ring_step_matrices`).
+
+   4b. **Quasi-static bearings** (``bearing.ball_model: quasi_static``, no ball states):
+   the ball springs act on the ring directly and stiffen its modes to ≈ 26 kHz, beyond an
+   explicit coupling at h ≈ 10–20 µs. The forces are still taken linear over the step, but
+   towards the end-of-step value Q_{n+1} ≈ Q_n + J_z Δz with the analytic ball-spring
+   Jacobian J_z = ∂Q/∂(q, q̇) (:func:`~rotor_rig.model.bearing.quasi_static_ring_jacobian`):
+   (I − Γ1 J_z) Δz = (Φ − I) z + Γ0 Q_n, factored every ``jac_every`` steps. The ring's own
+   modes stay exact; the contact stiffness is treated implicitly (stable at any h).
 5. The accounting states integrate the input and dissipated power (rectangle rule).
 
-The Hertz contact modes (20–40 kHz) are resolved explicitly: h ≈ 2 µs keeps ωh ≤ 0.5.
+The Hertz contact modes (20–40 kHz) of the dynamic balls are resolved explicitly: h ≈ 1–2 µs
+keeps ωh ≤ 0.5. With quasi-static bearings the fastest explicit mode is the shaft on the
+ball springs (≈ 3.6 kHz), so h ≤ 25 µs is stable; accuracy sets h (the spall's pit-edge
+re-contacts last ≈ 20 µs).
 """
 
 from __future__ import annotations
@@ -30,12 +41,12 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import expm
 
-from ..model.assembly import RotorBearingSystem, assembly_rhs
-from ..model.bearing import ball_contacts
+from ..model.assembly import RotorBearingSystem, assembly_rhs, assembly_work_size
+from ..model.bearing import ball_contacts, quasi_static_ring_jacobian
 from ..model.ring import OuterRing
 from ..model.rotor import section_kinematics, smooth_speed_profile
 
-__all__ = ["fast_steps", "ring_step_matrices", "system_step_arrays"]
+__all__ = ["fast_steps", "lu_factor", "lu_solve", "ring_step_matrices", "system_step_arrays"]
 
 Array = NDArray[np.float64]
 
@@ -109,18 +120,63 @@ def _solve3(A: Array, b0: float, b1: float, b2: float) -> tuple[float, float, fl
 
 
 @nb.njit(cache=True)
+def lu_factor(A: Array, piv: NDArray[np.int64]) -> None:
+    """In-place LU with partial pivoting of a small dense matrix (no LAPACK call overhead)."""
+    n = A.shape[0]
+    for k in range(n):
+        pk = k
+        big = abs(A[k, k])
+        for i in range(k + 1, n):
+            if abs(A[i, k]) > big:
+                big = abs(A[i, k])
+                pk = i
+        piv[k] = pk
+        if pk != k:
+            for j in range(n):
+                A[k, j], A[pk, j] = A[pk, j], A[k, j]
+        inv = 1.0 / A[k, k]
+        for i in range(k + 1, n):
+            A[i, k] *= inv
+            f = A[i, k]
+            for j in range(k + 1, n):
+                A[i, j] -= f * A[k, j]
+
+
+@nb.njit(cache=True)
+def lu_solve(LU: Array, piv: NDArray[np.int64], b: Array) -> None:
+    """Solve with the factors of :func:`lu_factor`, in place in ``b``."""
+    n = LU.shape[0]
+    for k in range(n):
+        pk = piv[k]
+        if pk != k:
+            b[k], b[pk] = b[pk], b[k]
+    for i in range(n):
+        acc = b[i]
+        for j in range(i):
+            acc -= LU[i, j] * b[j]
+        b[i] = acc
+    for i in range(n - 1, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, n):
+            acc -= LU[i, j] * b[j]
+        b[i] = acc / LU[i, i]
+
+
+@nb.njit(cache=True)
 def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, bearings: tuple,
                offsets: NDArray[np.int64], rings: tuple, ring_offsets: NDArray[np.int64], ring_phi: tuple,
                ring_gamma: tuple, ring_gamma1: tuple, ring_q_prev: Array, damaged: NDArray[np.bool_],
                prescribed: bool, torque: float, w0: float, w1: float, t_start: float, t_ramp: float,
                sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array, rec_speed: Array,
-               step0: int, jac_every: int, ball_mats: Array) -> bool:
+               step0: int, jac_every: int, ball_mats: Array, ring_mats: Array, ring_piv: NDArray[np.int64]) -> bool:
     """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
 
     ``ring_q_prev`` (n_b, m_max) holds the previous step's ring forces (for the slope ΔQ)
     and is updated. ``ball_mats`` (n_b, Z, 3, 3) holds each ball's I − hJ; it is rebuilt when
     the global step index (``step0`` + step) is a multiple of ``jac_every`` and reused in
     between (a stale J changes neither the fixed points nor the chunking invariance).
+    ``ring_mats`` (n_b, 2m, 2m) and ``ring_piv`` (n_b, 2m) hold the LU factors of each ring's
+    implicit matrix (quasi-static bearings), rebuilt on the same schedule.
     Records, for every step (at its start time): ``rec_acc`` (nsteps, n_b·n_s·2) outer-ring
     accelerations; ``rec_disp`` (nsteps, 2·n_probes) x, y of the probe sections
     (``probe_shapes``, rows Y(s)); ``rec_speed`` (nsteps, 3 + 2 n_b) rotor θ, θ̇, applied
@@ -141,11 +197,15 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
     scratch_out = np.empty((4, 4))
     scratch_Q = np.zeros(m_max)   # ring forces of the Jacobian probes (discarded)
     a0 = np.empty(3)
+    work = np.empty(assembly_work_size(n, m_max))
+    zbuf = np.empty(2 * m_max)
+    jbuf = np.empty((m_max, 2 * m_max))
+    shape_buf = np.empty(m_max)
     t = t0
     last = y.size
     for step in range(nsteps):
         assembly_rhs(t, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, prescribed, torque, w0, w1,
-                     t_start, t_ramp, sensor_angles, dy, contacts, bearing_out, sensors, ring_forces)
+                     t_start, t_ramp, sensor_angles, dy, contacts, bearing_out, sensors, ring_forces, work)
         # -- record (values at the start of the step)
         k = 0
         for b in range(n_b):
@@ -154,8 +214,13 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                 rec_acc[step, k + 1] = sensors[b, s, 1]
                 k += 2
         for pi in range(probe_shapes.shape[0]):
-            rec_disp[step, 2 * pi] = np.dot(probe_shapes[pi], y[0:n])
-            rec_disp[step, 2 * pi + 1] = np.dot(probe_shapes[pi], y[n:2 * n])
+            px = 0.0
+            py = 0.0
+            for i in range(n):
+                px += probe_shapes[pi, i] * y[i]
+                py += probe_shapes[pi, i] * y[n + i]
+            rec_disp[step, 2 * pi] = px
+            rec_disp[step, 2 * pi + 1] = py
         rec_speed[step, 0] = y[2 * n]
         rec_speed[step, 1] = y[4 * n + 1]
         rec_speed[step, 2] = torque
@@ -173,12 +238,20 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
             rq = y[ro:ro + m]
             rqd = y[ro + m:ro + 2 * m]
             dummy_Q = scratch_Q[:m]
+            if p.quasi_static:   # no bearing states; the cage is kinematic
+                rec_speed[step, 3 + 2 * b] = p.cage_ratio * th
+                rec_speed[step, 4 + 2 * b] = p.cage_ratio * om
+                Z_dyn = 0
+            else:
+                Z_dyn = Z
             c0 = o + 3 * Z
-            cx, cy, cth = y[c0], y[c0 + 1], y[c0 + 2]
-            cvx, cvy, cw = y[c0 + npos], y[c0 + npos + 1], y[c0 + npos + 2]
-            rec_speed[step, 3 + 2 * b] = cth
-            rec_speed[step, 4 + 2 * b] = cw
-            for j in range(Z):
+            cx = cy = cth = cvx = cvy = cw = 0.0
+            if Z_dyn > 0:
+                cx, cy, cth = y[c0], y[c0 + 1], y[c0 + 2]
+                cvx, cvy, cw = y[c0 + npos], y[c0 + npos + 1], y[c0 + npos + 2]
+                rec_speed[step, 3 + 2 * b] = cth
+                rec_speed[step, 4 + 2 * b] = cw
+            for j in range(Z_dyn):
                 ix = o + j
                 iy = o + Z + j
                 ip = o + 2 * Z + j
@@ -215,15 +288,52 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                 y[ix] += h * y[ix + npos]
                 y[iy] += h * y[iy + npos]
                 y[ip] += h * y[ip + npos]
-            for kk in range(3):   # cage: symplectic Euler
+            for kk in range(3 if Z_dyn > 0 else 0):   # cage: symplectic Euler
                 y[c0 + npos + kk] += h * dy[c0 + npos + kk]
                 y[c0 + kk] += h * y[c0 + npos + kk]
             if m > 0:   # ring: exact over the step, forces linear in time ([q; q̇] is contiguous)
                 Qn = ring_forces[b, :m]
-                znew = np.dot(ring_phi[b], y[ro:ro + 2 * m]) + np.dot(ring_gamma[b], Qn) + np.dot(
-                    ring_gamma1[b], Qn - ring_q_prev[b, :m])
+                z = y[ro:ro + 2 * m]
+                Phi = ring_phi[b]
+                G0 = ring_gamma[b]
+                G1 = ring_gamma1[b]
+                dz = zbuf[:2 * m]
+                if p.quasi_static:
+                    # the ball springs act on the ring directly: Q_{n+1} ≈ Q_n + J_z Δz taken
+                    # implicitly, (I − Γ1 J_z) Δz = (Φ − I) z + Γ0 Q_n (module docstring, 4b)
+                    Mi = ring_mats[b, :2 * m, :2 * m]
+                    pv = ring_piv[b, :2 * m]
+                    if (step0 + step) % jac_every == 0:
+                        Jz = jbuf[:m, :2 * m]
+                        quasi_static_ring_jacobian(p, th, rg.order, rg.coef, p.ring_speed * t, contacts[b],
+                                                   Jz, shape_buf[:m])
+                        for i in range(2 * m):
+                            for jj in range(2 * m):
+                                acc = 1.0 if i == jj else 0.0
+                                for kk in range(m):
+                                    acc -= G1[i, kk] * Jz[kk, jj]
+                                Mi[i, jj] = acc
+                        lu_factor(Mi, pv)
+                    for i in range(2 * m):
+                        acc = -z[i]
+                        for jj in range(2 * m):
+                            acc += Phi[i, jj] * z[jj]
+                        for jj in range(m):
+                            acc += G0[i, jj] * Qn[jj]
+                        dz[i] = acc
+                    lu_solve(Mi, pv, dz)
+                    for i in range(2 * m):
+                        z[i] += dz[i]
+                else:       # slope of the last step (extrapolated first-order hold)
+                    for i in range(2 * m):
+                        acc = 0.0
+                        for jj in range(2 * m):
+                            acc += Phi[i, jj] * z[jj]
+                        for jj in range(m):
+                            acc += G0[i, jj] * Qn[jj] + G1[i, jj] * (Qn[jj] - ring_q_prev[b, jj])
+                        dz[i] = acc
+                    z[:] = dz
                 ring_q_prev[b, :m] = Qn
-                y[ro:ro + 2 * m] = znew
         # -- rotor: symplectic Euler (spin prescribed or free)
         for i in range(2 * n):
             y[2 * n + 1 + i] += h * dy[2 * n + 1 + i]
@@ -243,6 +353,11 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
 
 
 def system_step_arrays(system: RotorBearingSystem, h: float) -> tuple[tuple, tuple, tuple]:
-    """(Φ, Γ0, Γ1) tuples for every ring of ``system`` (see :func:`ring_step_matrices`)."""
-    mats = [ring_step_matrices(r, h) for r in system.rings]
+    """(Φ, Γ0, Γ1) tuples for every ring of ``system`` (see :func:`ring_step_matrices`).
+
+    With quasi-static bearings every ring mode below the step's Nyquist frequency 0.5/h is
+    integrated exactly (the implicit ball springs keep them stable); with dynamic balls
+    those above 0.2/h follow quasi-statically."""
+    cut = 0.5 / h if system.quasi_static else None
+    mats = [ring_step_matrices(r, h, cut) for r in system.rings]
     return tuple(m[0] for m in mats), tuple(m[1] for m in mats), tuple(m[2] for m in mats)

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 from scipy.signal import firwin, kaiserord
@@ -35,6 +36,18 @@ class SampleBlock:
     units: tuple[str, ...]
     data: Array
     first_index: int   # running sample index of row 0 (gaps are detectable)
+
+
+@nb.njit(cache=True)
+def _fir_rows(x: Array, rows: NDArray[np.int64], taps: Array, out: Array) -> None:
+    """out[w] = Σ_l taps[l] · x[rows[w] − l] (the FIR evaluated at the output rows only)."""
+    for w in range(rows.size):
+        r = rows[w]
+        for lag in range(taps.size):
+            t = taps[lag]
+            xr = x[r - lag]
+            for c in range(out.shape[1]):
+                out[w, c] += t * xr[c]
 
 
 class Decimator:
@@ -86,8 +99,7 @@ class Decimator:
         gs = np.arange(first_g, g0 + x.shape[0], self.factor)
         rows = gs - g0 + L - 1
         out = np.zeros((gs.size, self.channels))
-        for lag in range(L):   # out[w] = Σ_l taps[l] · x[g_w − l]
-            out += self.taps[lag] * full[rows - lag]
+        _fir_rows(full, rows, self.taps, out)
         self._hist = full[full.shape[0] - (L - 1):]
         self._count += x.shape[0]
         first_out = self._next_out

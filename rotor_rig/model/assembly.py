@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..config import RigConfig
-from .bearing import Bearing, BearingParams, bearing_dynamics
+from .bearing import Bearing, BearingParams, bearing_dynamics, quasi_static_bearing
 from .ring import OuterRing, ring_accelerations, ring_point_values
 from .rotor import (
     Drive,
@@ -29,7 +29,7 @@ from .rotor import (
     smooth_speed_profile,
 )
 
-__all__ = ["BearingRig", "Drive", "RotorBearingSystem", "assembly_rhs", "bearing_rig_rhs"]
+__all__ = ["BearingRig", "Drive", "RotorBearingSystem", "assembly_rhs", "assembly_work_size", "bearing_rig_rhs"]
 
 Array = NDArray[np.float64]
 
@@ -40,44 +40,58 @@ Array = NDArray[np.float64]
 def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: tuple, offsets: NDArray[np.int64],
                  rings: tuple, ring_offsets: NDArray[np.int64], damaged: NDArray[np.bool_], prescribed: bool,
                  torque: float, w0: float, w1: float, t_start: float, t_ramp: float, sensor_angles: Array,
-                 dy: Array, contacts: Array, bearing_out: Array, sensors: Array, ring_forces: Array) -> None:
+                 dy: Array, contacts: Array, bearing_out: Array, sensors: Array, ring_forces: Array,
+                 work: Array) -> None:
     """dy/dt of [rotor, bearings, outer rings (q, q̇ each), W_in, W_diss].
 
     Per-step outputs: ``contacts`` (n_b, Z, 4, 4: δ, N, F_t, s of every contact),
     ``bearing_out`` (n_b, 4: F_x, F_y on the shaft, torque on the rotor, dissipated
     power), ``sensors`` (n_b, n_sensors, 2: outer-ring radial and circumferential
     acceleration at each sensor angle, m/s²), ``ring_forces`` (n_b, m_max: generalized
-    forces on each ring's coordinates).
+    forces on each ring's coordinates). ``work``: scratch of ≥ 8n + m_max floats
+    (:func:`assembly_work_size`); the kernel allocates nothing.
     """
     n = rp.K.shape[0]
     qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
     vX, vY, om = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1], y[4 * n + 1]
-    QX = np.zeros(n)
-    QY = np.zeros(n)
+    QX, QY = work[0:n], work[n:2 * n]
+    QX[:] = 0.0
+    QY[:] = 0.0
+    rwork = work[2 * n:]
     tq = torque
     p_in = 0.0
-    diss = np.dot(vX, np.dot(rp.C, vX)) + np.dot(vY, np.dot(rp.C, vY))
+    diss = 0.0
+    for i in range(n):   # shaft modal damping (loops: BLAS calls cost more at this size)
+        cx = 0.0
+        cy = 0.0
+        for j in range(n):
+            cx += rp.C[i, j] * vX[j]
+            cy += rp.C[i, j] * vY[j]
+        diss += vX[i] * cx + vY[i] * cy
     for b in range(len(bearings)):
         p = bearings[b]
         rg = rings[b]
         o = offsets[b]
-        size = 6 * p.Z + 6
+        size = 0 if p.quasi_static else 6 * p.Z + 6
         m = rg.order.size
         ro = ring_offsets[b]
         q = y[ro:ro + m]
         qd = y[ro + m:ro + 2 * m]
-        Q = np.zeros(m)
+        Q = ring_forces[b, :m]
+        Q[:] = 0.0
         x, yy, vx, vy = section_kinematics(shapes[b], qX, qY, vX, vY)
-        fx, fy, tb, d, pr = bearing_dynamics(p, y[o:o + size], x, yy, vx, vy, th, om, damaged[b], rg.order, rg.coef,
-                                             p.ring_speed * t, q, qd, Q, dy[o:o + size], contacts[b])
+        if p.quasi_static:
+            fx, fy, tb, d, pr = quasi_static_bearing(p, x, yy, vx, vy, th, om, damaged[b], rg.order, rg.coef,
+                                                     p.ring_speed * t, q, qd, Q, contacts[b])
+        else:
+            fx, fy, tb, d, pr = bearing_dynamics(p, y[o:o + size], x, yy, vx, vy, th, om, damaged[b], rg.order,
+                                                 rg.coef, p.ring_speed * t, q, qd, Q, dy[o:o + size], contacts[b])
         add_section_force(shapes[b], fx, fy, QX, QY)
         tq += tb
         p_in += pr
-        qdd = np.zeros(m)
-        diss += d + ring_accelerations(rg, q, qd, Q, qdd)
-        ring_forces[b, :m] = Q
+        qdd = dy[ro + m:ro + 2 * m]
+        diss += d + ring_accelerations(rg, q, qd, Q, qdd, rwork)
         dy[ro:ro + m] = qd
-        dy[ro + m:ro + 2 * m] = qdd
         for k in range(sensor_angles.size):
             a_r, a_t = ring_point_values(rg, sensor_angles[k] - p.ring_speed * t, qdd)
             sensors[b, k, 0] = a_r
@@ -86,10 +100,16 @@ def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: t
         bearing_out[b, 1] = fy
         bearing_out[b, 2] = tb
         bearing_out[b, 3] = d
-    extra = rotor_state_derivative(rp, t, y, QX, QY, tq, prescribed, w0, w1, t_start, t_ramp, dy)
+    extra = rotor_state_derivative(rp, t, y, QX, QY, tq, prescribed, w0, w1, t_start, t_ramp, dy, rwork)
     last = y.size
     dy[last - 2] = (torque + extra) * om + p_in
     dy[last - 1] = diss
+
+
+@nb.njit(cache=True)
+def assembly_work_size(n: int, m_max: int) -> int:
+    """Scratch floats :func:`assembly_rhs` needs for n rotor modes per plane and m_max ring coordinates."""
+    return 8 * n + m_max
 
 
 class RotorBearingSystem:
@@ -131,6 +151,12 @@ class RotorBearingSystem:
         self.bearing_out = np.zeros((len(self.bearings), 4))
         self.sensors = np.zeros((len(self.bearings), self.sensor_angles.size, 2))
         self.ring_forces = np.zeros((len(self.rings), max([r.size for r in self.rings] + [1])))
+        self.work = np.empty(assembly_work_size(self.rotor.layout.n, self.ring_forces.shape[1]))
+
+    @property
+    def quasi_static(self) -> bool:
+        """True when the bearings are the quasi-static model (``bearing.ball_model``)."""
+        return all(b.quasi_static for b in self.bearings)
 
     def ring_slices(self, i: int) -> tuple[slice, slice]:
         """(q, q̇) slices of ring i in the state vector."""
@@ -171,10 +197,11 @@ class RotorBearingSystem:
         n = L.n
         rad = []  # (bearing, unit radial vectors) of the balls
         for b in self.bearings:
-            ang = b.params.pocket_angle
-            rad.append((b, np.cos(ang), np.sin(ang)))
+            if not b.quasi_static:   # a quasi-static bearing has no states of its own
+                ang = b.params.pocket_angle
+                rad.append((b, np.cos(ang), np.sin(ang)))
         Z = self.cfg.bearing.ball_count
-        nb_ = len(self.bearings)
+        nb_ = len(rad)
         M = self.rotor.M_total
 
         def unpack(u: Array) -> Array:
@@ -212,7 +239,8 @@ class RotorBearingSystem:
         assembly_rhs(t, y, self.rotor.params, self._shapes, self._bparams, self._offsets, self._rparams,
                      self.ring_offsets, self.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start,
                      d.ramp_time,
-                     self.sensor_angles, dy, self.contacts, self.bearing_out, self.sensors, self.ring_forces)
+                     self.sensor_angles, dy, self.contacts, self.bearing_out, self.sensors, self.ring_forces,
+                     self.work)
         return dy
 
     def outputs(self, t: float, y: Array) -> tuple[Array, Array]:

@@ -37,7 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..config import RigConfig
-from .ring import ring_deformation, ring_load
+from .ring import ring_deformation, ring_deformation_at, ring_load, ring_load_at, ring_radial_shapes
 
 __all__ = [
     "CONTACT_INNER",
@@ -63,6 +63,8 @@ __all__ = [
     "outer_race_contact",
     "pit_depth",
     "pocket_contact",
+    "quasi_static_bearing",
+    "quasi_static_ring_jacobian",
     "ring_deformation",
 ]
 
@@ -108,6 +110,11 @@ class BearingParams(NamedTuple):
     dmg_phase: float    # θ_D (rad): body angle on the inner ring / ball, fixed angle for the outer race
     ring_speed: float   # Ω of the outer ring (rad/s)
     pocket_angle: Array  # (Z,) 2πj/Z
+    quasi_static: bool  # massless balls on a kinematic cage (:func:`quasi_static_bearing`)
+    k_s: float          # κ of the inner and outer contact in series (N/m^1.5)
+    c_s: float          # contact damping of the pair in series, c/2 (N s/m)
+    cage_ratio: float   # kinematic cage speed / shaft speed, r_i/(r_i + r_o)
+    qs_split: float     # δ_i/δ of the series pair, (κ_s/κ_i)^(2/3)
 
 
 @dataclass(frozen=True)
@@ -115,10 +122,11 @@ class BearingLayout:
     """Index map of one bearing's states inside a system state vector."""
     Z: int
     offset: int = 0
+    dynamic: bool = True   # False: the quasi-static bearing, no states of its own
 
     @property
     def npos(self) -> int:
-        return 3 * self.Z + 3
+        return 3 * self.Z + 3 if self.dynamic else 0
 
     @property
     def size(self) -> int:
@@ -167,7 +175,7 @@ class BearingLayout:
 
 # --------------------------------------------------------------------------- constitutive laws
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def kragelsky(s: float, a: float, b: float, c: float, d: float) -> float:
     """μ(s) = sign(s)[(a + b|s|) e^(−c|s|) + d] (paper eq. 25), s in m/s."""
     if s == 0.0:
@@ -177,7 +185,7 @@ def kragelsky(s: float, a: float, b: float, c: float, d: float) -> float:
     return mu if s > 0.0 else -mu
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def normal_force(delta: float, ddelta: float, kappa: float, c: float, in_contact: bool) -> float:
     """N = κ δ^1.5 H(δ) + c δ̇ (paper eq. 26); with ``in_contact`` the damping is c δ̇ H(δ)."""
     if delta > 0.0:
@@ -185,18 +193,18 @@ def normal_force(delta: float, ddelta: float, kappa: float, c: float, in_contact
     return 0.0 if in_contact else c * ddelta
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def damping_applies(delta: float, in_contact: bool) -> bool:
     return delta > 0.0 or not in_contact
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def wrap_angle(a: float) -> float:
     """Angle wrapped to [−π, π)."""
     return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def pit_depth(x: float, radius: float, depth: float, width: float) -> tuple[float, float]:
     """Drop D(x) of a body of radius ``radius`` into a pit, and dD/dx (MODEL.md §2 "Damage").
 
@@ -477,6 +485,127 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
     return f_irx, f_iry, tq_rotor, diss, p_ring
 
 
+# --------------------------------------------------------------------------- reduced bearing
+
+@nb.njit(cache=True)
+def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy: float, th: float, om: float,
+                         damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
+                         ring_q: Array, ring_qd: Array, ring_Q: Array, contacts: Array
+                         ) -> tuple[float, float, float, float, float]:
+    """The bearing with massless balls on a kinematic cage (``bearing.ball_model: quasi_static``).
+
+    The cage angle is tied to the shaft's, θ_c = κ θ with κ = r_i/(r_i + r_o) (rolling
+    without slip, outer ring still), ball j sits at ψ_j = θ_c + 2πj/Z, and its two race
+    contacts act in series along e_r(ψ_j): a massless ball is always in radial equilibrium,
+    so one Hertz law with κ_s = (κ_i^−2/3 + κ_o^−2/3)^−3/2 carries the total approach
+
+        δ_j = δ0_i + δ0_o + e·e_r(ψ_j) − u_R(ψ_j − Ωt) − D(ψ_j, θ)
+
+    (e: inner-ring centre; u_R: outer-ring deformation; D: the pit's drop, inner race
+    turning with θ or outer race fixed). The model is holonomic: the potential (2/5)κ_s δ^2.5
+    depends on e, θ (also through ψ_j = κθ + 2πj/Z) and the ring coordinates, and every
+    force is −N ∂δ/∂(coordinate), so power balances exactly: the rotor pays the work of
+    rolling the balls over the pit and the ring's moving load through dδ/dθ. Damping
+    c_s δ̇ acts in contact only and N ≥ 0 (a massless ball cannot pull). The cage's
+    rotational damper c_r(θ̇ − θ̇_c) becomes the drag −c_r (1 − κ)² θ̇ on the rotor. Ball
+    and cage inertia (≈ 1e-6 of the rotor's spin inertia) and weight are left out; so are
+    the slip and friction of the dynamic model (its steady slip is ~0.1 % of rolling).
+
+    Returns the force (F_x, F_y) on the inner ring, the torque on the rotor, the dissipated
+    power and the ring-drive power Ω N ∂u_R/∂θ; adds the ring loads to ``ring_Q``; writes
+    δ_i, N (inner) and δ_o, N (outer) per ball into ``contacts`` (F_t = s = 0, pockets 0).
+    """
+    kap = p.cage_ratio
+    psi_c = kap * th
+    fx = 0.0
+    fy = 0.0
+    tq = -p.c_r * (1.0 - kap) * (1.0 - kap) * om
+    diss = p.c_r * ((1.0 - kap) * om) ** 2
+    p_ring = 0.0
+    d0 = p.d0_i + p.d0_o
+    c = math.cos(psi_c)          # e_r(ψ_j) by angle addition, ball to ball
+    s = math.sin(psi_c)
+    cz = math.cos(2.0 * math.pi / p.Z)
+    sz = math.sin(2.0 * math.pi / p.Z)
+    cr = math.cos(ring_angle)
+    sr = math.sin(ring_angle)
+    for j in range(p.Z):
+        psi = psi_c + p.pocket_angle[j]
+        if j > 0:
+            c, s = c * cz - s * sz, s * cz + c * sz
+        e_n = rx * c + ry * s
+        e_t = -rx * s + ry * c
+        theta_r = psi - ring_angle
+        c_r = c * cr + s * sr    # cos, sin of θ_r = ψ − Ωt
+        s_r = s * cr - c * sr
+        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, theta_r, ring_order, ring_coef, ring_q, ring_qd)
+        delta = d0 + e_n - uR
+        d_psi = e_t - duR            # ∂δ/∂ψ
+        d_th = 0.0                   # ∂δ/∂θ at fixed ψ
+        if damaged and p.dmg_location == DAMAGE_INNER:     # pit turning with the shaft
+            D, dD = pit_depth(p.r_i * wrap_angle(psi - th - p.dmg_phase), p.r_b, p.dmg_depth, p.dmg_width)
+            delta -= D
+            d_psi -= dD * p.r_i
+            d_th += dD * p.r_i
+        elif damaged and p.dmg_location == DAMAGE_OUTER:   # pit fixed in the outer race
+            D, dD = pit_depth(p.r_o * wrap_angle(psi - p.dmg_phase), p.r_b, p.dmg_depth, p.dmg_width)
+            delta -= D
+            d_psi -= dD * p.r_o
+        dd_th = kap * d_psi + d_th   # dδ/dθ along the kinematic cage
+        ddelta = rvx * c + rvy * s - uRd + dd_th * om + duR * p.ring_speed
+        out = contacts[j]
+        for k in range(4):
+            for q in range(4):
+                out[k, q] = 0.0
+        N = 0.0
+        if delta > 0.0:
+            n_el = p.k_s * delta * math.sqrt(delta)
+            N = max(n_el + p.c_s * ddelta, 0.0)
+            diss += (N - n_el) * ddelta
+            d_i = delta * p.qs_split     # κ_i δ_i^1.5 = κ_o δ_o^1.5 = κ_s δ^1.5
+            out[CONTACT_INNER, OUT_DELTA] = d_i
+            out[CONTACT_OUTER, OUT_DELTA] = delta - d_i
+        else:
+            out[CONTACT_INNER, OUT_DELTA] = 0.5 * delta
+            out[CONTACT_OUTER, OUT_DELTA] = 0.5 * delta
+        out[CONTACT_INNER, OUT_NORMAL] = N
+        out[CONTACT_OUTER, OUT_NORMAL] = N
+        if N > 0.0:
+            fx -= N * c
+            fy -= N * s
+            tq -= N * dd_th
+            p_ring += N * duR * p.ring_speed
+            if ring_Q.size > 0:
+                ring_load_at(c_r, s_r, theta_r, ring_order, ring_coef, N, 0.0, ring_Q)
+    return fx, fy, tq, diss, p_ring
+
+
+@nb.njit(cache=True)
+def quasi_static_ring_jacobian(p: BearingParams, th: float, ring_order: NDArray[np.int64], ring_coef: Array,
+                               ring_angle: float, contacts: Array, Jz: Array, shape: Array) -> None:
+    """∂Q/∂(q, q̇) of the ring loads of :func:`quasi_static_bearing` (the ball springs and
+    dampers on the ring), from that call's contact table: ``Jz`` (m, 2m) =
+    −Σ_j [k_j φ_j φ_jᵀ, c_s φ_j φ_jᵀ] over the balls in contact, k_j = 1.5 κ_s δ_j^0.5,
+    φ_j the radial shapes at the ball. ``shape``: m floats of scratch."""
+    m = shape.size
+    for i in range(m):
+        for k in range(2 * m):
+            Jz[i, k] = 0.0
+    psi_c = p.cage_ratio * th
+    for j in range(p.Z):
+        if contacts[j, CONTACT_INNER, OUT_NORMAL] <= 0.0:
+            continue
+        delta = contacts[j, CONTACT_INNER, OUT_DELTA] / p.qs_split
+        kn = 1.5 * p.k_s * math.sqrt(max(delta, 0.0))
+        theta_r = psi_c + p.pocket_angle[j] - ring_angle
+        ring_radial_shapes(math.cos(theta_r), math.sin(theta_r), theta_r, ring_order, ring_coef, shape)
+        for i in range(m):
+            for k in range(m):
+                ff = shape[i] * shape[k]
+                Jz[i, k] -= kn * ff
+                Jz[i, m + k] -= p.c_s * ff
+
+
 # --------------------------------------------------------------------------- object layer
 
 class Bearing:
@@ -504,8 +633,15 @@ class Bearing:
             dmg_location=DAMAGE_CODES[dmg.location] if self.has_damage_site else DAMAGE_NONE,
             dmg_depth=dmg.depth, dmg_width=dmg.width, dmg_phase=math.radians(dmg.phase_deg),
             ring_speed=cfg.outer_ring.angular_velocity,
-            pocket_angle=2 * np.pi * np.arange(Z) / Z)
-        self.layout = BearingLayout(Z, offset)
+            pocket_angle=2 * np.pi * np.arange(Z) / Z,
+            quasi_static=b.ball_model == "quasi_static",
+            k_s=(c.stiffness_inner ** (-2.0 / 3.0) + c.stiffness_outer ** (-2.0 / 3.0)) ** -1.5,
+            c_s=0.5 * c.damping,
+            qs_split=(((c.stiffness_inner ** (-2.0 / 3.0) + c.stiffness_outer ** (-2.0 / 3.0)) ** -1.5)
+                      / c.stiffness_inner) ** (2.0 / 3.0),
+            cage_ratio=b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius))
+        self.quasi_static = self.params.quasi_static
+        self.layout = BearingLayout(Z, offset, dynamic=not self.quasi_static)
 
     @property
     def pitch_radius(self) -> float:
@@ -514,7 +650,10 @@ class Bearing:
 
     def paper_start(self, y: Array, inner_ring: tuple[float, float] = (0.0, 0.0)) -> None:
         """Paper §5 start, in place: balls at rest on the pitch circle at 2πj/Z (preload δ0 in
-        both races when the inner ring is centred), pockets centred, cage on the inner ring."""
+        both races when the inner ring is centred), pockets centred, cage on the inner ring.
+        The quasi-static bearing has no states: nothing to set."""
+        if self.quasi_static:
+            return
         L, p = self.layout, self.params
         ang = p.pocket_angle
         y[L.x] = inner_ring[0] + self.pitch_radius * np.cos(ang)
@@ -526,12 +665,24 @@ class Bearing:
 
     def state_scale(self, out: Array) -> None:
         """Typical magnitudes of this bearing's states (for finite-difference Jacobians), in place."""
+        if self.quasi_static:
+            return
         L = self.layout
         for sl, v in ((L.x, 1e-3), (L.y, 1e-3), (L.phi, 1.0), (L.cage, 1e-3), (L.vx, 1e-2), (L.vy, 1e-2),
                       (L.phid, 1.0), (L.cage_vel, 1e-2)):
             out[sl] = v
 
+    def cage(self, y: Array, theta: float, omega: float) -> tuple[float, float]:
+        """Cage angle θ_c (rad) and speed θ̇_c (rad/s): states of the dynamic bearing, κθ and
+        κθ̇ of the quasi-static one (rotor spin angle ``theta``, speed ``omega``)."""
+        if self.quasi_static:
+            return self.params.cage_ratio * theta, self.params.cage_ratio * omega
+        L = self.layout
+        return float(y[L.cage][2]), float(y[L.cage_vel][2])
+
     def kinetic_energy(self, y: Array) -> float:
+        if self.quasi_static:
+            return 0.0
         L, p = self.layout, self.params
         cv = y[L.cage_vel]
         return float(0.5 * p.m_b * (y[L.vx] @ y[L.vx] + y[L.vy] @ y[L.vy]) + 0.5 * p.I_b * (y[L.phid] @ y[L.phid])
@@ -543,6 +694,8 @@ class Bearing:
         d = np.maximum(contacts[:, :, OUT_DELTA], 0.0)
         kap = np.array([p.k_i, p.k_o, p.k_c, p.k_c])
         hertz = 0.4 * float(np.sum(kap[None, :] * d**2.5))
+        if self.quasi_static:   # δ_i, δ_o of each series pair: (2/5)(κ_i δ_i^2.5 + κ_o δ_o^2.5) = (2/5) κ_s δ^2.5
+            return hertz
         cx, cy, _ = y[L.cage]
         guide = 0.5 * p.k_g * ((cx - inner_ring[0]) ** 2 + (cy - inner_ring[1]) ** 2)
         grav = -(p.m_b * (p.gx * y[L.x].sum() + p.gy * y[L.y].sum()) + p.m_c * (p.gx * cx + p.gy * cy))

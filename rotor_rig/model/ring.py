@@ -62,22 +62,14 @@ def _harmonic(n: int, n_cur: int, c: float, s: float, c1: float, s1: float, thet
     return n_cur, c, s
 
 
-@nb.njit(cache=True)
-def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Array, qd: Array
-                     ) -> tuple[float, float, float, float]:
-    """Outer-ring deformation at ring angle θ from its modal coordinates (MODEL.md §3).
-
-    Coordinate k has order n = order[k] and shape coefficients coef[k] = (rc, rs, tc, ts):
-    u_R += q_k (rc cos nθ + rs sin nθ), u_θ += q_k (tc cos nθ + ts sin nθ) — one table
-    serves the full, inextensional and stationary variants; an empty table is the rigid
-    ring.  Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ.
-    """
+@nb.njit(cache=True, inline="always")
+def ring_deformation_at(c1: float, s1: float, theta: float, order: NDArray[np.int64], coef: Array, q: Array,
+                        qd: Array) -> tuple[float, float, float, float]:
+    """:func:`ring_deformation` with cos θ, sin θ given (callers that have them already)."""
     uR = 0.0
     duR = 0.0
     uRd = 0.0
     uthd = 0.0
-    c1 = math.cos(theta)
-    s1 = math.sin(theta)
     n_cur, c, s = 0, 1.0, 0.0
     for k in range(q.size):
         n = order[k]
@@ -90,31 +82,73 @@ def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Arr
     return uR, duR, uRd, uthd
 
 
-@nb.njit(cache=True)
-def ring_load(theta: float, order: NDArray[np.int64], coef: Array, f_radial: float, f_tangential: float,
-              Q: Array) -> None:
-    """Generalized forces Q_k += shape_k(θ)·(F_R, F_θ) of a point load at ring angle θ
-    (F_R outward, F_θ along +θ); Q·q̇ = F·u̇ (MODEL.md §3)."""
-    c1 = math.cos(theta)
-    s1 = math.sin(theta)
+@nb.njit(cache=True, inline="always")
+def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Array, qd: Array
+                     ) -> tuple[float, float, float, float]:
+    """Outer-ring deformation at ring angle θ from its modal coordinates (MODEL.md §3).
+
+    Coordinate k has order n = order[k] and shape coefficients coef[k] = (rc, rs, tc, ts):
+    u_R += q_k (rc cos nθ + rs sin nθ), u_θ += q_k (tc cos nθ + ts sin nθ) — one table
+    serves the full, inextensional and stationary variants; an empty table is the rigid
+    ring.  Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ.
+    """
+    return ring_deformation_at(math.cos(theta), math.sin(theta), theta, order, coef, q, qd)
+
+
+@nb.njit(cache=True, inline="always")
+def ring_load_at(c1: float, s1: float, theta: float, order: NDArray[np.int64], coef: Array, f_radial: float,
+                 f_tangential: float, Q: Array) -> None:
+    """:func:`ring_load` with cos θ, sin θ given."""
     n_cur, c, s = 0, 1.0, 0.0
     for k in range(Q.size):
         n_cur, c, s = _harmonic(order[k], n_cur, c, s, c1, s1, theta)
         Q[k] += (coef[k, 0] * c + coef[k, 1] * s) * f_radial + (coef[k, 2] * c + coef[k, 3] * s) * f_tangential
 
 
+@nb.njit(cache=True, inline="always")
+def ring_load(theta: float, order: NDArray[np.int64], coef: Array, f_radial: float, f_tangential: float,
+              Q: Array) -> None:
+    """Generalized forces Q_k += shape_k(θ)·(F_R, F_θ) of a point load at ring angle θ
+    (F_R outward, F_θ along +θ); Q·q̇ = F·u̇ (MODEL.md §3)."""
+    ring_load_at(math.cos(theta), math.sin(theta), theta, order, coef, f_radial, f_tangential, Q)
+
+
+@nb.njit(cache=True, inline="always")
+def ring_radial_shapes(c1: float, s1: float, theta: float, order: NDArray[np.int64], coef: Array,
+                       out: Array) -> None:
+    """Radial shape of every coordinate at ring angle θ: out_k = ∂u_R(θ)/∂q_k."""
+    n_cur, c, s = 0, 1.0, 0.0
+    for k in range(out.size):
+        n_cur, c, s = _harmonic(order[k], n_cur, c, s, c1, s1, theta)
+        out[k] = coef[k, 0] * c + coef[k, 1] * s
+
+
 @nb.njit(cache=True)
-def ring_accelerations(p: RingParams, q: Array, qd: Array, Q: Array, qdd: Array) -> float:
-    """q̈ = M⁻¹ (Q − D q̇ − K q); returns the dissipated power q̇ᵀ D q̇ (the skew part adds 0)."""
+def ring_accelerations(p: RingParams, q: Array, qd: Array, Q: Array, qdd: Array, work: Array) -> float:
+    """q̈ = M⁻¹ (Q − D q̇ − K q); returns the dissipated power q̇ᵀ D q̇ (the skew part adds 0).
+    ``work``: ≥ m floats of scratch."""
     m = q.size
     if m == 0:
         return 0.0
-    r = Q - np.dot(p.D, qd) - np.dot(p.K, q)
-    qdd[:] = np.dot(p.M_inv, r)
-    return np.dot(qd, np.dot(p.D, qd))
+    r = work[0:m]
+    diss = 0.0
+    for i in range(m):   # loops, not BLAS: m ≤ a few dozen
+        acc = Q[i]
+        dq = 0.0
+        for j in range(m):
+            dq += p.D[i, j] * qd[j]
+            acc -= p.K[i, j] * q[j]
+        r[i] = acc - dq
+        diss += qd[i] * dq
+    for i in range(m):
+        acc = 0.0
+        for j in range(m):
+            acc += p.M_inv[i, j] * r[j]
+        qdd[i] = acc
+    return diss
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def ring_point_values(p: RingParams, theta: float, v: Array) -> tuple[float, float]:
     """Radial and circumferential values Σ shape_k(θ) v_k at ring angle θ (v = q, q̇ or q̈):
     with v = q̈ this is the accelerometer signal at θ (m/s²)."""

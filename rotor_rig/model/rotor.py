@@ -124,7 +124,7 @@ class Drive:
 
 # --------------------------------------------------------------------------- kernels
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def smooth_speed_profile(t: float, w0: float, w1: float, t_start: float, t_ramp: float) -> tuple[float, float]:
     """Prescribed spin speed: cubic smoothstep from w0 (t ≤ t_start) to w1 (t ≥ t_start + t_ramp).
 
@@ -139,14 +139,23 @@ def smooth_speed_profile(t: float, w0: float, w1: float, t_start: float, t_ramp:
     return w0 + (w1 - w0) * x * x * (3.0 - 2.0 * x), (w1 - w0) * 6.0 * x * (1.0 - x) / t_ramp
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def section_kinematics(y_b: Array, qX: Array, qY: Array, vX: Array, vY: Array
                        ) -> tuple[float, float, float, float]:
     """Centre (x, y) and velocity (ẋ, ẏ) of the shaft section with shape row y_b = Y(s_b)."""
-    return np.dot(y_b, qX), np.dot(y_b, qY), np.dot(y_b, vX), np.dot(y_b, vY)
+    x = 0.0
+    y = 0.0
+    vx = 0.0
+    vy = 0.0
+    for i in range(y_b.size):
+        x += y_b[i] * qX[i]
+        y += y_b[i] * qY[i]
+        vx += y_b[i] * vX[i]
+        vy += y_b[i] * vY[i]
+    return x, y, vx, vy
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def add_section_force(y_b: Array, fx: float, fy: float, QX: Array, QY: Array) -> None:
     """Q_X += Y(s_b)ᵀ F_X, Q_Y += Y(s_b)ᵀ F_Y: the paper's TF m(z) (MODEL.md §1)."""
     for i in range(y_b.size):
@@ -157,31 +166,40 @@ def add_section_force(y_b: Array, fx: float, fy: float, QX: Array, QY: Array) ->
 @nb.njit(cache=True)
 def rotor_accelerations(p: RotorParams, qX: Array, qY: Array, theta: float, vX: Array, vY: Array,
                         omega: float, QX: Array, QY: Array, torque: float, prescribed: bool,
-                        alpha_prescribed: float, aX: Array, aY: Array) -> tuple[float, float]:
+                        alpha_prescribed: float, aX: Array, aY: Array, work: Array) -> tuple[float, float]:
     """Rotor equations of motion (module docstring); writes q̈_X, q̈_Y into aX, aY.
 
     QX, QY: generalized forces from bearings/supports (N); torque: motor + bearing torque
     about +Z (N m). With ``prescribed`` the spin acceleration is ``alpha_prescribed`` and
     the drive supplies whatever extra torque that takes.  Gravity and imbalance act here.
 
+    ``work``: scratch of ≥ 6n floats (r, c and M̃⁻¹c of both planes; no allocation here).
+
     Returns (θ̈, extra drive torque): the latter is 0 when not prescribed.
     """
     n = qX.size
-    rX = np.empty(n)
-    rY = np.empty(n)
-    GvY = np.dot(p.G, vY)
-    GvX = np.dot(p.G, vX)
-    KqX = np.dot(p.K, qX)
-    KqY = np.dot(p.K, qY)
-    CvX = np.dot(p.C, vX)
-    CvY = np.dot(p.C, vY)
+    rX, rY, cX, cY = work[0:n], work[n:2 * n], work[2 * n:3 * n], work[3 * n:4 * n]
+    mcX, mcY = work[4 * n:5 * n], work[5 * n:6 * n]
+    cX[:] = 0.0
     gx, gy = p.gravity[0], p.gravity[1]
+    r_th = torque
+    # explicit loops: for these small n a BLAS call per product costs more than the product
     for i in range(n):
-        rX[i] = QX[i] - KqX[i] - CvX[i] - 2.0 * omega * GvY[i] + gx * p.gravity_force[0, i]
-        rY[i] = QY[i] - KqY[i] - CvY[i] + 2.0 * omega * GvX[i] + gy * p.gravity_force[1, i]
-    r_th = torque + 2.0 * np.dot(vX, GvY)
-    cX = np.zeros(n)
-    cY = -2.0 * np.dot(p.G, qX)
+        sX = QX[i] + gx * p.gravity_force[0, i]
+        sY = QY[i] + gy * p.gravity_force[1, i]
+        gvx = 0.0
+        gvy = 0.0
+        gq = 0.0
+        for j in range(n):
+            sX -= p.K[i, j] * qX[j] + p.C[i, j] * vX[j]
+            sY -= p.K[i, j] * qY[j] + p.C[i, j] * vY[j]
+            gvx += p.G[i, j] * vX[j]
+            gvy += p.G[i, j] * vY[j]
+            gq += p.G[i, j] * qX[j]
+        rX[i] = sX - 2.0 * omega * gvy
+        rY[i] = sY + 2.0 * omega * gvx
+        r_th += 2.0 * vX[i] * gvy
+        cY[i] = -2.0 * gq
     for u in range(p.imb_mass.size):
         phi = theta + p.imb_phase[u]
         me = p.imb_mass[u] * p.imb_radius[u]
@@ -197,42 +215,55 @@ def rotor_accelerations(p: RotorParams, qX: Array, qY: Array, theta: float, vX: 
                 cX[i] -= me * s * y[i]
                 cY[i] += me * c * y[i]
     # Schur complement of the arrow matrix on the θ row.
-    mrX = np.dot(p.M_inv, rX)
-    mrY = np.dot(p.M_inv, rY)
-    mcX = np.dot(p.M_inv, cX)
-    mcY = np.dot(p.M_inv, cY)
+    # aX, aY hold M̃⁻¹ r first; mcX, mcY = M̃⁻¹ c
+    c_mr = 0.0
+    c_mc = 0.0
+    for i in range(n):
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        a3 = 0.0
+        for j in range(n):
+            m = p.M_inv[i, j]
+            a0 += m * rX[j]
+            a1 += m * rY[j]
+            a2 += m * cX[j]
+            a3 += m * cY[j]
+        aX[i] = a0
+        aY[i] = a1
+        mcX[i] = a2
+        mcY[i] = a3
+    for i in range(n):
+        c_mr += cX[i] * aX[i] + cY[i] * aY[i]
+        c_mc += cX[i] * mcX[i] + cY[i] * mcY[i]
     extra = 0.0
     if prescribed:
         alpha = alpha_prescribed
         # torque the drive must add: J̃α + c·a − r_θ with a = M̃⁻¹(r − c α)
-        extra = (p.J - np.dot(cX, mcX) - np.dot(cY, mcY)) * alpha + np.dot(cX, mrX) + np.dot(cY, mrY) - r_th
+        extra = (p.J - c_mc) * alpha + c_mr - r_th
     else:
-        alpha = (r_th - np.dot(cX, mrX) - np.dot(cY, mrY)) / (p.J - np.dot(cX, mcX) - np.dot(cY, mcY))
+        alpha = (r_th - c_mr) / (p.J - c_mc)
     for i in range(n):
-        aX[i] = mrX[i] - mcX[i] * alpha
-        aY[i] = mrY[i] - mcY[i] * alpha
+        aX[i] -= mcX[i] * alpha
+        aY[i] -= mcY[i] * alpha
     return alpha, extra
 
 
 @nb.njit(cache=True)
 def rotor_state_derivative(p: RotorParams, t: float, y: Array, QX: Array, QY: Array, torque: float, prescribed: bool,
-                           w0: float, w1: float, t_start: float, t_ramp: float, dy: Array) -> float:
+                           w0: float, w1: float, t_start: float, t_ramp: float, dy: Array, work: Array) -> float:
     """d/dt of the rotor's states (the first 4n+2 entries of ``y``) into ``dy``, given the
     generalized forces of whatever carries it and the torque on the spin; with
-    ``prescribed`` the spin follows :func:`smooth_speed_profile`. Returns the extra torque
-    the prescribed drive supplies (0 otherwise)."""
+    ``prescribed`` the spin follows :func:`smooth_speed_profile`; ``work`` ≥ 6n floats of
+    scratch. Returns the extra torque the prescribed drive supplies (0 otherwise)."""
     n = p.K.shape[0]
     alpha_p = 0.0
     if prescribed:
         _, alpha_p = smooth_speed_profile(t, w0, w1, t_start, t_ramp)
-    aX = np.empty(n)
-    aY = np.empty(n)
     alpha, extra = rotor_accelerations(p, y[0:n], y[n:2 * n], y[2 * n], y[2 * n + 1:3 * n + 1],
                                        y[3 * n + 1:4 * n + 1], y[4 * n + 1], QX, QY, torque, prescribed, alpha_p,
-                                       aX, aY)
+                                       dy[2 * n + 1:3 * n + 1], dy[3 * n + 1:4 * n + 1], work)
     dy[0:2 * n + 1] = y[2 * n + 1:4 * n + 2]
-    dy[2 * n + 1:3 * n + 1] = aX
-    dy[3 * n + 1:4 * n + 1] = aY
     dy[4 * n + 1] = alpha
     return extra
 

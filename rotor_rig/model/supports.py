@@ -51,7 +51,8 @@ def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: 
         x, yy, vx, vy = section_kinematics(shapes[b], qX, qY, vX, vY)
         add_section_force(shapes[b], -k * x - c * vx, -k * yy - c * vy, QX, QY)
         diss += c * (vx * vx + vy * vy)
-    extra = rotor_state_derivative(p, t, y, QX, QY, torque, prescribed, w0, w1, t_start, t_ramp, dy)
+    extra = rotor_state_derivative(p, t, y, QX, QY, torque, prescribed, w0, w1, t_start, t_ramp, dy,
+                                   np.empty(6 * n))
     dy[4 * n + 2] = (torque + extra) * y[4 * n + 1]
     dy[4 * n + 3] = diss + np.dot(vX, np.dot(p.C, vX)) + np.dot(vY, np.dot(p.C, vY))
 
