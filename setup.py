@@ -26,6 +26,8 @@ setup(
     entry_points={
         "console_scripts": [
             "rotor-rig = rotor_rig.cli:main",
+            "sim = rotor_rig.nodes.sim:main",
+            "speed_controller = rotor_rig.nodes.speed_controller:main",
         ],
     },
 )

@@ -40,9 +40,11 @@ __all__ = [
     "ScenarioConfig",
     "ShaftConfig",
     "config_from_dict",
+    "config_to_dict",
     "default_config_path",
     "load_config",
     "read_yaml",
+    "with_changes",
 ]
 
 
@@ -462,6 +464,28 @@ _Loader.add_implicit_resolver(
 def config_from_dict(data: Any) -> RigConfig:
     """Validate a parsed YAML document and return the frozen :class:`RigConfig`."""
     return _build("", data, RigConfig)
+
+
+def config_to_dict(cfg: RigConfig) -> dict[str, Any]:
+    """The plain-data form of a config (what :func:`config_from_dict` reads back)."""
+    return dataclasses.asdict(cfg)
+
+
+def with_changes(cfg: RigConfig, **changes: Any) -> RigConfig:
+    """A new config with dotted-path edits (``{"damage.depth": 1e-4}``), validated exactly as
+    a file is: a bad value raises :class:`ConfigError` naming its key, and ``cfg`` is untouched."""
+    data = config_to_dict(cfg)
+    for path, value in changes.items():
+        node = data
+        keys = path.split(".")
+        for k in keys[:-1]:
+            if not isinstance(node, dict) or k not in node:
+                raise ConfigError(path, value, "unknown key")
+            node = node[k]
+        if not isinstance(node, dict) or keys[-1] not in node:
+            raise ConfigError(path, value, "unknown key")
+        node[keys[-1]] = value
+    return config_from_dict(data)
 
 
 def read_yaml(path: str | Path) -> Any:

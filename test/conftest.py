@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import copy
 import os
+import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -42,3 +44,24 @@ def make_config(data: dict, **edits):
             node = node[int(k)] if isinstance(node, list) else node[k]
         node[keys[-1]] = value
     return config_from_dict(data)
+
+
+@pytest.fixture(scope="session")
+def colcon_install(tmp_path_factory) -> Path:
+    """``colcon build`` of this package into a temporary workspace; returns its install/."""
+    colcon = shutil.which("colcon") or str(Path(sys.executable).parent / "colcon")
+    ws = tmp_path_factory.mktemp("ws")
+    proc = subprocess.run([colcon, "--log-base", str(ws / "log"), "build", "--paths", str(REPO),
+                           "--build-base", str(ws / "build"), "--install-base", str(ws / "install")],
+                          cwd=ws, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return ws / "install"
+
+
+def installed_env(install: Path) -> dict[str, str]:
+    """Environment of a shell that sourced ``install/setup.bash`` on top of the venv's ROS
+    (AMENT_PREFIX_PATH = package prefix : venv), without the source tree on the path."""
+    env = dict(os.environ)
+    env["AMENT_PREFIX_PATH"] = os.pathsep.join([str(install / "rotor_rig"), str(Path(sys.prefix))])
+    env.pop("PYTHONPATH", None)
+    return env

@@ -4,31 +4,19 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 from conftest import REPO
 
 HERE = Path(__file__).resolve().parent
 
 
-@pytest.fixture(scope="module")
-def colcon_install(tmp_path_factory) -> Path:
-    colcon = shutil.which("colcon") or str(Path(sys.executable).parent / "colcon")
-    ws = tmp_path_factory.mktemp("ws")
-    proc = subprocess.run([colcon, "--log-base", str(ws / "log"), "build", "--paths", str(REPO),
-                           "--build-base", str(ws / "build"), "--install-base", str(ws / "install")],
-                          cwd=ws, capture_output=True, text=True, timeout=300)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    return ws / "install"
-
-
 def test_colcon_build_installs_executables_under_lib(colcon_install):
-    exe = colcon_install / "rotor_rig" / "lib" / "rotor_rig" / "rotor-rig"
-    assert exe.is_file() and os.access(exe, os.X_OK)
+    for name in ("rotor-rig", "sim", "speed_controller"):
+        exe = colcon_install / "rotor_rig" / "lib" / "rotor_rig" / name
+        assert exe.is_file() and os.access(exe, os.X_OK), name
     assert (colcon_install / "rotor_rig" / "share" / "rotor_rig" / "config" / "paper.yaml").is_file()
     assert (colcon_install / "rotor_rig" / "share" / "ament_index" / "resource_index" / "packages"
             / "rotor_rig").is_file()

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ..config import RigConfig
+from ..config import ConfigError, RigConfig, with_changes
 from ..model.assembly import RotorBearingSystem
 from ..model.rotor import Drive
 from .fast import fast_steps, system_step_arrays
@@ -42,6 +42,7 @@ class EngineSnapshot:
     ring_piv: Array
     drive: Drive
     damaged: Array
+    energy_offset: float
     decimators: list = field(default_factory=list)
 
 
@@ -62,6 +63,7 @@ class Engine:
 
     def __init__(self, cfg: RigConfig, start: str | None = None) -> None:
         self.cfg = cfg
+        self.damage_config = cfg   # the config whose damage section is in force
         sim = cfg.simulation
         self.system = RotorBearingSystem(cfg, drive=Drive(), sensor_angles=sim.sensor_angles_deg)
         self.h = sim.step
@@ -110,6 +112,8 @@ class Engine:
         self._ring_piv = np.zeros((nb_, m2), dtype=np.int64)
         self.system.drive = Drive()
         self.system.set_damage(self.cfg.damage.enabled)
+        self._e0 = self.system.energy(0.0, self.y)
+        self._e_offset = 0.0   # energy put in by switching the spall (the potential jumps)
         first = self._record_now()
         for name, chain in self._dec.items():
             v = first[name]
@@ -124,7 +128,7 @@ class Engine:
     def snapshot(self) -> EngineSnapshot:
         return EngineSnapshot(self.y.copy(), self.step, self._ring_forces_prev().copy(), self._ball_mats.copy(),
                               self._ring_mats.copy(), self._ring_piv.copy(), self.system.drive,
-                              self.system.damaged.copy(),
+                              self.system.damaged.copy(), self._e_offset,
                               [[d.state() for d in chain] for chain in self._dec.values()])
 
     def restore(self, snap: EngineSnapshot) -> None:
@@ -136,6 +140,7 @@ class Engine:
         self._ring_piv = snap.ring_piv.copy()
         self.system.drive = snap.drive
         self.system.damaged[:] = snap.damaged
+        self._e_offset = snap.energy_offset
         for chain, states in zip(self._dec.values(), snap.decimators, strict=True):
             for d, st in zip(chain, states, strict=True):
                 d.set_state(st)   # set_state copies
@@ -154,7 +159,41 @@ class Engine:
         self.system.drive = Drive("speed", 0.0, w_now, float(w_end), float(ramp_time), self.t)
 
     def set_damage(self, on: bool) -> None:
+        """Switch the spall on/off (the bearing and geometry in force, see set_damage_geometry)."""
+        before = self.energy()
         self.system.set_damage(on)
+        self._e_offset += self.energy() - before
+
+    def set_damage_geometry(self, **changes: object) -> RigConfig:
+        """New spall geometry from ``damage.*`` keys (``bearing``, ``location``, ``depth``,
+        ``width``, ``phase_deg``), validated like the config file (ConfigError naming the key,
+        nothing changed); the switch stays as it is. Returns the config now in force."""
+        bad = [k for k in changes if k not in ("bearing", "location", "depth", "width", "phase_deg")]
+        if bad:
+            raise ConfigError(f"damage.{bad[0]}", changes[bad[0]], "not a run-time damage key")
+        new = with_changes(self.damage_config, **{f"damage.{k}": v for k, v in changes.items()})
+        before = self.energy()
+        self.system.set_damage_site(new)
+        self._e_offset += self.energy() - before
+        self.damage_config = new
+        return new
+
+    # -- health --------------------------------------------------------------------------
+    def energy(self) -> float:
+        """Mechanical energy of the rig now (J): kinetic, strain, Hertz, gravity."""
+        return self.system.energy(self.t, self.y)
+
+    def power_balance_residual(self) -> float:
+        """(E − E0 − (W_in − W_diss)) / max(W_in, W_diss) since the last reset: the fast
+        integrator's energy error relative to the work done (spall switching accounted for)."""
+        w_in, w_d = self.system.work_in(self.y), self.system.work_dissipated(self.y)
+        res = self.energy() - self._e0 - self._e_offset - (w_in - w_d)
+        return float(res / max(abs(w_in), abs(w_d), 1e-12))
+
+    def mean_race_slip(self) -> float:
+        """Mean |slip velocity| over all race contacts now (m/s); 0 for quasi-static bearings."""
+        contacts, _ = self.system.outputs(self.t, self.y)
+        return float(np.abs(contacts[:, :, :2, 3]).mean())
 
     @property
     def damaged(self) -> bool:

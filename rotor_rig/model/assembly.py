@@ -126,6 +126,7 @@ class RotorBearingSystem:
     def __init__(self, cfg: RigConfig, rotor: Rotor | None = None, drive: Drive | None = None,
                  gravity: bool = True, sensor_angles: tuple[float, ...] = (0.0, 90.0)) -> None:
         self.cfg = cfg
+        self._gravity = gravity
         self.rotor = rotor or Rotor.from_config(cfg, gravity=gravity)
         off = self.rotor.layout.size
         self.bearings = []
@@ -167,6 +168,15 @@ class RotorBearingSystem:
         """Switch the spall on/off (only the bearing that carries the damage site)."""
         for i, b in enumerate(self.bearings):
             self.damaged[i] = bool(on) and b.has_damage_site
+
+    def set_damage_site(self, cfg: RigConfig) -> None:
+        """Take the damage geometry (bearing, location, depth, width, phase) of ``cfg`` — a
+        validated config of the same rig — keeping the spall switch as it is."""
+        on = bool(self.damaged.any())
+        self.bearings = [Bearing(cfg, i, gravity=self._gravity, offset=b.layout.offset)
+                         for i, b in enumerate(self.bearings)]
+        self._bparams = tuple(b.params for b in self.bearings)
+        self.set_damage(on)
 
     def paper_start(self, omega: float = 0.0) -> Array:
         """Paper §5: everything at rest and undeformed, preloaded contacts, centred pockets."""

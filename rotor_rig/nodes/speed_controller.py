@@ -1,0 +1,133 @@
+"""``ros2 run rotor_rig speed_controller``: PI speed control of the rig's motor.
+
+Reads the rotor speed from ``joint_states`` (joint ``rotor``) and publishes the torque
+command ``motor_torque`` (std_msgs/Float64, N m) at ``rate`` Hz of *simulated* time: the
+control instants are k/rate on the stamps of the joint states (the sim's clock), so the loop
+is the same whatever the pacing, and in the sim's ``lockstep`` pacing deterministic across
+processes. The law::
+
+    e = ω_ref − ω,   τ = sat(kp e + ki ∫e dt, ±torque_limit)
+
+with conditional integration as anti-windup (the integral is frozen while the output is
+saturated and the error would drive it further). Setpoint: the ``setpoint`` parameter
+(rad/s) or the ``speed_setpoint`` topic (std_msgs/Float64, rad/s). ``gains: paper`` uses the
+paper-like proportional set (kp = 0.1 N m s/rad, ki = 0, limit 5 N m: the spin-up is
+torque-limited to ≈ 0.9 s, then proportional, settling ≈ drag/kp below the setpoint — the
+paper's 3585 rpm at 3600 rpm rated); ``gains: custom`` uses ``kp``, ``ki``, ``torque_limit``.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import rclpy
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+
+from .blocks import to_seconds
+
+__all__ = ["PAPER_GAINS", "SpeedController", "main"]
+
+PAPER_GAINS = {"kp": 0.1, "ki": 0.0, "torque_limit": 5.0}
+MAX_SPEED = 2 * math.pi * 60000 / 60   # rad/s (60 000 rpm: the config's limit)
+
+
+def _range(desc: str, lo: float, hi: float) -> ParameterDescriptor:
+    return ParameterDescriptor(description=desc,
+                               floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi, step=0.0)])
+
+
+class SpeedController(Node):
+    """PI speed controller (module docstring); keyword arguments go to :class:`rclpy.node.Node`."""
+
+    def __init__(self, **kwargs) -> None:
+        kwargs.setdefault("namespace", "rotor_rig")
+        super().__init__("speed_controller", **kwargs)
+        self.declare_parameter("setpoint", 3600 * 2 * math.pi / 60, _range("speed setpoint (rad/s)", 0.0, MAX_SPEED))
+        self.declare_parameter("gains", "paper", ParameterDescriptor(
+            description="paper: kp 0.1 N m s/rad, ki 0, limit 5 N m; custom: kp, ki, torque_limit"))
+        self.declare_parameter("kp", PAPER_GAINS["kp"], _range("proportional gain (N m s/rad)", 0.0, 1e3))
+        self.declare_parameter("ki", PAPER_GAINS["ki"], _range("integral gain (N m/rad)", 0.0, 1e5))
+        self.declare_parameter("torque_limit", PAPER_GAINS["torque_limit"], _range("|torque| limit (N m)", 0.0, 1e3))
+        self.declare_parameter("rate", 100.0, _range("control rate in simulated time (Hz)", 1.0, 10000.0))
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.pub = self.create_publisher(Float64, "motor_torque", QoSProfile(depth=50))
+        self.create_subscription(JointState, "joint_states", self._on_joint_states, QoSProfile(depth=500))
+        self.create_subscription(Float64, "speed_setpoint", self._on_setpoint, QoSProfile(depth=10))
+        self._integral = 0.0
+        self._next_k: int | None = None
+        self._t_last = -math.inf
+        self.last_command = 0.0
+        self.commands = 0
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        for p in params:
+            if p.name == "gains" and p.value not in ("paper", "custom"):
+                return SetParametersResult(successful=False, reason=f"gains = {p.value!r}: must be paper or custom")
+        return SetParametersResult(successful=True)
+
+    def gains(self) -> tuple[float, float, float]:
+        if self.get_parameter("gains").value == "paper":
+            return PAPER_GAINS["kp"], PAPER_GAINS["ki"], PAPER_GAINS["torque_limit"]
+        return (float(self.get_parameter("kp").value), float(self.get_parameter("ki").value),
+                float(self.get_parameter("torque_limit").value))
+
+    def _on_setpoint(self, msg: Float64) -> None:
+        v = msg.data
+        if not (math.isfinite(v) and 0.0 <= v <= MAX_SPEED):
+            self.get_logger().warning(f"speed_setpoint {v!r} rejected: must be finite, 0 … {MAX_SPEED:.0f} rad/s")
+            return
+        self.set_parameters([Parameter("setpoint", value=float(v))])
+
+    def _on_joint_states(self, msg: JointState) -> None:
+        if "rotor" not in msg.name:
+            return
+        i = msg.name.index("rotor")
+        t = to_seconds(msg.header.stamp)
+        w = msg.velocity[i]
+        rate = float(self.get_parameter("rate").value)
+        if t < self._t_last:   # the sim was reset: start afresh
+            self._integral, self._next_k = 0.0, None
+        self._t_last = t
+        if self._next_k is None:
+            self._next_k = math.ceil(t * rate - 1e-9)
+        if t < self._next_k / rate - 1e-9:
+            return
+        # one command per control instant k/rate, from the first sample at or after it
+        self._next_k = math.floor(t * rate + 1e-9) + 1
+        kp, ki, limit = self.gains()
+        e = float(self.get_parameter("setpoint").value) - w
+        u = kp * e + ki * self._integral
+        sat = max(-limit, min(limit, u))
+        if ki > 0.0 and (sat == u or (u > limit and e < 0) or (u < -limit and e > 0)):
+            self._integral += e / rate
+            sat = max(-limit, min(limit, kp * e + ki * self._integral))
+        self.last_command = sat
+        self.commands += 1
+        self.pub.publish(Float64(data=sat))
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run rotor_rig speed_controller``."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = SpeedController()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

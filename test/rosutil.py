@@ -1,0 +1,57 @@
+"""Launch-free rclpy test harness (ROS2_NOTES.md): one Context per test, every wait with a
+deadline, everything torn down."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+
+
+class Harness:
+    """Nodes on one in-process executor in a fresh context; ``probe`` is a plain node for the
+    test's own subscriptions, clients and publishers."""
+
+    def __init__(self) -> None:
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx)
+        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.nodes = []
+        self.probe = self.add(rclpy.create_node("probe", context=self.ctx))
+
+    def add(self, node):
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def spin_until(self, done: Callable[[], bool], timeout: float, what: str = "condition") -> None:
+        deadline = time.monotonic() + timeout
+        while not done():
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"{what} not reached within {timeout} s")
+            self.executor.spin_once(timeout_sec=0.01)
+
+    def spin_for(self, seconds: float) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.01)
+
+    def call(self, client, request, timeout: float = 10.0):
+        self.spin_until(lambda: client.service_is_ready(), timeout, f"service {client.srv_name}")
+        future = client.call_async(request)
+        self.spin_until(future.done, timeout, f"reply of {client.srv_name}")
+        return future.result()
+
+    def close(self) -> None:
+        self.executor.shutdown(timeout_sec=1.0)
+        for n in self.nodes:
+            n.destroy_node()
+        self.ctx.try_shutdown()
+
+    def __enter__(self) -> Harness:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

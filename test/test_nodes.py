@@ -1,0 +1,277 @@
+"""The ROS 2 node suite in-process (issue 6): both nodes and a probe on one executor inside
+the test, isolated domain (conftest), every wait with a deadline."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from conftest import REPO
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rclpy.parameter import Parameter
+from rosgraph_msgs.msg import Clock
+from rosutil import Harness
+from sensor_msgs.msg import JointState, PointCloud2
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool, Trigger
+
+from rotor_rig.nodes.blocks import block_array, block_channels, block_rate, to_seconds
+from rotor_rig.nodes.sim import SimNode
+from rotor_rig.nodes.speed_controller import SpeedController
+
+FAST = str(REPO / "config" / "fast.yaml")
+RPM = 2 * math.pi / 60
+
+
+class Recorder:
+    """Everything the probe hears, by topic."""
+
+    def __init__(self, h: Harness, ns: str = "/rotor_rig") -> None:
+        self.msgs: dict[str, list] = {k: [] for k in ("acc", "disp", "joint", "clock", "diag")}
+        p = h.probe
+        p.create_subscription(PointCloud2, f"{ns}/accelerometer", self.msgs["acc"].append, 500)
+        p.create_subscription(PointCloud2, f"{ns}/displacement", self.msgs["disp"].append, 500)
+        p.create_subscription(JointState, f"{ns}/joint_states", self.msgs["joint"].append, 5000)
+        p.create_subscription(Clock, "/clock", self.msgs["clock"].append, 100)
+        p.create_subscription(DiagnosticArray, "/diagnostics", self.msgs["diag"].append, 100)
+
+    def last_diag(self) -> dict[str, str]:
+        st = self.msgs["diag"][-1].status[0]
+        return {"level": st.level, "message": st.message, **{kv.key: kv.value for kv in st.values}}
+
+
+def drain(h: Harness, seconds: float = 0.5) -> None:
+    """Pause the sim and let the probe take what is queued (one executor serves all: in
+    ``max`` pacing the sim's timer is always ready and the probe takes one message per
+    subscription and wait)."""
+    h.call(h.probe.create_client(SetBool, "/rotor_rig/pause"), SetBool.Request(data=True))
+    h.spin_for(seconds)
+
+
+def sim_node(h: Harness, pacing: str = "max", **params) -> SimNode:
+    overrides = [Parameter("pacing", value=pacing), Parameter("diagnostics_period", value=0.1)]
+    overrides += [Parameter(k, value=v) for k, v in params.items()]
+    return h.add(SimNode(config_file=FAST, context=h.ctx, parameter_overrides=overrides))
+
+
+def spin_up(sim: SimNode, rpm: float = 3600.0) -> None:
+    """Test set-up: put the rotor at speed directly (the closed loop is tested on its own)."""
+    w = rpm * RPM
+    sim.engine.y[sim.engine.system.rotor.layout.omega] = w
+    sim.engine.set_speed_profile(w, 0.0)
+
+
+def test_topics_types_rates_units_and_contiguous_blocks():
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = sim_node(h)
+        h.spin_until(lambda: sim.engine.t >= 0.3 and rec.msgs["diag"], 60, "0.3 s simulated")
+        drain(h)
+        cfg = sim.cfg.simulation
+        acc, disp = rec.msgs["acc"], rec.msgs["disp"]
+        assert len(acc) >= 25 and len(disp) >= 25
+        assert block_channels(acc[0]) == [(f"bearing{b}_{a:g}deg_radial", "m/s^2") for b in (1, 2)
+                                          for a in cfg.sensor_angles_deg]
+        assert block_channels(disp[0]) == [(n, "m") for n in ("disc_x", "disc_y", "inner_ring1_x", "inner_ring1_y",
+                                                              "inner_ring2_x", "inner_ring2_y")]
+        for blocks, rate in ((acc, cfg.accelerometer_rate), (disp, cfg.accelerometer_rate / cfg.displacement_decimation)):
+            assert block_rate(blocks[3]) == pytest.approx(rate, rel=1e-9)
+            arrays = [block_array(m) for m in blocks]
+            idx = np.concatenate([a["index"] for a in arrays])
+            np.testing.assert_array_equal(idx, np.arange(idx[0], idx[0] + idx.size))   # no gap, no repeat
+            t = np.concatenate([a["t"] for a in arrays])
+            np.testing.assert_allclose(t, idx / rate, rtol=0, atol=1e-12)
+            for m, a in zip(blocks, arrays, strict=True):
+                assert to_seconds(m.header.stamp) == pytest.approx(a["t"][0], abs=1e-9)
+                assert all(np.all(np.isfinite(a[name])) for name in a.dtype.names)
+        # accelerometer blocks of about 10 ms, one per chunk
+        assert acc[3].width == round(cfg.accelerometer_rate * 0.01)
+        joint = rec.msgs["joint"]
+        stamps = np.array([to_seconds(m.header.stamp) for m in joint])
+        assert joint[0].name == ["rotor", "cage_1", "cage_2"]
+        rate = (len(stamps) - 1) / (stamps[-1] - stamps[0])
+        assert rate >= 1000.0
+        assert np.all(np.diff(stamps) > 0)
+        clocks = [to_seconds(m.clock) for m in rec.msgs["clock"]]
+        assert clocks == sorted(clocks) and clocks[-1] == pytest.approx(sim.engine.t, abs=0.011)
+        d = rec.last_diag()
+        for key in ("real_time_factor", "power_balance_residual", "mean_race_slip_m_s", "damage",
+                    "numerical_failures", "sim_time_s"):
+            assert key in d
+        assert d["damage"] == "off" and d["numerical_failures"] == "0"
+        assert abs(float(d["power_balance_residual"])) < 1e-2
+        rtf = max(float(kv.value) for m in rec.msgs["diag"] for kv in m.status[0].values
+                  if kv.key == "real_time_factor")
+        print(f"\naccelerometer {block_rate(acc[3]):.0f} Hz in blocks of {acc[3].width}, displacement "
+              f"{block_rate(disp[3]):.0f} Hz, joint_states {rate:.1f} Hz; RTF up to {rtf:.2f}")
+
+
+def test_closed_loop_reaches_the_setpoint_in_lockstep():
+    """Speed controller (paper gains) and sim in lockstep: 0 → 3600 rpm in about 1 s; the
+    proportional loop settles drag/kp below the setpoint (the paper's 3585 rpm)."""
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = sim_node(h, pacing="lockstep")
+        ctl = h.add(SpeedController(context=h.ctx))
+        h.spin_until(lambda: sim.engine.t >= 1.6, 120, "1.6 s simulated")
+        joint = rec.msgs["joint"]
+        t = np.array([to_seconds(m.header.stamp) for m in joint])
+        w = np.array([m.velocity[0] for m in joint])
+        sp = ctl.get_parameter("setpoint").value
+        t99 = t[np.argmax(w >= 0.99 * sp)] if np.any(w >= 0.99 * sp) else math.inf
+        final = w[t > t[-1] - 0.1].mean()
+        print(f"\n99 % of {sp / RPM:.0f} rpm at t = {t99:.3f} s; final {final / RPM:.1f} rpm; "
+              f"{ctl.commands} commands for {sim._chunks} chunks")
+        assert 0.7 < t99 < 1.3
+        assert 0.99 * sp < final < sp
+        assert ctl.commands >= sim._chunks - 1   # one command per control period
+
+
+def test_lockstep_closed_loop_is_deterministic():
+    runs = []
+    for _ in range(2):
+        with Harness() as h:
+            rec = Recorder(h)
+            sim = sim_node(h, pacing="lockstep")
+            h.add(SpeedController(context=h.ctx))
+            h.spin_until(lambda: sim.engine.t >= 0.15, 60, "0.15 s simulated")
+            runs.append((sim.engine.y.copy(), sim.engine.t))
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
+
+
+def test_damage_toggle_changes_the_accelerometer_and_is_reported():
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = sim_node(h)
+        spin_up(sim)
+        client = h.probe.create_client(SetBool, "/rotor_rig/set_damage")
+        h.spin_until(lambda: sim.engine.t >= 0.1, 60, "0.1 s healthy")
+        n0 = len(rec.msgs["acc"])
+        resp = h.call(client, SetBool.Request(data=True))
+        assert resp.success and "spall on" in resp.message and "inner_race" in resp.message
+        t_on = sim.engine.t
+        h.spin_until(lambda: sim.engine.t >= t_on + 0.1, 60, "0.1 s damaged")
+        drain(h)
+
+        def peak(msgs):
+            a = np.concatenate([block_array(m)["bearing1_0deg_radial[m/s^2]"] for m in msgs])
+            return np.abs(a).max()
+
+        healthy = peak(rec.msgs["acc"][2:n0])
+        damaged = peak([m for m in rec.msgs["acc"] if to_seconds(m.header.stamp) > t_on + 0.02])
+        print(f"\nbearing 1 accelerometer peak: healthy {healthy:.1f}, spall on {damaged:.1f} m/s²")
+        assert damaged > 3 * healthy
+        assert rec.last_diag()["damage"] == "on"
+        resp = h.call(client, SetBool.Request(data=False))
+        assert resp.success and not sim.engine.damaged and "spall off" in resp.message
+
+
+def test_bad_requests_are_rejected_and_the_simulation_continues():
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = sim_node(h)
+        h.spin_until(lambda: sim.engine.t >= 0.05, 60)
+        # parameters: out of range, not a choice, a geometry the config rules forbid
+        for name, value, words in (("pacing", "warp", "must be one of"),
+                                   ("damage.depth", 0.01, ""),
+                                   ("damage.location", "ball", "inner_race or outer_race"),
+                                   ("torque_timeout", -1.0, "")):
+            result = sim.set_parameters([Parameter(name, value=value)])[0]
+            assert not result.successful and words in result.reason, (name, result.reason)
+        assert sim.get_parameter("pacing").value == "max"
+        assert sim.get_parameter("damage.location").value == "inner_race"
+        # a geometry change is accepted now and applied at the next toggle
+        assert sim.set_parameters([Parameter("damage.depth", value=1e-4)])[0].successful
+        assert sim.engine.damage_config.damage.depth == 0.25e-3
+        # non-finite torque commands are rejected, the last good one held
+        pub = h.probe.create_publisher(Float64, "/rotor_rig/motor_torque", 10)
+        h.spin_until(lambda: pub.get_subscription_count() > 0, 10)
+        pub.publish(Float64(data=0.2))
+        h.spin_until(lambda: sim._torque == 0.2, 10, "torque 0.2")
+        for bad in (math.nan, math.inf):
+            pub.publish(Float64(data=bad))
+        h.spin_until(lambda: sim._rejected == 2, 10, "two rejections")
+        assert sim._torque == 0.2
+        t = sim.engine.t
+        h.spin_until(lambda: sim.engine.t > t + 0.05, 60, "the simulation going on")
+        client = h.probe.create_client(SetBool, "/rotor_rig/set_damage")
+        assert h.call(client, SetBool.Request(data=True)).success
+        assert sim.engine.damage_config.damage.depth == 1e-4
+        h.spin_for(0.2)
+        assert rec.last_diag()["rejected_torque_commands"] == "2"
+
+
+def test_torque_timeout_sets_zero_and_warns():
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = sim_node(h, torque_timeout=0.05)
+        pub = h.probe.create_publisher(Float64, "/rotor_rig/motor_torque", 10)
+        h.spin_until(lambda: pub.get_subscription_count() > 0, 10)
+        pub.publish(Float64(data=0.5))
+        h.spin_until(lambda: sim._torque == 0.5, 10, "torque applied")
+        t_cmd = sim._last_cmd_t
+        h.spin_until(lambda: sim.engine.t > t_cmd + 0.1, 60)
+        drain(h)
+        assert sim._torque == 0.0
+        after = [m.effort[0] for m in rec.msgs["joint"] if to_seconds(m.header.stamp) > t_cmd + 0.07]
+        assert after and max(after) == 0.0
+        d = rec.last_diag()
+        assert d["level"] == DiagnosticStatus.WARN and "no motor_torque" in d["message"]
+        assert d["torque_timed_out"] == "true"
+
+
+@pytest.mark.filterwarnings("ignore:overflow:RuntimeWarning")   # the poisoned state's energy
+def test_numerical_failure_is_never_published_and_reset_recovers():
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = sim_node(h)
+        h.spin_until(lambda: sim.engine.t >= 0.05, 60)
+        sim.engine.y[sim.engine.system.rotor.layout.omega] = 1e300   # poison the state
+        h.spin_until(lambda: sim._failures == 1, 30, "the failure")
+        t_fail = sim.engine.t
+        h.spin_for(0.3)   # what was published before the failure arrives
+        n_acc = len(rec.msgs["acc"])
+        h.spin_for(0.5)
+        assert sim._paused and sim.engine.t == t_fail
+        assert len(rec.msgs["acc"]) == n_acc            # nothing published after the failure
+        assert all(to_seconds(m.header.stamp) < t_fail for m in rec.msgs["acc"])
+        for m in rec.msgs["acc"]:
+            a = block_array(m)
+            assert all(np.all(np.isfinite(a[name])) for name in a.dtype.names)
+        d = rec.last_diag()
+        assert d["level"] == DiagnosticStatus.ERROR and "numerical failure" in d["message"]
+        resp = h.call(h.probe.create_client(Trigger, "/rotor_rig/reset"), Trigger.Request())
+        assert resp.success
+        h.spin_until(lambda: sim.engine.t >= 0.05, 60, "running again after reset")
+        assert np.all(np.isfinite(sim.engine.y))
+
+
+def test_pause_resume_and_reset():
+    with Harness() as h:
+        sim = sim_node(h)
+        pause = h.probe.create_client(SetBool, "/rotor_rig/pause")
+        h.spin_until(lambda: sim.engine.t >= 0.05, 60)
+        assert h.call(pause, SetBool.Request(data=True)).success
+        t = sim.engine.t
+        h.spin_for(0.3)
+        assert sim.engine.t == t
+        assert h.call(pause, SetBool.Request(data=False)).success
+        h.spin_until(lambda: sim.engine.t > t + 0.02, 30)
+        assert h.call(h.probe.create_client(Trigger, "/rotor_rig/reset"), Trigger.Request()).success
+        assert sim.engine.t < 0.02
+
+
+def test_realtime_pacing_never_runs_ahead_of_wall_time():
+    import time
+
+    with Harness() as h:
+        sim = sim_node(h, pacing="realtime")
+        h.spin_until(lambda: sim.engine.t > 0.0, 30)
+        t0, w0 = sim.engine.t, time.monotonic()
+        h.spin_for(1.0)
+        ran = sim.engine.t - t0
+        wall = time.monotonic() - w0
+        print(f"\nrealtime pacing: {ran:.3f} s simulated in {wall:.3f} s wall")
+        assert ran <= wall + sim.chunk + 1e-6
+        assert ran > 0.5 * wall   # the fast preset keeps up (RTF ≈ 2 in max pacing)
