@@ -75,7 +75,8 @@ def test_topics_types_rates_units_and_contiguous_blocks():
                                           for a in cfg.sensor_angles_deg]
         assert block_channels(disp[0]) == [(n, "m") for n in ("disc_x", "disc_y", "inner_ring1_x", "inner_ring1_y",
                                                               "inner_ring2_x", "inner_ring2_y")]
-        for blocks, rate in ((acc, cfg.accelerometer_rate), (disp, cfg.accelerometer_rate / cfg.displacement_decimation)):
+        disp_rate = cfg.accelerometer_rate / cfg.displacement_decimation
+        for blocks, rate in ((acc, cfg.accelerometer_rate), (disp, disp_rate)):
             assert block_rate(blocks[3]) == pytest.approx(rate, rel=1e-9)
             arrays = [block_array(m) for m in blocks]
             idx = np.concatenate([a["index"] for a in arrays])
@@ -132,11 +133,11 @@ def test_lockstep_closed_loop_is_deterministic():
     runs = []
     for _ in range(2):
         with Harness() as h:
-            rec = Recorder(h)
             sim = sim_node(h, pacing="lockstep")
             h.add(SpeedController(context=h.ctx))
-            h.spin_until(lambda: sim.engine.t >= 0.15, 60, "0.15 s simulated")
-            runs.append((sim.engine.y.copy(), sim.engine.t))
+            engine = sim.engine
+            h.spin_until(lambda e=engine: e.t >= 0.15, 60, "0.15 s simulated")
+            runs.append((engine.y.copy(), engine.t))
     np.testing.assert_array_equal(runs[0][0], runs[1][0])
 
 

@@ -90,7 +90,7 @@ class SimNode(Node):
 
         self.engine = Engine(cfg)
         self.chunk = self.engine.h * max(1, round(self.get_parameter("chunk_duration").value / self.engine.h))
-        acc_names, acc_units = self.engine.streams["accelerometer"]
+        acc_names = self.engine.streams["accelerometer"][0]
         keep_t = bool(self.get_parameter("tangential_accelerometers").value)
         self._acc_cols = [i for i, n in enumerate(acc_names) if keep_t or n.endswith("_radial")]
 
