@@ -59,9 +59,18 @@ def colcon_install(tmp_path_factory) -> Path:
 
 
 def installed_env(install: Path) -> dict[str, str]:
-    """Environment of a shell that sourced ``install/setup.bash`` on top of the venv's ROS
-    (AMENT_PREFIX_PATH = package prefix : venv), without the source tree on the path."""
+    """Environment for ``bash -c 'source install/setup.bash && …'``: the venv's ROS 2 as the
+    underlay (AMENT_PREFIX_PATH = venv), without the source tree on the path."""
     env = dict(os.environ)
-    env["AMENT_PREFIX_PATH"] = os.pathsep.join([str(install / "rotor_rig"), str(Path(sys.prefix))])
+    env["AMENT_PREFIX_PATH"] = str(Path(sys.prefix))
     env.pop("PYTHONPATH", None)
     return env
+
+
+def ros2_run_command(install: Path, package: str, executable: str, *args: str) -> list[str]:
+    """``source install/setup.bash && ros2 run PACKAGE EXECUTABLE ARGS`` (test/ros2run.py)."""
+    import shlex
+
+    ros2run = Path(__file__).resolve().parent / "ros2run.py"
+    line = " ".join(shlex.quote(a) for a in (sys.executable, str(ros2run), package, executable, *args))
+    return ["bash", "-c", f'source "{install}/setup.bash" && exec {line}']
