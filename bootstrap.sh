@@ -38,6 +38,6 @@ touch "$venv/COLCON_IGNORE"   # a workspace build must not crawl the venv's shar
 export AMENT_PREFIX_PATH="$venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
 export PATH="$venv/bin:$PATH"
 case "$job" in
-  main) exec "$venv/bin/python" -m rotor_rig modes --config config/paper.yaml "$@" ;;
+  main) exec "$venv/bin/python" -m rotor_rig run --config config/paper.yaml "$@" ;;
   test) exec "$venv/bin/python" -m pytest "$@" ;;
 esac

@@ -71,13 +71,14 @@ def _build_parser() -> argparse.ArgumentParser:
     m.add_argument("--count", type=_mode_count, default=8, help="whirl modes listed per speed (default 8)")
     m.add_argument("--undamped", action="store_true", help="drop the shaft's modal damping")
     m.add_argument("--no-imbalance", action="store_true", help="leave the imbalance masses out of the inertia")
-    r = sub.add_parser("run", help="run the scenario on the fast engine (run-up, then constant speed)")
+    r = sub.add_parser("run", help="the paper's run-up through the ROS nodes: MCAP, summary.json, figures")
     r.add_argument("--config", default=None, help="scenario YAML (default: config/paper.yaml)")
-    r.add_argument("--duration", type=_positive_float, default=None, help="simulated seconds (default: the scenario's)")
-    r.add_argument("--case", choices=["undamaged", "damaged", "config"], default="config",
-                   help="spall off, on, or as in the config (default)")
-    r.add_argument("--ramp-time", type=_positive_float, default=1.0, help="run-up time to the target speed, s")
-    r.add_argument("--out", default=None, help="folder for streams.npz (all sensor streams)")
+    r.add_argument("--duration", type=_positive_float, default=None,
+                   help="simulated seconds per case (default: the scenario's, 30 s for the paper)")
+    r.add_argument("--case", choices=["undamaged", "damaged", "both"], default="both",
+                   help="bearings healthy, the inner-race spall on, or both (default)")
+    r.add_argument("--out", default="results", help="output folder (default: results)")
+    r.add_argument("--jobs", type=_mode_count, default=2, help="cases run in parallel processes (default 2)")
     r.add_argument("--quiet", action="store_true", help="no progress lines")
     return p
 
@@ -116,57 +117,36 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    import math
     import time
     from pathlib import Path
 
-    import numpy as np
+    from .analysis.runup import figures, load_streams, summarize
+    from .nodes.runup import CASES, run_cases
 
-    from .engine.engine import Engine, NumericalFailure
-
-    cfg = load_config(args.config or default_config_path())
+    config_file = str(Path(args.config).resolve()) if args.config else str(default_config_path())
+    cfg = load_config(config_file)
     duration = args.duration or cfg.scenario.duration
-    engine = Engine(cfg)
-    if args.case != "config":
-        engine.set_damage(args.case == "damaged")
-    engine.set_speed_profile(cfg.scenario.target_speed_rpm * 2 * math.pi / 60, args.ramp_time)
-    chunk_steps = max(1, round(0.01 / engine.h))
-    total = max(1, round(duration / engine.h))
-    streams: dict[str, list] = {}
+    cases = list(CASES) if args.case == "both" else [args.case]
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
     tic = time.perf_counter()
-    last_report = tic
-    done = 0
-    while done < total:
-        n = min(chunk_steps, total - done)
-        try:
-            chunk = engine.advance(n * engine.h)
-        except NumericalFailure as exc:
-            print(f"rotor-rig: numerical failure: {exc}", file=sys.stderr)
-            return 1
-        done += n
-        for name, block in chunk.blocks.items():
-            streams.setdefault(name, []).append(block)
-        now = time.perf_counter()
-        if not args.quiet and (now - last_report > 2.0 or done == total):
-            wall = now - tic
-            rtf = engine.t / wall
-            eta = (total - done) * engine.h / rtf if rtf > 0 else float("inf")
-            speed = chunk.blocks["speed"].data
-            rpm = speed[-1, 1] * 60 / (2 * math.pi) if speed.shape[0] else float("nan")
-            print(f"t = {engine.t:8.4f} s of {duration:g} s | {rpm:7.1f} rpm | real-time factor {rtf:.3f} | "
-                  f"ETA {eta:7.1f} s", flush=True)
-            last_report = now
-    if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        arrays = {}
-        for name, blocks in streams.items():
-            arrays[f"{name}_data"] = np.vstack([b.data for b in blocks])
-            arrays[f"{name}_t0"] = np.array(blocks[0].t0)
-            arrays[f"{name}_rate"] = np.array(blocks[0].rate)
-            arrays[f"{name}_names"] = np.array(blocks[0].names)
-        np.savez_compressed(out / "streams.npz", **arrays)
-        print(f"wrote {out / 'streams.npz'}")
+    if not args.quiet:
+        print(f"rotor-rig run: {config_file}, {', '.join(cases)}, {duration:g} s simulated each, "
+              f"{max(1, min(args.jobs, len(cases)))} at a time -> {out}/", flush=True)
+    run_cases(config_file, cases, duration, out, jobs=max(1, args.jobs), quiet=args.quiet)
+    streams = {c: load_streams(out / f"{c}_streams.npz") for c in cases}
+    summaries = {c: summarize(cfg, s) for c, s in streams.items()}
+    wall = time.perf_counter() - tic
+    result = {"config": config_file, "duration_s": duration, "wall_s": round(wall, 1), "cases": summaries}
+    (out / "summary.json").write_text(json.dumps(result, indent=2) + "\n")
+    paths = figures(cfg, streams, summaries, out)
+    if not args.quiet:
+        for c, sm in summaries.items():
+            env = sm["envelope"]
+            print(f"[{c}] 99 % of rated at {sm['time_to_99pct_rated_s']} s, final {sm['final_speed_rpm']:.1f} rpm, "
+                  f"BPFI {env['bpfi_hz']:.1f} Hz at {env['bpfi_over_floor']:.1f}x the envelope floor")
+        print(f"wrote {out / 'summary.json'}, {', '.join(p.name for p in paths)} and "
+              f"{', '.join(c + '.mcap' for c in cases)} in {wall:.0f} s")
     return 0
 
 

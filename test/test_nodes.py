@@ -276,3 +276,40 @@ def test_realtime_pacing_never_runs_ahead_of_wall_time():
         print(f"\nrealtime pacing: {ran:.3f} s simulated in {wall:.3f} s wall")
         assert ran <= wall + sim.chunk + 1e-6
         assert ran > 0.5 * wall   # the fast preset keeps up (RTF ≈ 2 in max pacing)
+
+
+def _joint(t: float, w: float) -> JointState:
+    from rotor_rig.nodes.blocks import stamp
+
+    m = JointState()
+    m.header.stamp = stamp(t)
+    m.name = ["rotor", "cage_1", "cage_2"]
+    m.velocity = [w, 0.0, 0.0]
+    return m
+
+
+def test_speed_controller_pi_limits_and_anti_windup():
+    """The law on synthetic joint states (no sim): one command per control instant, torque
+    within the limit, no windup while saturated, the integral removes the steady error, bad
+    setpoints rejected."""
+    with Harness() as h:
+        ctl = h.add(SpeedController(context=h.ctx, parameter_overrides=[
+            Parameter("gains", value="custom"), Parameter("kp", value=0.05), Parameter("ki", value=0.5),
+            Parameter("torque_limit", value=2.0), Parameter("rate", value=100.0)]))
+        sp = ctl.get_parameter("setpoint").value
+        for i in range(200):                         # 1 kHz samples, far below the setpoint: saturated
+            ctl._on_joint_states(_joint(i / 1000, 0.0))
+        assert ctl.commands == 20 and ctl.last_command == 2.0
+        assert ctl._integral == 0.0                  # frozen while saturated: no windup
+        for i in range(200, 4000):                   # at the setpoint less 1 rad/s: the integral grows
+            ctl._on_joint_states(_joint(i / 1000, sp - 1.0))
+        assert ctl.last_command == pytest.approx(0.05 + 0.5 * ctl._integral)
+        assert ctl._integral == pytest.approx(3.8, rel=0.02)
+        ctl._on_joint_states(_joint(0.0, 0.0))       # time went back (sim reset): start afresh
+        assert ctl._integral == 0.0
+        assert not ctl.set_parameters([Parameter("gains", value="fuzzy")])[0].successful
+        assert not ctl.set_parameters([Parameter("kp", value=-1.0)])[0].successful
+        ctl._on_setpoint(Float64(data=math.nan))
+        assert ctl.get_parameter("setpoint").value == sp
+        ctl._on_setpoint(Float64(data=100.0))
+        assert ctl.get_parameter("setpoint").value == 100.0

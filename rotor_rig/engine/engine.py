@@ -58,7 +58,9 @@ class Engine:
 
     Streams: ``accelerometer`` (each bearing, each sensor angle, radial and circumferential,
     m/s², ``simulation.accelerometer_rate``), ``displacement`` (disc and both inner rings, x
-    and y, m), ``speed`` (rotor angle, speed, applied torque; each cage angle and speed).
+    and y, m), ``speed`` (rotor angle, speed, applied torque; each cage angle and speed),
+    ``internals`` at the speed rate (what a real rig cannot measure: each bearing's force on
+    the shaft, cage centre, largest race slip; the outer rings' modal coordinates).
     """
 
     def __init__(self, cfg: RigConfig, start: str | None = None) -> None:
@@ -84,10 +86,19 @@ class Engine:
         speed_names = ["rotor_angle", "rotor_speed", "motor_torque"] + [
             f"cage{b + 1}_{q}" for b in range(nb) for q in ("angle", "speed")]
         speed_units = ["rad", "rad/s", "N m"] + ["rad", "rad/s"] * nb
+        int_names, int_units = [], []
+        for b in range(nb):
+            int_names += [f"bearing{b + 1}_force_x", f"bearing{b + 1}_force_y", f"cage{b + 1}_x", f"cage{b + 1}_y",
+                          f"bearing{b + 1}_max_slip"]
+            int_units += ["N", "N", "m", "m", "m/s"]
+        for b, ring in enumerate(self.system.rings):
+            int_names += [f"ring{b + 1}_{c}" for c in ring.coordinate_names]
+            int_units += ["m"] * ring.size
         self.streams = {
             "accelerometer": (tuple(acc_names), tuple(acc_units)),
             "displacement": (tuple(disp_names), ("m",) * len(disp_names)),
             "speed": (tuple(speed_names), tuple(speed_units)),
+            "internals": (tuple(int_names), tuple(int_units)),
         }
         k = sim.oversampling
         self._dec = {
@@ -96,6 +107,8 @@ class Engine:
                              Decimator(sim.accelerometer_rate, sim.displacement_decimation, len(disp_names))],
             "speed": [Decimator(self.rate_internal, k, len(speed_names), window="bartlett"),
                       Decimator(sim.accelerometer_rate, sim.speed_decimation, len(speed_names), window="bartlett")],
+            "internals": [Decimator(self.rate_internal, k, len(int_names)),
+                          Decimator(sim.accelerometer_rate, sim.speed_decimation, len(int_names))],
         }
         self.reset()
 
@@ -223,11 +236,13 @@ class Engine:
         rec_acc = np.empty((n, nacc))
         rec_disp = np.empty((n, 2 * self._probes.shape[0]))
         rec_speed = np.empty((n, len(self.streams["speed"][0])))
+        rec_int = np.empty((n, len(self.streams["internals"][0])))
         ok = fast_steps(n, self.h, self.t, self.y, sysm.rotor.params, sysm._shapes, sysm._bparams, sysm._offsets,
                         sysm._rparams, sysm.ring_offsets, self._phi, self._gamma, self._gamma1,
                         self._ring_forces_prev(), sysm.damaged, d.prescribed,
                         d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time, sysm.sensor_angles,
-                        self._probes, rec_acc, rec_disp, rec_speed, self.step, self.cfg.simulation.jacobian_every,
+                        self._probes, rec_acc, rec_disp, rec_speed, rec_int, self.step,
+                        self.cfg.simulation.jacobian_every,
                         self._ball_mats, self._ring_mats, self._ring_piv)
         if not ok or not np.all(np.isfinite(rec_acc)):
             self.restore(snap)
@@ -235,7 +250,8 @@ class Engine:
                                    "rolled back to the start of the chunk")
         self.step += n
         blocks = {}
-        for name, rec in (("accelerometer", rec_acc), ("displacement", rec_disp), ("speed", rec_speed)):
+        for name, rec in (("accelerometer", rec_acc), ("displacement", rec_disp), ("speed", rec_speed),
+                          ("internals", rec_int)):
             data = rec
             first = 0
             for dec in self._dec[name]:
@@ -254,4 +270,12 @@ class Engine:
         sp = [self.y[L.theta], self.y[L.omega], sysm.drive.torque]
         for b in sysm.bearings:
             sp += list(b.cage(self.y, self.y[L.theta], self.y[L.omega]))
-        return {"accelerometer": acc, "displacement": disp, "speed": np.array(sp)}
+        contacts, forces = sysm.outputs(self.t, self.y)
+        internals = []
+        for b, (c, f) in enumerate(zip(contacts, forces, strict=True)):
+            brg = sysm.bearings[b]
+            cage = disp[2 + 2 * b:4 + 2 * b] if brg.quasi_static else self.y[brg.layout.cage][:2]
+            internals += [f[0], f[1], cage[0], cage[1], float(np.abs(c[:, :2, 3]).max())]
+        for i in range(len(sysm.rings)):
+            internals += list(self.y[sysm.ring_slices(i)[0]])
+        return {"accelerometer": acc, "displacement": disp, "speed": np.array(sp), "internals": np.array(internals)}

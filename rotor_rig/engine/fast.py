@@ -168,6 +168,7 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                ring_gamma: tuple, ring_gamma1: tuple, ring_q_prev: Array, damaged: NDArray[np.bool_],
                prescribed: bool, torque: float, w0: float, w1: float, t_start: float, t_ramp: float,
                sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array, rec_speed: Array,
+               rec_int: Array,
                step0: int, jac_every: int, ball_mats: Array, ring_mats: Array, ring_piv: NDArray[np.int64]) -> bool:
     """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
 
@@ -179,7 +180,9 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
     implicit matrix (quasi-static bearings), rebuilt on the same schedule.
     Records, for every step (at its start time): ``rec_acc`` (nsteps, n_b·n_s·2) outer-ring
     accelerations; ``rec_disp`` (nsteps, 2·n_probes) x, y of the probe sections
-    (``probe_shapes``, rows Y(s)); ``rec_speed`` (nsteps, 3 + 2 n_b) rotor θ, θ̇, applied
+    (``probe_shapes``, rows Y(s)); ``rec_int`` (nsteps, 5 n_b + Σ m): per bearing the force on
+    the shaft (x, y), the cage centre (the inner ring's for a quasi-static bearing) and the
+    largest race slip |s|, then every ring coordinate; ``rec_speed`` (nsteps, 3 + 2 n_b) rotor θ, θ̇, applied
     torque, then θ_c, θ̇_c of each cage. Returns False (and stops) on a non-finite state.
     """
     n_b = len(bearings)
@@ -227,6 +230,7 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
         # -- balls: linearly implicit in their own velocities (before anything moves)
         qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
         vX, vY, om = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1], y[4 * n + 1]
+        ring_int = 5 * n_b
         for b in range(n_b):
             p = bearings[b]
             o = offsets[b]
@@ -251,6 +255,18 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                 cvx, cvy, cw = y[c0 + npos], y[c0 + npos + 1], y[c0 + npos + 2]
                 rec_speed[step, 3 + 2 * b] = cth
                 rec_speed[step, 4 + 2 * b] = cw
+            # -- internals: bearing force, cage centre, largest race slip, ring coordinates
+            rec_int[step, 5 * b] = bearing_out[b, 0]
+            rec_int[step, 5 * b + 1] = bearing_out[b, 1]
+            rec_int[step, 5 * b + 2] = cx if Z_dyn > 0 else rx
+            rec_int[step, 5 * b + 3] = cy if Z_dyn > 0 else ry
+            smax = 0.0
+            for j in range(Z):
+                smax = max(smax, abs(contacts[b, j, 0, 3]), abs(contacts[b, j, 1, 3]))
+            rec_int[step, 5 * b + 4] = smax
+            for kk in range(m):
+                rec_int[step, ring_int + kk] = rq[kk]
+            ring_int += m
             for j in range(Z_dyn):
                 ix = o + j
                 iy = o + Z + j

@@ -241,6 +241,11 @@ class OuterRing:
                                  M_inv=np.linalg.inv(M) if m else np.zeros((0, 0)),
                                  D=np.ascontiguousarray(G + C), K=np.ascontiguousarray(K))
 
+    @property
+    def coordinate_names(self) -> tuple[str, ...]:
+        """Identifier-safe coordinate names (``n2_uR_cos``, ``n0_breathing``, …)."""
+        return tuple(lab.replace("=", "").replace("θ", "th").replace(" ", "_") for lab in self.labels)
+
     def _order_block(self, n: int) -> tuple[list[int], list[list[float]], list[str], tuple[Array, Array, Array, Array]]:
         area = self.a * self.w * math.pi
         rh, Gh, Kn = order_matrices(n, self.E, self.rho, self.h, self.a, self.omega, self.k_r, self.k_t)

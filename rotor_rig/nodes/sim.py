@@ -10,6 +10,9 @@ namespace, default ``/rotor_rig``):
 - ``displacement`` (PointCloud2 block, m): disc centre and both inner rings, x and y;
 - ``joint_states`` (sensor_msgs/JointState, one per speed sample): ``rotor`` (angle, speed,
   motor torque as effort), ``cage_1``, ``cage_2`` (angle, speed);
+- ``internals`` (PointCloud2 block, with ``publish_internals``): what a real rig cannot
+  measure — each bearing's force on the shaft (N), cage centre (m), largest race slip (m/s),
+  the outer rings' modal coordinates (m), at the joint-state rate;
 - ``/clock`` (rosgraph_msgs/Clock) at the end of every chunk;
 - ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) every ``diagnostics_period`` wall s.
 
@@ -72,6 +75,9 @@ class SimNode(Node):
         self.declare_parameter("diagnostics_period", 1.0, _float("wall seconds between /diagnostics", 0.05, 60.0))
         self.declare_parameter("tangential_accelerometers", False, ParameterDescriptor(
             description="also publish the circumferential accelerations", read_only=True))
+        self.declare_parameter("publish_internals", False, ParameterDescriptor(
+            description="also publish 'internals': bearing forces, cage centres, slip, ring coordinates",
+            read_only=True))
         cfg = load_config(self.get_parameter("config_file").value)   # ConfigError propagates
         self.cfg = cfg
         d = cfg.damage
@@ -97,6 +103,8 @@ class SimNode(Node):
         blocks_qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE)   # ≈ 2 s of blocks
         self.pub_acc = self.create_publisher(PointCloud2, "accelerometer", blocks_qos)
         self.pub_disp = self.create_publisher(PointCloud2, "displacement", blocks_qos)
+        self.pub_int = (self.create_publisher(PointCloud2, "internals", blocks_qos)
+                        if self.get_parameter("publish_internals").value else None)
         self.pub_joint = self.create_publisher(JointState, "joint_states", QoSProfile(depth=500))
         self.pub_clock = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
@@ -119,6 +127,9 @@ class SimNode(Node):
         self._sim0 = 0.0
         self._rtf_mark = (time.monotonic(), 0.0)
         self._rtf = 0.0
+        self.stop_at = math.inf          # simulated time at which to pause (the run job's duration)
+        self.chunk_listeners: list = []  # in-process consumers of every published chunk
+        self.published = 0               # messages published (blocks, joint states, clock)
         self.create_timer(0.0005, self._tick)
         self.create_timer(float(self.get_parameter("diagnostics_period").value), self._publish_diagnostics)
         self.get_logger().info(
@@ -198,7 +209,7 @@ class SimNode(Node):
 
     # -- running ---------------------------------------------------------------------------
     def _may_advance(self) -> bool:
-        if self._paused:
+        if self._paused or self.engine.t + self.chunk > self.stop_at + 1e-9:
             return False
         pacing = self.get_parameter("pacing").value
         if pacing == "realtime":
@@ -244,6 +255,11 @@ class SimNode(Node):
         if disp.data.shape[0]:
             self.pub_disp.publish(block_message("rotor_rig/displacement", disp.t0, disp.rate, disp.first_index,
                                                 disp.names, disp.units, disp.data))
+        internals = chunk.blocks["internals"]
+        if self.pub_int is not None and internals.data.shape[0]:
+            self.pub_int.publish(block_message("rotor_rig/internals", internals.t0, internals.rate,
+                                               internals.first_index, internals.names, internals.units,
+                                               internals.data))
         sp = chunk.blocks["speed"]
         ix = {n: i for i, n in enumerate(sp.names)}
         nb = len(self.engine.system.bearings)
@@ -257,6 +273,10 @@ class SimNode(Node):
             msg.effort = [row[ix["motor_torque"]]] + [0.0] * nb
             self.pub_joint.publish(msg)
         self.pub_clock.publish(Clock(clock=stamp(chunk.t_end)))
+        self.published += 1 + sp.data.shape[0] + int(acc.data.shape[0] > 0) + int(disp.data.shape[0] > 0) + int(
+            self.pub_int is not None and internals.data.shape[0] > 0)
+        for listener in self.chunk_listeners:
+            listener(chunk)
 
     def _publish_diagnostics(self) -> None:
         e = self.engine
