@@ -68,18 +68,21 @@ def summarize(cfg: RigConfig, streams: dict) -> dict:
     out["time_to_99pct_rated_s"] = float(t_s[reached[0]]) if reached.size else None
     last = t_s >= dur - min(0.5, 0.2 * dur)
     out["final_speed_rpm"] = float(w[last].mean() / RPM)
-    # critical-speed passage: the disc's largest swing during the run-up
+    # lateral displacements from the sagged rest position (the mean over the run's last tenth)
     t_d, dx = col(streams, "displacement", "disc_x")
     _, dy = col(streams, "displacement", "disc_y")
-    r_disc = np.hypot(dx - dx[0], dy - dy[0])
-    run_up = t_d <= (out["time_to_99pct_rated_s"] or dur)
+    tail = t_d >= 0.9 * dur
+    r_disc = np.hypot(dx - dx[tail].mean(), dy - dy[tail].mean())
+    # critical-speed passage: the disc's largest swing during the run-up, after the first
+    # 0.1 s (the paper start is undeformed: the shaft first drops into its sag)
+    run_up = (t_d >= min(0.1, 0.5 * dur)) & (t_d <= (out["time_to_99pct_rated_s"] or dur))
     i_c = int(np.argmax(np.where(run_up, r_disc, -1.0)))
     t_c = float(t_d[i_c])
     out["critical_passage_s"] = t_c
     out["critical_passage_rpm"] = float(np.interp(t_c, t_s, w) / RPM)
     _, ix = col(streams, "displacement", f"inner_ring{b}_x")
     _, iy = col(streams, "displacement", f"inner_ring{b}_y")
-    r_ir = np.hypot(ix - ix[0], iy - iy[0])
+    r_ir = np.hypot(ix - ix[tail].mean(), iy - iy[tail].mean())
     near = _window(t_d, t_c, 0.25)
     out["peak_disc_displacement_passage_um"] = float(r_disc[near].max() * 1e6)
     out["peak_inner_ring_displacement_passage_um"] = float(r_ir[near].max() * 1e6)
