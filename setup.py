@@ -28,6 +28,7 @@ setup(
             "rotor-rig = rotor_rig.cli:main",
             "sim = rotor_rig.nodes.sim:main",
             "speed_controller = rotor_rig.nodes.speed_controller:main",
+            "envelope_monitor = rotor_rig.nodes.envelope_monitor:main",
         ],
     },
 )

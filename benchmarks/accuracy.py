@@ -35,7 +35,8 @@ def main() -> None:
     ap.add_argument("--rtol", type=float, default=1e-8)
     args = ap.parse_args()
     cfg = load_config(args.config)
-    cfg = dc.replace(cfg, damage=dc.replace(cfg.damage, enabled=True))
+    cfg = dc.replace(cfg, damage=dc.replace(cfg.damage, enabled=True),
+                     simulation=dc.replace(cfg.simulation, accelerometer_noise=0.0))   # compare the model only
     e = Engine(cfg)
     w = 3600 * 2 * math.pi / 60
     e.set_speed_profile(w, 0.02)

@@ -96,3 +96,5 @@ simulation:                     # fast integrator and sensor sampling
   speed_decimation: 50          # -> speeds and angles at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
   jacobian_every: 4              # steps between rebuilds of each ball's implicit (I − hJ)
+  accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)
+  noise_seed: 1                 # sensor noise seed (same seed, same noise)

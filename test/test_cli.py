@@ -61,21 +61,38 @@ def test_bad_input_exit_2_one_line(args):
     assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
 
 
-def test_run_writes_streams_and_reports_progress(tmp_path):
-    import numpy as np
+def test_run_writes_mcap_summary_and_figures(tmp_path):
+    """The main job on a short run (0.3 s of the fast preset, both cases): the MCAPs read
+    back with mcap-ros2-support, summary.json has both cases' headline numbers, the figures exist."""
+    import json
+    from collections import Counter
 
-    proc = run("run", "--config", str(PAPER_YAML.parent / "fast.yaml"), "--duration", "0.02", "--case", "damaged",
-               "--ramp-time", "0.01", "--out", str(tmp_path))
+    from mcap_ros2.reader import read_ros2_messages
+
+    proc = run("run", "--config", str(PAPER_YAML.parent / "fast.yaml"), "--duration", "0.3", "--out", str(tmp_path))
     assert proc.returncode == 0, proc.stderr
-    assert "real-time factor" in proc.stdout and "ETA" in proc.stdout
-    data = np.load(tmp_path / "streams.npz")
-    acc = data["accelerometer_data"]
-    assert float(data["accelerometer_rate"]) == 25600.0
-    assert acc.shape[1] == len(data["accelerometer_names"]) == 8
-    assert acc.shape[0] > 0.015 * 25600 and np.all(np.isfinite(acc))
-    speed = data["speed_data"]
-    names = list(data["speed_names"])
-    assert speed[-1, names.index("rotor_speed")] == pytest.approx(3600 * 2 * 3.141592653589793 / 60, rel=1e-3)
+    assert "[damaged] done" in proc.stdout and "RTF" in proc.stdout
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert set(summary["cases"]) == {"undamaged", "damaged"}
+    for case, sm in summary["cases"].items():
+        for key in ("time_to_99pct_rated_s", "final_speed_rpm", "critical_passage_s", "peak_slip_m_s",
+                    "peak_disc_displacement_passage_um", "cage_to_shaft_speed", "envelope"):
+            assert key in sm, (case, key)
+        assert sm["simulated_s"] == pytest.approx(0.3, abs=0.01)
+        assert 0 < sm["final_speed_rpm"] < 3600
+        counts = Counter()
+        last = {}
+        for m in read_ros2_messages(str(tmp_path / f"{case}.mcap")):
+            counts[m.channel.topic] += 1
+            last[m.channel.topic] = m
+        assert counts["/rotor_rig/accelerometer"] == counts["/clock"] == 30
+        assert counts["/rotor_rig/joint_states"] >= 300 and counts["/rotor_rig/motor_torque"] >= 29
+        assert last["/rotor_rig/joint_states"].ros_msg.name == ["rotor", "cage_1", "cage_2"]
+        assert last["/rotor_rig/joint_states"].log_time_ns > 0.29e9
+    assert summary["cases"]["damaged"]["envelope"]["bpfi_over_floor"] > summary["cases"]["undamaged"]["envelope"][
+        "bpfi_over_floor"]
+    for name in ("fig09_displacement", "fig10_bearing_force", "ring_deformation", "envelope_spectrum"):
+        assert (tmp_path / f"{name}.png").stat().st_size > 10_000
 
 
 @pytest.mark.parametrize("args", [["run", "--duration", "-1"], ["run", "--case", "broken"]])

@@ -184,3 +184,27 @@ def test_presets_exist_and_load():
     assert paper.bearing.ball_model == "dynamic" and fast.bearing.ball_model == "quasi_static"
     for c in (paper, fast):
         assert c.simulation.step <= MAX_STEP[c.bearing.ball_model]
+
+
+def test_accelerometer_noise_is_the_configured_floor_and_deterministic(fast_cfg):
+    """The sensor noise: white, the configured RMS, the same for the same seed (and any
+    chunking), different for another seed; the model's signal underneath is unchanged."""
+    import dataclasses as dc
+
+    def acc(sigma, seed, chunks):
+        sim = dc.replace(fast_cfg.simulation, accelerometer_noise=sigma, noise_seed=seed)
+        e = Engine(dc.replace(fast_cfg, simulation=sim))
+        n = round(0.05 / e.h)
+        parts = [e.advance(e.h * k) for k in chunks(n)]
+        return concat(parts, "accelerometer")
+
+    clean = acc(0.0, 1, lambda n: [n])
+    noisy = acc(0.5, 1, lambda n: [n])
+    again = acc(0.5, 1, lambda n: [7, 1000, n - 1007])
+    other = acc(0.5, 2, lambda n: [n])
+    noise = noisy - clean
+    np.testing.assert_array_equal(noisy, again)
+    assert not np.array_equal(noisy, other)
+    assert noise.std() == pytest.approx(0.5, rel=0.03)
+    lag1 = np.mean([np.corrcoef(noise[1:, k], noise[:-1, k])[0, 1] for k in range(noise.shape[1])])
+    assert abs(lag1) < 4 / np.sqrt(noise.size)   # white

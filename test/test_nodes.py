@@ -313,3 +313,29 @@ def test_speed_controller_pi_limits_and_anti_windup():
         assert ctl.get_parameter("setpoint").value == sp
         ctl._on_setpoint(Float64(data=100.0))
         assert ctl.get_parameter("setpoint").value == 100.0
+
+
+@pytest.mark.parametrize("damaged", [True, False])
+def test_envelope_monitor_flags_the_damaged_bearing_only(damaged):
+    """The example monitor on a short run at 3600 rpm: WARN (inner race) with the spall,
+    OK without; its BPFI comes from the measured speeds."""
+    from rotor_rig.nodes.envelope_monitor import EnvelopeMonitor
+
+    with Harness() as h:
+        sim = sim_node(h)
+        spin_up(sim)
+        sim.engine.set_damage(damaged)
+        mon = h.add(EnvelopeMonitor(context=h.ctx, parameter_overrides=[Parameter("window", value=0.5),
+                                                                        Parameter("update_period", value=0.1)]))
+        h.spin_until(lambda: mon.last and mon.last["t"] > 0.6, 120, "a monitor verdict")
+        last = mon.last
+        kappa = sim.engine.system.bearings[0].params.cage_ratio
+        print(f"\nspall {'on' if damaged else 'off'}: BPFI {last['bpfi_hz']:.2f} Hz at {last['bpfi_over_floor']:.1f}x, "
+              f"BPFO at {last['bpfo_over_floor']:.1f}x the floor -> {last['message']}")
+        assert last["bpfi_hz"] == pytest.approx(8 * (1 - kappa) * 60.0, rel=1e-3)
+        if damaged:
+            assert last["level"] == DiagnosticStatus.WARN and "inner race" in last["message"]
+            assert last["bpfi_over_floor"] > 10
+        else:
+            assert last["level"] == DiagnosticStatus.OK
+            assert last["bpfi_over_floor"] < 3

@@ -11,6 +11,7 @@ leaves the engine exactly as it was before the chunk.
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 
@@ -43,6 +44,7 @@ class EngineSnapshot:
     drive: Drive
     damaged: Array
     energy_offset: float
+    rng_state: dict
     decimators: list = field(default_factory=list)
 
 
@@ -127,6 +129,7 @@ class Engine:
         self.system.set_damage(self.cfg.damage.enabled)
         self._e0 = self.system.energy(0.0, self.y)
         self._e_offset = 0.0   # energy put in by switching the spall (the potential jumps)
+        self._rng = np.random.default_rng(self.cfg.simulation.noise_seed)   # accelerometer noise
         first = self._record_now()
         for name, chain in self._dec.items():
             v = first[name]
@@ -141,7 +144,7 @@ class Engine:
     def snapshot(self) -> EngineSnapshot:
         return EngineSnapshot(self.y.copy(), self.step, self._ring_forces_prev().copy(), self._ball_mats.copy(),
                               self._ring_mats.copy(), self._ring_piv.copy(), self.system.drive,
-                              self.system.damaged.copy(), self._e_offset,
+                              self.system.damaged.copy(), self._e_offset, copy.deepcopy(self._rng.bit_generator.state),
                               [[d.state() for d in chain] for chain in self._dec.values()])
 
     def restore(self, snap: EngineSnapshot) -> None:
@@ -154,6 +157,7 @@ class Engine:
         self.system.drive = snap.drive
         self.system.damaged[:] = snap.damaged
         self._e_offset = snap.energy_offset
+        self._rng.bit_generator.state = copy.deepcopy(snap.rng_state)
         for chain, states in zip(self._dec.values(), snap.decimators, strict=True):
             for d, st in zip(chain, states, strict=True):
                 d.set_state(st)   # set_state copies
@@ -258,6 +262,10 @@ class Engine:
                 first, data = dec.push(data)
             rate = self._dec[name][-1].rate_out
             names, units = self.streams[name]
+            if name == "accelerometer" and self.cfg.simulation.accelerometer_noise > 0:
+                # the sensor's own noise floor, white at the output rate, drawn sample by sample
+                # in order (so chunking changes nothing)
+                data = data + self.cfg.simulation.accelerometer_noise * self._rng.standard_normal(data.shape)
             blocks[name] = SampleBlock(first / rate, rate, names, units, data, first)
         return Chunk(self.t, blocks)
 

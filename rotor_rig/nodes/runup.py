@@ -108,7 +108,8 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
         np.savez_compressed(out / f"{case}_streams.npz",
                             **{f"{s}_{k}": v for s, d in streams.items() for k, v in d.items()})
         if not quiet:
-            print(f"[{case}] done: {sim.engine.t:g} s simulated in {time.monotonic() - w0:.0f} s; "
+            wall = time.monotonic() - w0
+            print(f"[{case}] done: {sim.engine.t:g} s simulated in {wall:.0f} s (RTF {sim.engine.t / wall:.3f}); "
                   f"{sum(rec.counts.values())} messages in {rec.path}", flush=True)
         return streams
     finally:
