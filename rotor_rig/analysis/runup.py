@@ -94,7 +94,20 @@ def summarize(cfg: RigConfig, streams: dict) -> dict:
     _, fy = col(streams, "internals", f"bearing{b}_force_y")
     f_rot = np.gradient(np.unwrap(np.arctan2(fy - np.median(fy), fx - np.median(fx))), t_i) / (2 * math.pi)
     after = (t_i >= t_c + 0.1) & (t_i <= t_c + 0.6)
-    out["force_rotation_hz_after_passage"] = float(np.median(f_rot[after])) if after.any() else None
+    # the force vector's angle rate mixes the synchronous (imbalance) and the free-vibration
+    # components; the free one's frequency is the strongest line of the complex spectrum of
+    # F_x + i F_y over the half second after the passage, away from the (sweeping) 1×
+    out["force_angle_rate_hz_after_passage"] = float(np.median(f_rot[after])) if after.any() else None
+    win = (t_i >= t_c) & (t_i <= t_c + 0.5)
+    out["force_rotation_hz_after_passage"] = None
+    if win.sum() > 64:
+        z = (fx[win] - fx[win].mean()) + 1j * (fy[win] - fy[win].mean())
+        spec = np.abs(np.fft.fft(z * np.hanning(z.size)))
+        fr = np.fft.fftfreq(z.size, t_i[1] - t_i[0])
+        w_lo = float(np.interp(t_c, t_s, w)) / (2 * math.pi)
+        band = (np.abs(fr) > 5.0) & (np.abs(fr) < 0.95 * w_lo)   # below the 1× of the window
+        if band.any():
+            out["force_rotation_hz_after_passage"] = float(abs(fr[band][np.argmax(spec[band])]))
     out["bearing_force_max_N"] = float(np.hypot(fx, fy).max())
     whirl = _angle_rate(t_d, ix, iy, 0.05)
     w_d = np.interp(t_d, t_s, w) / (2 * math.pi)
