@@ -327,12 +327,14 @@ def test_envelope_monitor_flags_the_damaged_bearing_only(damaged):
         sim.engine.set_damage(damaged)
         mon = h.add(EnvelopeMonitor(context=h.ctx, parameter_overrides=[Parameter("window", value=0.5),
                                                                         Parameter("update_period", value=0.1)]))
-        h.spin_until(lambda: mon.last and mon.last["t"] > 0.6, 120, "a monitor verdict")
+        h.spin_until(lambda: sim.engine.t >= 0.8, 120, "0.8 s simulated")
+        drain(h, 1.0)
+        h.spin_until(lambda: mon.last and mon.last["t"] > 0.6, 30, "a monitor verdict")
         last = mon.last
         kappa = sim.engine.system.bearings[0].params.cage_ratio
         print(f"\nspall {'on' if damaged else 'off'}: BPFI {last['bpfi_hz']:.2f} Hz at {last['bpfi_over_floor']:.1f}x, "
               f"BPFO at {last['bpfo_over_floor']:.1f}x the floor -> {last['message']}")
-        assert last["bpfi_hz"] == pytest.approx(8 * (1 - kappa) * 60.0, rel=1e-3)
+        assert last["bpfi_hz"] == pytest.approx(8 * (1 - kappa) * 60.0, rel=5e-3)   # measured speeds
         if damaged:
             assert last["level"] == DiagnosticStatus.WARN and "inner race" in last["message"]
             assert last["bpfi_over_floor"] > 10

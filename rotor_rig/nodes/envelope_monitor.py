@@ -88,7 +88,8 @@ class EnvelopeMonitor(Node):
             self._x.popleft()
             self._t.popleft()
         t_now = self._t[-1]
-        while self._speeds and self._speeds[0][0] < t_now - self.get_parameter("window").value:
+        # speeds of the window; the newest one is kept even if older (joint states may lag)
+        while len(self._speeds) > 1 and self._speeds[0][0] < t_now - self.get_parameter("window").value:
             self._speeds.popleft()
         if len(self._x) >= n_keep and t_now >= self._next_t and self._speeds:
             self._next_t = t_now + self.get_parameter("update_period").value
@@ -103,9 +104,13 @@ class EnvelopeMonitor(Node):
         _, r_bpfi = line_to_floor(f, spec, ff.bpfi, tol)
         _, r_bpfo = line_to_floor(f, spec, ff.bpfo, tol)
         thr = self.get_parameter("threshold").value
-        found = [name for name, r in (("inner race (BPFI)", r_bpfi), ("outer race (BPFO)", r_bpfo)) if r > thr]
+        # the stronger family names the fault (an inner-race fault's 1× sidebands can lift the
+        # BPFO bin too: BPFO sits 1–3 Hz from 3× shaft speed in this bearing)
+        found = sorted([(r, name) for name, r in (("inner race (BPFI)", r_bpfi), ("outer race (BPFO)", r_bpfo))
+                        if r > thr], reverse=True)
         level = DiagnosticStatus.WARN if found else DiagnosticStatus.OK
-        message = (f"bearing fault suspected: {', '.join(found)}" if found else "no bearing fault signature")
+        message = (f"bearing fault suspected: {found[0][1]}, line {found[0][0]:.1f}x the envelope floor" if found
+                   else "no bearing fault signature")
         self.last = {"t": t_now, "bpfi_hz": ff.bpfi, "bpfo_hz": ff.bpfo, "shaft_hz": ff.shaft,
                      "bpfi_over_floor": r_bpfi, "bpfo_over_floor": r_bpfo, "level": level, "message": message}
         values = [KeyValue(key=k, value=f"{v:.6g}") for k, v in self.last.items() if isinstance(v, float)]
@@ -115,7 +120,7 @@ class EnvelopeMonitor(Node):
         arr.header.stamp = stamp(t_now)
         self.pub.publish(arr)
         if found:
-            self.get_logger().warning(f"t = {t_now:.2f} s: {message} (BPFI {r_bpfi:.1f}x, BPFO {r_bpfo:.1f}x floor)")
+            self.get_logger().warning(f"t = {t_now:.2f} s: {message} (BPFI {r_bpfi:.1f}x, BPFO {r_bpfo:.1f}x)")
 
 
 def main(args: list[str] | None = None) -> int:
