@@ -185,15 +185,20 @@ class Engine:
         """New spall geometry from ``damage.*`` keys (``bearing``, ``location``, ``depth``,
         ``width``, ``phase_deg``), validated like the config file (ConfigError naming the key,
         nothing changed); the switch stays as it is. Returns the config now in force."""
-        bad = [k for k in changes if k not in ("bearing", "location", "depth", "width", "phase_deg")]
-        if bad:
-            raise ConfigError(f"damage.{bad[0]}", changes[bad[0]], "not a run-time damage key")
-        new = with_changes(self.damage_config, **{f"damage.{k}": v for k, v in changes.items()})
+        new = self.damage_geometry(**changes)
         before = self.energy()
         self.system.set_damage_site(new)
         self._e_offset += self.energy() - before
         self.damage_config = new
         return new
+
+    def damage_geometry(self, **changes: object) -> RigConfig:
+        """The config with these ``damage.*`` changes, validated (ConfigError naming the key);
+        changes nothing."""
+        bad = [k for k in changes if k not in ("bearing", "location", "depth", "width", "phase_deg")]
+        if bad:
+            raise ConfigError(f"damage.{bad[0]}", changes[bad[0]], "not a run-time damage key")
+        return with_changes(self.damage_config, **{f"damage.{k}": v for k, v in changes.items()})
 
     # -- health --------------------------------------------------------------------------
     def energy(self) -> float:

@@ -618,6 +618,7 @@ class Bearing:
     def __init__(self, cfg: RigConfig, index: int, gravity: bool = True, offset: int = 0) -> None:
         b, c, dmg = cfg.bearing, cfg.contact, cfg.damage
         rho = cfg.material.density
+        k_series = (c.stiffness_inner ** (-2.0 / 3.0) + c.stiffness_outer ** (-2.0 / 3.0)) ** -1.5
         g = cfg.gravity.vector if gravity else (0.0, 0.0)
         Z = b.ball_count
         self.index = index
@@ -635,10 +636,9 @@ class Bearing:
             ring_speed=cfg.outer_ring.angular_velocity,
             pocket_angle=2 * np.pi * np.arange(Z) / Z,
             quasi_static=b.ball_model == "quasi_static",
-            k_s=(c.stiffness_inner ** (-2.0 / 3.0) + c.stiffness_outer ** (-2.0 / 3.0)) ** -1.5,
+            k_s=k_series,
             c_s=0.5 * c.damping,
-            qs_split=(((c.stiffness_inner ** (-2.0 / 3.0) + c.stiffness_outer ** (-2.0 / 3.0)) ** -1.5)
-                      / c.stiffness_inner) ** (2.0 / 3.0),
+            qs_split=(k_series / c.stiffness_inner) ** (2.0 / 3.0),
             cage_ratio=b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius))
         self.quasi_static = self.params.quasi_static
         self.layout = BearingLayout(Z, offset, dynamic=not self.quasi_static)

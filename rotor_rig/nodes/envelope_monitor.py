@@ -15,23 +15,18 @@ import sys
 from collections import deque
 
 import numpy as np
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
+from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState, PointCloud2
 
 from ..analysis.envelope import fault_frequencies, line_to_floor, squared_envelope_spectrum
 from .blocks import block_array, stamp, to_seconds
+from .common import float_param, int_param, run_node
 
 __all__ = ["EnvelopeMonitor", "main"]
 
-
-def _range(desc: str, lo: float, hi: float) -> ParameterDescriptor:
-    return ParameterDescriptor(description=desc,
-                               floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi, step=0.0)])
 
 
 class EnvelopeMonitor(Node):
@@ -42,16 +37,14 @@ class EnvelopeMonitor(Node):
         super().__init__("envelope_monitor", **kwargs)
         self.declare_parameter("channel", "bearing1_0deg_radial", ParameterDescriptor(
             description="accelerometer channel to watch (a field of the accelerometer blocks)"))
-        self.declare_parameter("bearing", 1, ParameterDescriptor(
-            description="bearing whose cage speed sets the fault frequencies (1, 2)",
-            integer_range=[IntegerRange(from_value=1, to_value=2, step=1)]))
-        self.declare_parameter("balls", 8, ParameterDescriptor(
-            description="number of balls Z", integer_range=[IntegerRange(from_value=3, to_value=64, step=1)]))
-        self.declare_parameter("window", 1.0, _range("analysis window (simulated s)", 0.05, 60.0))
-        self.declare_parameter("update_period", 0.5, _range("simulated s between analyses", 0.01, 60.0))
-        self.declare_parameter("band_low", 2000.0, _range("band-pass low edge (Hz)", 1.0, 1e5))
-        self.declare_parameter("band_high", 12000.0, _range("band-pass high edge (Hz)", 10.0, 1e5))
-        self.declare_parameter("threshold", 5.0, _range("line / floor ratio that raises a WARN", 1.0, 1e6))
+        self.declare_parameter("bearing", 1, int_param("bearing whose cage speed sets the fault frequencies (1, 2)",
+                                                       1, 2))
+        self.declare_parameter("balls", 8, int_param("number of balls Z", 3, 64))
+        self.declare_parameter("window", 1.0, float_param("analysis window (simulated s)", 0.05, 60.0))
+        self.declare_parameter("update_period", 0.5, float_param("simulated s between analyses", 0.01, 60.0))
+        self.declare_parameter("band_low", 2000.0, float_param("band-pass low edge (Hz)", 1.0, 1e5))
+        self.declare_parameter("band_high", 12000.0, float_param("band-pass high edge (Hz)", 10.0, 1e5))
+        self.declare_parameter("threshold", 5.0, float_param("line / floor ratio that raises a WARN", 1.0, 1e6))
         self.pub = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
         self.create_subscription(PointCloud2, "accelerometer", self._on_block, QoSProfile(depth=200))
         self.create_subscription(JointState, "joint_states", self._on_joints, QoSProfile(depth=2000))
@@ -125,18 +118,7 @@ class EnvelopeMonitor(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Entry point of ``ros2 run rotor_rig envelope_monitor``."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = EnvelopeMonitor()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(EnvelopeMonitor, "envelope_monitor", args)
 
 
 if __name__ == "__main__":

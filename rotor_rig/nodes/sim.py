@@ -29,10 +29,8 @@ import time
 from collections.abc import Sequence
 
 import numpy as np
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
-from rclpy.executors import ExternalShutdownException
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -44,16 +42,13 @@ from std_srvs.srv import SetBool, Trigger
 from ..config import ConfigError, default_config_path, load_config
 from ..engine.engine import Engine, NumericalFailure
 from .blocks import block_message, stamp
+from .common import float_param, int_param, run_node
 
 __all__ = ["PACING", "SimNode", "main"]
 
 PACING = ("realtime", "max", "lockstep")
 DAMAGE_KEYS = ("bearing", "location", "depth", "width", "phase_deg")
 
-
-def _float(desc: str, lo: float, hi: float, read_only: bool = False) -> ParameterDescriptor:
-    return ParameterDescriptor(description=desc, read_only=read_only,
-                               floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi, step=0.0)])
 
 
 class SimNode(Node):
@@ -68,11 +63,11 @@ class SimNode(Node):
         self.declare_parameter("pacing", "realtime", ParameterDescriptor(
             description="realtime: never faster than wall time; max: as fast as possible (follow /clock); "
                         "lockstep: each chunk waits for a motor_torque command"))
-        self.declare_parameter("chunk_duration", 0.01, _float(
+        self.declare_parameter("chunk_duration", 0.01, float_param(
             "simulated seconds per chunk = block length = lockstep control period", 0.001, 0.1, read_only=True))
-        self.declare_parameter("torque_timeout", 0.5, _float(
+        self.declare_parameter("torque_timeout", 0.5, float_param(
             "simulated s without a motor_torque command before the torque is set to 0", 0.001, 1e6))
-        self.declare_parameter("diagnostics_period", 1.0, _float("wall seconds between /diagnostics", 0.05, 60.0))
+        self.declare_parameter("diagnostics_period", 1.0, float_param("wall seconds between /diagnostics", 0.05, 60.0))
         self.declare_parameter("tangential_accelerometers", False, ParameterDescriptor(
             description="also publish the circumferential accelerations", read_only=True))
         self.declare_parameter("publish_internals", False, ParameterDescriptor(
@@ -81,16 +76,15 @@ class SimNode(Node):
         cfg = load_config(self.get_parameter("config_file").value)   # ConfigError propagates
         self.cfg = cfg
         d = cfg.damage
-        self.declare_parameter("damage.bearing", d.bearing, ParameterDescriptor(
-            description="bearing carrying the spall (0, 1); takes effect at the next set_damage",
-            integer_range=[IntegerRange(from_value=0, to_value=1, step=1)]))
+        self.declare_parameter("damage.bearing", d.bearing, int_param(
+            "bearing carrying the spall (0, 1); takes effect at the next set_damage", 0, 1))
         self.declare_parameter("damage.location", d.location, ParameterDescriptor(
             description="inner_race | outer_race | ball; takes effect at the next set_damage"))
-        self.declare_parameter("damage.depth", d.depth, _float("spall depth (m); next set_damage", 1e-6,
+        self.declare_parameter("damage.depth", d.depth, float_param("spall depth (m); next set_damage", 1e-6,
                                                                cfg.bearing.ball_radius))
-        self.declare_parameter("damage.width", d.width, _float("spall width (m); next set_damage", 1e-5,
+        self.declare_parameter("damage.width", d.width, float_param("spall width (m); next set_damage", 1e-5,
                                                                cfg.bearing.ball_diameter))
-        self.declare_parameter("damage.phase_deg", d.phase_deg, _float("spall angle (deg); next set_damage",
+        self.declare_parameter("damage.phase_deg", d.phase_deg, float_param("spall angle (deg); next set_damage",
                                                                        -360.0, 360.0))
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
@@ -151,9 +145,7 @@ class SimNode(Node):
             current = {k: self.get_parameter(f"damage.{k}").value for k in DAMAGE_KEYS}
             current.update(changes)
             try:   # validate the whole geometry as the config loader would (applied at the next toggle)
-                from ..config import with_changes
-
-                with_changes(self.engine.damage_config, **{f"damage.{k}": v for k, v in current.items()})
+                self.engine.damage_geometry(**current)
             except ConfigError as exc:
                 return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
@@ -325,21 +317,7 @@ class SimNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Entry point of ``ros2 run rotor_rig sim``."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = SimNode()
-        rclpy.spin(node)
-    except ConfigError as exc:
-        print(f"sim: config error: {exc}", file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(SimNode, "sim", args)
 
 
 if __name__ == "__main__":

@@ -21,9 +21,7 @@ from __future__ import annotations
 import math
 import sys
 
-import rclpy
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
-from rclpy.executors import ExternalShutdownException
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
@@ -31,16 +29,13 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
 from .blocks import to_seconds
+from .common import float_param, run_node
 
 __all__ = ["PAPER_GAINS", "SpeedController", "main"]
 
 PAPER_GAINS = {"kp": 0.1, "ki": 0.0, "torque_limit": 5.0}
 MAX_SPEED = 2 * math.pi * 60000 / 60   # rad/s (60 000 rpm: the config's limit)
 
-
-def _range(desc: str, lo: float, hi: float) -> ParameterDescriptor:
-    return ParameterDescriptor(description=desc,
-                               floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi, step=0.0)])
 
 
 class SpeedController(Node):
@@ -49,13 +44,15 @@ class SpeedController(Node):
     def __init__(self, **kwargs) -> None:
         kwargs.setdefault("namespace", "rotor_rig")
         super().__init__("speed_controller", **kwargs)
-        self.declare_parameter("setpoint", 3600 * 2 * math.pi / 60, _range("speed setpoint (rad/s)", 0.0, MAX_SPEED))
+        self.declare_parameter("setpoint", 3600 * 2 * math.pi / 60,
+                               float_param("speed setpoint (rad/s)", 0.0, MAX_SPEED))
         self.declare_parameter("gains", "paper", ParameterDescriptor(
             description="paper: kp 0.1 N m s/rad, ki 0, limit 5 N m; custom: kp, ki, torque_limit"))
-        self.declare_parameter("kp", PAPER_GAINS["kp"], _range("proportional gain (N m s/rad)", 0.0, 1e3))
-        self.declare_parameter("ki", PAPER_GAINS["ki"], _range("integral gain (N m/rad)", 0.0, 1e5))
-        self.declare_parameter("torque_limit", PAPER_GAINS["torque_limit"], _range("|torque| limit (N m)", 0.0, 1e3))
-        self.declare_parameter("rate", 100.0, _range("control rate in simulated time (Hz)", 1.0, 10000.0))
+        self.declare_parameter("kp", PAPER_GAINS["kp"], float_param("proportional gain (N m s/rad)", 0.0, 1e3))
+        self.declare_parameter("ki", PAPER_GAINS["ki"], float_param("integral gain (N m/rad)", 0.0, 1e5))
+        self.declare_parameter("torque_limit", PAPER_GAINS["torque_limit"],
+                               float_param("|torque| limit (N m)", 0.0, 1e3))
+        self.declare_parameter("rate", 100.0, float_param("control rate in simulated time (Hz)", 1.0, 10000.0))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.pub = self.create_publisher(Float64, "motor_torque", QoSProfile(depth=50))
         self.create_subscription(JointState, "joint_states", self._on_joint_states, QoSProfile(depth=500))
@@ -115,18 +112,7 @@ class SpeedController(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Entry point of ``ros2 run rotor_rig speed_controller``."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = SpeedController()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(SpeedController, "speed_controller", args)
 
 
 if __name__ == "__main__":

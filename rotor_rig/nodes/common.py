@@ -1,0 +1,47 @@
+"""What every node of the suite shares: parameter descriptors with ranges, and the
+``main()`` that inits, spins and shuts down cleanly (``demo_nodes_py`` style)."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+
+import rclpy
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from ..config import ConfigError
+
+__all__ = ["float_param", "int_param", "run_node"]
+
+
+def float_param(desc: str, lo: float, hi: float, read_only: bool = False) -> ParameterDescriptor:
+    """Descriptor of a floating-point parameter limited to [lo, hi]."""
+    return ParameterDescriptor(description=desc, read_only=read_only,
+                               floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi, step=0.0)])
+
+
+def int_param(desc: str, lo: int, hi: int) -> ParameterDescriptor:
+    """Descriptor of an integer parameter limited to [lo, hi]."""
+    return ParameterDescriptor(description=desc, integer_range=[IntegerRange(from_value=lo, to_value=hi, step=1)])
+
+
+def run_node(make: Callable[[], Node], name: str, args: list[str] | None = None) -> int:
+    """Init rclpy, spin the node ``make()`` builds until SIGINT/shutdown, tear down. A
+    config error while building ends with one line on stderr and exit code 2."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = make()
+        rclpy.spin(node)
+    except ConfigError as exc:
+        print(f"{name}: config error: {exc}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
