@@ -74,3 +74,36 @@ def ros2_run_command(install: Path, package: str, executable: str, *args: str) -
     ros2run = Path(__file__).resolve().parent / "ros2run.py"
     line = " ".join(shlex.quote(a) for a in (sys.executable, str(ros2run), package, executable, *args))
     return ["bash", "-c", f'source "{install}/setup.bash" && exec {line}']
+
+
+def power_balance_error(system, y0, res) -> float:
+    """max over the samples of |E(t) − E(0) − (W_in − W_diss)| / max(W_in, W_diss) of a
+    reference solution ``res`` from ``y0`` (the systems' energy and work accounting)."""
+    e0 = system.energy(0.0, y0)
+    worst = 0.0
+    for i in range(1, res.t.size):
+        y = res.y[:, i]
+        w_in, w_d = system.work_in(y), system.work_dissipated(y)
+        worst = max(worst, abs(system.energy(res.t[i], y) - e0 - (w_in - w_d)) / max(w_in, w_d))
+    return worst
+
+
+def fast_and_reference(engine, window: float, n_out: int = 40):
+    """The engine's states at n_out + 1 instants over ``window`` from its present state, and
+    SciPy Radau (rtol 1e-8) over the same window from the same state: (fast, reference)."""
+    import numpy as np
+
+    from rotor_rig.engine.reference import integrate_reference
+
+    sysm = engine.system
+    y0, t0 = engine.y.copy(), engine.t
+    n = round(window / n_out / engine.h)
+    fast = [y0.copy()]
+    for _ in range(n_out):
+        engine.advance(n * engine.h)
+        fast.append(engine.y.copy())
+    t_eval = np.arange(n_out + 1) * n * engine.h
+    sc = sysm.state_scale()
+    ref = integrate_reference(lambda t, y: sysm.rhs(t0 + t, y), y0, t_eval[-1], method="Radau", rtol=1e-8,
+                              atol=1e-8 * sc, scale=sc, t_eval=t_eval)
+    return np.array(fast).T, ref

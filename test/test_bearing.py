@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import PAPER_YAML
+from conftest import PAPER_YAML, power_balance_error
 from scipy.optimize import brentq, minimize_scalar
 
 from rotor_rig.config import load_config
@@ -330,12 +330,7 @@ def test_power_balance_full_model_50ms(cfg):
     y0 = system.paper_start(omega=1200 * RPM)
     t_eval = np.linspace(0.0, 0.05, 11)
     res = radau(system, y0, 0.05, t_eval=t_eval)
-    e0 = system.energy(0.0, y0)
-    worst = 0.0
-    for i, t in enumerate(t_eval[1:], start=1):
-        y = res.y[:, i]
-        w_in, w_d = system.work_in(y), system.work_dissipated(y)
-        worst = max(worst, abs(system.energy(t, y) - e0 - (w_in - w_d)) / max(w_in, w_d))
+    worst = power_balance_error(system, y0, res)
     y = res.y[:, -1]
     print(f"\n50 ms: W_in {system.work_in(y):.5f} J, W_diss {system.work_dissipated(y):.5f} J, "
           f"max |ΔE − (W_in − W_diss)| / W = {worst:.2e}")

@@ -8,11 +8,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import REPO
+from conftest import REPO, fast_and_reference
 
 from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine, NumericalFailure
-from rotor_rig.engine.reference import integrate_reference
 from rotor_rig.engine.sensors import Decimator
 
 FAST = REPO / "config" / "fast.yaml"
@@ -142,18 +141,9 @@ def test_fast_integrator_tracks_the_reference():
     e.set_speed_profile(3600 * 2 * math.pi / 60, 0.01)
     e.advance(e.h * round(0.015 / e.h))
     sysm = e.system
-    y0, t0 = e.y.copy(), e.t
-    n_out = 40
-    n = round(0.003 / n_out / e.h)
-    fast = [y0.copy()]
-    for _ in range(n_out):
-        e.advance(n * e.h)
-        fast.append(e.y.copy())
-    fast = np.array(fast).T
-    t_eval = np.arange(n_out + 1) * n * e.h
-    sc = sysm.state_scale()
-    ref = integrate_reference(lambda t, y: sysm.rhs(t0 + t, y), y0, t_eval[-1], method="Radau", rtol=1e-8,
-                              atol=1e-8 * sc, scale=sc, t_eval=t_eval)
+    t0 = e.t
+    fast, ref = fast_and_reference(e, 0.003)
+    t_eval = ref.t
     L = sysm.rotor.layout
     disc = sysm.rotor.section_shape(cfg.rotor.discs[0].position)
     for sl in (L.qX, L.qY):
@@ -166,7 +156,7 @@ def test_fast_integrator_tracks_the_reference():
         wc_r, wc_f = ref.y[b.layout.cage_vel][2], fast[b.layout.cage_vel][2]
         assert np.abs(wc_f - wc_r).max() < 1e-3 * np.abs(wc_r).mean()
     slip_r, slip_f, drag_r, drag_f = [], [], [], []
-    for i in range(1, n_out + 1):
+    for i in range(1, t_eval.size):
         cr, br = sysm.outputs(t0 + t_eval[i], ref.y[:, i])
         cf, bf = sysm.outputs(t0 + t_eval[i], fast[:, i])
         slip_r.append(np.abs(cr[:, :, :2, 3]).mean())

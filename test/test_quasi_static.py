@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import PAPER_YAML, REPO
+from conftest import PAPER_YAML, REPO, fast_and_reference, power_balance_error
 
 from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine
@@ -114,12 +114,7 @@ def test_power_balance_with_spall_and_moving_ring_frame(fast_cfg):
     y0 = system.paper_start(omega=1500 * RPM)
     t_eval = np.linspace(0.0, 0.03, 7)
     res = radau(system, y0, 0.03, t_eval=t_eval)
-    e0 = system.energy(0.0, y0)
-    worst = 0.0
-    for i, t in enumerate(t_eval[1:], start=1):
-        y = res.y[:, i]
-        w_in, w_d = system.work_in(y), system.work_dissipated(y)
-        worst = max(worst, abs(system.energy(t, y) - e0 - (w_in - w_d)) / max(w_in, w_d))
+    worst = power_balance_error(system, y0, res)
     y = res.y[:, -1]
     print(f"\n30 ms: W_in {system.work_in(y):.5f} J, W_diss {system.work_dissipated(y):.5f} J, "
           f"max |ΔE − (W_in − W_diss)| / W = {worst:.2e}")
@@ -175,18 +170,7 @@ def test_fast_integrator_tracks_the_reference(fast_cfg):
     e.y[e.system.rotor.layout.omega] = w
     e.advance(e.h * round(0.02 / e.h))
     sysm = e.system
-    y0, t0 = e.y.copy(), e.t
-    n_out = 40
-    n = round(0.01 / n_out / e.h)
-    fast = [y0.copy()]
-    for _ in range(n_out):
-        e.advance(n * e.h)
-        fast.append(e.y.copy())
-    fast = np.array(fast).T
-    t_eval = np.arange(n_out + 1) * n * e.h
-    sc = sysm.state_scale()
-    ref = integrate_reference(lambda t, y: sysm.rhs(t0 + t, y), y0, t_eval[-1], method="Radau", rtol=1e-8,
-                              atol=1e-8 * sc, scale=sc, t_eval=t_eval)
+    fast, ref = fast_and_reference(e, 0.01)
     L = sysm.rotor.layout
     worst = []
     for shape in (sysm.rotor.section_shape(fast_cfg.rotor.discs[0].position), *sysm.rotor.bearing_shapes):

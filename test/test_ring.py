@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import PAPER_YAML
+from conftest import PAPER_YAML, power_balance_error
 from scipy.integrate import solve_ivp
 
 from rotor_rig.config import load_config
@@ -190,12 +190,7 @@ def flexible_run(cfg):
 
 def test_assembled_flexible_rings_power_balance(flexible_run):
     system, y0, res = flexible_run
-    e0 = system.energy(0.0, y0)
-    worst = 0.0
-    for i in range(1, res.t.size):
-        y = res.y[:, i]
-        w_in, w_d = system.work_in(y), system.work_dissipated(y)
-        worst = max(worst, abs(system.energy(res.t[i], y) - e0 - (w_in - w_d)) / max(w_in, w_d))
+    worst = power_balance_error(system, y0, res)
     ring_energy = [r.energy(res.y[system.ring_slices(i)[0], -1], res.y[system.ring_slices(i)[1], -1])
                    for i, r in enumerate(system.rings)]
     print(f"\n50 ms with flexible rings: balance residual {worst:.2e}; ring energies {ring_energy} J")
