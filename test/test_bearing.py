@@ -15,7 +15,8 @@ from scipy.optimize import brentq, minimize_scalar
 from rotor_rig.config import load_config
 from rotor_rig.engine.reference import integrate_reference
 from rotor_rig.model.assembly import BearingRig, Drive, RotorBearingSystem
-from rotor_rig.model.bearing import (
+from rotor_rig.model.bearing import Bearing
+from rotor_rig.model.contact import (
     CONTACT_INNER,
     CONTACT_OUTER,
     DAMAGE_BALL,
@@ -25,7 +26,6 @@ from rotor_rig.model.bearing import (
     OUT_FRICTION,
     OUT_NORMAL,
     OUT_SLIP,
-    Bearing,
     inner_race_contact,
     kragelsky,
     outer_race_contact,

@@ -16,7 +16,9 @@ from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine
 from rotor_rig.engine.reference import integrate_reference
 from rotor_rig.model.assembly import Drive, RotorBearingSystem
-from rotor_rig.model.bearing import CONTACT_INNER, OUT_DELTA, Bearing, quasi_static_bearing
+from rotor_rig.model.bearing import Bearing
+from rotor_rig.model.contact import CONTACT_INNER, OUT_DELTA
+from rotor_rig.model.quasi_static_bearing import quasi_static_bearing
 from rotor_rig.model.ring import OuterRing
 
 RPM = 2 * math.pi / 60

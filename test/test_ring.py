@@ -14,7 +14,8 @@ from scipy.integrate import solve_ivp
 from rotor_rig.config import load_config
 from rotor_rig.engine.reference import integrate_reference, scaled_fd_jacobian
 from rotor_rig.model.assembly import Drive, RotorBearingSystem
-from rotor_rig.model.bearing import OUT_NORMAL, Bearing, outer_race_contact
+from rotor_rig.model.bearing import Bearing
+from rotor_rig.model.contact import OUT_NORMAL, outer_race_contact
 from rotor_rig.model.ring import OuterRing, ring_accelerations, ring_deformation, ring_load, ring_point_values
 
 RPM = 2 * math.pi / 60

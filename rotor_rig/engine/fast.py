@@ -23,7 +23,7 @@ One step of length h, everything inside one numba loop (no Python per step):
    the ball springs act on the ring directly and stiffen its modes to ≈ 26 kHz, beyond an
    explicit coupling at h ≈ 10–20 µs. The forces are still taken linear over the step, but
    towards the end-of-step value Q_{n+1} ≈ Q_n + J_z Δz with the analytic ball-spring
-   Jacobian J_z = ∂Q/∂(q, q̇) (:func:`~rotor_rig.model.bearing.quasi_static_ring_jacobian`):
+   Jacobian J_z = ∂Q/∂(q, q̇) (:func:`~rotor_rig.model.quasi_static_bearing.quasi_static_ring_jacobian`):
    (I − Γ1 J_z) Δz = (Φ − I) z + Γ0 Q_n, factored every ``jac_every`` steps. The ring's own
    modes stay exact; the contact stiffness is treated implicitly (stable at any h).
 5. The accounting states integrate the input and dissipated power (rectangle rule).
@@ -42,7 +42,8 @@ from numpy.typing import NDArray
 from scipy.linalg import expm
 
 from ..model.assembly import RotorBearingSystem, assembly_rhs, assembly_work_size
-from ..model.bearing import ball_contacts, quasi_static_ring_jacobian
+from ..model.bearing import ball_contacts
+from ..model.quasi_static_bearing import quasi_static_ring_jacobian
 from ..model.ring import OuterRing
 from ..model.rotor import section_kinematics, smooth_speed_profile
 

@@ -17,7 +17,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..config import RigConfig
-from .bearing import Bearing, BearingParams, bearing_dynamics, quasi_static_bearing
+from .bearing import Bearing, bearing_dynamics
+from .contact import BearingParams
+from .quasi_static_bearing import quasi_static_bearing
 from .ring import OuterRing, ring_accelerations, ring_point_values
 from .rotor import (
     Drive,

@@ -1,4 +1,4 @@
-"""Deep-groove ball bearing: balls, cage, contacts, friction, damage (MODEL.md §2, paper §3, Fig. 4).
+"""The deep-groove ball bearing with every ball a body (docs/model.md §3, paper §3, Fig. 4).
 
 Planar, inertial frame, origin O at the outer-ring centre (fixed).  Bodies of Fig. 4:
 
@@ -6,19 +6,13 @@ Planar, inertial frame, origin O at the outer-ring centre (fixed).  Bodies of Fi
 - cage: P_c, v_c, θ_c (m_c, I_c), guided on the inner ring by a spring–damper pair
 - inner ring: the shaft section (position, velocity and spin come from the rotor)
 - outer ring: fixed centre; its flexible deformation enters through a ring-coordinate table
-  (:func:`ring_deformation`), empty for a rigid ring.
+  (:func:`~rotor_rig.model.ring.ring_deformation`), empty for a rigid ring.
 
-Contacts (one kernel per kind; each returns the force on both bodies, and δ, N, F_t, s):
-
-- :func:`inner_race_contact`  ball–inner race   δ = δ0_i + r_i + r_b − ρ − D
-- :func:`outer_race_contact`  ball–outer race   δ = δ0_o + ρ + r_b − r_o − u_R(α) − D
-- :func:`pocket_contact`      ball–cage pocket  δ± = ±e − c_p/2 (two flat sides)
-- :func:`cage_guidance`       cage–inner ring spring, damper and rotational damper
-
-The normal force of every contact acts along −∂δ/∂(coordinates), so the damage depth D
-and the ring deformation u_R(α), both functions of the contact angle α, give their exact
-tangential components (the paper's MTF "moving load"); the potential of a contact is
-(2/5) κ δ^2.5 H(δ) and power balances with no source terms (MODEL.md §2, §4).
+The contacts between them are the kernels of :mod:`rotor_rig.model.contact`;
+:func:`ball_contacts` sums those of one ball, :func:`bearing_dynamics` gives the state
+derivative of one bearing. :class:`Bearing` owns the parameters and the state layout of
+either ball model (the massless balls of ``bearing.ball_model: quasi_static`` have their
+kernel in :mod:`rotor_rig.model.quasi_static_bearing`).
 
 Bearing state (flat, per bearing; :class:`BearingLayout`)::
 
@@ -30,91 +24,29 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
 from ..config import RigConfig
-from .ring import ring_deformation, ring_deformation_at, ring_load, ring_load_at, ring_radial_shapes
+from .contact import (
+    CONTACT_INNER,
+    CONTACT_OUTER,
+    CONTACT_POCKET_PLUS,
+    DAMAGE_CODES,
+    DAMAGE_NONE,
+    OUT_DELTA,
+    BearingParams,
+    cage_guidance,
+    inner_race_contact,
+    outer_race_contact,
+    pocket_contact,
+)
 
-__all__ = [
-    "CONTACT_INNER",
-    "CONTACT_OUTER",
-    "CONTACT_POCKET_MINUS",
-    "CONTACT_POCKET_PLUS",
-    "DAMAGE_BALL",
-    "DAMAGE_INNER",
-    "DAMAGE_NONE",
-    "DAMAGE_OUTER",
-    "OUT_DELTA",
-    "OUT_FRICTION",
-    "OUT_NORMAL",
-    "OUT_SLIP",
-    "Bearing",
-    "BearingLayout",
-    "BearingParams",
-    "bearing_dynamics",
-    "cage_guidance",
-    "inner_race_contact",
-    "kragelsky",
-    "normal_force",
-    "outer_race_contact",
-    "pit_depth",
-    "pocket_contact",
-    "quasi_static_bearing",
-    "quasi_static_ring_jacobian",
-    "ring_deformation",
-]
+__all__ = ["Bearing", "BearingLayout", "ball_contacts", "bearing_dynamics"]
 
 Array = NDArray[np.float64]
-
-DAMAGE_NONE, DAMAGE_INNER, DAMAGE_OUTER, DAMAGE_BALL = 0, 1, 2, 3
-DAMAGE_CODES = {"inner_race": DAMAGE_INNER, "outer_race": DAMAGE_OUTER, "ball": DAMAGE_BALL}
-# contact index and quantity index of the per-contact output table (Z, 4, 4)
-CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS, CONTACT_POCKET_MINUS = 0, 1, 2, 3
-OUT_DELTA, OUT_NORMAL, OUT_FRICTION, OUT_SLIP = 0, 1, 2, 3
-
-
-class BearingParams(NamedTuple):
-    """Everything the bearing kernels read; SI units."""
-    Z: int
-    m_b: float          # ball mass (kg)
-    I_b: float          # ball moment of inertia (kg m²)
-    r_b: float          # ball radius (m)
-    r_i: float          # inner race contact radius (m)
-    r_o: float          # outer race contact radius (m)
-    d0_i: float         # preload approach, inner (m)
-    d0_o: float         # preload approach, outer (m)
-    k_i: float          # Hertz κ, inner (N/m^1.5)
-    k_o: float          # Hertz κ, outer
-    k_c: float          # Hertz κ, cage pocket
-    c_n: float          # contact damping (N s/m)
-    damp_in_contact: bool  # True: c δ̇ H(δ); False: the paper's c δ̇ regardless of clearance
-    mu_a: float         # Kragelsky coefficients (eq. 25)
-    mu_b: float
-    mu_c: float
-    mu_d: float
-    m_c: float          # cage mass (kg)
-    I_c: float          # cage moment of inertia (kg m²)
-    c_p: float          # total pocket clearance (m)
-    k_g: float          # cage guidance stiffness (N/m)
-    c_g: float          # cage guidance damping (N s/m)
-    c_r: float          # cage rotational damping (N m s)
-    gx: float           # gravity (m/s²)
-    gy: float
-    dmg_location: int   # DAMAGE_* code
-    dmg_depth: float    # h_d (m)
-    dmg_width: float    # w_d (m)
-    dmg_phase: float    # θ_D (rad): body angle on the inner ring / ball, fixed angle for the outer race
-    ring_speed: float   # Ω of the outer ring (rad/s)
-    pocket_angle: Array  # (Z,) 2πj/Z
-    quasi_static: bool  # massless balls on a kinematic cage (:func:`quasi_static_bearing`)
-    k_s: float          # κ of the inner and outer contact in series (N/m^1.5)
-    c_s: float          # contact damping of the pair in series, c/2 (N s/m)
-    cage_ratio: float   # kinematic cage speed / shaft speed, r_i/(r_i + r_o)
-    qs_split: float     # δ_i/δ of the series pair, (κ_s/κ_i)^(2/3)
 
 
 @dataclass(frozen=True)
@@ -172,227 +104,6 @@ class BearingLayout:
         """ẋ_c, ẏ_c, θ̇_c."""
         return slice(self.offset + self.npos + 3 * self.Z, self.offset + self.npos + 3 * self.Z + 3)
 
-
-# --------------------------------------------------------------------------- constitutive laws
-
-@nb.njit(cache=True, inline="always")
-def kragelsky(s: float, a: float, b: float, c: float, d: float) -> float:
-    """μ(s) = sign(s)[(a + b|s|) e^(−c|s|) + d] (paper eq. 25), s in m/s."""
-    if s == 0.0:
-        return 0.0
-    x = abs(s)
-    mu = (a + b * x) * math.exp(-c * x) + d
-    return mu if s > 0.0 else -mu
-
-
-@nb.njit(cache=True, inline="always")
-def normal_force(delta: float, ddelta: float, kappa: float, c: float, in_contact: bool) -> float:
-    """N = κ δ^1.5 H(δ) + c δ̇ (paper eq. 26); with ``in_contact`` the damping is c δ̇ H(δ)."""
-    if delta > 0.0:
-        return kappa * delta * math.sqrt(delta) + c * ddelta
-    return 0.0 if in_contact else c * ddelta
-
-
-@nb.njit(cache=True, inline="always")
-def damping_applies(delta: float, in_contact: bool) -> bool:
-    return delta > 0.0 or not in_contact
-
-
-@nb.njit(cache=True, inline="always")
-def wrap_angle(a: float) -> float:
-    """Angle wrapped to [−π, π)."""
-    return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
-
-
-@nb.njit(cache=True, inline="always")
-def pit_depth(x: float, radius: float, depth: float, width: float) -> tuple[float, float]:
-    """Drop D(x) of a body of radius ``radius`` into a pit, and dD/dx (MODEL.md §2 "Damage").
-
-    D = min(h_d, R − √(R² − u²)), u = w_d/2 − |x| for |x| < w_d/2, else 0; x is the arc
-    length from the pit centre.
-    """
-    half = 0.5 * width
-    ax = abs(x)
-    if ax >= half:
-        return 0.0, 0.0
-    u = half - ax
-    root = math.sqrt(radius * radius - u * u)
-    sag = radius - root
-    if sag >= depth:
-        return depth, 0.0
-    slope = u / root  # dD/du
-    return sag, (-slope if x > 0.0 else slope)
-
-
-# --------------------------------------------------------------------------- contacts
-
-@nb.njit(cache=True)
-def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
-                       rx: float, ry: float, rvx: float, rvy: float, th: float, om: float, damaged: bool,
-                       out: Array) -> tuple[float, float, float, float, float]:
-    """Ball–inner race. Ball (centre, velocity, spin angle/speed), inner ring (centre, velocity,
-    spin angle/speed). Returns (F_x, F_y on the ball, torque on the ball, torque on the
-    rotor, dissipated power); the inner ring gets −F. Writes δ, N, F_t, s into ``out``."""
-    dx = bx - rx
-    dy = by - ry
-    rho = math.sqrt(dx * dx + dy * dy)
-    nx = dx / rho
-    ny = dy / rho
-    tx = -ny
-    ty = nx
-    ux = bvx - rvx
-    uy = bvy - rvy
-    ut = ux * tx + uy * ty
-    delta = p.d0_i + p.r_i + p.r_b - rho
-    ddelta = -(ux * nx + uy * ny)
-    g_t = 0.0        # tangential share of the normal force, −∂δ/∂α / ρ
-    dmg_ball = 0.0   # −∂δ/∂φ_ball per unit N
-    dmg_ring = 0.0   # −∂δ/∂θ per unit N
-    if damaged and (p.dmg_location == DAMAGE_INNER or p.dmg_location == DAMAGE_BALL):
-        alpha = math.atan2(ny, nx)
-        alphad = ut / rho
-        if p.dmg_location == DAMAGE_INNER:   # pit on the inner race, moving with the shaft
-            x = p.r_i * wrap_angle(alpha - th - p.dmg_phase)
-            D, dD = pit_depth(x, p.r_b, p.dmg_depth, p.dmg_width)
-            delta -= D
-            ddelta -= dD * p.r_i * (alphad - om)
-            g_t = dD * p.r_i / rho
-            dmg_ring = -dD * p.r_i
-        else:                                 # defect on the ball, touching at −n
-            x = p.r_b * wrap_angle(alpha + math.pi - bphi - p.dmg_phase)
-            D, dD = pit_depth(x, p.r_i, p.dmg_depth, p.dmg_width)
-            delta -= D
-            ddelta -= dD * p.r_b * (alphad - bw)
-            g_t = dD * p.r_b / rho
-            dmg_ball = -dD * p.r_b
-    N = normal_force(delta, ddelta, p.k_i, p.c_n, p.damp_in_contact)
-    s = ut - p.r_b * bw - p.r_i * om
-    Ft = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
-    ft_total = N * g_t + Ft
-    fx = N * nx + ft_total * tx
-    fy = N * ny + ft_total * ty
-    diss = -Ft * s
-    if damping_applies(delta, p.damp_in_contact):
-        diss += p.c_n * ddelta * ddelta
-    out[OUT_DELTA] = delta
-    out[OUT_NORMAL] = N
-    out[OUT_FRICTION] = Ft
-    out[OUT_SLIP] = s
-    return fx, fy, -p.r_b * Ft + N * dmg_ball, -p.r_i * Ft + N * dmg_ring, diss
-
-
-@nb.njit(cache=True)
-def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
-                       damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
-                       ring_q: Array, ring_qd: Array, ring_Q: Array, out: Array
-                       ) -> tuple[float, float, float, float, float]:
-    """Ball–outer race (ring centre fixed at O, ring turned by ``ring_angle`` = Ωt).
-
-    The ring deformation is evaluated at the material angle θ_c = α − Ωt (MODEL.md §2–3).
-    Returns (F_x, F_y, torque on the ball, dissipated power, ring-drive power); adds the
-    reaction (radial N outward, tangential −F_t) to ``ring_Q``.  The ring-drive power
-    Ω (N ∂u_R/∂θ + F_t r_o) is what keeps a loaded ring turning at Ω (0 for Ω = 0).
-    """
-    rho = math.sqrt(bx * bx + by * by)
-    nx = bx / rho
-    ny = by / rho
-    tx = -ny
-    ty = nx
-    alpha = math.atan2(ny, nx)
-    vt = bvx * tx + bvy * ty
-    alphad = vt / rho
-    theta_c = alpha - ring_angle
-    uR, duR, uRd, uthd = ring_deformation(theta_c, ring_order, ring_coef, ring_q, ring_qd)
-    delta = p.d0_o + rho + p.r_b - p.r_o - uR
-    ddelta = (bvx * nx + bvy * ny) - uRd - duR * (alphad - p.ring_speed)
-    g_t = duR / rho   # the moving-load term (paper MTF2)
-    dmg_ball = 0.0
-    if damaged and p.dmg_location == DAMAGE_OUTER:   # pit fixed in the outer race
-        x = p.r_o * wrap_angle(alpha - p.dmg_phase)
-        D, dD = pit_depth(x, p.r_b, p.dmg_depth, p.dmg_width)
-        delta -= D
-        ddelta -= dD * p.r_o * alphad
-        g_t += dD * p.r_o / rho
-    elif damaged and p.dmg_location == DAMAGE_BALL:  # defect on the ball, touching at +n
-        x = p.r_b * wrap_angle(alpha - bphi - p.dmg_phase)
-        D, dD = pit_depth(x, p.r_o, p.dmg_depth, p.dmg_width)
-        delta -= D
-        ddelta -= dD * p.r_b * (alphad - bw)
-        g_t += dD * p.r_b / rho
-        dmg_ball = -dD * p.r_b
-    N = normal_force(delta, ddelta, p.k_o, p.c_n, p.damp_in_contact)
-    s = vt + p.r_b * bw - uthd - p.ring_speed * p.r_o
-    Ft = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
-    ft_total = N * g_t + Ft
-    fx = -N * nx + ft_total * tx
-    fy = -N * ny + ft_total * ty
-    if ring_Q.size > 0:
-        ring_load(theta_c, ring_order, ring_coef, N, -Ft, ring_Q)
-    diss = -Ft * s
-    if damping_applies(delta, p.damp_in_contact):
-        diss += p.c_n * ddelta * ddelta
-    out[OUT_DELTA] = delta
-    out[OUT_NORMAL] = N
-    out[OUT_FRICTION] = Ft
-    out[OUT_SLIP] = s
-    return fx, fy, p.r_b * Ft + N * dmg_ball, diss, p.ring_speed * (N * duR + Ft * p.r_o)
-
-
-@nb.njit(cache=True)
-def pocket_contact(p: BearingParams, side: float, bx: float, by: float, bvx: float, bvy: float, bw: float,
-                   cx: float, cy: float, cvx: float, cvy: float, psi: float, cw: float, out: Array
-                   ) -> tuple[float, float, float, float, float, float]:
-    """Ball–cage pocket side ``side`` = +1 or −1 (flat wall at e = ±c_p/2 along e_t(ψ)).
-
-    Returns (F_x, F_y, torque on the ball, torque on the cage about P_c, dissipated power,
-    e); the cage gets −F at the contact point P_j ± r_b e_t (variable arms, paper eqs 18–19).
-    """
-    erx = math.cos(psi)
-    ery = math.sin(psi)
-    etx = -ery
-    ety = erx
-    rx = bx - cx
-    ry = by - cy
-    e = rx * etx + ry * ety
-    a = rx * erx + ry * ery
-    ux = bvx - cvx
-    uy = bvy - cvy
-    edot = ux * etx + uy * ety - cw * a
-    delta = side * e - 0.5 * p.c_p
-    ddelta = side * edot
-    N = normal_force(delta, ddelta, p.k_c, p.c_n, p.damp_in_contact)
-    # sliding along e_r of the ball surface point P_j + side r_b e_t against the cage there
-    arm_t = e + side * p.r_b            # e_t-coordinate of the contact point from P_c
-    v_ball = bvx * erx + bvy * ery - side * p.r_b * bw
-    v_cage = cvx * erx + cvy * ery - cw * arm_t
-    s = v_ball - v_cage
-    Ff = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
-    fx = -N * side * etx + Ff * erx
-    fy = -N * side * ety + Ff * ery
-    tq_ball = -side * p.r_b * Ff
-    tq_cage = N * side * a + Ff * arm_t
-    diss = -Ff * s
-    if damping_applies(delta, p.damp_in_contact):
-        diss += p.c_n * ddelta * ddelta
-    out[OUT_DELTA] = delta
-    out[OUT_NORMAL] = N
-    out[OUT_FRICTION] = Ff
-    out[OUT_SLIP] = s
-    return fx, fy, tq_ball, tq_cage, diss, e
-
-
-@nb.njit(cache=True)
-def cage_guidance(p: BearingParams, cx: float, cy: float, cvx: float, cvy: float, cw: float,
-                  rx: float, ry: float, rvx: float, rvy: float, om: float
-                  ) -> tuple[float, float, float, float]:
-    """Cage guided on the inner ring: F = −k_g(P_c − P_ir) − c_g(v_c − v_ir), τ = c_r(θ̇ − θ̇_c)
-    on the cage (the inner ring gets −F, the rotor −τ). Returns (F_x, F_y, τ, dissipated power)."""
-    dvx = cvx - rvx
-    dvy = cvy - rvy
-    dw = om - cw
-    fx = -p.k_g * (cx - rx) - p.c_g * dvx
-    fy = -p.k_g * (cy - ry) - p.c_g * dvy
-    return fx, fy, p.c_r * dw, p.c_g * (dvx * dvx + dvy * dvy) + p.c_r * dw * dw
 
 
 # --------------------------------------------------------------------------- one bearing
@@ -483,127 +194,6 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
     dy[npos + 3 * Z + 1] = fcy / p.m_c
     dy[npos + 3 * Z + 2] = tq_c / p.I_c
     return f_irx, f_iry, tq_rotor, diss, p_ring
-
-
-# --------------------------------------------------------------------------- reduced bearing
-
-@nb.njit(cache=True)
-def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy: float, th: float, om: float,
-                         damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
-                         ring_q: Array, ring_qd: Array, ring_Q: Array, contacts: Array
-                         ) -> tuple[float, float, float, float, float]:
-    """The bearing with massless balls on a kinematic cage (``bearing.ball_model: quasi_static``).
-
-    The cage angle is tied to the shaft's, θ_c = κ θ with κ = r_i/(r_i + r_o) (rolling
-    without slip, outer ring still), ball j sits at ψ_j = θ_c + 2πj/Z, and its two race
-    contacts act in series along e_r(ψ_j): a massless ball is always in radial equilibrium,
-    so one Hertz law with κ_s = (κ_i^−2/3 + κ_o^−2/3)^−3/2 carries the total approach
-
-        δ_j = δ0_i + δ0_o + e·e_r(ψ_j) − u_R(ψ_j − Ωt) − D(ψ_j, θ)
-
-    (e: inner-ring centre; u_R: outer-ring deformation; D: the pit's drop, inner race
-    turning with θ or outer race fixed). The model is holonomic: the potential (2/5)κ_s δ^2.5
-    depends on e, θ (also through ψ_j = κθ + 2πj/Z) and the ring coordinates, and every
-    force is −N ∂δ/∂(coordinate), so power balances exactly: the rotor pays the work of
-    rolling the balls over the pit and the ring's moving load through dδ/dθ. Damping
-    c_s δ̇ acts in contact only and N ≥ 0 (a massless ball cannot pull). The cage's
-    rotational damper c_r(θ̇ − θ̇_c) becomes the drag −c_r (1 − κ)² θ̇ on the rotor. Ball
-    and cage inertia (≈ 1e-6 of the rotor's spin inertia) and weight are left out; so are
-    the slip and friction of the dynamic model (its steady slip is ~0.1 % of rolling).
-
-    Returns the force (F_x, F_y) on the inner ring, the torque on the rotor, the dissipated
-    power and the ring-drive power Ω N ∂u_R/∂θ; adds the ring loads to ``ring_Q``; writes
-    δ_i, N (inner) and δ_o, N (outer) per ball into ``contacts`` (F_t = s = 0, pockets 0).
-    """
-    kap = p.cage_ratio
-    psi_c = kap * th
-    fx = 0.0
-    fy = 0.0
-    tq = -p.c_r * (1.0 - kap) * (1.0 - kap) * om
-    diss = p.c_r * ((1.0 - kap) * om) ** 2
-    p_ring = 0.0
-    d0 = p.d0_i + p.d0_o
-    c = math.cos(psi_c)          # e_r(ψ_j) by angle addition, ball to ball
-    s = math.sin(psi_c)
-    cz = math.cos(2.0 * math.pi / p.Z)
-    sz = math.sin(2.0 * math.pi / p.Z)
-    cr = math.cos(ring_angle)
-    sr = math.sin(ring_angle)
-    for j in range(p.Z):
-        psi = psi_c + p.pocket_angle[j]
-        if j > 0:
-            c, s = c * cz - s * sz, s * cz + c * sz
-        e_n = rx * c + ry * s
-        e_t = -rx * s + ry * c
-        theta_r = psi - ring_angle
-        c_r = c * cr + s * sr    # cos, sin of θ_r = ψ − Ωt
-        s_r = s * cr - c * sr
-        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, theta_r, ring_order, ring_coef, ring_q, ring_qd)
-        delta = d0 + e_n - uR
-        d_psi = e_t - duR            # ∂δ/∂ψ
-        d_th = 0.0                   # ∂δ/∂θ at fixed ψ
-        if damaged and p.dmg_location == DAMAGE_INNER:     # pit turning with the shaft
-            D, dD = pit_depth(p.r_i * wrap_angle(psi - th - p.dmg_phase), p.r_b, p.dmg_depth, p.dmg_width)
-            delta -= D
-            d_psi -= dD * p.r_i
-            d_th += dD * p.r_i
-        elif damaged and p.dmg_location == DAMAGE_OUTER:   # pit fixed in the outer race
-            D, dD = pit_depth(p.r_o * wrap_angle(psi - p.dmg_phase), p.r_b, p.dmg_depth, p.dmg_width)
-            delta -= D
-            d_psi -= dD * p.r_o
-        dd_th = kap * d_psi + d_th   # dδ/dθ along the kinematic cage
-        ddelta = rvx * c + rvy * s - uRd + dd_th * om + duR * p.ring_speed
-        out = contacts[j]
-        for k in range(4):
-            for q in range(4):
-                out[k, q] = 0.0
-        N = 0.0
-        if delta > 0.0:
-            n_el = p.k_s * delta * math.sqrt(delta)
-            N = max(n_el + p.c_s * ddelta, 0.0)
-            diss += (N - n_el) * ddelta
-            d_i = delta * p.qs_split     # κ_i δ_i^1.5 = κ_o δ_o^1.5 = κ_s δ^1.5
-            out[CONTACT_INNER, OUT_DELTA] = d_i
-            out[CONTACT_OUTER, OUT_DELTA] = delta - d_i
-        else:
-            out[CONTACT_INNER, OUT_DELTA] = 0.5 * delta
-            out[CONTACT_OUTER, OUT_DELTA] = 0.5 * delta
-        out[CONTACT_INNER, OUT_NORMAL] = N
-        out[CONTACT_OUTER, OUT_NORMAL] = N
-        if N > 0.0:
-            fx -= N * c
-            fy -= N * s
-            tq -= N * dd_th
-            p_ring += N * duR * p.ring_speed
-            if ring_Q.size > 0:
-                ring_load_at(c_r, s_r, theta_r, ring_order, ring_coef, N, 0.0, ring_Q)
-    return fx, fy, tq, diss, p_ring
-
-
-@nb.njit(cache=True)
-def quasi_static_ring_jacobian(p: BearingParams, th: float, ring_order: NDArray[np.int64], ring_coef: Array,
-                               ring_angle: float, contacts: Array, Jz: Array, shape: Array) -> None:
-    """∂Q/∂(q, q̇) of the ring loads of :func:`quasi_static_bearing` (the ball springs and
-    dampers on the ring), from that call's contact table: ``Jz`` (m, 2m) =
-    −Σ_j [k_j φ_j φ_jᵀ, c_s φ_j φ_jᵀ] over the balls in contact, k_j = 1.5 κ_s δ_j^0.5,
-    φ_j the radial shapes at the ball. ``shape``: m floats of scratch."""
-    m = shape.size
-    for i in range(m):
-        for k in range(2 * m):
-            Jz[i, k] = 0.0
-    psi_c = p.cage_ratio * th
-    for j in range(p.Z):
-        if contacts[j, CONTACT_INNER, OUT_NORMAL] <= 0.0:
-            continue
-        delta = contacts[j, CONTACT_INNER, OUT_DELTA] / p.qs_split
-        kn = 1.5 * p.k_s * math.sqrt(max(delta, 0.0))
-        theta_r = psi_c + p.pocket_angle[j] - ring_angle
-        ring_radial_shapes(math.cos(theta_r), math.sin(theta_r), theta_r, ring_order, ring_coef, shape)
-        for i in range(m):
-            for k in range(m):
-                ff = shape[i] * shape[k]
-                Jz[i, k] -= kn * ff
-                Jz[i, m + k] -= p.c_s * ff
 
 
 # --------------------------------------------------------------------------- object layer

@@ -1,0 +1,325 @@
+"""Contact laws and contact kernels of the deep-groove ball bearing (docs/model.md §3, paper §3).
+
+Planar, inertial frame, origin O at the outer-ring centre (fixed).  Constitutive laws:
+:func:`kragelsky` (friction, paper eq. 25), :func:`normal_force` (Hertz with damping, paper
+eq. 26), :func:`pit_depth` (the spall's drop, docs/model.md §3.5).  Contacts (one kernel per
+kind; each returns the force on both bodies and writes δ, N, F_t, s into a row of the
+contact table, columns ``OUT_*``):
+
+- :func:`inner_race_contact`  ball–inner race   δ = δ0_i + r_i + r_b − ρ − D
+- :func:`outer_race_contact`  ball–outer race   δ = δ0_o + ρ + r_b − r_o − u_R(α) − D
+- :func:`pocket_contact`      ball–cage pocket  δ± = ±e − c_p/2 (two flat sides)
+- :func:`cage_guidance`       cage–inner ring spring, damper and rotational damper
+
+The normal force of every contact acts along −∂δ/∂(coordinates), so the damage depth D
+and the ring deformation u_R(α), both functions of the contact angle α, give their exact
+tangential components (the paper's MTF "moving load"); the potential of a contact is
+(2/5) κ δ^2.5 H(δ) and power balances with no source terms (docs/model.md §3.6, §5.3).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+from .ring import ring_deformation, ring_load
+
+__all__ = [
+    "CONTACT_INNER",
+    "CONTACT_OUTER",
+    "CONTACT_POCKET_MINUS",
+    "CONTACT_POCKET_PLUS",
+    "DAMAGE_BALL",
+    "DAMAGE_CODES",
+    "DAMAGE_INNER",
+    "DAMAGE_NONE",
+    "DAMAGE_OUTER",
+    "OUT_DELTA",
+    "OUT_FRICTION",
+    "OUT_NORMAL",
+    "OUT_SLIP",
+    "BearingParams",
+    "cage_guidance",
+    "inner_race_contact",
+    "kragelsky",
+    "normal_force",
+    "outer_race_contact",
+    "pit_depth",
+    "pocket_contact",
+    "wrap_angle",
+]
+
+Array = NDArray[np.float64]
+
+DAMAGE_NONE, DAMAGE_INNER, DAMAGE_OUTER, DAMAGE_BALL = 0, 1, 2, 3
+DAMAGE_CODES = {"inner_race": DAMAGE_INNER, "outer_race": DAMAGE_OUTER, "ball": DAMAGE_BALL}
+# contact index and quantity index of the per-contact output table (Z, 4, 4)
+CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS, CONTACT_POCKET_MINUS = 0, 1, 2, 3
+OUT_DELTA, OUT_NORMAL, OUT_FRICTION, OUT_SLIP = 0, 1, 2, 3
+
+
+class BearingParams(NamedTuple):
+    """Everything the bearing kernels read; SI units."""
+    Z: int
+    m_b: float          # ball mass (kg)
+    I_b: float          # ball moment of inertia (kg m²)
+    r_b: float          # ball radius (m)
+    r_i: float          # inner race contact radius (m)
+    r_o: float          # outer race contact radius (m)
+    d0_i: float         # preload approach, inner (m)
+    d0_o: float         # preload approach, outer (m)
+    k_i: float          # Hertz κ, inner (N/m^1.5)
+    k_o: float          # Hertz κ, outer
+    k_c: float          # Hertz κ, cage pocket
+    c_n: float          # contact damping (N s/m)
+    damp_in_contact: bool  # True: c δ̇ H(δ); False: the paper's c δ̇ regardless of clearance
+    mu_a: float         # Kragelsky coefficients (eq. 25)
+    mu_b: float
+    mu_c: float
+    mu_d: float
+    m_c: float          # cage mass (kg)
+    I_c: float          # cage moment of inertia (kg m²)
+    c_p: float          # total pocket clearance (m)
+    k_g: float          # cage guidance stiffness (N/m)
+    c_g: float          # cage guidance damping (N s/m)
+    c_r: float          # cage rotational damping (N m s)
+    gx: float           # gravity (m/s²)
+    gy: float
+    dmg_location: int   # DAMAGE_* code
+    dmg_depth: float    # h_d (m)
+    dmg_width: float    # w_d (m)
+    dmg_phase: float    # θ_D (rad): body angle on the inner ring / ball, fixed angle for the outer race
+    ring_speed: float   # Ω of the outer ring (rad/s)
+    pocket_angle: Array  # (Z,) 2πj/Z
+    quasi_static: bool  # massless balls on a kinematic cage (:func:`quasi_static_bearing`)
+    k_s: float          # κ of the inner and outer contact in series (N/m^1.5)
+    c_s: float          # contact damping of the pair in series, c/2 (N s/m)
+    cage_ratio: float   # kinematic cage speed / shaft speed, r_i/(r_i + r_o)
+    qs_split: float     # δ_i/δ of the series pair, (κ_s/κ_i)^(2/3)
+
+
+
+# --------------------------------------------------------------------------- constitutive laws
+
+@nb.njit(cache=True, inline="always")
+def kragelsky(s: float, a: float, b: float, c: float, d: float) -> float:
+    """μ(s) = sign(s)[(a + b|s|) e^(−c|s|) + d] (paper eq. 25), s in m/s."""
+    if s == 0.0:
+        return 0.0
+    x = abs(s)
+    mu = (a + b * x) * math.exp(-c * x) + d
+    return mu if s > 0.0 else -mu
+
+
+@nb.njit(cache=True, inline="always")
+def normal_force(delta: float, ddelta: float, kappa: float, c: float, in_contact: bool) -> float:
+    """N = κ δ^1.5 H(δ) + c δ̇ (paper eq. 26); with ``in_contact`` the damping is c δ̇ H(δ)."""
+    if delta > 0.0:
+        return kappa * delta * math.sqrt(delta) + c * ddelta
+    return 0.0 if in_contact else c * ddelta
+
+
+@nb.njit(cache=True, inline="always")
+def damping_applies(delta: float, in_contact: bool) -> bool:
+    return delta > 0.0 or not in_contact
+
+
+@nb.njit(cache=True, inline="always")
+def wrap_angle(a: float) -> float:
+    """Angle wrapped to [−π, π)."""
+    return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
+
+
+@nb.njit(cache=True, inline="always")
+def pit_depth(x: float, radius: float, depth: float, width: float) -> tuple[float, float]:
+    """Drop D(x) of a body of radius ``radius`` into a pit, and dD/dx (MODEL.md §2 "Damage").
+
+    D = min(h_d, R − √(R² − u²)), u = w_d/2 − |x| for |x| < w_d/2, else 0; x is the arc
+    length from the pit centre.
+    """
+    half = 0.5 * width
+    ax = abs(x)
+    if ax >= half:
+        return 0.0, 0.0
+    u = half - ax
+    root = math.sqrt(radius * radius - u * u)
+    sag = radius - root
+    if sag >= depth:
+        return depth, 0.0
+    slope = u / root  # dD/du
+    return sag, (-slope if x > 0.0 else slope)
+
+
+# --------------------------------------------------------------------------- contacts
+
+@nb.njit(cache=True)
+def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
+                       rx: float, ry: float, rvx: float, rvy: float, th: float, om: float, damaged: bool,
+                       out: Array) -> tuple[float, float, float, float, float]:
+    """Ball–inner race. Ball (centre, velocity, spin angle/speed), inner ring (centre, velocity,
+    spin angle/speed). Returns (F_x, F_y on the ball, torque on the ball, torque on the
+    rotor, dissipated power); the inner ring gets −F. Writes δ, N, F_t, s into ``out``."""
+    dx = bx - rx
+    dy = by - ry
+    rho = math.sqrt(dx * dx + dy * dy)
+    nx = dx / rho
+    ny = dy / rho
+    tx = -ny
+    ty = nx
+    ux = bvx - rvx
+    uy = bvy - rvy
+    ut = ux * tx + uy * ty
+    delta = p.d0_i + p.r_i + p.r_b - rho
+    ddelta = -(ux * nx + uy * ny)
+    g_t = 0.0        # tangential share of the normal force, −∂δ/∂α / ρ
+    dmg_ball = 0.0   # −∂δ/∂φ_ball per unit N
+    dmg_ring = 0.0   # −∂δ/∂θ per unit N
+    if damaged and (p.dmg_location == DAMAGE_INNER or p.dmg_location == DAMAGE_BALL):
+        alpha = math.atan2(ny, nx)
+        alphad = ut / rho
+        if p.dmg_location == DAMAGE_INNER:   # pit on the inner race, moving with the shaft
+            x = p.r_i * wrap_angle(alpha - th - p.dmg_phase)
+            D, dD = pit_depth(x, p.r_b, p.dmg_depth, p.dmg_width)
+            delta -= D
+            ddelta -= dD * p.r_i * (alphad - om)
+            g_t = dD * p.r_i / rho
+            dmg_ring = -dD * p.r_i
+        else:                                 # defect on the ball, touching at −n
+            x = p.r_b * wrap_angle(alpha + math.pi - bphi - p.dmg_phase)
+            D, dD = pit_depth(x, p.r_i, p.dmg_depth, p.dmg_width)
+            delta -= D
+            ddelta -= dD * p.r_b * (alphad - bw)
+            g_t = dD * p.r_b / rho
+            dmg_ball = -dD * p.r_b
+    N = normal_force(delta, ddelta, p.k_i, p.c_n, p.damp_in_contact)
+    s = ut - p.r_b * bw - p.r_i * om
+    Ft = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
+    ft_total = N * g_t + Ft
+    fx = N * nx + ft_total * tx
+    fy = N * ny + ft_total * ty
+    diss = -Ft * s
+    if damping_applies(delta, p.damp_in_contact):
+        diss += p.c_n * ddelta * ddelta
+    out[OUT_DELTA] = delta
+    out[OUT_NORMAL] = N
+    out[OUT_FRICTION] = Ft
+    out[OUT_SLIP] = s
+    return fx, fy, -p.r_b * Ft + N * dmg_ball, -p.r_i * Ft + N * dmg_ring, diss
+
+
+@nb.njit(cache=True)
+def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
+                       damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
+                       ring_q: Array, ring_qd: Array, ring_Q: Array, out: Array
+                       ) -> tuple[float, float, float, float, float]:
+    """Ball–outer race (ring centre fixed at O, ring turned by ``ring_angle`` = Ωt).
+
+    The ring deformation is evaluated at the material angle θ_c = α − Ωt (MODEL.md §2–3).
+    Returns (F_x, F_y, torque on the ball, dissipated power, ring-drive power); adds the
+    reaction (radial N outward, tangential −F_t) to ``ring_Q``.  The ring-drive power
+    Ω (N ∂u_R/∂θ + F_t r_o) is what keeps a loaded ring turning at Ω (0 for Ω = 0).
+    """
+    rho = math.sqrt(bx * bx + by * by)
+    nx = bx / rho
+    ny = by / rho
+    tx = -ny
+    ty = nx
+    alpha = math.atan2(ny, nx)
+    vt = bvx * tx + bvy * ty
+    alphad = vt / rho
+    theta_c = alpha - ring_angle
+    uR, duR, uRd, uthd = ring_deformation(theta_c, ring_order, ring_coef, ring_q, ring_qd)
+    delta = p.d0_o + rho + p.r_b - p.r_o - uR
+    ddelta = (bvx * nx + bvy * ny) - uRd - duR * (alphad - p.ring_speed)
+    g_t = duR / rho   # the moving-load term (paper MTF2)
+    dmg_ball = 0.0
+    if damaged and p.dmg_location == DAMAGE_OUTER:   # pit fixed in the outer race
+        x = p.r_o * wrap_angle(alpha - p.dmg_phase)
+        D, dD = pit_depth(x, p.r_b, p.dmg_depth, p.dmg_width)
+        delta -= D
+        ddelta -= dD * p.r_o * alphad
+        g_t += dD * p.r_o / rho
+    elif damaged and p.dmg_location == DAMAGE_BALL:  # defect on the ball, touching at +n
+        x = p.r_b * wrap_angle(alpha - bphi - p.dmg_phase)
+        D, dD = pit_depth(x, p.r_o, p.dmg_depth, p.dmg_width)
+        delta -= D
+        ddelta -= dD * p.r_b * (alphad - bw)
+        g_t += dD * p.r_b / rho
+        dmg_ball = -dD * p.r_b
+    N = normal_force(delta, ddelta, p.k_o, p.c_n, p.damp_in_contact)
+    s = vt + p.r_b * bw - uthd - p.ring_speed * p.r_o
+    Ft = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
+    ft_total = N * g_t + Ft
+    fx = -N * nx + ft_total * tx
+    fy = -N * ny + ft_total * ty
+    if ring_Q.size > 0:
+        ring_load(theta_c, ring_order, ring_coef, N, -Ft, ring_Q)
+    diss = -Ft * s
+    if damping_applies(delta, p.damp_in_contact):
+        diss += p.c_n * ddelta * ddelta
+    out[OUT_DELTA] = delta
+    out[OUT_NORMAL] = N
+    out[OUT_FRICTION] = Ft
+    out[OUT_SLIP] = s
+    return fx, fy, p.r_b * Ft + N * dmg_ball, diss, p.ring_speed * (N * duR + Ft * p.r_o)
+
+
+@nb.njit(cache=True)
+def pocket_contact(p: BearingParams, side: float, bx: float, by: float, bvx: float, bvy: float, bw: float,
+                   cx: float, cy: float, cvx: float, cvy: float, psi: float, cw: float, out: Array
+                   ) -> tuple[float, float, float, float, float, float]:
+    """Ball–cage pocket side ``side`` = +1 or −1 (flat wall at e = ±c_p/2 along e_t(ψ)).
+
+    Returns (F_x, F_y, torque on the ball, torque on the cage about P_c, dissipated power,
+    e); the cage gets −F at the contact point P_j ± r_b e_t (variable arms, paper eqs 18–19).
+    """
+    erx = math.cos(psi)
+    ery = math.sin(psi)
+    etx = -ery
+    ety = erx
+    rx = bx - cx
+    ry = by - cy
+    e = rx * etx + ry * ety
+    a = rx * erx + ry * ery
+    ux = bvx - cvx
+    uy = bvy - cvy
+    edot = ux * etx + uy * ety - cw * a
+    delta = side * e - 0.5 * p.c_p
+    ddelta = side * edot
+    N = normal_force(delta, ddelta, p.k_c, p.c_n, p.damp_in_contact)
+    # sliding along e_r of the ball surface point P_j + side r_b e_t against the cage there
+    arm_t = e + side * p.r_b            # e_t-coordinate of the contact point from P_c
+    v_ball = bvx * erx + bvy * ery - side * p.r_b * bw
+    v_cage = cvx * erx + cvy * ery - cw * arm_t
+    s = v_ball - v_cage
+    Ff = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
+    fx = -N * side * etx + Ff * erx
+    fy = -N * side * ety + Ff * ery
+    tq_ball = -side * p.r_b * Ff
+    tq_cage = N * side * a + Ff * arm_t
+    diss = -Ff * s
+    if damping_applies(delta, p.damp_in_contact):
+        diss += p.c_n * ddelta * ddelta
+    out[OUT_DELTA] = delta
+    out[OUT_NORMAL] = N
+    out[OUT_FRICTION] = Ff
+    out[OUT_SLIP] = s
+    return fx, fy, tq_ball, tq_cage, diss, e
+
+
+@nb.njit(cache=True)
+def cage_guidance(p: BearingParams, cx: float, cy: float, cvx: float, cvy: float, cw: float,
+                  rx: float, ry: float, rvx: float, rvy: float, om: float
+                  ) -> tuple[float, float, float, float]:
+    """Cage guided on the inner ring: F = −k_g(P_c − P_ir) − c_g(v_c − v_ir), τ = c_r(θ̇ − θ̇_c)
+    on the cage (the inner ring gets −F, the rotor −τ). Returns (F_x, F_y, τ, dissipated power)."""
+    dvx = cvx - rvx
+    dvy = cvy - rvy
+    dw = om - cw
+    fx = -p.k_g * (cx - rx) - p.c_g * dvx
+    fy = -p.k_g * (cy - ry) - p.c_g * dvy
+    return fx, fy, p.c_r * dw, p.c_g * (dvx * dvx + dvy * dvy) + p.c_r * dw * dw

@@ -1,0 +1,148 @@
+"""The bearing with massless balls on a kinematic cage (``bearing.ball_model: quasi_static``,
+docs/model.md §3.7): one Hertz pair in series per ball, no states of its own.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+from .contact import (
+    CONTACT_INNER,
+    CONTACT_OUTER,
+    DAMAGE_INNER,
+    DAMAGE_OUTER,
+    OUT_DELTA,
+    OUT_NORMAL,
+    BearingParams,
+    pit_depth,
+    wrap_angle,
+)
+from .ring import ring_deformation_at, ring_load_at, ring_radial_shapes
+
+__all__ = ["quasi_static_bearing", "quasi_static_ring_jacobian"]
+
+Array = NDArray[np.float64]
+
+
+
+@nb.njit(cache=True)
+def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy: float, th: float, om: float,
+                         damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
+                         ring_q: Array, ring_qd: Array, ring_Q: Array, contacts: Array
+                         ) -> tuple[float, float, float, float, float]:
+    """The bearing with massless balls on a kinematic cage (``bearing.ball_model: quasi_static``).
+
+    The cage angle is tied to the shaft's, θ_c = κ θ with κ = r_i/(r_i + r_o) (rolling
+    without slip, outer ring still), ball j sits at ψ_j = θ_c + 2πj/Z, and its two race
+    contacts act in series along e_r(ψ_j): a massless ball is always in radial equilibrium,
+    so one Hertz law with κ_s = (κ_i^−2/3 + κ_o^−2/3)^−3/2 carries the total approach
+
+        δ_j = δ0_i + δ0_o + e·e_r(ψ_j) − u_R(ψ_j − Ωt) − D(ψ_j, θ)
+
+    (e: inner-ring centre; u_R: outer-ring deformation; D: the pit's drop, inner race
+    turning with θ or outer race fixed). The model is holonomic: the potential (2/5)κ_s δ^2.5
+    depends on e, θ (also through ψ_j = κθ + 2πj/Z) and the ring coordinates, and every
+    force is −N ∂δ/∂(coordinate), so power balances exactly: the rotor pays the work of
+    rolling the balls over the pit and the ring's moving load through dδ/dθ. Damping
+    c_s δ̇ acts in contact only and N ≥ 0 (a massless ball cannot pull). The cage's
+    rotational damper c_r(θ̇ − θ̇_c) becomes the drag −c_r (1 − κ)² θ̇ on the rotor. Ball
+    and cage inertia (≈ 1e-6 of the rotor's spin inertia) and weight are left out; so are
+    the slip and friction of the dynamic model (its steady slip is ~0.1 % of rolling).
+
+    Returns the force (F_x, F_y) on the inner ring, the torque on the rotor, the dissipated
+    power and the ring-drive power Ω N ∂u_R/∂θ; adds the ring loads to ``ring_Q``; writes
+    δ_i, N (inner) and δ_o, N (outer) per ball into ``contacts`` (F_t = s = 0, pockets 0).
+    """
+    kap = p.cage_ratio
+    psi_c = kap * th
+    fx = 0.0
+    fy = 0.0
+    tq = -p.c_r * (1.0 - kap) * (1.0 - kap) * om
+    diss = p.c_r * ((1.0 - kap) * om) ** 2
+    p_ring = 0.0
+    d0 = p.d0_i + p.d0_o
+    c = math.cos(psi_c)          # e_r(ψ_j) by angle addition, ball to ball
+    s = math.sin(psi_c)
+    cz = math.cos(2.0 * math.pi / p.Z)
+    sz = math.sin(2.0 * math.pi / p.Z)
+    cr = math.cos(ring_angle)
+    sr = math.sin(ring_angle)
+    for j in range(p.Z):
+        psi = psi_c + p.pocket_angle[j]
+        if j > 0:
+            c, s = c * cz - s * sz, s * cz + c * sz
+        e_n = rx * c + ry * s
+        e_t = -rx * s + ry * c
+        theta_r = psi - ring_angle
+        c_r = c * cr + s * sr    # cos, sin of θ_r = ψ − Ωt
+        s_r = s * cr - c * sr
+        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, theta_r, ring_order, ring_coef, ring_q, ring_qd)
+        delta = d0 + e_n - uR
+        d_psi = e_t - duR            # ∂δ/∂ψ
+        d_th = 0.0                   # ∂δ/∂θ at fixed ψ
+        if damaged and p.dmg_location == DAMAGE_INNER:     # pit turning with the shaft
+            D, dD = pit_depth(p.r_i * wrap_angle(psi - th - p.dmg_phase), p.r_b, p.dmg_depth, p.dmg_width)
+            delta -= D
+            d_psi -= dD * p.r_i
+            d_th += dD * p.r_i
+        elif damaged and p.dmg_location == DAMAGE_OUTER:   # pit fixed in the outer race
+            D, dD = pit_depth(p.r_o * wrap_angle(psi - p.dmg_phase), p.r_b, p.dmg_depth, p.dmg_width)
+            delta -= D
+            d_psi -= dD * p.r_o
+        dd_th = kap * d_psi + d_th   # dδ/dθ along the kinematic cage
+        ddelta = rvx * c + rvy * s - uRd + dd_th * om + duR * p.ring_speed
+        out = contacts[j]
+        for k in range(4):
+            for q in range(4):
+                out[k, q] = 0.0
+        N = 0.0
+        if delta > 0.0:
+            n_el = p.k_s * delta * math.sqrt(delta)
+            N = max(n_el + p.c_s * ddelta, 0.0)
+            diss += (N - n_el) * ddelta
+            d_i = delta * p.qs_split     # κ_i δ_i^1.5 = κ_o δ_o^1.5 = κ_s δ^1.5
+            out[CONTACT_INNER, OUT_DELTA] = d_i
+            out[CONTACT_OUTER, OUT_DELTA] = delta - d_i
+        else:
+            out[CONTACT_INNER, OUT_DELTA] = 0.5 * delta
+            out[CONTACT_OUTER, OUT_DELTA] = 0.5 * delta
+        out[CONTACT_INNER, OUT_NORMAL] = N
+        out[CONTACT_OUTER, OUT_NORMAL] = N
+        if N > 0.0:
+            fx -= N * c
+            fy -= N * s
+            tq -= N * dd_th
+            p_ring += N * duR * p.ring_speed
+            if ring_Q.size > 0:
+                ring_load_at(c_r, s_r, theta_r, ring_order, ring_coef, N, 0.0, ring_Q)
+    return fx, fy, tq, diss, p_ring
+
+
+@nb.njit(cache=True)
+def quasi_static_ring_jacobian(p: BearingParams, th: float, ring_order: NDArray[np.int64], ring_coef: Array,
+                               ring_angle: float, contacts: Array, Jz: Array, shape: Array) -> None:
+    """∂Q/∂(q, q̇) of the ring loads of :func:`quasi_static_bearing` (the ball springs and
+    dampers on the ring), from that call's contact table: ``Jz`` (m, 2m) =
+    −Σ_j [k_j φ_j φ_jᵀ, c_s φ_j φ_jᵀ] over the balls in contact, k_j = 1.5 κ_s δ_j^0.5,
+    φ_j the radial shapes at the ball. ``shape``: m floats of scratch."""
+    m = shape.size
+    for i in range(m):
+        for k in range(2 * m):
+            Jz[i, k] = 0.0
+    psi_c = p.cage_ratio * th
+    for j in range(p.Z):
+        if contacts[j, CONTACT_INNER, OUT_NORMAL] <= 0.0:
+            continue
+        delta = contacts[j, CONTACT_INNER, OUT_DELTA] / p.qs_split
+        kn = 1.5 * p.k_s * math.sqrt(max(delta, 0.0))
+        theta_r = psi_c + p.pocket_angle[j] - ring_angle
+        ring_radial_shapes(math.cos(theta_r), math.sin(theta_r), theta_r, ring_order, ring_coef, shape)
+        for i in range(m):
+            for k in range(m):
+                ff = shape[i] * shape[k]
+                Jz[i, k] -= kn * ff
+                Jz[i, m + k] -= p.c_s * ff
