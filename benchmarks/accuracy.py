@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses as dc
-import math
 import sys
 import time
 from pathlib import Path
@@ -25,6 +24,7 @@ from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine
 from rotor_rig.engine.reference import integrate_reference
 from rotor_rig.engine.sensors import Decimator
+from rotor_rig.units import RPM
 
 
 def main() -> None:
@@ -38,7 +38,7 @@ def main() -> None:
     cfg = dc.replace(cfg, damage=dc.replace(cfg.damage, enabled=True),
                      simulation=dc.replace(cfg.simulation, accelerometer_noise=0.0))   # compare the model only
     e = Engine(cfg)
-    w = 3600 * 2 * math.pi / 60
+    w = 3600 * RPM
     e.set_speed_profile(w, 0.02)
     e.advance(e.h * round(args.spinup / e.h))
     sysm = e.system

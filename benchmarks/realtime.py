@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses as dc
-import math
 import os
 import statistics
 import sys
@@ -33,8 +32,7 @@ sys.path.insert(0, str(ROOT))
 from rotor_rig.config import RigConfig, load_config  # noqa: E402
 from rotor_rig.engine.engine import Engine  # noqa: E402
 from rotor_rig.model.assembly import assembly_rhs  # noqa: E402
-
-RPM = 2 * math.pi / 60
+from rotor_rig.units import RPM  # noqa: E402
 
 
 def spun_up(cfg: RigConfig) -> Engine:

@@ -66,7 +66,7 @@ contact:
 
 damage:
   enabled: false                # spall present at t = 0 (toggled at run time by a service)
-  bearing: 0                    # index into rotor.bearing_positions
+  bearing: 1                    # 1 (at rotor.bearing_positions[0]) or 2
   location: inner_race          # inner_race | outer_race | ball
   depth: 0.25e-3                # m
   width: 3.0e-3                 # m

@@ -117,36 +117,14 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    import time
     from pathlib import Path
 
-    from .analysis.runup import figures, load_streams, summarize
-    from .nodes.runup import CASES, run_cases
+    from .jobs.runup_job import CASES, run_job
 
     config_file = str(Path(args.config).resolve()) if args.config else str(default_config_path())
-    cfg = load_config(config_file)
-    duration = args.duration or cfg.scenario.duration
+    cfg = load_config(config_file)   # bad input ends here, before any process starts
     cases = list(CASES) if args.case == "both" else [args.case]
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    tic = time.perf_counter()
-    if not args.quiet:
-        print(f"rotor-rig run: {config_file}, {', '.join(cases)}, {duration:g} s simulated each, "
-              f"{max(1, min(args.jobs, len(cases)))} at a time -> {out}/", flush=True)
-    run_cases(config_file, cases, duration, out, jobs=max(1, args.jobs), quiet=args.quiet)
-    streams = {c: load_streams(out / f"{c}_streams.npz") for c in cases}
-    summaries = {c: summarize(cfg, s) for c, s in streams.items()}
-    wall = time.perf_counter() - tic
-    result = {"config": config_file, "duration_s": duration, "wall_s": round(wall, 1), "cases": summaries}
-    (out / "summary.json").write_text(json.dumps(result, indent=2) + "\n")
-    paths = figures(cfg, streams, summaries, out)
-    if not args.quiet:
-        for c, sm in summaries.items():
-            env = sm["envelope"]
-            print(f"[{c}] 99 % of rated at {sm['time_to_99pct_rated_s']} s, final {sm['final_speed_rpm']:.1f} rpm, "
-                  f"BPFI {env['bpfi_hz']:.1f} Hz at {env['bpfi_over_floor']:.1f}x the envelope floor")
-        print(f"wrote {out / 'summary.json'}, {', '.join(p.name for p in paths)} and "
-              f"{', '.join(c + '.mcap' for c in cases)} in {wall:.0f} s")
+    run_job(config_file, cases, args.duration or cfg.scenario.duration, args.out, jobs=args.jobs, quiet=args.quiet)
     return 0
 
 

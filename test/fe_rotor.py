@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from rotor_rig.units import RPM
+
 
 def fe_whirl_hz(length, diameter, E, rho, discs, springs, stiffness, rpm, elements=120):
     """Whirl frequencies (Hz, sorted) and directions of the undamped FE rotor.
@@ -53,7 +55,7 @@ def fe_whirl_hz(length, diameter, E, rho, discs, springs, stiffness, rpm, elemen
     for z in springs:
         i = node(z)
         K[2 * i, 2 * i] += stiffness
-    omega = rpm * 2 * math.pi / 60
+    omega = rpm * RPM
     Minv = np.linalg.inv(M)
     Astate = np.zeros((2 * ndof, 2 * ndof), dtype=complex)
     Astate[:ndof, ndof:] = np.eye(ndof)

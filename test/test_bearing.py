@@ -33,8 +33,7 @@ from rotor_rig.model.contact import (
     pocket_contact,
 )
 from rotor_rig.model.ring import ring_deformation
-
-RPM = 2 * math.pi / 60
+from rotor_rig.units import RPM
 
 
 @pytest.fixture(scope="module")
@@ -274,7 +273,7 @@ def test_rolling_kinematics_under_radial_load(cfg):
     turns at the fundamental train frequency and loaded balls spin at the rolling value."""
     w = 1500 * RPM
     rig = BearingRig(cfg, load=(0.0, -500.0), inner_ring_mass=0.5, inner_ring_damping=3000.0,
-                     drive=Drive("speed", 0.0, 0.0, w, 0.01), damaged=False)
+                     drive=Drive(mode="speed", speed_end=w, ramp_time=0.01), damaged=False)
     t_eval = np.linspace(0.03, 0.05, 41)
     res = radau(rig, rig.paper_start(), 0.05, t_eval=t_eval)
     L = rig.bearing.layout
@@ -300,7 +299,7 @@ def test_slip_under_light_load_and_fast_speed_change(cfg):
     friction peak, and no friction force ever exceeds μ_max·N."""
     w = 3000 * RPM
     rig = BearingRig(cfg, load=(0.0, 0.0), inner_ring_mass=0.5, inner_ring_damping=3000.0,
-                     drive=Drive("speed", 0.0, 0.0, w, 0.001), damaged=False)
+                     drive=Drive(mode="speed", speed_end=w, ramp_time=0.001), damaged=False)
     t_eval = np.linspace(0.0, 0.008, 161)
     res = radau(rig, rig.paper_start(), 0.008, t_eval=t_eval)
     f = cfg.contact.friction
@@ -343,8 +342,8 @@ def test_spall_impulse_rate_equals_ball_pass_frequency(cfg):
     over the pit and hits its exit edge; the pass rate over 0.1 s equals Z(ω_s − ω_c)/2π
     with the simulated cage speed."""
     w = 3600 * RPM
-    spin_up = BearingRig(cfg, inner_ring_mass=0.5, inner_ring_damping=3000.0, drive=Drive("speed", 0, 0, w, 0.01),
-                         damaged=False)
+    spin_up = BearingRig(cfg, inner_ring_mass=0.5, inner_ring_damping=3000.0,
+                         drive=Drive(mode="speed", speed_end=w, ramp_time=0.01), damaged=False)
     y1 = radau(spin_up, spin_up.paper_start(), 0.03).y[:, -1]
     rig = BearingRig(with_damage(cfg, enabled=True), inner_ring_mass=0.5, inner_ring_damping=3000.0,
                      drive=Drive.constant_speed(w))
@@ -378,7 +377,7 @@ def test_spall_impulse_rate_equals_ball_pass_frequency(cfg):
 def test_damage_switch_is_model_state(cfg):
     system = RotorBearingSystem(with_damage(cfg, enabled=False))
     y = system.paper_start()
-    idx = cfg.damage.bearing
+    idx = cfg.damage.bearing_index
     b = system.bearings[idx]
     # put ball 0 over the pit centre (θ = 0, pit at body angle θ_D)
     ang = math.radians(cfg.damage.phase_deg)

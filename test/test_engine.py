@@ -3,7 +3,6 @@ numerical-failure handling, and the fast integrator against the stiff reference.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +12,7 @@ from conftest import REPO, fast_and_reference
 from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine, NumericalFailure
 from rotor_rig.engine.sensors import Decimator
+from rotor_rig.units import RPM
 
 FAST = REPO / "config" / "fast.yaml"
 PAPER = REPO / "config" / "paper.yaml"
@@ -25,7 +25,7 @@ def fast_cfg():
 
 def spun_up(cfg, t=0.004):
     e = Engine(cfg)
-    e.set_speed_profile(1800 * 2 * math.pi / 60, 0.003)
+    e.set_speed_profile(1800 * RPM, 0.003)
     e.advance(e.h * round(t / e.h))
     return e
 
@@ -138,7 +138,7 @@ def test_fast_integrator_tracks_the_reference():
     not met at h = 1.95 µs (benchmarks/accuracy.py measures the 20 ms window with the spall)."""
     cfg = load_config(PAPER)
     e = Engine(cfg)
-    e.set_speed_profile(3600 * 2 * math.pi / 60, 0.01)
+    e.set_speed_profile(3600 * RPM, 0.01)
     e.advance(e.h * round(0.015 / e.h))
     sysm = e.system
     t0 = e.t

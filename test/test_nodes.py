@@ -19,9 +19,9 @@ from std_srvs.srv import SetBool, Trigger
 from rotor_rig.nodes.blocks import block_array, block_channels, block_rate, to_seconds
 from rotor_rig.nodes.sim import SimNode
 from rotor_rig.nodes.speed_controller import SpeedController
+from rotor_rig.units import RPM
 
 FAST = str(REPO / "config" / "fast.yaml")
-RPM = 2 * math.pi / 60
 
 
 class Recorder:

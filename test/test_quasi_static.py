@@ -20,8 +20,8 @@ from rotor_rig.model.bearing import Bearing
 from rotor_rig.model.contact import CONTACT_INNER, OUT_DELTA
 from rotor_rig.model.quasi_static_bearing import quasi_static_bearing
 from rotor_rig.model.ring import OuterRing
+from rotor_rig.units import RPM
 
-RPM = 2 * math.pi / 60
 FAST = REPO / "config" / "fast.yaml"
 
 
@@ -134,7 +134,7 @@ def envelope_spectrum(x, rate):
 
 def test_spall_bursts_at_the_kinematic_ball_pass_frequency(fast_cfg):
     """3600 rpm, inner-race spall: the squared-envelope spectrum of the outer-ring
-    accelerometer has its lines at the harmonics of BPFI = Z (1 − κ) f_s, κ = r_i/(r_i + r_o)
+    accelerometer has its lines at the harmonics of BPFI = Z (1 − ξ) f_s, ξ = r_i/(r_i + r_o)
     = 0.3824 (the kinematic cage), the fundamental far above the floor."""
     e = Engine(with_damage(fast_cfg, enabled=True))
     w = 3600 * RPM

@@ -17,8 +17,7 @@ from rotor_rig.model.assembly import Drive, RotorBearingSystem
 from rotor_rig.model.bearing import Bearing
 from rotor_rig.model.contact import OUT_NORMAL, outer_race_contact
 from rotor_rig.model.ring import OuterRing, ring_accelerations, ring_deformation, ring_load, ring_point_values
-
-RPM = 2 * math.pi / 60
+from rotor_rig.units import RPM
 
 
 @pytest.fixture(scope="module")
@@ -239,7 +238,8 @@ def test_spall_rings_the_outer_ring_at_ball_pass_rate(cfg):
     ring on its balls (a ring-dominated mode of the linearised assembled model)."""
     w = 3600 * RPM
     c = dc.replace(cfg, damage=dc.replace(cfg.damage, enabled=True), gravity=dc.replace(cfg.gravity, magnitude=0.0))
-    system = RotorBearingSystem(c, drive=Drive("speed", 0.0, 0.0, w, 0.01), gravity=False, sensor_angles=(270.0,))
+    system = RotorBearingSystem(c, drive=Drive(mode="speed", speed_end=w, ramp_time=0.01), gravity=False,
+                                sensor_angles=(270.0,))
     sc = system.state_scale()
     y0 = system.paper_start()
     warm = integrate_reference(system.rhs, y0, 0.02, method="Radau", rtol=1e-7, atol=1e-8 * sc, scale=sc)
@@ -248,7 +248,7 @@ def test_spall_rings_the_outer_ring_at_ball_pass_rate(cfg):
     system.drive = Drive.constant_speed(w)
     res = integrate_reference(system.rhs, warm.y[:, -1], t_eval[-1], t_eval=t_eval, method="Radau", rtol=1e-7,
                               atol=1e-8 * sc, scale=sc)
-    b = c.damage.bearing
+    b = c.damage.bearing_index
     brg = system.bearings[b]
     p = brg.params
     L = system.rotor.layout

@@ -59,7 +59,7 @@ def test_power_balance_with_torque_and_damping(drive):
     if drive == "torque":
         d = Drive(torque=0.5)
     else:
-        d = Drive("speed", speed_start=0.0, speed_end=2 * math.pi * 50, ramp_time=0.4)
+        d = Drive(mode="speed", speed_start=0.0, speed_end=2 * math.pi * 50, ramp_time=0.4)
     system = RotorOnSupports(rotor, LinearSupports(1e7, 150.0), d)
     y0 = lateral_start(rotor, 0.0)
     res = integrate_reference(system.rhs, y0, 0.5, t_eval=np.linspace(0, 0.5, 51), rtol=1e-11)

@@ -19,6 +19,7 @@ import numpy as np
 from ..config import RigConfig
 from ..model.ring import OuterRing
 from ..model.rotor import Rotor
+from ..units import RPM
 
 __all__ = ["WhirlMode", "campbell", "rotor_modes", "shaft_free_free_hz"]
 
@@ -49,7 +50,7 @@ def rotor_modes(rotor: Rotor, support_stiffness: float, rpm: float, support_damp
     ``damped=False`` drops the shaft's modal damping and the support damping.
     Returns modes sorted by frequency (rigid-body modes with λ ≈ 0 left out).
     """
-    omega = rpm * 2 * math.pi / 60
+    omega = rpm * RPM
     B = rotor.bearing_shapes.T @ rotor.bearing_shapes
     K = rotor.matrices.K + support_stiffness * B
     D = -2j * omega * rotor.matrices.G

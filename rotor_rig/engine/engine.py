@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from ..config import ConfigError, RigConfig, with_changes
 from ..model.assembly import RotorBearingSystem
+from ..model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_SLIP
 from ..model.rotor import Drive
 from .fast import fast_steps, system_step_arrays
 from .sensors import Decimator, SampleBlock
@@ -37,7 +38,7 @@ class NumericalFailure(RuntimeError):
 class EngineSnapshot:
     y: Array
     step: int
-    ring_q_prev: Array
+    ring_forces_prev: Array
     ball_mats: Array
     ring_mats: Array
     ring_piv: Array
@@ -119,7 +120,7 @@ class Engine:
         """Back to the initial state (t = 0), inputs cleared, the spall as configured."""
         self.y = self._y0.copy()
         self.step = 0
-        self._ring_q_prev = None
+        self._ring_forces_prev = None
         nb_ = len(self.system.bearings)
         self._ball_mats = np.zeros((nb_, self.cfg.bearing.ball_count, 3, 3))
         m2 = 2 * self.system.ring_forces.shape[1]
@@ -150,7 +151,7 @@ class Engine:
     def restore(self, snap: EngineSnapshot) -> None:
         self.y = snap.y.copy()
         self.step = snap.step
-        self._ring_q_prev = snap.ring_q_prev.copy()
+        self._ring_forces_prev = snap.ring_forces_prev.copy()
         self._ball_mats = snap.ball_mats.copy()
         self._ring_mats = snap.ring_mats.copy()
         self._ring_piv = snap.ring_piv.copy()
@@ -173,7 +174,8 @@ class Engine:
         """Prescribe the spin: smoothstep from the present speed to ``w_end`` rad/s over
         ``ramp_time`` s, starting now."""
         w_now = float(self.y[self.system.rotor.layout.omega])
-        self.system.drive = Drive("speed", 0.0, w_now, float(w_end), float(ramp_time), self.t)
+        self.system.drive = Drive(mode="speed", speed_start=w_now, speed_end=float(w_end), ramp_time=float(ramp_time),
+                                  ramp_start=self.t)
 
     def set_damage(self, on: bool) -> None:
         """Switch the spall on/off (the bearing and geometry in force, see set_damage_geometry)."""
@@ -215,7 +217,7 @@ class Engine:
     def mean_race_slip(self) -> float:
         """Mean |slip velocity| over all race contacts now (m/s); 0 for quasi-static bearings."""
         contacts, _ = self.system.outputs(self.t, self.y)
-        return float(np.abs(contacts[:, :, :2, 3]).mean())
+        return float(np.abs(contacts[:, :, [CONTACT_INNER, CONTACT_OUTER], OUT_SLIP]).mean())
 
     @property
     def damaged(self) -> bool:
@@ -224,10 +226,10 @@ class Engine:
     # -- running -------------------------------------------------------------------------
     def _ring_forces_prev(self) -> Array:
         """Ring forces of the previous step (the start state's own, before the first step)."""
-        if self._ring_q_prev is None:
+        if self._ring_forces_prev is None:
             self.system.rhs(self.t, self.y)
-            self._ring_q_prev = self.system.ring_forces.copy()
-        return self._ring_q_prev
+            self._ring_forces_prev = self.system.ring_forces.copy()
+        return self._ring_forces_prev
 
     def steps_for(self, duration: float) -> int:
         n = round(duration / self.h)

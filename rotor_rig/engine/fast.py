@@ -43,6 +43,7 @@ from scipy.linalg import expm
 
 from ..model.assembly import RotorBearingSystem, assembly_rhs, assembly_work_size
 from ..model.bearing import ball_contacts
+from ..model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_SLIP
 from ..model.quasi_static_bearing import quasi_static_ring_jacobian
 from ..model.ring import OuterRing
 from ..model.rotor import section_kinematics, smooth_speed_profile
@@ -166,14 +167,15 @@ def lu_solve(LU: Array, piv: NDArray[np.int64], b: Array) -> None:
 @nb.njit(cache=True)
 def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, bearings: tuple,
                offsets: NDArray[np.int64], rings: tuple, ring_offsets: NDArray[np.int64], ring_phi: tuple,
-               ring_gamma: tuple, ring_gamma1: tuple, ring_q_prev: Array, damaged: NDArray[np.bool_],
-               prescribed: bool, torque: float, w0: float, w1: float, t_start: float, t_ramp: float,
+               ring_gamma: tuple, ring_gamma1: tuple, ring_forces_prev: Array, damaged: NDArray[np.bool_],
+               prescribed: bool, torque: float, speed_start: float, speed_end: float, ramp_start: float,
+                 ramp_time: float,
                sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array, rec_speed: Array,
                rec_int: Array,
                step0: int, jac_every: int, ball_mats: Array, ring_mats: Array, ring_piv: NDArray[np.int64]) -> bool:
     """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
 
-    ``ring_q_prev`` (n_b, m_max) holds the previous step's ring forces (for the slope ΔQ)
+    ``ring_forces_prev`` (n_b, m_max) holds the previous step's ring forces (for the slope ΔQ)
     and is updated. ``ball_mats`` (n_b, Z, 3, 3) holds each ball's I − hJ; it is rebuilt when
     the global step index (``step0`` + step) is a multiple of ``jac_every`` and reused in
     between (a stale J changes neither the fixed points nor the chunking invariance).
@@ -208,8 +210,9 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
     t = t0
     last = y.size
     for step in range(nsteps):
-        assembly_rhs(t, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, prescribed, torque, w0, w1,
-                     t_start, t_ramp, sensor_angles, dy, contacts, bearing_out, sensors, ring_forces, work)
+        assembly_rhs(t, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, prescribed, torque,
+                     speed_start, speed_end, ramp_start, ramp_time, sensor_angles, dy, contacts, bearing_out, sensors,
+                     ring_forces, work)
         # -- record (values at the start of the step)
         k = 0
         for b in range(n_b):
@@ -263,7 +266,8 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
             rec_int[step, 5 * b + 3] = cy if Z_dyn > 0 else ry
             smax = 0.0
             for j in range(Z):
-                smax = max(smax, abs(contacts[b, j, 0, 3]), abs(contacts[b, j, 1, 3]))
+                smax = max(smax, abs(contacts[b, j, CONTACT_INNER, OUT_SLIP]),
+                           abs(contacts[b, j, CONTACT_OUTER, OUT_SLIP]))
             rec_int[step, 5 * b + 4] = smax
             for kk in range(m):
                 rec_int[step, ring_int + kk] = rq[kk]
@@ -347,15 +351,15 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                         for jj in range(2 * m):
                             acc += Phi[i, jj] * z[jj]
                         for jj in range(m):
-                            acc += G0[i, jj] * Qn[jj] + G1[i, jj] * (Qn[jj] - ring_q_prev[b, jj])
+                            acc += G0[i, jj] * Qn[jj] + G1[i, jj] * (Qn[jj] - ring_forces_prev[b, jj])
                         dz[i] = acc
                     z[:] = dz
-                ring_q_prev[b, :m] = Qn
+                ring_forces_prev[b, :m] = Qn
         # -- rotor: symplectic Euler (spin prescribed or free)
         for i in range(2 * n):
             y[2 * n + 1 + i] += h * dy[2 * n + 1 + i]
         if prescribed:
-            w_new, _ = smooth_speed_profile(t0 + (step + 1) * h, w0, w1, t_start, t_ramp)
+            w_new, _ = smooth_speed_profile(t0 + (step + 1) * h, speed_start, speed_end, ramp_start, ramp_time)
             y[4 * n + 1] = w_new
         else:
             y[4 * n + 1] += h * dy[4 * n + 1]

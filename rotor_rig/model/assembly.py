@@ -41,7 +41,8 @@ Array = NDArray[np.float64]
 @nb.njit(cache=True)
 def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: tuple, offsets: NDArray[np.int64],
                  rings: tuple, ring_offsets: NDArray[np.int64], damaged: NDArray[np.bool_], prescribed: bool,
-                 torque: float, w0: float, w1: float, t_start: float, t_ramp: float, sensor_angles: Array,
+                 torque: float, speed_start: float, speed_end: float, ramp_start: float,
+                 ramp_time: float, sensor_angles: Array,
                  dy: Array, contacts: Array, bearing_out: Array, sensors: Array, ring_forces: Array,
                  work: Array) -> None:
     """dy/dt of [rotor, bearings, outer rings (q, q̇ each), W_in, W_diss].
@@ -102,7 +103,8 @@ def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: t
         bearing_out[b, 1] = fy
         bearing_out[b, 2] = tb
         bearing_out[b, 3] = d
-    extra = rotor_state_derivative(rp, t, y, QX, QY, tq, prescribed, w0, w1, t_start, t_ramp, dy, rwork)
+    extra = rotor_state_derivative(rp, t, y, QX, QY, tq, prescribed, speed_start, speed_end, ramp_start, ramp_time,
+                                   dy, rwork)
     last = y.size
     dy[last - 2] = (torque + extra) * om + p_in
     dy[last - 1] = diss
@@ -118,11 +120,12 @@ class RotorBearingSystem:
     """The rotor on its two rolling-element bearings with their outer rings (flexible or
     rigid, as configured).
 
-    State: rotor (:class:`~rotor_rig.model.rotor.RotorLayout`), bearing 0, bearing 1
-    (:class:`~rotor_rig.model.bearing.BearingLayout`), ring 0 (q, q̇), ring 1, W_in, W_diss.
+    State: rotor (:class:`~rotor_rig.model.rotor.RotorLayout`), bearing 1, bearing 2
+    (:class:`~rotor_rig.model.bearing.BearingLayout`), ring 1 (q, q̇), ring 2, W_in, W_diss;
+    ``bearings[0]`` is bearing 1 (docs/model.md §1).
     ``sensor_angles`` (deg, ring frame) are where the outer-ring accelerations are output.
     ``damaged`` (bool per bearing) is the run-time spall switch; the spall sits on bearing
-    ``cfg.damage.bearing``.
+    number ``cfg.damage.bearing``.
     """
 
     def __init__(self, cfg: RigConfig, rotor: Rotor | None = None, drive: Drive | None = None,
@@ -304,7 +307,8 @@ class RotorBearingSystem:
 
 @nb.njit(cache=True)
 def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: float, fx_ext: float, fy_ext: float,
-                    gx: float, gy: float, w0: float, w1: float, t_start: float, t_ramp: float, damaged: bool,
+                    gx: float, gy: float, speed_start: float, speed_end: float, ramp_start: float,
+                 ramp_time: float, damaged: bool,
                     dy: Array, contacts: Array) -> None:
     """dy/dt of [bearing, inner ring x, y, θ, ẋ, ẏ, θ̇, W_in, W_diss]: a rigid inner-ring body
     (mass m_ir, damper c_ir to ground, external force, gravity) with a prescribed spin."""
@@ -316,7 +320,7 @@ def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: flo
     no_q = np.zeros(0)
     fx, fy, tb, d, _ = bearing_dynamics(p, y[0:size], rx, ry, rvx, rvy, th, om, damaged, no_order, no_coef, 0.0,
                                         no_q, no_q, no_q, dy[0:size], contacts)
-    _, alpha = smooth_speed_profile(t, w0, w1, t_start, t_ramp)
+    _, alpha = smooth_speed_profile(t, speed_start, speed_end, ramp_start, ramp_time)
     dy[o] = rvx
     dy[o + 1] = rvy
     dy[o + 2] = om
@@ -339,7 +343,7 @@ class BearingRig:
     def __init__(self, cfg: RigConfig, load: tuple[float, float] = (0.0, 0.0), inner_ring_mass: float = 0.5,
                  inner_ring_damping: float = 0.0, drive: Drive | None = None, gravity: bool = False,
                  bearing_index: int | None = None, damaged: bool | None = None) -> None:
-        index = cfg.damage.bearing if bearing_index is None else bearing_index
+        index = cfg.damage.bearing_index if bearing_index is None else bearing_index
         self.bearing = Bearing(cfg, index, gravity=gravity)
         self.load = load
         self.m_ir = inner_ring_mass

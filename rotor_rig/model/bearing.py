@@ -201,8 +201,8 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
 class Bearing:
     """One deep-groove ball bearing built from a scenario: owns its parameters and layout.
 
-    ``index`` selects the bearing (0 or 1, along the shaft); the damage of the scenario
-    applies to the bearing ``cfg.damage.bearing``.
+    ``index`` is the bearing's 0-based position along the shaft (bearing number ``index + 1``,
+    docs/model.md §1); the damage of the scenario applies to bearing number ``cfg.damage.bearing``.
     """
 
     def __init__(self, cfg: RigConfig, index: int, gravity: bool = True, offset: int = 0) -> None:
@@ -212,7 +212,7 @@ class Bearing:
         g = cfg.gravity.vector if gravity else (0.0, 0.0)
         Z = b.ball_count
         self.index = index
-        self.has_damage_site = dmg.bearing == index
+        self.has_damage_site = dmg.bearing_index == index
         self.params = BearingParams(
             Z=Z, m_b=b.ball_mass(rho), I_b=b.ball_inertia(rho), r_b=b.ball_radius, r_i=b.inner_race_radius,
             r_o=b.outer_race_radius, d0_i=c.preload_approach_inner, d0_o=c.preload_approach_outer,
@@ -263,8 +263,8 @@ class Bearing:
             out[sl] = v
 
     def cage(self, y: Array, theta: float, omega: float) -> tuple[float, float]:
-        """Cage angle θ_c (rad) and speed θ̇_c (rad/s): states of the dynamic bearing, κθ and
-        κθ̇ of the quasi-static one (rotor spin angle ``theta``, speed ``omega``)."""
+        """Cage angle θ_c (rad) and speed θ̇_c (rad/s): states of the dynamic bearing, ξθ and
+        ξθ̇ of the quasi-static one (cage ratio ξ = r_i/(r_i + r_o)) (rotor spin angle ``theta``, speed ``omega``)."""
         if self.quasi_static:
             return self.params.cage_ratio * theta, self.params.cage_ratio * omega
         L = self.layout
@@ -282,8 +282,8 @@ class Bearing:
         """Hertz (2/5) κ δ^2.5 H(δ) of every contact (δ from ``contacts``), guidance spring, gravity."""
         L, p = self.layout, self.params
         d = np.maximum(contacts[:, :, OUT_DELTA], 0.0)
-        kap = np.array([p.k_i, p.k_o, p.k_c, p.k_c])
-        hertz = 0.4 * float(np.sum(kap[None, :] * d**2.5))
+        hertz_k = np.array([p.k_i, p.k_o, p.k_c, p.k_c])   # κ of each contact column
+        hertz = 0.4 * float(np.sum(hertz_k[None, :] * d**2.5))
         if self.quasi_static:   # δ_i, δ_o of each series pair: (2/5)(κ_i δ_i^2.5 + κ_o δ_o^2.5) = (2/5) κ_s δ^2.5
             return hertz
         cx, cy, _ = y[L.cage]

@@ -36,7 +36,7 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
                          ) -> tuple[float, float, float, float, float]:
     """The bearing with massless balls on a kinematic cage (``bearing.ball_model: quasi_static``).
 
-    The cage angle is tied to the shaft's, θ_c = κ θ with κ = r_i/(r_i + r_o) (rolling
+    The cage angle is tied to the shaft's, θ_c = ξ θ with the cage ratio ξ = r_i/(r_i + r_o) (rolling
     without slip, outer ring still), ball j sits at ψ_j = θ_c + 2πj/Z, and its two race
     contacts act in series along e_r(ψ_j): a massless ball is always in radial equilibrium,
     so one Hertz law with κ_s = (κ_i^−2/3 + κ_o^−2/3)^−3/2 carries the total approach
@@ -45,11 +45,11 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
 
     (e: inner-ring centre; u_R: outer-ring deformation; D: the pit's drop, inner race
     turning with θ or outer race fixed). The model is holonomic: the potential (2/5)κ_s δ^2.5
-    depends on e, θ (also through ψ_j = κθ + 2πj/Z) and the ring coordinates, and every
+    depends on e, θ (also through ψ_j = ξθ + 2πj/Z) and the ring coordinates, and every
     force is −N ∂δ/∂(coordinate), so power balances exactly: the rotor pays the work of
     rolling the balls over the pit and the ring's moving load through dδ/dθ. Damping
     c_s δ̇ acts in contact only and N ≥ 0 (a massless ball cannot pull). The cage's
-    rotational damper c_r(θ̇ − θ̇_c) becomes the drag −c_r (1 − κ)² θ̇ on the rotor. Ball
+    rotational damper c_r(θ̇ − θ̇_c) becomes the drag −c_r (1 − ξ)² θ̇ on the rotor. Ball
     and cage inertia (≈ 1e-6 of the rotor's spin inertia) and weight are left out; so are
     the slip and friction of the dynamic model (its steady slip is ~0.1 % of rolling).
 
@@ -57,12 +57,12 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
     power and the ring-drive power Ω N ∂u_R/∂θ; adds the ring loads to ``ring_Q``; writes
     δ_i, N (inner) and δ_o, N (outer) per ball into ``contacts`` (F_t = s = 0, pockets 0).
     """
-    kap = p.cage_ratio
-    psi_c = kap * th
+    xi = p.cage_ratio
+    psi_c = xi * th
     fx = 0.0
     fy = 0.0
-    tq = -p.c_r * (1.0 - kap) * (1.0 - kap) * om
-    diss = p.c_r * ((1.0 - kap) * om) ** 2
+    tq = -p.c_r * (1.0 - xi) * (1.0 - xi) * om
+    diss = p.c_r * ((1.0 - xi) * om) ** 2
     p_ring = 0.0
     d0 = p.d0_i + p.d0_o
     c = math.cos(psi_c)          # e_r(ψ_j) by angle addition, ball to ball
@@ -93,7 +93,7 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
             D, dD = pit_depth(p.r_o * wrap_angle(psi - p.dmg_phase), p.r_b, p.dmg_depth, p.dmg_width)
             delta -= D
             d_psi -= dD * p.r_o
-        dd_th = kap * d_psi + d_th   # dδ/dθ along the kinematic cage
+        dd_th = xi * d_psi + d_th   # dδ/dθ along the kinematic cage
         ddelta = rvx * c + rvy * s - uRd + dd_th * om + duR * p.ring_speed
         out = contacts[j]
         for k in range(4):

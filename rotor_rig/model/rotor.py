@@ -101,11 +101,20 @@ class RotorLayout:
         return self.offset + 4 * self.n + 1
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Drive:
-    """Spin input: ``torque`` (N m, constant motor torque) or a prescribed speed profile
-    (cubic smoothstep from ``speed_start`` to ``speed_end`` rad/s over ``ramp_time`` s,
-    beginning at ``ramp_start`` s)."""
+    """Spin input, built with keywords: ``mode="torque"`` with ``torque`` (N m, constant motor
+    torque), or ``mode="speed"``, a prescribed speed profile (cubic smoothstep from
+    ``speed_start`` to ``speed_end`` rad/s over ``ramp_time`` s, beginning at ``ramp_start``
+    s; :func:`smooth_speed_profile`).
+
+    Examples
+    --------
+    >>> Drive(torque=0.3).prescribed
+    False
+    >>> Drive(mode="speed", speed_end=376.99, ramp_time=1.0).speed_end
+    376.99
+    """
     mode: str = "torque"   # "torque" | "speed"
     torque: float = 0.0
     speed_start: float = 0.0
@@ -115,7 +124,8 @@ class Drive:
 
     @classmethod
     def constant_speed(cls, omega: float) -> Drive:
-        return cls("speed", 0.0, omega, omega, 0.0)
+        """Spin held at ``omega`` rad/s."""
+        return cls(mode="speed", speed_start=omega, speed_end=omega)
 
     @property
     def prescribed(self) -> bool:
@@ -125,18 +135,22 @@ class Drive:
 # --------------------------------------------------------------------------- kernels
 
 @nb.njit(cache=True, inline="always")
-def smooth_speed_profile(t: float, w0: float, w1: float, t_start: float, t_ramp: float) -> tuple[float, float]:
-    """Prescribed spin speed: cubic smoothstep from w0 (t ≤ t_start) to w1 (t ≥ t_start + t_ramp).
+def smooth_speed_profile(t: float, speed_start: float, speed_end: float, ramp_start: float,
+                         ramp_time: float) -> tuple[float, float]:
+    """Prescribed spin speed at time ``t`` (s): cubic smoothstep from ``speed_start`` (t ≤
+    ``ramp_start``) to ``speed_end`` rad/s (t ≥ ``ramp_start + ramp_time``), the fields of
+    :class:`Drive`.
 
     Returns (θ̇, θ̈) in rad/s, rad/s².
     """
-    t = t - t_start
-    if t_ramp <= 0.0 or t >= t_ramp:
-        return w1, 0.0
-    if t <= 0.0:
-        return w0, 0.0
-    x = t / t_ramp
-    return w0 + (w1 - w0) * x * x * (3.0 - 2.0 * x), (w1 - w0) * 6.0 * x * (1.0 - x) / t_ramp
+    tau = t - ramp_start
+    if ramp_time <= 0.0 or tau >= ramp_time:
+        return speed_end, 0.0
+    if tau <= 0.0:
+        return speed_start, 0.0
+    x = tau / ramp_time
+    dw = speed_end - speed_start
+    return speed_start + dw * x * x * (3.0 - 2.0 * x), dw * 6.0 * x * (1.0 - x) / ramp_time
 
 
 @nb.njit(cache=True, inline="always")
@@ -251,7 +265,8 @@ def rotor_accelerations(p: RotorParams, qX: Array, qY: Array, theta: float, vX: 
 
 @nb.njit(cache=True)
 def rotor_state_derivative(p: RotorParams, t: float, y: Array, QX: Array, QY: Array, torque: float, prescribed: bool,
-                           w0: float, w1: float, t_start: float, t_ramp: float, dy: Array, work: Array) -> float:
+                           speed_start: float, speed_end: float, ramp_start: float,
+                 ramp_time: float, dy: Array, work: Array) -> float:
     """d/dt of the rotor's states (the first 4n+2 entries of ``y``) into ``dy``, given the
     generalized forces of whatever carries it and the torque on the spin; with
     ``prescribed`` the spin follows :func:`smooth_speed_profile`; ``work`` ≥ 6n floats of
@@ -259,7 +274,7 @@ def rotor_state_derivative(p: RotorParams, t: float, y: Array, QX: Array, QY: Ar
     n = p.K.shape[0]
     alpha_p = 0.0
     if prescribed:
-        _, alpha_p = smooth_speed_profile(t, w0, w1, t_start, t_ramp)
+        _, alpha_p = smooth_speed_profile(t, speed_start, speed_end, ramp_start, ramp_time)
     alpha, extra = rotor_accelerations(p, y[0:n], y[n:2 * n], y[2 * n], y[2 * n + 1:3 * n + 1],
                                        y[3 * n + 1:4 * n + 1], y[4 * n + 1], QX, QY, torque, prescribed, alpha_p,
                                        dy[2 * n + 1:3 * n + 1], dy[3 * n + 1:4 * n + 1], work)

@@ -37,7 +37,8 @@ class LinearSupports:
 
 @nb.njit(cache=True)
 def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: float, c: float,
-                          prescribed: bool, torque: float, w0: float, w1: float, t_start: float, t_ramp: float,
+                          prescribed: bool, torque: float, speed_start: float, speed_end: float, ramp_start: float,
+                 ramp_time: float,
                           dy: Array) -> None:
     """dy/dt of [rotor states, W_in, W_diss]: W_in = ∫ drive torque·θ̇ dt,
     W_diss = ∫ (q̇ᵀCq̇ + Σ c|v_b|²) dt (J)."""
@@ -51,8 +52,8 @@ def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: 
         x, yy, vx, vy = section_kinematics(shapes[b], qX, qY, vX, vY)
         add_section_force(shapes[b], -k * x - c * vx, -k * yy - c * vy, QX, QY)
         diss += c * (vx * vx + vy * vy)
-    extra = rotor_state_derivative(p, t, y, QX, QY, torque, prescribed, w0, w1, t_start, t_ramp, dy,
-                                   np.empty(6 * n))
+    extra = rotor_state_derivative(p, t, y, QX, QY, torque, prescribed, speed_start, speed_end, ramp_start,
+                                   ramp_time, dy, np.empty(6 * n))
     dy[4 * n + 2] = (torque + extra) * y[4 * n + 1]
     dy[4 * n + 3] = diss + np.dot(vX, np.dot(p.C, vX)) + np.dot(vY, np.dot(p.C, vY))
 

@@ -13,7 +13,10 @@ from rclpy.node import Node
 
 from ..config import ConfigError
 
-__all__ = ["float_param", "int_param", "run_node"]
+__all__ = ["NAMESPACE", "float_param", "int_param", "run_node"]
+
+NAMESPACE = "rotor_rig"
+"""The suite's one namespace: every node's default, the prefix of its relative topic names."""
 
 
 def float_param(desc: str, lo: float, hi: float, read_only: bool = False) -> ParameterDescriptor:

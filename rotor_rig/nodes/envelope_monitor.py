@@ -23,7 +23,7 @@ from sensor_msgs.msg import JointState, PointCloud2
 
 from ..analysis.envelope import fault_frequencies, line_to_floor, squared_envelope_spectrum
 from .blocks import block_array, stamp, to_seconds
-from .common import float_param, int_param, run_node
+from .common import NAMESPACE, float_param, int_param, run_node
 
 __all__ = ["EnvelopeMonitor", "main"]
 
@@ -33,7 +33,7 @@ class EnvelopeMonitor(Node):
     """Squared-envelope bearing monitor (module docstring)."""
 
     def __init__(self, **kwargs) -> None:
-        kwargs.setdefault("namespace", "rotor_rig")
+        kwargs.setdefault("namespace", NAMESPACE)
         super().__init__("envelope_monitor", **kwargs)
         self.declare_parameter("channel", "bearing1_0deg_radial", ParameterDescriptor(
             description="accelerometer channel to watch (a field of the accelerometer blocks)"))

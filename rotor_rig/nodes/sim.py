@@ -42,7 +42,7 @@ from std_srvs.srv import SetBool, Trigger
 from ..config import ConfigError, default_config_path, load_config
 from ..engine.engine import Engine, NumericalFailure
 from .blocks import block_message, stamp
-from .common import float_param, int_param, run_node
+from .common import NAMESPACE, float_param, int_param, run_node
 
 __all__ = ["PACING", "SimNode", "main"]
 
@@ -56,7 +56,7 @@ class SimNode(Node):
     default; further keyword arguments go to :class:`rclpy.node.Node`."""
 
     def __init__(self, config_file: str | None = None, **kwargs) -> None:
-        kwargs.setdefault("namespace", "rotor_rig")
+        kwargs.setdefault("namespace", NAMESPACE)
         super().__init__("sim", **kwargs)
         self.declare_parameter("config_file", str(config_file or default_config_path()), ParameterDescriptor(
             description="scenario YAML (config/paper.yaml by default); read at start", read_only=True))
@@ -77,7 +77,7 @@ class SimNode(Node):
         self.cfg = cfg
         d = cfg.damage
         self.declare_parameter("damage.bearing", d.bearing, int_param(
-            "bearing carrying the spall (0, 1); takes effect at the next set_damage", 0, 1))
+            "bearing carrying the spall, 1 or 2 (1 at rotor.bearing_positions[0]); next set_damage", 1, 2))
         self.declare_parameter("damage.location", d.location, ParameterDescriptor(
             description="inner_race | outer_race | ball; takes effect at the next set_damage"))
         self.declare_parameter("damage.depth", d.depth, float_param("spall depth (m); next set_damage", 1e-6,
@@ -112,7 +112,8 @@ class SimNode(Node):
         self._chunks = 0
         self._last_cmd_t = 0.0
         self._timed_out = False
-        self._paused = False
+        self._paused = False             # a user's pause (service) or a numerical failure
+        self._held = False               # an orchestrator's hold (:meth:`hold`), apart from the user's pause
         self._failures = 0
         self._last_failure = ""
         self._rejected = 0
@@ -199,9 +200,25 @@ class SimNode(Node):
         resp.message = f"{'paused' if self._paused else 'running'} at t = {self.engine.t:.6f} s"
         return resp
 
+    # -- orchestration -----------------------------------------------------------------------
+    def hold(self) -> None:
+        """Keep the rig at its current time (e.g. until every subscriber is matched); the
+        ``pause`` service and a numerical failure's pause are separate and untouched."""
+        self._held = True
+
+    def release(self) -> None:
+        """End a :meth:`hold`; realtime pacing restarts its wall-clock reference here."""
+        self._held = False
+        self._wall0, self._sim0 = time.monotonic(), self.engine.t
+
+    @property
+    def held(self) -> bool:
+        """True between :meth:`hold` and :meth:`release`."""
+        return self._held
+
     # -- running ---------------------------------------------------------------------------
     def _may_advance(self) -> bool:
-        if self._paused or self.engine.t + self.chunk > self.stop_at + 1e-9:
+        if self._paused or self._held or self.engine.t + self.chunk > self.stop_at + 1e-9:
             return False
         pacing = self.get_parameter("pacing").value
         if pacing == "realtime":
@@ -240,16 +257,16 @@ class SimNode(Node):
         acc = chunk.blocks["accelerometer"]
         cols = self._acc_cols
         if acc.data.shape[0]:
-            self.pub_acc.publish(block_message("rotor_rig/accelerometer", acc.t0, acc.rate, acc.first_index,
+            self.pub_acc.publish(block_message(f"{NAMESPACE}/accelerometer", acc.t0, acc.rate, acc.first_index,
                                                [acc.names[i] for i in cols], [acc.units[i] for i in cols],
                                                acc.data[:, cols]))
         disp = chunk.blocks["displacement"]
         if disp.data.shape[0]:
-            self.pub_disp.publish(block_message("rotor_rig/displacement", disp.t0, disp.rate, disp.first_index,
+            self.pub_disp.publish(block_message(f"{NAMESPACE}/displacement", disp.t0, disp.rate, disp.first_index,
                                                 disp.names, disp.units, disp.data))
         internals = chunk.blocks["internals"]
         if self.pub_int is not None and internals.data.shape[0]:
-            self.pub_int.publish(block_message("rotor_rig/internals", internals.t0, internals.rate,
+            self.pub_int.publish(block_message(f"{NAMESPACE}/internals", internals.t0, internals.rate,
                                                internals.first_index, internals.names, internals.units,
                                                internals.data))
         sp = chunk.blocks["speed"]
@@ -308,7 +325,7 @@ class SimNode(Node):
             "rejected_torque_commands": str(self._rejected),
         }
         st = DiagnosticStatus(level=level, name=f"{self.get_namespace().rstrip('/')}/sim".lstrip("/"),
-                              message=message, hardware_id="rotor_rig",
+                              message=message, hardware_id=NAMESPACE,
                               values=[KeyValue(key=k, value=v) for k, v in values.items()])
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = stamp(e.t)

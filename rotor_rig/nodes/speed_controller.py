@@ -28,13 +28,14 @@ from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
+from ..units import RPM
 from .blocks import to_seconds
-from .common import float_param, run_node
+from .common import NAMESPACE, float_param, run_node
 
 __all__ = ["PAPER_GAINS", "SpeedController", "main"]
 
 PAPER_GAINS = {"kp": 0.1, "ki": 0.0, "torque_limit": 5.0}
-MAX_SPEED = 2 * math.pi * 60000 / 60   # rad/s (60 000 rpm: the config's limit)
+MAX_SPEED = 60000 * RPM   # rad/s (60 000 rpm: the config's limit)
 
 
 
@@ -42,9 +43,9 @@ class SpeedController(Node):
     """PI speed controller (module docstring); keyword arguments go to :class:`rclpy.node.Node`."""
 
     def __init__(self, **kwargs) -> None:
-        kwargs.setdefault("namespace", "rotor_rig")
+        kwargs.setdefault("namespace", NAMESPACE)
         super().__init__("speed_controller", **kwargs)
-        self.declare_parameter("setpoint", 3600 * 2 * math.pi / 60,
+        self.declare_parameter("setpoint", 3600 * RPM,
                                float_param("speed setpoint (rad/s)", 0.0, MAX_SPEED))
         self.declare_parameter("gains", "paper", ParameterDescriptor(
             description="paper: kp 0.1 N m s/rad, ki 0, limit 5 N m; custom: kp, ki, torque_limit"))

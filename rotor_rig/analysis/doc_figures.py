@@ -1,9 +1,9 @@
 """Figures for the documentation (PNG, matplotlib with the Agg backend).
 
-    python -m rotor_rig.analysis.figures [--config FILE] [--out docs/figures]
+    python -m rotor_rig.analysis.doc_figures [--config FILE] [--out docs/figures]
 
 - ``campbell.png``: the rotor's whirl frequencies against speed on 1e7 N/m supports
-  (forward/backward), with the 1× line — MODEL.md §1, the gyroscopic split of the rocking mode.
+  (forward/backward), with the 1× line — docs/model.md §2.6, the gyroscopic split of the rocking mode.
 - ``spall_burst.png``: outer-ring radial acceleration of the damaged bearing at 3600 rpm from
   the fast engine (51.2 kHz stream), with the ball-pass period marked — the spall's bursts.
 """
@@ -22,6 +22,7 @@ import numpy as np
 
 from ..config import RigConfig, default_config_path, load_config
 from ..model.rotor import Rotor
+from ..units import RPM
 from .modes import rotor_modes
 
 __all__ = ["campbell_figure", "spall_burst_figure"]
@@ -62,13 +63,13 @@ def spall_burst_figure(cfg: RigConfig, path: Path, window: float = 0.012) -> Pat
 
     cfg = dataclasses.replace(cfg, damage=dataclasses.replace(cfg.damage, enabled=True))
     e = Engine(cfg)
-    w = 3600 * 2 * math.pi / 60
+    w = 3600 * RPM
     e.set_speed_profile(w, 0.02)
     e.advance(e.h * round(0.04 / e.h))
     chunk = e.advance(e.h * round(window / e.h))
     acc = chunk.blocks["accelerometer"]
     speed = chunk.blocks["speed"]
-    b = cfg.damage.bearing
+    b = cfg.damage.bearing_index
     ch = acc.names.index(f"bearing{b + 1}_{cfg.simulation.sensor_angles_deg[0]:g}deg_radial")
     t = acc.t0 + np.arange(acc.data.shape[0]) / acc.rate
     cage = speed.data[:, speed.names.index(f"cage{b + 1}_speed")].mean()

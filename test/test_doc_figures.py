@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from conftest import PAPER_YAML
 
-from rotor_rig.analysis.figures import campbell_figure, spall_burst_figure
+from rotor_rig.analysis.doc_figures import campbell_figure, spall_burst_figure
 from rotor_rig.config import load_config
 
 

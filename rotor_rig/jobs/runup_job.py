@@ -1,15 +1,18 @@
-"""The main job: the paper's run-up (§5) through the ROS nodes, in one process per case.
+"""The main job, ``rotor-rig run``: the paper's run-up (paper §5) through the ROS nodes, in
+one process per case, then the summary and the figures.
 
 ``run_case`` starts the ``sim`` node (lockstep pacing, internals on), the
 ``speed_controller`` (paper gains, the scenario's rated speed) and an MCAP recorder of every
 published topic on one executor in a private ROS context (localhost discovery, its own
 domain id), runs ``duration`` simulated seconds, drains the recorder and returns the
 streams as arrays (also saved as ``<case>_streams.npz``). ``run_cases`` runs the cases in
-parallel worker processes and prints their progress.
+parallel worker processes and prints their progress; ``run_job`` is the whole job (cases,
+``summary.json``, figures).
 """
 
 from __future__ import annotations
 
+import json
 import math
 import multiprocessing as mp
 import os
@@ -19,7 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CASES", "run_case", "run_cases"]
+from ..units import RPM
+
+__all__ = ["CASES", "run_case", "run_cases", "run_job"]
 
 CASES = ("undamaged", "damaged")
 
@@ -47,9 +52,10 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
     from sensor_msgs.msg import JointState, PointCloud2
     from std_msgs.msg import Float64
 
-    from .recorder import McapRecorder
-    from .sim import SimNode
-    from .speed_controller import SpeedController
+    from ..nodes.common import NAMESPACE
+    from ..nodes.recorder import McapRecorder
+    from ..nodes.sim import SimNode
+    from ..nodes.speed_controller import SpeedController
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -61,11 +67,11 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
             Parameter("pacing", value="lockstep"), Parameter("publish_internals", value=True),
             Parameter("torque_timeout", value=1e6)])
         nodes.append(sim)
-        rated = sim.cfg.scenario.target_speed_rpm * 2 * math.pi / 60
+        rated = sim.cfg.scenario.target_speed_rpm * RPM
         ctl = SpeedController(context=ctx, parameter_overrides=[Parameter("gains", value="paper"),
                                                                 Parameter("setpoint", value=rated)])
         nodes.append(ctl)
-        ns = "/rotor_rig"
+        ns = f"/{NAMESPACE}"
         topics = {f"{ns}/accelerometer": PointCloud2, f"{ns}/displacement": PointCloud2,
                   f"{ns}/internals": PointCloud2, f"{ns}/joint_states": JointState, f"{ns}/motor_torque": Float64,
                   "/clock": Clock, "/diagnostics": DiagnosticArray}
@@ -79,21 +85,21 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
         for n in nodes:
             ex.add_node(n)
         # hold t = 0 until the recorder and the controller are matched (no message lost)
-        sim._paused = True
+        sim.hold()
         deadline = time.monotonic() + 20.0
         while (sim.pub_joint.get_subscription_count() < 2 or sim.pub_acc.get_subscription_count() < 1
                or sim.pub_clock.get_subscription_count() < 1) and time.monotonic() < deadline:
             ex.spin_once(timeout_sec=0.01)
-        sim._paused = False
-        w0 = time.monotonic()
-        next_report = w0 + progress_every
+        sim.release()
+        wall0 = time.monotonic()
+        next_report = wall0 + progress_every
         while sim.engine.t + sim.chunk <= duration + 1e-9:
             ex.spin_once(timeout_sec=0.01)
             if not quiet and time.monotonic() >= next_report:
                 next_report += progress_every
-                t, wall = sim.engine.t, time.monotonic() - w0
+                t, wall = sim.engine.t, time.monotonic() - wall0
                 rtf = t / wall if wall > 0 else 0.0
-                w = sim.engine.y[sim.engine.system.rotor.layout.omega] * 60 / (2 * math.pi)
+                w = sim.engine.y[sim.engine.system.rotor.layout.omega] / RPM
                 eta = (duration - t) / rtf if rtf > 0 else math.inf
                 print(f"[{case}] t = {t:7.3f} / {duration:g} s  {w:7.1f} rpm  RTF {rtf:.3f}  ETA {eta:6.0f} s",
                       flush=True)
@@ -108,7 +114,7 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
         np.savez_compressed(out / f"{case}_streams.npz",
                             **{f"{s}_{k}": v for s, d in streams.items() for k, v in d.items()})
         if not quiet:
-            wall = time.monotonic() - w0
+            wall = time.monotonic() - wall0
             print(f"[{case}] done: {sim.engine.t:g} s simulated in {wall:.0f} s (RTF {sim.engine.t / wall:.3f}); "
                   f"{sum(rec.counts.values())} messages in {rec.path}", flush=True)
         return streams
@@ -137,3 +143,35 @@ def run_cases(config_file: str, cases: list[str], duration: float, out: str | Pa
         for case in pool.imap_unordered(_worker, work):
             if not quiet:
                 print(f"[{case}] finished", file=sys.stderr, flush=True)
+
+
+def run_job(config_file: str, cases: list[str], duration: float, out: str | Path, jobs: int = 2,
+            quiet: bool = False) -> dict:
+    """``rotor-rig run``: the cases (:func:`run_cases`), then ``summary.json`` and the figures in
+    ``out``; returns the summary."""
+    from ..analysis.runup_plots import plot_runup
+    from ..analysis.runup_summary import load_streams, summarize
+    from ..config import load_config
+
+    cfg = load_config(config_file)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    tic = time.perf_counter()
+    if not quiet:
+        print(f"rotor-rig run: {config_file}, {', '.join(cases)}, {duration:g} s simulated each, "
+              f"{max(1, min(jobs, len(cases)))} at a time -> {out}/", flush=True)
+    run_cases(config_file, cases, duration, out, jobs=max(1, jobs), quiet=quiet)
+    streams = {c: load_streams(out / f"{c}_streams.npz") for c in cases}
+    summaries = {c: summarize(cfg, s) for c, s in streams.items()}
+    wall = time.perf_counter() - tic
+    result = {"config": config_file, "duration_s": duration, "wall_s": round(wall, 1), "cases": summaries}
+    (out / "summary.json").write_text(json.dumps(result, indent=2) + "\n")
+    paths = plot_runup(cfg, streams, summaries, out)
+    if not quiet:
+        for c, sm in summaries.items():
+            env = sm["envelope"]
+            print(f"[{c}] 99 % of rated at {sm['time_to_99pct_rated_s']} s, final {sm['final_speed_rpm']:.1f} rpm, "
+                  f"BPFI {env['bpfi_hz']:.1f} Hz at {env['bpfi_over_floor']:.1f}x the envelope floor")
+        print(f"wrote {out / 'summary.json'}, {', '.join(p.name for p in paths)} and "
+              f"{', '.join(c + '.mcap' for c in cases)} in {wall:.0f} s")
+    return result

@@ -1,32 +1,28 @@
-"""Scenario configuration: load a YAML file, validate every key, return frozen dataclasses.
-
-Each dataclass field carries its own rule (type, range, unit) in ``field(metadata=…)``, so
-the schema, the validation and the documentation are one piece of code.  Every error
-names the key path, the offending value and what is allowed::
-
-    rotor.shaft.diameter = -0.015: must be > 0 (m)
-
-Nothing is clamped and no physical parameter has a default: the file states them all.
-Derived quantities (masses, inertias, contact radii, preload approach δ0) are properties
-computed from the stated values.
+"""The scenario schema: one frozen dataclass per section of a ``config/*.yaml`` file, each
+field with its rule (type, range, unit; :func:`~rotor_rig.config.validation.num`), each
+section with its cross-field ``check``. No physical parameter has a default: the file
+states them all. Derived quantities (masses, inertias, contact radii, preload approach δ0)
+are properties computed from the stated values.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
-import re
-import typing
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Literal, get_args, get_origin
+from dataclasses import dataclass
+from typing import Literal
 
-import yaml
+from .validation import ConfigError, num
+
+# One numbering wherever a user meets a bearing (config, channel and joint names, node
+# parameters): docs/model.md §1.
+BEARING_NUMBERING = ("bearings are numbered 1 and 2 along the shaft (1 at rotor.bearing_positions[0]), "
+                     "as in the channel names bearing1_…, cage_1")
 
 __all__ = [
+    "BEARING_NUMBERING",
+    "MAX_STEP",
     "BearingConfig",
     "CageConfig",
-    "ConfigError",
     "ContactConfig",
     "DamageConfig",
     "DiscConfig",
@@ -39,39 +35,9 @@ __all__ = [
     "RotorConfig",
     "ScenarioConfig",
     "ShaftConfig",
-    "config_from_dict",
-    "config_to_dict",
-    "default_config_path",
-    "load_config",
-    "read_yaml",
-    "with_changes",
+    "SimulationConfig",
 ]
 
-
-class ConfigError(ValueError):
-    """A configuration value is missing, unknown, of the wrong type or out of range."""
-
-    def __init__(self, path: str, value: Any, allowed: str) -> None:
-        self.path, self.value, self.allowed = path, value, allowed
-        shown = "<missing>" if value is _MISSING else repr(value)
-        super().__init__(f"{path} = {shown}: {allowed}")
-
-
-_MISSING = object()
-
-
-def _rule(unit: str = "-", *, gt: float | None = None, ge: float | None = None,
-          lt: float | None = None, le: float | None = None, length: int | None = None,
-          doc: str = "") -> dict[str, Any]:
-    return {"unit": unit, "gt": gt, "ge": ge, "lt": lt, "le": le, "length": length, "doc": doc}
-
-
-def num(unit: str = "-", **kw: Any) -> Any:
-    """A required field with a range rule (see :func:`_rule`)."""
-    return field(metadata=_rule(unit, **kw))
-
-
-# --------------------------------------------------------------------------- sections
 
 @dataclass(frozen=True)
 class MaterialConfig:
@@ -269,12 +235,18 @@ class ContactConfig:
 @dataclass(frozen=True)
 class DamageConfig:
     enabled: bool = num(doc="spall present at t = 0 (a service toggles it at run time)")
-    bearing: int = num("-", ge=0, le=1, doc="index into rotor.bearing_positions")
+    bearing: int = num("-", ge=1, le=2, doc="bearing number: 1 at rotor.bearing_positions[0], 2 at [1]",
+                       hint=BEARING_NUMBERING)
     location: Literal["inner_race", "outer_race", "ball"] = num()
     depth: float = num("m", gt=0)
     width: float = num("m", gt=0)
     phase_deg: float = num("deg", ge=-360, le=360, doc="body angle θ_D")
 
+
+    @property
+    def bearing_index(self) -> int:
+        """0-based position of the damaged bearing in the system's bearing list."""
+        return self.bearing - 1
 
 @dataclass(frozen=True)
 class OuterRingConfig:
@@ -337,191 +309,35 @@ class RigConfig:
     simulation: SimulationConfig
 
     def check(self, path: str) -> None:
+        pre = f"{path}." if path else ""   # the top level has no path of its own
         ring, brg = self.outer_ring, self.bearing
         if ring.mean_radius - ring.thickness / 2 < brg.outer_race_radius * (1 - 1e-6):
-            raise ConfigError(f"{path}outer_ring.mean_radius", ring.mean_radius,
+            raise ConfigError(f"{pre}outer_ring.mean_radius", ring.mean_radius,
                               f"ring inner surface a − h/2 must not lie inside the outer race "
                               f"(r_o = {brg.outer_race_radius:.6g} m)")
         if ring.mean_radius + ring.thickness / 2 > brg.outer_diameter / 2 * (1 + 1e-9):
-            raise ConfigError(f"{path}outer_ring.thickness", ring.thickness,
+            raise ConfigError(f"{pre}outer_ring.thickness", ring.thickness,
                               f"ring outer surface a + h/2 must be ≤ outer_diameter/2 = {brg.outer_diameter / 2:.6g} m")
         if self.damage.depth >= brg.ball_radius:
-            raise ConfigError(f"{path}damage.depth", self.damage.depth,
+            raise ConfigError(f"{pre}damage.depth", self.damage.depth,
                               f"must be < ball radius ({brg.ball_radius:.6g} m)")
         if self.damage.width >= 2 * brg.ball_radius * 0.999:
-            raise ConfigError(f"{path}damage.width", self.damage.width,
+            raise ConfigError(f"{pre}damage.width", self.damage.width,
                               f"must be < ball diameter ({brg.ball_diameter:.6g} m)")
         if ring.variant == "stationary" and ring.angular_velocity != 0.0:
-            raise ConfigError(f"{path}outer_ring.angular_velocity", ring.angular_velocity,
+            raise ConfigError(f"{pre}outer_ring.angular_velocity", ring.angular_velocity,
                               "must be 0 for the stationary variant (use rotating or inextensional)")
         h_max = MAX_STEP[brg.ball_model]
         if self.simulation.step > h_max:
-            raise ConfigError(f"{path}simulation.oversampling", self.simulation.oversampling,
+            raise ConfigError(f"{pre}simulation.oversampling", self.simulation.oversampling,
                               f"gives a step of {self.simulation.step * 1e6:.3g} µs; with bearing.ball_model "
                               f"{brg.ball_model} the stiffest modes need h ≤ {h_max * 1e6:g} µs: "
                               "raise the oversampling")
         if brg.ball_model == "quasi_static" and self.damage.location == "ball":
-            raise ConfigError(f"{path}damage.location", self.damage.location,
+            raise ConfigError(f"{pre}damage.location", self.damage.location,
                               "must be inner_race or outer_race with bearing.ball_model quasi_static "
                               "(massless balls have no spin angle to carry a defect)")
         if not self.simulation.sensor_angles_deg:
-            raise ConfigError(f"{path}simulation.sensor_angles_deg", [], "needs at least one angle")
+            raise ConfigError(f"{pre}simulation.sensor_angles_deg", [], "needs at least one angle")
         if len(set(ring.orders)) != len(ring.orders):
-            raise ConfigError(f"{path}outer_ring.orders", list(ring.orders), "orders must be distinct")
-
-
-# --------------------------------------------------------------------------- generic loader
-
-def _is_dataclass_type(tp: Any) -> bool:
-    return isinstance(tp, type) and dataclasses.is_dataclass(tp)
-
-
-def _range_text(rule: dict[str, Any]) -> str:
-    parts = [f"{word} {rule[key]}" for key, word in (("gt", ">"), ("ge", "≥"), ("lt", "<"), ("le", "≤"))
-             if rule.get(key) is not None]
-    return " and ".join(parts)
-
-
-def _check_number(path: str, value: Any, tp: type, rule: dict[str, Any]) -> float | int:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(path, value, f"must be a {'integer' if tp is int else 'number'} ({rule['unit']})")
-    if tp is int and not isinstance(value, int):
-        raise ConfigError(path, value, "must be an integer")
-    if not math.isfinite(value):
-        raise ConfigError(path, value, "must be finite")
-    ok = all(bound is None or op(float(value), float(bound)) for bound, op in (
-        (rule.get("gt"), float.__gt__), (rule.get("ge"), float.__ge__),
-        (rule.get("lt"), float.__lt__), (rule.get("le"), float.__le__)))
-    if not ok:
-        raise ConfigError(path, value, f"must be {_range_text(rule)} ({rule['unit']})")
-    return tp(value)
-
-
-def _convert(path: str, value: Any, tp: Any, rule: dict[str, Any]) -> Any:
-    origin = get_origin(tp)
-    if _is_dataclass_type(tp):
-        return _build(path, value, tp)
-    if origin is Literal:
-        choices = get_args(tp)
-        if value not in choices:
-            raise ConfigError(path, value, "must be one of " + ", ".join(map(str, choices)))
-        return value
-    if origin is tuple:
-        args = get_args(tp)
-        if not isinstance(value, (list, tuple)):
-            raise ConfigError(path, value, "must be a list")
-        want = rule.get("length") or (len(args) if args[-1] is not Ellipsis else None)
-        if want is not None and len(value) != want:
-            raise ConfigError(path, value, f"must be a list of {want} items")
-        item_tp = args[0]
-        return tuple(_convert(f"{path}[{i}]", v, item_tp, rule) for i, v in enumerate(value))
-    if tp is bool:
-        if not isinstance(value, bool):
-            raise ConfigError(path, value, "must be true or false")
-        return value
-    if tp is str:
-        if not isinstance(value, str):
-            raise ConfigError(path, value, "must be a string")
-        return value
-    if tp in (int, float):
-        return _check_number(path, value, tp, rule)
-    raise TypeError(f"unsupported config type {tp!r} at {path}")  # pragma: no cover - schema bug
-
-
-def _build(path: str, data: Any, cls: type) -> Any:
-    names = [f.name for f in dataclasses.fields(cls)]
-    if not isinstance(data, dict):
-        raise ConfigError(path or "<top level>", data, f"must be a mapping with keys {', '.join(names)}")
-    hints = typing.get_type_hints(cls)
-    for key in data:
-        if key not in names:
-            raise ConfigError(f"{path}.{key}" if path else str(key), data[key],
-                              f"unknown key; allowed keys: {', '.join(names)}")
-    values = {}
-    prefix = f"{path}." if path else ""
-    for f in dataclasses.fields(cls):
-        key_path = prefix + f.name
-        if f.name not in data:
-            raise ConfigError(key_path, _MISSING, "required key is missing")
-        values[f.name] = _convert(key_path, data[f.name], hints[f.name], dict(f.metadata) or _rule())
-    obj = cls(**values)
-    check = getattr(obj, "check", None)
-    if check is not None:
-        check(prefix if cls is RigConfig else path)
-    return obj
-
-
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads ``1e9`` / ``2.5e-3`` as floats (YAML 1.2 style; PyYAML's
-    YAML 1.1 resolver would return the string '1e9')."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)$
-                 |^[-+]?(?:[0-9][0-9_]*)\.[0-9_]*$|^[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?$
-                 |^[-+]?\.(?:inf|Inf|INF)$|^\.(?:nan|NaN|NAN)$""", re.X),
-    list("-+0123456789."))
-
-
-def config_from_dict(data: Any) -> RigConfig:
-    """Validate a parsed YAML document and return the frozen :class:`RigConfig`."""
-    return _build("", data, RigConfig)
-
-
-def config_to_dict(cfg: RigConfig) -> dict[str, Any]:
-    """The plain-data form of a config (what :func:`config_from_dict` reads back)."""
-    return dataclasses.asdict(cfg)
-
-
-def with_changes(cfg: RigConfig, **changes: Any) -> RigConfig:
-    """A new config with dotted-path edits (``{"damage.depth": 1e-4}``), validated exactly as
-    a file is: a bad value raises :class:`ConfigError` naming its key, and ``cfg`` is untouched."""
-    data = config_to_dict(cfg)
-    for path, value in changes.items():
-        node = data
-        keys = path.split(".")
-        for k in keys[:-1]:
-            if not isinstance(node, dict) or k not in node:
-                raise ConfigError(path, value, "unknown key")
-            node = node[k]
-        if not isinstance(node, dict) or keys[-1] not in node:
-            raise ConfigError(path, value, "unknown key")
-        node[keys[-1]] = value
-    return config_from_dict(data)
-
-
-def read_yaml(path: str | Path) -> Any:
-    """Parse a scenario file into plain Python data (no validation); ConfigError if unreadable."""
-    p = Path(path)
-    try:
-        text = p.read_text()
-    except OSError as exc:
-        raise ConfigError("<file>", str(p), f"cannot be read ({exc.strerror})") from None
-    try:
-        data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
-    except yaml.YAMLError as exc:
-        raise ConfigError("<file>", str(p), f"is not valid YAML ({exc})".replace("\n", " ")) from None
-    return data
-
-
-def load_config(path: str | Path) -> RigConfig:
-    """Read and validate a scenario file; raises :class:`ConfigError` on any bad value."""
-    return config_from_dict(read_yaml(path))
-
-
-def default_config_path() -> Path:
-    """``config/paper.yaml``: from the source tree, else from the installed share folder."""
-    here = Path(__file__).resolve().parent
-    candidates = [here.parent / "config" / "paper.yaml"]
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        candidates.append(Path(get_package_share_directory("rotor_rig")) / "config" / "paper.yaml")
-    except Exception:
-        pass
-    import sys
-    candidates.append(Path(sys.prefix) / "share" / "rotor_rig" / "config" / "paper.yaml")
-    for c in candidates:
-        if c.is_file():
-            return c
-    return candidates[0]
+            raise ConfigError(f"{pre}outer_ring.orders", list(ring.orders), "orders must be distinct")
