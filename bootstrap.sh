@@ -34,7 +34,7 @@ if ! cmp -s <(cat requirements.txt requirements-lock.txt) "$stamp" 2>/dev/null; 
 fi
 touch "$venv/COLCON_IGNORE"   # a workspace build must not crawl the venv's share/ folders
 
-# ROS 2 from wheels: the ament index lives in the venv prefix (see shared ROS2_NOTES).
+# ROS 2 from wheels: the ament index lives in the venv prefix (docs/ros2.md §2).
 export AMENT_PREFIX_PATH="$venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
 export PATH="$venv/bin:$PATH"
 case "$job" in

@@ -1,4 +1,4 @@
-"""Soak: the sim node for N minutes of wall time with a subscriber attached (issue 6).
+"""Soak: the sim node for N minutes of wall time with a subscriber attached.
 
 Starts ``sim`` (realtime pacing, fast preset by default) as its own process, subscribes to
 every stream from this one, and prints every ``--every`` seconds: simulated time, the

@@ -1,4 +1,4 @@
-"""What ``ros2 run PKG EXE`` does, for machines without the ros2 CLI (ROS2_NOTES.md):
+"""What ``ros2 run PKG EXE`` does, for machines without the ros2 CLI (docs/ros2.md §2):
 ament index → package prefix → the one executable named EXE under PREFIX/lib/PKG/."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Launch-free rclpy test harness (ROS2_NOTES.md): one Context per test, every wait with a
+"""Launch-free rclpy test harness (docs/ros2.md §6): one Context per test, every wait with a
 deadline, everything torn down."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Rolling-element bearing physics (MODEL.md §2, paper §3): constitutive laws, contact
+"""Rolling-element bearing physics (docs/model.md §3, paper §3): constitutive laws, contact
 kernels against the gradient of their potential, statics, kinematics, slip, power balance
 and the spall."""
 

@@ -10,17 +10,34 @@ import sys
 import pytest
 from conftest import PAPER_YAML, REPO, make_config
 
+from rotor_rig.analysis.envelope import fault_frequencies
 from rotor_rig.config import ConfigError, config_from_dict, load_config
+
+
+def test_bearing_kinematic_frequencies():
+    """docs/model.md §3.9: rolling without slip, per unit shaft speed, from the geometry alone
+    (pitch D, ball d, Z balls): FTF = (1 − d/D)/2, BPFO = Z FTF, BPFI = Z (1 − FTF),
+    BSF = (D/2d)(1 − (d/D)²)."""
+    b = load_config(PAPER_YAML).bearing
+    ratio = b.ball_diameter / b.pitch_diameter
+    ftf = b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius)   # the cage ratio ξ
+    assert ftf == pytest.approx((1 - ratio) / 2, rel=1e-12)
+    ff = fault_frequencies(2 * math.pi, 2 * math.pi * ftf, b.ball_count)     # 1 Hz shaft
+    assert (ff.ftf, ff.bpfo, ff.bpfi) == pytest.approx((0.38235, 3.0588, 4.9412), abs=5e-5)
+    assert (1 - ratio**2) / (2 * ratio) == pytest.approx(2.0073, abs=5e-5)
 
 
 def test_paper_config_loads_with_derived_quantities():
     cfg = load_config(PAPER_YAML)
     b, c = cfg.bearing, cfg.contact
-    # MODEL.md §2 checks: preload approach δ0 = (F_p/κ)^(2/3)
+    # docs/model.md §3.9: preload approach δ0 = (F_p/κ)^(2/3)
     assert c.preload_approach_inner == pytest.approx(1.567e-6, rel=1e-3)
     assert c.preload_approach_outer == pytest.approx(1.368e-6, rel=1e-3)
     # 6202 geometry: d/D = ball diameter / pitch diameter
     assert b.ball_diameter / b.pitch_diameter == pytest.approx(0.23530, abs=5e-5)
+    # linearised Hertz stiffness at 10 N, dN/dδ = 1.5 κ δ^0.5 (δ = δ0 at the preload)
+    assert 1.5 * c.stiffness_inner * c.preload_approach_inner**0.5 == pytest.approx(9.57e6, rel=1e-3)
+    assert 1.5 * c.stiffness_outer * c.preload_approach_outer**0.5 == pytest.approx(1.097e7, rel=1e-3)
     rho = cfg.material.density
     assert b.ball_mass(rho) == pytest.approx(rho * math.pi / 6 * 0.005953**3)
     disc = cfg.rotor.discs[0]

@@ -1,4 +1,4 @@
-"""The engine's contracts (issue 5): chunking, snapshot/restore, determinism, anti-aliasing,
+"""The engine's contracts: chunking, snapshot/restore, determinism, anti-aliasing,
 numerical-failure handling, and the fast integrator against the stiff reference."""
 
 from __future__ import annotations
@@ -133,7 +133,7 @@ def test_numerical_failure_rolls_back_and_engine_stays_usable(fast_cfg):
 def test_fast_integrator_tracks_the_reference():
     """Paper preset, spun up to 3600 rpm, 3 ms against SciPy Radau (rtol 1e-8) from the same
     state. Issue-5 targets met here: disc displacement 1 % of peak-to-peak, cage speed 0.1 %,
-    mean race slip and drag torque 2 % (the MODEL.md §5 trap). The inner rings (≈ 2 µm
+    mean race slip and drag torque 2 % (the RK4 trap, docs/model.md §6.1). The inner rings (≈ 2 µm
     peak-to-peak in this window) track to a few per cent: 5 % is asserted — the 1 % target is
     not met at h = 1.95 µs (benchmarks/accuracy.py measures the 20 ms window with the spall)."""
     cfg = load_config(PAPER)

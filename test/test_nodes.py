@@ -1,4 +1,4 @@
-"""The ROS 2 node suite in-process (issue 6): both nodes and a probe on one executor inside
+"""The ROS 2 node suite in-process: both nodes and a probe on one executor inside
 the test, isolated domain (conftest), every wait with a deadline."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The node executables across processes (issue 6): resolved the way ``ros2 run`` does from
+"""The node executables across processes: resolved the way ``ros2 run`` does from
 a colcon install, started as subprocesses, heard by a subscriber in the test process,
 stopped with SIGINT; and the throughput of the blocks at the default rates."""
 

@@ -1,4 +1,4 @@
-"""Flexible outer ring (MODEL.md §3, paper §4): frequencies, rotation, statics, moving load,
+"""Flexible outer ring (docs/model.md §4, paper §4): frequencies, rotation, statics, moving load,
 and the ring in the assembled model."""
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ def ring_cfg(cfg, **kw):
 def test_free_ring_frequencies(cfg):
     f = OuterRing(cfg).natural_frequencies_hz()
     lowest = {n: f[f"n={n}"][0] for n in (2, 3, 4, 5)}
-    expected = {2: 4359.6, 3: 12326.0, 4: 23631.0, 5: 38212.0}   # MODEL.md §3
+    expected = {2: 4359.6, 3: 12326.0, 4: 23631.0, 5: 38212.0}   # docs/model.md §4.5
     for n, hz in expected.items():
         assert lowest[n] == pytest.approx(hz, rel=1e-3)
     assert f["n=0"][0] == pytest.approx(49826.0, rel=1e-3)
@@ -51,7 +51,7 @@ def test_free_ring_frequencies(cfg):
 
 
 def direct_order_roots(n, E, rho, h, a, omega, k_r, k_t):
-    """Independent 4×4 quadratic eigenproblem of one order, straight from MODEL.md §3:
+    """Independent 4×4 quadratic eigenproblem of one order, straight from docs/model.md §4.1:
     det(K_n − ω² ρh I + iω ρh Ĝ) = 0, solved through its companion linearisation."""
     D, K = E * h**3 / 12, E * h
     rh = rho * h

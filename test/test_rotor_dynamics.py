@@ -1,5 +1,5 @@
 """Time-domain physics of the rotor alone: energy conservation, power balance, forced
-imbalance response against the closed form (MODEL.md §1, §4 power balance)."""
+imbalance response against the closed form (docs/model.md §2, §5.3 power balance)."""
 
 from __future__ import annotations
 

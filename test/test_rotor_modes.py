@@ -1,5 +1,5 @@
 """Rotor modal checks against analytic free–free values and an independent FE model
-(MODEL.md §1 "Checks" and "Basis")."""
+(docs/model.md §2.1, §2.7)."""
 
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ def forward(modes):
 
 def test_free_free_frequencies_match_model(cfg):
     rotor = Rotor.from_config(cfg)
-    expected = [192.34, 530.18, 1039.4, 1718.1, 2566.6]  # MODEL.md §1 checks
+    expected = [192.34, 530.18, 1039.4, 1718.1, 2566.6]  # docs/model.md §2.7
     assert shaft_free_free_hz(rotor) == pytest.approx(expected, rel=5e-4)
 
 
@@ -68,7 +68,7 @@ def test_high_modes_keep_precision_where_the_textbook_form_fails():
 
 
 def _bare(cfg):
-    """Paper config as a dict without imbalance masses (MODEL.md's FE checks are shaft + disc)."""
+    """Paper config as a dict without imbalance masses (the FE checks of docs/model.md §2.7 are shaft + disc)."""
     d = read_yaml(PAPER_YAML)
     d["rotor"]["imbalances"] = []
     return d
@@ -145,7 +145,7 @@ def test_modal_convergence_against_fe(cfg, rpm, capsys):
     for n in (5, 10, 20, 40):
         got = np.array(rows[n][pick])
         # Rayleigh–Ritz: a truncated basis can only over-estimate; a value below the limit
-        # would be round-off in the mode shapes (MODEL.md §1)
+        # would be round-off in the mode shapes (docs/model.md §2.1)
         assert np.all(got >= ref * (1 - 1e-6)), (n, got, ref)
         if previous is not None:
             assert np.all(got <= previous * (1 + 1e-9))

@@ -1,7 +1,7 @@
 """Rotor eigen-analysis: free–free shaft frequencies and whirl modes on linear supports.
 
 At constant spin Ω, about q = 0, the X and Y planes of the rotor on isotropic supports
-combine into one complex coordinate z = q_X + i q_Y (MODEL.md §1 equations)::
+combine into one complex coordinate z = q_X + i q_Y (docs/model.md §2.6)::
 
     M̃ z̈ + (C + c_s B − 2iΩG) ż + (K + k_s B) z = 0,   B = Σ_b Y(s_b)ᵀY(s_b)
 
@@ -37,7 +37,7 @@ class WhirlMode:
 
 
 def shaft_free_free_hz(rotor: Rotor, count: int | None = None) -> list[float]:
-    """Bare shaft's Euler–Bernoulli free–free flexible frequencies (Hz), MODEL.md §1."""
+    """Bare shaft's Euler–Bernoulli free–free flexible frequencies (Hz), docs/model.md §2.1."""
     betas = rotor.basis.betas_ext[: count or rotor.basis.flexible_modes]
     return [float(w) / (2 * math.pi) for w in rotor.shaft.free_free_omegas(betas)]
 

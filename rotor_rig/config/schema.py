@@ -273,7 +273,7 @@ class ScenarioConfig:
 
 @dataclass(frozen=True)
 class SimulationConfig:
-    """Fast integrator and sensor sampling (the engine, issue 5)."""
+    """Fast integrator and sensor sampling (docs/engine.md)."""
     accelerometer_rate: float = num("Hz", ge=1000, le=200000, doc="outer-ring accelerometer sample rate")
     oversampling: int = num("-", ge=2, le=64, doc="integrator steps per accelerometer sample: h = 1/(rate·this)")
     displacement_decimation: int = num("-", ge=1, le=1000, doc="accelerometer samples per displacement sample")
@@ -292,7 +292,7 @@ class SimulationConfig:
 
 # largest integrator step per bearing model: the dynamic balls' Hertz contact modes
 # (20–40 kHz) with the explicit contact forces; the quasi-static bearing's stiffest coupled
-# modes (shaft and outer ring on the ball springs, ≤ 10 kHz; MODEL.md §5, docs/engine.md)
+# modes (shaft and outer ring on the ball springs, ≤ 10 kHz; docs/model.md §6.1, docs/engine.md)
 MAX_STEP = {"dynamic": 5e-6, "quasi_static": 25e-6}
 
 

@@ -120,7 +120,7 @@ class Engine:
         """Back to the initial state (t = 0), inputs cleared, the spall as configured."""
         self.y = self._y0.copy()
         self.step = 0
-        self._ring_forces_prev = None
+        self._ring_forces_last: Array | None = None   # the last step's ring forces
         nb_ = len(self.system.bearings)
         self._ball_mats = np.zeros((nb_, self.cfg.bearing.ball_count, 3, 3))
         m2 = 2 * self.system.ring_forces.shape[1]
@@ -151,7 +151,7 @@ class Engine:
     def restore(self, snap: EngineSnapshot) -> None:
         self.y = snap.y.copy()
         self.step = snap.step
-        self._ring_forces_prev = snap.ring_forces_prev.copy()
+        self._ring_forces_last = snap.ring_forces_prev.copy()
         self._ball_mats = snap.ball_mats.copy()
         self._ring_mats = snap.ring_mats.copy()
         self._ring_piv = snap.ring_piv.copy()
@@ -226,10 +226,10 @@ class Engine:
     # -- running -------------------------------------------------------------------------
     def _ring_forces_prev(self) -> Array:
         """Ring forces of the previous step (the start state's own, before the first step)."""
-        if self._ring_forces_prev is None:
+        if self._ring_forces_last is None:
             self.system.rhs(self.t, self.y)
-            self._ring_forces_prev = self.system.ring_forces.copy()
-        return self._ring_forces_prev
+            self._ring_forces_last = self.system.ring_forces.copy()
+        return self._ring_forces_last
 
     def steps_for(self, duration: float) -> int:
         n = round(duration / self.h)

@@ -1,4 +1,4 @@
-"""The fast fixed-step integrator for the assembled model (MODEL.md §5).
+"""The fast fixed-step integrator for the assembled model (docs/model.md §6, docs/engine.md).
 
 One step of length h, everything inside one numba loop (no Python per step):
 
@@ -10,7 +10,7 @@ One step of length h, everything inside one numba loop (no Python per step):
    ball's own contacts (:func:`~rotor_rig.model.bearing.ball_contacts`), rebuilt every
    ``jac_every`` steps, then (I − hJ) Δv = h a: L-stable for the friction modes, and a fixed
    point of the step is an exact zero of f — the steady slip and drag torque are the
-   model's, not an artefact of the step (the RK4 trap of MODEL.md §5). Positions follow
+   model's, not an artefact of the step (the RK4 trap of docs/model.md §6.1). Positions follow
    with the new velocity.
 3. **Rotor, cages — symplectic Euler** (v += h a, q += h v); their fastest modes (shaft
    modes ≤ 2.6 kHz, guidance 1.3 kHz) are well inside the step's stability.

@@ -1,4 +1,4 @@
-"""Assembled systems (MODEL.md §4, paper §5): the rotor on its two ball bearings, and a
+"""Assembled systems (docs/model.md §5, paper §5): the rotor on its two ball bearings, and a
 single bearing on a rigid inner-ring body (the bearing's own test stand).
 
 Both are a flat state vector, a layout, and one numba right-hand side that wires the
@@ -192,7 +192,7 @@ class RotorBearingSystem:
         return y
 
     def static_start(self, tol: float = 1e-10) -> Array:
-        """Static equilibrium under gravity and preload, at rest (MODEL.md §4).
+        """Static equilibrium under gravity and preload, at rest (docs/model.md §3.8).
 
         Solved for the rotor coordinates, every ball's radial position (on its nominal
         pocket angle) and each cage centre, with SciPy's hybrid Newton on the model's own
@@ -201,7 +201,7 @@ class RotorBearingSystem:
         carried by a pocket wall 0.1 mm away; the balls start centred in their pockets and
         settle onto a wall in the first milliseconds, as on a real rig at standstill.
         The rotor's spin angle is set so that the resultant imbalance hangs along gravity
-        (the stable rest position; MODEL.md's body angles are relative to it).
+        (the stable rest position; docs/model.md §1's body angles are relative to it).
         Raises RuntimeError if the solve fails.
         """
         from scipy.optimize import root
@@ -334,7 +334,7 @@ def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: flo
 
 class BearingRig:
     """One bearing (rigid outer ring) on a rigid inner-ring body with prescribed spin and a
-    constant external load (N) — the bearing's own test stand (MODEL.md §2 checks).
+    constant external load (N) — the bearing's own test stand (docs/model.md §3.9).
 
     State: bearing (:class:`~rotor_rig.model.bearing.BearingLayout`), inner ring x, y, θ,
     ẋ, ẏ, θ̇, W_in, W_diss.

@@ -1,4 +1,4 @@
-"""Free–free Euler–Bernoulli beam functions (MODEL.md §1, paper §2.1).
+"""Free–free Euler–Bernoulli beam functions (docs/model.md §2.1, paper §2.1).
 
 Pure NumPy, evaluated once when a rotor is built; nothing here runs in the time loop.
 
@@ -8,10 +8,10 @@ normalisation ``∫₀¹ φ_n² ds = 1`` (``φ_n(0) = 2``)::
     φ_n(s) = cosh βs + cos βs − σ_n (sinh βs + sin βs),
     σ_n = (cosh β − cos β)/(sinh β − sin β)
 
-MODEL.md writes ``Y_n = sin βs + sinh βs − C_n (cos βs + cosh βs)`` with
+The paper writes ``Y_n = sin βs + sinh βs − C_n (cos βs + cosh βs)`` with
 ``C_n = 1/σ_n``; that is ``Y_n = −φ_n/σ_n``, the same function up to a constant factor
 (σ_n → 1), so frequencies and responses are identical.  φ_n is evaluated in the
-cancellation-free form of MODEL.md §1 so that modes far beyond β ≈ 30 keep full
+cancellation-free form of docs/model.md §2.1 so that modes far beyond β ≈ 30 keep full
 precision (the textbook form loses all digits there).
 """
 
@@ -41,7 +41,7 @@ def free_free_shapes(betas: NDArray[np.float64], s: NDArray[np.float64], derivat
                      ) -> NDArray[np.float64]:
     """d^k φ_n/ds^k at positions ``s`` (0 ≤ s ≤ 1); returns shape (len(s), len(betas)).
 
-    Cancellation-free form (MODEL.md §1)::
+    Cancellation-free form (docs/model.md §2.1)::
 
         φ = cos βs − σ sin βs + ½(1+σ) e^(−βs) + A e^(β(s−1)),
         A = ½(1−σ)e^β = (cos β − sin β − e^(−β)) / (1 − e^(−2β) − 2 sin β e^(−β)).

@@ -136,7 +136,7 @@ def wrap_angle(a: float) -> float:
 
 @nb.njit(cache=True, inline="always")
 def pit_depth(x: float, radius: float, depth: float, width: float) -> tuple[float, float]:
-    """Drop D(x) of a body of radius ``radius`` into a pit, and dD/dx (MODEL.md §2 "Damage").
+    """Drop D(x) of a body of radius ``radius`` into a pit, and dD/dx (docs/model.md §3.5).
 
     D = min(h_d, R − √(R² − u²)), u = w_d/2 − |x| for |x| < w_d/2, else 0; x is the arc
     length from the pit centre.
@@ -218,7 +218,7 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
                        ) -> tuple[float, float, float, float, float]:
     """Ball–outer race (ring centre fixed at O, ring turned by ``ring_angle`` = Ωt).
 
-    The ring deformation is evaluated at the material angle θ_c = α − Ωt (MODEL.md §2–3).
+    The ring deformation is evaluated at the material angle θ_c = α − Ωt (docs/model.md §3.2, §4.2).
     Returns (F_x, F_y, torque on the ball, dissipated power, ring-drive power); adds the
     reaction (radial N outward, tangential −F_t) to ``ring_Q``.  The ring-drive power
     Ω (N ∂u_R/∂θ + F_t r_o) is what keeps a loaded ring turning at Ω (0 for Ω = 0).

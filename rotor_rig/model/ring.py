@@ -1,5 +1,5 @@
 """Flexible outer ring: thin Euler–Bernoulli ring in Fourier modal coordinates
-(MODEL.md §3, paper §4, the IC-field of Fig. 8).
+(docs/model.md §4, paper §4, the IC-field of Fig. 8).
 
 Per order n the full model has q = (q1, q2, q3, q4) with
 u_R = q1 cos nθ + q2 sin nθ, u_θ = q3 cos nθ + q4 sin nθ, and per unit area (eqs 51–53)::
@@ -85,7 +85,7 @@ def ring_deformation_at(c1: float, s1: float, theta: float, order: NDArray[np.in
 @nb.njit(cache=True, inline="always")
 def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Array, qd: Array
                      ) -> tuple[float, float, float, float]:
-    """Outer-ring deformation at ring angle θ from its modal coordinates (MODEL.md §3).
+    """Outer-ring deformation at ring angle θ from its modal coordinates (docs/model.md §4.2).
 
     Coordinate k has order n = order[k] and shape coefficients coef[k] = (rc, rs, tc, ts):
     u_R += q_k (rc cos nθ + rs sin nθ), u_θ += q_k (tc cos nθ + ts sin nθ) — one table
@@ -109,7 +109,7 @@ def ring_load_at(c1: float, s1: float, theta: float, order: NDArray[np.int64], c
 def ring_load(theta: float, order: NDArray[np.int64], coef: Array, f_radial: float, f_tangential: float,
               Q: Array) -> None:
     """Generalized forces Q_k += shape_k(θ)·(F_R, F_θ) of a point load at ring angle θ
-    (F_R outward, F_θ along +θ); Q·q̇ = F·u̇ (MODEL.md §3)."""
+    (F_R outward, F_θ along +θ); Q·q̇ = F·u̇ (docs/model.md §4.2)."""
     ring_load_at(math.cos(theta), math.sin(theta), theta, order, coef, f_radial, f_tangential, Q)
 
 
@@ -166,7 +166,7 @@ def ring_point_values(p: RingParams, theta: float, v: Array) -> tuple[float, flo
 
 def order_matrices(n: int, E: float, rho: float, h: float, a: float, omega: float = 0.0, k_r: float = 0.0,
                    k_t: float = 0.0) -> tuple[float, Array, Array]:
-    """Per-area matrices of order n ≥ 1 (MODEL.md §3): (ρh, Ĝ, K_n) in (q1, q2, q3, q4)."""
+    """Per-area matrices of order n ≥ 1 (docs/model.md §4.1): (ρh, Ĝ, K_n) in (q1, q2, q3, q4)."""
     D, K = E * h**3 / 12.0, E * h
     rh = rho * h
     at = n * n * D / a**4 + K / a**2 + 2 * rh * omega**2

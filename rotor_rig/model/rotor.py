@@ -1,10 +1,10 @@
-"""The rotor: shaft + discs + imbalances + spin, assembled (MODEL.md §1, paper §2, Fig. 2).
+"""The rotor: shaft + discs + imbalances + spin, assembled (docs/model.md §2, paper §2, Fig. 2).
 
 State of the rotor (flat float64 array, see :class:`RotorLayout`)::
 
     [q_X (n), q_Y (n), θ, q̇_X (n), q̇_Y (n), θ̇]
 
-Equations (Lagrange on T − U of MODEL.md §1, with exact point-mass imbalances)::
+Equations (Lagrange on T − U of docs/model.md §2.2, with exact point-mass imbalances)::
 
     𝕄(q, θ) v̇ = r(q, v, θ) + Q,    v = (q̇_X, q̇_Y, θ̇)
 
@@ -171,7 +171,7 @@ def section_kinematics(y_b: Array, qX: Array, qY: Array, vX: Array, vY: Array
 
 @nb.njit(cache=True, inline="always")
 def add_section_force(y_b: Array, fx: float, fy: float, QX: Array, QY: Array) -> None:
-    """Q_X += Y(s_b)ᵀ F_X, Q_Y += Y(s_b)ᵀ F_Y: the paper's TF m(z) (MODEL.md §1)."""
+    """Q_X += Y(s_b)ᵀ F_X, Q_Y += Y(s_b)ᵀ F_Y: the paper's TF m(z) (docs/model.md §2.3)."""
     for i in range(y_b.size):
         QX[i] += y_b[i] * fx
         QY[i] += y_b[i] * fy

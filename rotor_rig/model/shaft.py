@@ -1,4 +1,4 @@
-"""Shaft basis and rotor elements (MODEL.md §1, paper §2; the rotor I/IC-field of Fig. 2).
+"""Shaft basis and rotor elements (docs/model.md §2, paper §2; the rotor I/IC-field of Fig. 2).
 
 Like ROSS, each physical part is a small element that contributes its matrices in the
 shared generalized coordinates; :class:`rotor_rig.model.rotor.Rotor` assembles them.
@@ -18,7 +18,7 @@ unit moment at each disc s_d, not already carried by the first N modes::
 
 (normalised to unit peak).  The free–free modes are smooth, so they converge slowly on
 the shear jump at a stiff support and on the curvature jump under a disc's rocking
-inertia (MODEL.md §1 "Basis"); these few shapes carry exactly those jumps.
+inertia (docs/model.md §2.1); these few shapes carry exactly those jumps.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ Array = NDArray[np.float64]
 
 
 class ShaftBasis:
-    """Shape functions Y(s) of one transverse plane, ``s = z/L`` (MODEL.md §1).
+    """Shape functions Y(s) of one transverse plane, ``s = z/L`` (docs/model.md §2.1).
 
     Parameters
     ----------
@@ -156,7 +156,7 @@ class ShaftElement:
 
     def matrices(self, basis: ShaftBasis) -> ElementMatrices:
         """M = ρAL∫YᵀY + ρI_A L∫Y'ᵀY'/L², G = ρI_A L∫Y'ᵀY'/L², K = EI_A L∫Y''ᵀY''/L⁴,
-        C = Tᵀ diag(2ζ ω_n m_n) T on the flexible free–free coordinates (MODEL.md §1)."""
+        C = Tᵀ diag(2ζ ω_n m_n) T on the flexible free–free coordinates (docs/model.md §2.2)."""
         L, rho, A, IA = self.length, self.density, self.area, self.second_moment
         s, w = basis.quadrature
         Y = basis.shapes(s)
@@ -183,7 +183,7 @@ class DiscElement:
     inertia_polar: float
 
     def matrices(self, basis: ShaftBasis) -> ElementMatrices:
-        """M += m YᵀY + I_x Y'ᵀY'/L²,  G += (I_z/2) Y'ᵀY'/L²  at s_d (MODEL.md §1)."""
+        """M += m YᵀY + I_x Y'ᵀY'/L²,  G += (I_z/2) Y'ᵀY'/L²  at s_d (docs/model.md §2.2)."""
         s = self.position / basis.length
         y = basis.shapes(s)[0]
         dy = basis.shapes(s, 1)[0] / basis.length
@@ -196,7 +196,7 @@ class DiscElement:
 @dataclass(frozen=True)
 class ImbalanceElement:
     """Point mass ``mass`` (kg) at radius ``radius`` ε (m), body angle ``phase`` Δθ (rad),
-    at z = ``position`` (m) (MODEL.md §1 "Imbalance", paper §2.2)."""
+    at z = ``position`` (m) (docs/model.md §2.4, paper §2.2)."""
     position: float
     mass: float
     radius: float

@@ -1,7 +1,7 @@
 """Linear isotropic bearing supports and the rotor-on-supports system.
 
 Used for modal studies (``rotor-rig modes``), for the rotor's own physics checks, and as
-the simplest "bearing" the assembly accepts.  The rolling-element bearing of MODEL.md §2
+the simplest "bearing" the assembly accepts.  The rolling-element bearing of docs/model.md §3
 replaces these in the full model through the same section mapping
 (:func:`~rotor_rig.model.rotor.section_kinematics` / :func:`~rotor_rig.model.rotor.add_section_force`).
 """
