@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One-command set-up for a fresh machine (Debian + Python 3.11, no ROS install needed):
 #   ./bootstrap.sh main   install everything into .venv, run the main job (default config)
-#   ./bootstrap.sh test   install everything into .venv, run the test suite
+#   ./bootstrap.sh test   install everything into .venv, lint (ruff check .), run the test suite
 # Extra arguments go to the job (e.g. ./bootstrap.sh test -k modes).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
@@ -27,10 +27,12 @@ if [ ! -x "$venv/bin/python" ]; then
   "$python" -m venv "$venv"
 fi
 stamp="$venv/.rotor_rig-requirements"
-if ! cmp -s <(cat requirements.txt requirements-lock.txt) "$stamp" 2>/dev/null; then
+if ! cmp -s <(cat requirements.txt requirements-lock.txt setup.py setup.cfg) "$stamp" 2>/dev/null; then
   "$venv/bin/python" -m pip install --disable-pip-version-check -q \
     -r requirements.txt -c requirements-lock.txt
-  cat requirements.txt requirements-lock.txt > "$stamp"
+  # the package itself, editable: the console scripts (rotor-rig, sim, …) land in .venv/bin
+  "$venv/bin/python" -m pip install --disable-pip-version-check -q --no-deps --no-build-isolation -e .
+  cat requirements.txt requirements-lock.txt setup.py setup.cfg > "$stamp"
 fi
 touch "$venv/COLCON_IGNORE"   # a workspace build must not crawl the venv's share/ folders
 
@@ -38,6 +40,6 @@ touch "$venv/COLCON_IGNORE"   # a workspace build must not crawl the venv's shar
 export AMENT_PREFIX_PATH="$venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
 export PATH="$venv/bin:$PATH"
 case "$job" in
-  main) exec "$venv/bin/python" -m rotor_rig run --config config/paper.yaml "$@" ;;
-  test) exec "$venv/bin/python" -m pytest "$@" ;;
+  main) exec "$venv/bin/rotor-rig" run --config config/paper.yaml "$@" ;;
+  test) "$venv/bin/ruff" check . && exec "$venv/bin/python" -m pytest "$@" ;;
 esac

@@ -16,10 +16,10 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml"))),
     ],
-    install_requires=["setuptools"],
+    install_requires=["setuptools"],   # the rest: requirements.txt (pip) or package.xml (rosdep)
     zip_safe=False,
-    maintainer="rotor_rig developers",
-    maintainer_email="rotor_rig@example.com",
+    maintainer="Rotorrig maintainers",
+    maintainer_email="maintainers@users.noreply.rotorrig.example",  # as in package.xml
     description="Rotor-bearing test-rig emulator publishing ROS 2 sensor topics",
     license="Apache-2.0",
     tests_require=["pytest"],

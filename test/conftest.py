@@ -1,4 +1,6 @@
-"""Shared fixtures. ROS isolation is set before anything can initialise rclpy."""
+"""Shared fixtures. ROS isolation is set before anything can initialise rclpy; the helper
+functions the tests import live in ``helpers.py`` (on the path through pytest's
+``pythonpath`` setting in pyproject.toml)."""
 
 from __future__ import annotations
 
@@ -10,13 +12,10 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers import PAPER_YAML, REPO
 
 os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-
-REPO = Path(__file__).resolve().parents[1]
-PAPER_YAML = REPO / "config" / "paper.yaml"
-sys.path.insert(0, str(Path(__file__).resolve().parent))  # test helpers (fe_rotor)
 
 
 @pytest.fixture(scope="session")
@@ -32,20 +31,6 @@ def config_dict(paper_dict: dict) -> dict:
     return copy.deepcopy(paper_dict)
 
 
-def make_config(data: dict, **edits):
-    """Config from a dict with dotted-path edits, e.g. make_config(d, **{"rotor.shaft.modal_damping_ratio": 0})."""
-    from rotor_rig.config import config_from_dict
-
-    data = copy.deepcopy(data)
-    for path, value in edits.items():
-        node = data
-        keys = path.split(".")
-        for k in keys[:-1]:
-            node = node[int(k)] if isinstance(node, list) else node[k]
-        node[keys[-1]] = value
-    return config_from_dict(data)
-
-
 @pytest.fixture(scope="session")
 def colcon_install(tmp_path_factory) -> Path:
     """``colcon build`` of this package into a temporary workspace; returns its install/."""
@@ -56,54 +41,3 @@ def colcon_install(tmp_path_factory) -> Path:
                           cwd=ws, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     return ws / "install"
-
-
-def installed_env(install: Path) -> dict[str, str]:
-    """Environment for ``bash -c 'source install/setup.bash && …'``: the venv's ROS 2 as the
-    underlay (AMENT_PREFIX_PATH = venv), without the source tree on the path."""
-    env = dict(os.environ)
-    env["AMENT_PREFIX_PATH"] = str(Path(sys.prefix))
-    env.pop("PYTHONPATH", None)
-    return env
-
-
-def ros2_run_command(install: Path, package: str, executable: str, *args: str) -> list[str]:
-    """``source install/setup.bash && ros2 run PACKAGE EXECUTABLE ARGS`` (test/ros2run.py)."""
-    import shlex
-
-    ros2run = Path(__file__).resolve().parent / "ros2run.py"
-    line = " ".join(shlex.quote(a) for a in (sys.executable, str(ros2run), package, executable, *args))
-    return ["bash", "-c", f'source "{install}/setup.bash" && exec {line}']
-
-
-def power_balance_error(system, y0, res) -> float:
-    """max over the samples of |E(t) − E(0) − (W_in − W_diss)| / max(W_in, W_diss) of a
-    reference solution ``res`` from ``y0`` (the systems' energy and work accounting)."""
-    e0 = system.energy(0.0, y0)
-    worst = 0.0
-    for i in range(1, res.t.size):
-        y = res.y[:, i]
-        w_in, w_d = system.work_in(y), system.work_dissipated(y)
-        worst = max(worst, abs(system.energy(res.t[i], y) - e0 - (w_in - w_d)) / max(w_in, w_d))
-    return worst
-
-
-def fast_and_reference(engine, window: float, n_out: int = 40):
-    """The engine's states at n_out + 1 instants over ``window`` from its present state, and
-    SciPy Radau (rtol 1e-8) over the same window from the same state: (fast, reference)."""
-    import numpy as np
-
-    from rotor_rig.engine.reference import integrate_reference
-
-    sysm = engine.system
-    y0, t0 = engine.y.copy(), engine.t
-    n = round(window / n_out / engine.h)
-    fast = [y0.copy()]
-    for _ in range(n_out):
-        engine.advance(n * engine.h)
-        fast.append(engine.y.copy())
-    t_eval = np.arange(n_out + 1) * n * engine.h
-    sc = sysm.state_scale()
-    ref = integrate_reference(lambda t, y: sysm.rhs(t0 + t, y), y0, t_eval[-1], method="Radau", rtol=1e-8,
-                              atol=1e-8 * sc, scale=sc, t_eval=t_eval)
-    return np.array(fast).T, ref

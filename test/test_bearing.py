@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import PAPER_YAML, power_balance_error
+from helpers import PAPER_YAML, power_balance_error
 from scipy.optimize import brentq, minimize_scalar
 
 from rotor_rig.config import load_config

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
-from conftest import PAPER_YAML, REPO
+from helpers import PAPER_YAML, REPO
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
@@ -100,3 +102,22 @@ def test_run_bad_input_exit_2(args):
     proc = run(*args)
     assert proc.returncode == 2
     assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+
+
+def test_readme_commands_run_as_the_installed_console_script(tmp_path):
+    """``./bootstrap.sh`` installs the package into the venv: ``rotor-rig`` is a console script
+    on the venv's PATH and runs the README's ``rotor-rig modes`` line as written, from any folder."""
+    import shutil
+
+    bin_dir = Path(sys.executable).parent
+    exe = shutil.which("rotor-rig", path=str(bin_dir))
+    assert exe is not None, f"no rotor-rig console script in {bin_dir}: run ./bootstrap.sh"
+    readme = (REPO / "README.md").read_text()
+    assert "rotor-rig modes [--config FILE] [--json]" in readme
+    env = dict(os.environ, PATH=f"{bin_dir}{os.pathsep}{os.environ.get('PATH', '')}")
+    env.pop("PYTHONPATH", None)
+    proc = subprocess.run(["rotor-rig", "modes", "--json", "--count", "2"], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert len(json.loads(proc.stdout)["shaft_free_free_hz"]) == 5
+

@@ -8,7 +8,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import PAPER_YAML, REPO, make_config
+from helpers import PAPER_YAML, REPO, make_config
 
 from rotor_rig.analysis.envelope import fault_frequencies
 from rotor_rig.config import ConfigError, config_from_dict, load_config

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from conftest import PAPER_YAML
+from helpers import PAPER_YAML
 
 from rotor_rig.analysis.doc_figures import campbell_figure, spall_burst_figure
 from rotor_rig.config import load_config

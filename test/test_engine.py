@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import REPO, fast_and_reference
+from helpers import REPO, fast_and_reference
 
 from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine, NumericalFailure
@@ -168,12 +168,25 @@ def test_fast_integrator_tracks_the_reference():
 
 
 def test_presets_exist_and_load():
-    from rotor_rig.config import MAX_STEP
-
     paper, fast = load_config(Path(PAPER)), load_config(Path(FAST))
     assert paper.bearing.ball_model == "dynamic" and fast.bearing.ball_model == "quasi_static"
-    for c in (paper, fast):
-        assert c.simulation.step <= MAX_STEP[c.bearing.ball_model]
+
+
+@pytest.mark.parametrize("preset", ["paper", "fast"])
+def test_a_step_beyond_the_ball_models_limit_is_rejected_with_the_key(preset):
+    """The integrator step h = 1/(rate · oversampling) is bounded by the ball model's
+    stiffest modes: a step 1 % above the bound is rejected, naming the key; 1 % below loads."""
+    from rotor_rig.config import MAX_STEP, ConfigError, config_from_dict, read_yaml
+
+    data = read_yaml(REPO / "config" / f"{preset}.yaml")
+    sim = data["simulation"]
+    h_max = MAX_STEP[data["bearing"]["ball_model"]]
+    sim["oversampling"] = 2
+    sim["accelerometer_rate"] = 0.99 / (2 * h_max)      # h = 1.0101 h_max
+    with pytest.raises(ConfigError, match=r"^simulation\.oversampling = 2: .* h ≤"):
+        config_from_dict(data)
+    sim["accelerometer_rate"] = 1.01 / (2 * h_max)      # h = 0.990 h_max
+    assert config_from_dict(data).simulation.step < h_max
 
 
 def test_accelerometer_noise_is_the_configured_floor_and_deterministic(fast_cfg):

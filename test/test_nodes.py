@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 import pytest
-from conftest import REPO
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from helpers import REPO
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from rosutil import Harness
@@ -273,9 +273,8 @@ def test_realtime_pacing_never_runs_ahead_of_wall_time():
         h.spin_for(1.0)
         ran = sim.engine.t - t0
         wall = time.monotonic() - w0
-        print(f"\nrealtime pacing: {ran:.3f} s simulated in {wall:.3f} s wall")
-        assert ran <= wall + sim.chunk + 1e-6
-        assert ran > 0.5 * wall   # the fast preset keeps up (RTF ≈ 2 in max pacing)
+        assert ran > 0.0                          # it runs, and
+        assert ran <= wall + sim.chunk + 1e-6     # never ahead of wall time (how fast: benchmarks/)
 
 
 def _joint(t: float, w: float) -> JointState:

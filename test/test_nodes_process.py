@@ -6,13 +6,12 @@ from __future__ import annotations
 
 import signal
 import subprocess
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
-from conftest import REPO, installed_env, ros2_run_command
+from helpers import REPO, installed_env, ros2_run_command
 from rosutil import Harness
 from sensor_msgs.msg import JointState, PointCloud2
 
@@ -94,9 +93,8 @@ def test_no_block_dropped_at_the_default_rates_over_10_s(colcon_install, tmp_pat
             h.probe.create_subscription(JointState, "/rotor_rig/joint_states",
                                         lambda m: joints.append(to_seconds(m.header.stamp)), 20000)
             h.spin_until(lambda: acc, 60, "the first block")
-            w0, first = time.monotonic(), acc[0][0]
+            first = acc[0][0]
             h.spin_until(lambda: acc[-1][1] - first >= 10.0 * 51200, 240, "10 s simulated")
-            wall = time.monotonic() - w0
     finally:
         rc, err = stop(sim)
     assert rc == 0, err
@@ -106,7 +104,6 @@ def test_no_block_dropped_at_the_default_rates_over_10_s(colcon_install, tmp_pat
         assert gaps == 0, f"{gaps} {name} blocks lost"
     js = np.array(joints)
     expected = (js[-1] - js[0]) * 1024 + 1
-    print(f"\n10 s simulated in {wall:.1f} s wall (RTF {10.0 / wall:.2f} > 1 needed at realtime pacing): "
-          f"{len(acc)} accelerometer + {len(disp)} displacement blocks, none lost; joint_states "
+    print(f"\n{len(acc)} accelerometer + {len(disp)} displacement blocks, none lost; joint_states "
           f"{len(js)} of {expected:.0f}")
     assert len(js) == pytest.approx(expected, abs=2)

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import PAPER_YAML, REPO, fast_and_reference, power_balance_error
+from helpers import PAPER_YAML, REPO, fast_and_reference, power_balance_error
 
 from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine

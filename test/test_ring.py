@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import PAPER_YAML, power_balance_error
+from helpers import PAPER_YAML, power_balance_error
 from scipy.integrate import solve_ivp
 
 from rotor_rig.config import load_config

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import PAPER_YAML, make_config
+from helpers import PAPER_YAML, make_config
 
 from rotor_rig.config import read_yaml
 from rotor_rig.engine.reference import integrate_reference

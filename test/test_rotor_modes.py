@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import PAPER_YAML, make_config
 from fe_rotor import fe_whirl_hz
+from helpers import PAPER_YAML, make_config
 
 from rotor_rig.analysis.modes import rotor_modes, shaft_free_free_hz
 from rotor_rig.config import load_config, read_yaml

@@ -164,7 +164,9 @@ def run_job(config_file: str, cases: list[str], duration: float, out: str | Path
     streams = {c: load_streams(out / f"{c}_streams.npz") for c in cases}
     summaries = {c: summarize(cfg, s) for c, s in streams.items()}
     wall = time.perf_counter() - tic
-    result = {"config": config_file, "duration_s": duration, "wall_s": round(wall, 1), "cases": summaries}
+    shown = Path(config_file).resolve()   # relative to the working folder where it lies under it
+    shown = shown.relative_to(Path.cwd()) if shown.is_relative_to(Path.cwd()) else shown
+    result = {"config": str(shown), "duration_s": duration, "wall_s": round(wall, 1), "cases": summaries}
     (out / "summary.json").write_text(json.dumps(result, indent=2) + "\n")
     paths = plot_runup(cfg, streams, summaries, out)
     if not quiet:
