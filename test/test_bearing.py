@@ -19,6 +19,8 @@ from rotor_rig.model.bearing import Bearing
 from rotor_rig.model.contact import (
     CONTACT_INNER,
     CONTACT_OUTER,
+    CONTACT_POCKET_MINUS,
+    CONTACT_POCKET_PLUS,
     DAMAGE_BALL,
     DAMAGE_INNER,
     DAMAGE_OUTER,
@@ -208,8 +210,9 @@ def test_paper_start_preload_in_every_contact(cfg):
     contacts, _ = system.outputs(0.0, system.paper_start())
     np.testing.assert_allclose(contacts[:, :, CONTACT_INNER, OUT_NORMAL], cfg.contact.preload, rtol=1e-9)
     np.testing.assert_allclose(contacts[:, :, CONTACT_OUTER, OUT_NORMAL], cfg.contact.preload, rtol=1e-9)
-    np.testing.assert_allclose(contacts[:, :, 2:, OUT_DELTA], -cfg.bearing.cage.pocket_clearance / 2, atol=1e-15)
-    np.testing.assert_allclose(contacts[:, :, 2:, OUT_NORMAL], 0.0, atol=1e-12)
+    pockets = [CONTACT_POCKET_PLUS, CONTACT_POCKET_MINUS]
+    np.testing.assert_allclose(contacts[:, :, pockets, OUT_DELTA], -cfg.bearing.cage.pocket_clearance / 2, atol=1e-15)
+    np.testing.assert_allclose(contacts[:, :, pockets, OUT_NORMAL], 0.0, atol=1e-12)
 
 
 def series_spring_solution(bearing: Bearing, load: float) -> tuple[float, np.ndarray]:

@@ -177,11 +177,13 @@ def test_bad_requests_are_rejected_and_the_simulation_continues():
         for name, value, words in (("pacing", "warp", "must be one of"),
                                    ("damage.depth", 0.01, ""),
                                    ("damage.location", "ball", "inner_race or outer_race"),
+                                   ("damage.bearing", 0, ""),          # bearings are 1 and 2
                                    ("torque_timeout", -1.0, "")):
             result = sim.set_parameters([Parameter(name, value=value)])[0]
             assert not result.successful and words in result.reason, (name, result.reason)
         assert sim.get_parameter("pacing").value == "max"
         assert sim.get_parameter("damage.location").value == "inner_race"
+        assert sim.get_parameter("damage.bearing").value == 1
         # a geometry change is accepted now and applied at the next toggle
         assert sim.set_parameters([Parameter("damage.depth", value=1e-4)])[0].successful
         assert sim.engine.damage_config.damage.depth == 0.25e-3
