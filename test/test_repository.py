@@ -96,7 +96,7 @@ def test_no_file_names_anything_outside_the_repository():
     ("the notes in " + "/".join(["..", "shared", "MODEL" ".md"]) + "\n", outside_references),
     ("fixed in issue" " 12\n", outside_references),
     ("from " + "/".join(["..", "..", "..", "etc", "passwd"]) + "\n", outside_references),
-])
+], ids=["missing-section", "missing-document", "second-of-two", "outside-note", "issue-number", "climbing-path"])
 def test_the_checks_fail_on_a_planted_bad_reference(tmp_path, planted, finder):
     """Each check finds the bad reference planted in a file (line 3), and passes a good one."""
     bad, good = tmp_path / "planted.md", tmp_path / "good.md"
