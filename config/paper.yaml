@@ -88,6 +88,7 @@ scenario:                       # the paper's run-up (§5)
   start: paper                  # paper (preloaded, at rest) | static_equilibrium
   target_speed_rpm: 3600.0      # rpm
   duration: 30.0                # s
+  max_motor_torque: 20.0        # N m, the motor's limit (larger commands are rejected)
 
 simulation:                     # fast integrator and sensor sampling
   accelerometer_rate: 51200.0   # Hz

@@ -17,6 +17,7 @@ from .config import ConfigError, default_config_path, load_config
 __all__ = ["main"]
 
 EXIT_BAD_INPUT = 2
+MIN_RUN_DURATION = 0.1   # s: the run-up summary needs its spin-up window and a settled tail
 
 
 class _Parser(argparse.ArgumentParser):
@@ -123,9 +124,29 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     config_file = str(Path(args.config).resolve()) if args.config else str(default_config_path())
     cfg = load_config(config_file)   # bad input ends here, before any process starts
+    duration = args.duration or cfg.scenario.duration
+    if duration < MIN_RUN_DURATION:
+        raise _BadInput(f"--duration {duration:g}: must be ≥ {MIN_RUN_DURATION:g} s (the run-up's summary needs "
+                        "its spin-up and a settled tail)")
+    _writable_folder(Path(args.out))
     cases = list(CASES) if args.case == "both" else [args.case]
-    run_job(config_file, cases, args.duration or cfg.scenario.duration, args.out, jobs=args.jobs, quiet=args.quiet)
+    run_job(config_file, cases, duration, args.out, jobs=args.jobs, quiet=args.quiet)
     return 0
+
+
+class _BadInput(Exception):
+    """A bad option value: one line on stderr, exit code 2."""
+
+
+def _writable_folder(path) -> None:
+    """Create ``path`` (and parents) and check that a file can be written there."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe = path / ".rotor-rig-write-check"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise _BadInput(f"--out {path}: cannot write there ({exc.strerror or exc})") from None
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -138,6 +159,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_run(args)
     except ConfigError as exc:
         print(f"rotor-rig: config error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except _BadInput as exc:
+        print(f"rotor-rig: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     return EXIT_BAD_INPUT  # pragma: no cover - argparse requires a command
 

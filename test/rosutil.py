@@ -3,11 +3,38 @@ deadline, everything torn down."""
 
 from __future__ import annotations
 
+import signal
+import subprocess
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import rclpy
+from helpers import installed_env, ros2_run_command
 from rclpy.executors import SingleThreadedExecutor
+
+
+def start_node(install: Path, exe: str, *ros_args: str) -> subprocess.Popen:
+    """``ros2 run rotor_rig EXE --ros-args ROS_ARGS`` from a colcon install, as a subprocess
+    (one PID from bash to the node: every step execs)."""
+    cmd = ros2_run_command(install, "rotor_rig", exe, "--ros-args", *ros_args)
+    return subprocess.Popen(cmd, env=installed_env(install), cwd="/", stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def stop_node(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout: float = 20.0) -> tuple[int, str]:
+    """Send ``sig`` (if still running), wait; (exit code, stderr). A node that does not stop
+    in time is killed and the test fails."""
+    if proc.poll() is None:
+        proc.send_signal(sig)
+    try:
+        _, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        _, err = proc.communicate()
+        raise AssertionError(f"{proc.args[-1][-60:]} did not stop on {signal.Signals(sig).name} within "
+                             f"{timeout} s:\n{err}") from None
+    return proc.returncode, err
 
 
 class Harness:

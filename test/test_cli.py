@@ -121,3 +121,34 @@ def test_readme_commands_run_as_the_installed_console_script(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert len(json.loads(proc.stdout)["shaft_free_free_hz"]) == 5
 
+
+
+@pytest.mark.timeout(600)
+def test_an_interrupted_run_leaves_readable_recordings_and_no_process():
+    """``rotor-rig run`` stopped mid-simulation by Ctrl-C (SIGINT to its process group) and by
+    SIGTERM to the job: exit 0, no traceback, no worker left, both MCAPs open with the
+    standard reader and hold every message of their last complete chunk
+    (benchmarks/interrupt_sweep.py, the same check over more runs)."""
+    proc = subprocess.run([sys.executable, str(REPO / "benchmarks" / "interrupt_sweep.py"), "--runs", "2",
+                           "--duration", "2"], capture_output=True, text=True, timeout=580)
+    print(proc.stdout)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "2 of 2 interrupted runs clean and readable" in proc.stdout
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--out", "{file}/sub"], "--out {file}/sub: cannot write there"),
+    (["--out", "/proc/rotor-rig-out"], "--out /proc/rotor-rig-out: cannot write there"),
+    (["--duration", "0.001"], "--duration 0.001: must be ≥ 0.1 s"),
+    (["--config", "{blob}"], "config error: <file> = '{blob}': is not a text file"),
+])
+def test_run_rejects_bad_options_with_one_line(tmp_path, args, words):
+    file = tmp_path / "a_file"
+    file.write_text("x")
+    blob = tmp_path / "blob.yaml"
+    blob.write_bytes(bytes(range(256)) * 4)
+    args = [a.format(file=file, blob=blob) for a in args]
+    proc = run("run", "--config", str(PAPER_YAML.parent / "fast.yaml"), *args)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr, proc.stderr
+    assert words.format(file=file, blob=blob) in proc.stderr

@@ -236,7 +236,7 @@ def test_numerical_failure_is_never_published_and_reset_recovers():
         h.spin_for(0.3)   # what was published before the failure arrives
         n_acc = len(rec.msgs["acc"])
         h.spin_for(0.5)
-        assert sim._paused and sim.engine.t == t_fail
+        assert sim._failed and sim.engine.t == t_fail
         assert len(rec.msgs["acc"]) == n_acc            # nothing published after the failure
         assert all(to_seconds(m.header.stamp) < t_fail for m in rec.msgs["acc"])
         for m in rec.msgs["acc"]:
@@ -342,3 +342,68 @@ def test_envelope_monitor_flags_the_damaged_bearing_only(damaged):
         else:
             assert last["level"] == DiagnosticStatus.OK
             assert last["bpfi_over_floor"] < 3
+
+
+@pytest.mark.filterwarnings("ignore:overflow:RuntimeWarning")   # the poisoned state's energy
+def test_diagnostics_say_what_is_true_now():
+    """A recovered numerical failure does not colour a later user pause; the lockstep warning
+    goes with the lockstep; a new diagnostics_period takes effect."""
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = sim_node(h)
+        pause = h.probe.create_client(SetBool, "/rotor_rig/pause")
+        h.spin_until(lambda: sim.engine.t >= 0.05, 60)
+        sim.engine.y[sim.engine.system.rotor.layout.omega] = 1e300   # poison the state
+        h.spin_until(lambda: sim._failures == 1, 30, "the failure")
+        h.spin_until(lambda: rec.msgs["diag"] and rec.last_diag()["level"] == DiagnosticStatus.ERROR, 10)
+        assert h.call(h.probe.create_client(Trigger, "/rotor_rig/reset"), Trigger.Request()).success
+        h.spin_until(lambda: sim.engine.t >= 0.05, 60, "running again")
+        assert h.call(pause, SetBool.Request(data=True)).success
+        n = len(rec.msgs["diag"])
+        h.spin_until(lambda: len(rec.msgs["diag"]) > n + 2, 10)
+        d = rec.last_diag()
+        assert d["level"] == DiagnosticStatus.OK and d["message"] == "paused", d
+        assert d["numerical_failures"] == "1"          # counted, not reported as the state
+        assert h.call(pause, SetBool.Request(data=False)).success
+        # lockstep with nobody commanding: WARN after 2 s; switching to realtime clears it
+        assert sim.set_parameters([Parameter("pacing", value="lockstep")])[0].successful
+        h.spin_until(lambda: "lockstep" in rec.last_diag()["message"], 20, "the lockstep warning")
+        assert rec.last_diag()["level"] == DiagnosticStatus.WARN
+        assert sim.set_parameters([Parameter("pacing", value="realtime")])[0].successful
+        n = len(rec.msgs["diag"])
+        h.spin_until(lambda: len(rec.msgs["diag"]) > n + 1, 10)
+        assert "lockstep" not in rec.last_diag()["message"]
+        assert rec.last_diag()["level"] == DiagnosticStatus.OK
+        # the period is applied: 0.1 s → 0.5 s
+        assert sim.set_parameters([Parameter("diagnostics_period", value=0.5)])[0].successful
+        h.spin_for(0.3)
+        n = len(rec.msgs["diag"])
+        h.spin_for(2.0)
+        assert 2 <= len(rec.msgs["diag"]) - n <= 6      # 4 expected at 0.5 s (20 at the old 0.1 s)
+
+
+def test_torque_beyond_the_motors_limit_is_rejected_and_reset_keeps_a_pause():
+    """A finite but absurd command (1e308 N m) is rejected and counted like a NaN, the rig runs
+    on; reset clears a numerical failure but keeps the user's pause (README, Services)."""
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = sim_node(h)
+        limit = sim.cfg.scenario.max_motor_torque
+        pub = h.probe.create_publisher(Float64, "/rotor_rig/motor_torque", 10)
+        h.spin_until(lambda: pub.get_subscription_count() > 0, 10)
+        for value in (1e308, -1e308, 1.01 * limit):
+            pub.publish(Float64(data=value))
+        pub.publish(Float64(data=0.25))
+        h.spin_until(lambda: sim._torque == 0.25, 10, "the good command")
+        t = sim.engine.t
+        h.spin_until(lambda: sim.engine.t > t + 0.05, 30, "running on")
+        assert sim._rejected == 3 and sim._failures == 0
+        h.spin_until(lambda: rec.msgs["diag"] and rec.last_diag()["rejected_torque_commands"] == "3", 10)
+        pause = h.probe.create_client(SetBool, "/rotor_rig/pause")
+        assert h.call(pause, SetBool.Request(data=True)).success
+        resp = h.call(h.probe.create_client(Trigger, "/rotor_rig/reset"), Trigger.Request())
+        assert resp.success and "still paused" in resp.message
+        h.spin_for(0.3)
+        assert sim.engine.t == 0.0                      # reset, and still paused
+        assert h.call(pause, SetBool.Request(data=False)).success
+        h.spin_until(lambda: sim.engine.t > 0.02, 30, "running after resume")

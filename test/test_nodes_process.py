@@ -4,43 +4,21 @@ stopped with SIGINT; and the throughput of the blocks at the default rates."""
 
 from __future__ import annotations
 
-import signal
-import subprocess
-from pathlib import Path
-
 import numpy as np
 import pytest
 import yaml
-from helpers import REPO, installed_env, ros2_run_command
-from rosutil import Harness
+from helpers import REPO
+from rosutil import Harness, start_node, stop_node
 from sensor_msgs.msg import JointState, PointCloud2
 
 from rotor_rig.config import read_yaml
 from rotor_rig.nodes.blocks import block_array, to_seconds
 
 
-def start(install: Path, exe: str, *ros_args: str) -> subprocess.Popen:
-    cmd = ros2_run_command(install, "rotor_rig", exe, "--ros-args", *ros_args)
-    return subprocess.Popen(cmd, env=installed_env(install), cwd="/", stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-
-
-def stop(proc: subprocess.Popen, timeout: float = 20.0) -> tuple[int, str]:
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
-    try:
-        _, err = proc.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        _, err = proc.communicate()
-        raise AssertionError(f"{proc.args[-1][-60:]} did not stop on SIGINT within {timeout} s:\n{err}") from None
-    return proc.returncode, err
-
-
 def test_executables_run_across_processes_and_stop_on_sigint(colcon_install):
     fast = REPO / "config" / "fast.yaml"
-    sim = start(colcon_install, "sim", "-p", f"config_file:={fast}", "-p", "pacing:=lockstep")
-    ctl = start(colcon_install, "speed_controller")
+    sim = start_node(colcon_install, "sim", "-p", f"config_file:={fast}", "-p", "pacing:=lockstep")
+    ctl = start_node(colcon_install, "speed_controller")
     try:
         with Harness() as h:
             joints, blocks = [], []
@@ -50,8 +28,8 @@ def test_executables_run_across_processes_and_stop_on_sigint(colcon_install):
             assert blocks and blocks[-1].width > 0
             assert joints[-1].effort[0] > 0   # the controller's torque, reported back by the sim
     finally:
-        rc_sim, err_sim = stop(sim)
-        rc_ctl, err_ctl = stop(ctl)
+        rc_sim, err_sim = stop_node(sim)
+        rc_ctl, err_ctl = stop_node(ctl)
     assert rc_sim == 0 and "Traceback" not in err_sim, err_sim
     assert rc_ctl == 0 and "Traceback" not in err_ctl, err_ctl
 
@@ -61,7 +39,7 @@ def test_bad_config_exits_with_one_line_naming_the_key(colcon_install, tmp_path)
     data["bearing"]["ball_count"] = 2
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(data))
-    proc = start(colcon_install, "sim", "-p", f"config_file:={bad}")
+    proc = start_node(colcon_install, "sim", "-p", f"config_file:={bad}")
     _, err = proc.communicate(timeout=120)
     rc = proc.returncode
     lines = [ln for ln in err.splitlines() if ln.strip()]
@@ -82,7 +60,7 @@ def test_no_block_dropped_at_the_default_rates_over_10_s(colcon_install, tmp_pat
                               speed_decimation=paper["speed_decimation"])
     cfg = tmp_path / "rates.yaml"
     cfg.write_text(yaml.safe_dump(data))
-    sim = start(colcon_install, "sim", "-p", f"config_file:={cfg}", "-p", "pacing:=max")
+    sim = start_node(colcon_install, "sim", "-p", f"config_file:={cfg}", "-p", "pacing:=max")
     try:
         with Harness() as h:
             acc, disp, joints = [], [], []
@@ -96,7 +74,7 @@ def test_no_block_dropped_at_the_default_rates_over_10_s(colcon_install, tmp_pat
             first = acc[0][0]
             h.spin_until(lambda: acc[-1][1] - first >= 10.0 * 51200, 240, "10 s simulated")
     finally:
-        rc, err = stop(sim)
+        rc, err = stop_node(sim)
     assert rc == 0, err
     for name, got in (("accelerometer", acc), ("displacement", disp)):
         idx = np.array(got)

@@ -62,9 +62,11 @@ def read_yaml(path: str | Path) -> Any:
     """Parse a scenario file into plain Python data (no validation); ConfigError if unreadable."""
     p = Path(path)
     try:
-        text = p.read_text()
+        text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise ConfigError("<file>", str(p), f"cannot be read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise ConfigError("<file>", str(p), "is not a text file (YAML in UTF-8 expected)") from None
     try:
         data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
     except yaml.YAMLError as exc:

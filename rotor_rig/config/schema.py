@@ -265,10 +265,12 @@ class OuterRingConfig:
 
 @dataclass(frozen=True)
 class ScenarioConfig:
-    """The paper's run-up (§5); later issues extend this section."""
+    """The paper's run-up (paper §5) and the rig's drive."""
     start: Literal["paper", "static_equilibrium"] = num()
     target_speed_rpm: float = num("rpm", ge=0, le=60000)
     duration: float = num("s", gt=0)
+    max_motor_torque: float = num("N m", gt=0, le=1e4,
+                                  doc="the motor's torque limit: larger commands are rejected, not clamped")
 
 
 @dataclass(frozen=True)

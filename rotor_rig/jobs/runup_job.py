@@ -16,12 +16,12 @@ import json
 import math
 import multiprocessing as mp
 import os
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
+from ..stop_signal import StopSignal
 from ..units import RPM
 
 __all__ = ["CASES", "run_case", "run_cases", "run_job"]
@@ -39,8 +39,11 @@ def _concat(chunks: list, name: str) -> dict[str, np.ndarray]:
 
 
 def run_case(config_file: str, case: str, duration: float, out: str | Path, domain_id: int | None = None,
-             progress_every: float = 5.0, quiet: bool = False) -> dict[str, dict[str, np.ndarray]]:
-    """One case (``undamaged`` | ``damaged``) of the run-up; returns {stream: arrays}."""
+             progress_every: float = 5.0, quiet: bool = False, stop: StopSignal | None = None
+             ) -> dict[str, dict[str, np.ndarray]] | None:
+    """One case (``undamaged`` | ``damaged``) of the run-up; returns {stream: arrays}, or None
+    when SIGINT/SIGTERM (``stop``) ended it early. Either way the MCAP file is closed with
+    everything the sim published up to its last complete chunk."""
     if domain_id is not None:
         os.environ["ROS_DOMAIN_ID"] = str(domain_id)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -48,6 +51,7 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.parameter import Parameter
+    from rclpy.signals import SignalHandlerOptions
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import JointState, PointCloud2
     from std_msgs.msg import Float64
@@ -57,15 +61,16 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
     from ..nodes.sim import SimNode
     from ..nodes.speed_controller import SpeedController
 
+    stop = stop or StopSignal().install()
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, args=[])
-    nodes = []
+    rclpy.init(context=ctx, args=[], signal_handler_options=SignalHandlerOptions.NO)
+    nodes: list = []
+    rec = ex = None
     try:
         sim = SimNode(config_file=config_file, context=ctx, parameter_overrides=[
             Parameter("pacing", value="lockstep"), Parameter("publish_internals", value=True),
-            Parameter("torque_timeout", value=1e6)])
+            Parameter("torque_timeout", value=1e6), Parameter("discovery_wait", value=0.0)])
         nodes.append(sim)
         rated = sim.cfg.scenario.target_speed_rpm * RPM
         ctl = SpeedController(context=ctx, parameter_overrides=[Parameter("gains", value="paper"),
@@ -88,12 +93,13 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
         sim.hold()
         deadline = time.monotonic() + 20.0
         while (sim.pub_joint.get_subscription_count() < 2 or sim.pub_acc.get_subscription_count() < 1
-               or sim.pub_clock.get_subscription_count() < 1) and time.monotonic() < deadline:
+               or sim.pub_clock.get_subscription_count() < 1) and time.monotonic() < deadline \
+                and not stop.requested:
             ex.spin_once(timeout_sec=0.01)
         sim.release()
         wall0 = time.monotonic()
         next_report = wall0 + progress_every
-        while sim.engine.t + sim.chunk <= duration + 1e-9:
+        while sim.engine.t + sim.chunk <= duration + 1e-9 and not stop.requested:
             ex.spin_once(timeout_sec=0.01)
             if not quiet and time.monotonic() >= next_report:
                 next_report += progress_every
@@ -103,13 +109,18 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
                 eta = (duration - t) / rtf if rtf > 0 else math.inf
                 print(f"[{case}] t = {t:7.3f} / {duration:g} s  {w:7.1f} rpm  RTF {rtf:.3f}  ETA {eta:6.0f} s",
                       flush=True)
+        sim.hold()   # interrupted or done: no further chunk
         # everything published reaches the recorder before the file is closed
-        deadline = time.monotonic() + 60.0
+        deadline = time.monotonic() + 30.0
         while sum(n for t_, n in rec.counts.items() if t_ not in (f"{ns}/motor_torque", "/diagnostics")) \
                 < sim.published and time.monotonic() < deadline:
             ex.spin_once(timeout_sec=0.01)
         rec.close()
-        ex.shutdown(timeout_sec=1.0)
+        if stop.requested:
+            if not quiet:
+                print(f"[{case}] interrupted at t = {sim.engine.t:g} s: {sum(rec.counts.values())} messages kept "
+                      f"in {rec.path}", flush=True)
+            return None
         streams = {name: _concat(chunks, name) for name in ("accelerometer", "displacement", "speed", "internals")}
         np.savez_compressed(out / f"{case}_streams.npz",
                             **{f"{s}_{k}": v for s, d in streams.items() for k, v in d.items()})
@@ -119,36 +130,70 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
                   f"{sum(rec.counts.values())} messages in {rec.path}", flush=True)
         return streams
     finally:
+        if rec is not None:
+            rec.close()          # a footer even on an error: the file stays readable
+        if ex is not None:
+            ex.shutdown(timeout_sec=1.0)
         for n in nodes:
             n.destroy_node()
         ctx.try_shutdown()
 
 
-def _worker(args: tuple) -> str:
+def _worker(args: tuple) -> None:
+    """A case in a worker process: its own SIGINT/SIGTERM flag, exit code 0 whether it
+    finished or was stopped (1 on an error)."""
     config_file, case, duration, out, domain_id, quiet = args
-    run_case(config_file, case, duration, out, domain_id=domain_id, quiet=quiet)
-    return case
+    run_case(config_file, case, duration, out, domain_id=domain_id, quiet=quiet, stop=StopSignal().install())
 
 
 def run_cases(config_file: str, cases: list[str], duration: float, out: str | Path, jobs: int = 2,
-              quiet: bool = False) -> None:
-    """Each case in its own process (its own ROS domain), ``jobs`` at a time."""
+              quiet: bool = False, stop: StopSignal | None = None) -> bool:
+    """Each case in its own process (its own ROS domain), ``jobs`` at a time. On SIGINT or
+    SIGTERM the workers are stopped (SIGTERM: each closes its recording) and joined, none left
+    behind; returns False then, True when every case finished."""
+    stop = stop or StopSignal().install()
     base = 120 + os.getpid() % 60
     work = [(config_file, c, duration, str(out), base + i, quiet) for i, c in enumerate(cases)]
     if jobs <= 1 or len(work) == 1:
-        for w in work:
-            _worker(w)
-        return
-    with mp.get_context("spawn").Pool(min(jobs, len(work))) as pool:
-        for case in pool.imap_unordered(_worker, work):
-            if not quiet:
-                print(f"[{case}] finished", file=sys.stderr, flush=True)
+        for config_file, case, duration, out, domain_id, quiet in work:
+            if stop.requested or run_case(config_file, case, duration, out, domain_id=domain_id, quiet=quiet,
+                                          stop=stop) is None:
+                return False
+        return True
+    ctx = mp.get_context("spawn")
+    pending, running, failed = list(work), [], []
+    try:
+        while (pending or running) and not stop.requested:
+            while pending and len(running) < jobs:
+                item = pending.pop(0)
+                proc = ctx.Process(target=_worker, args=(item,), name=f"rotor-rig-{item[1]}")
+                proc.start()
+                running.append(proc)
+            for proc in list(running):
+                proc.join(timeout=0.1)
+                if proc.exitcode is not None:
+                    running.remove(proc)
+                    if proc.exitcode != 0:
+                        failed.append(proc.exitcode)
+    finally:
+        for proc in running:          # interrupted: stop the rest, wait for their files
+            if proc.is_alive():
+                proc.terminate()
+        for proc in running:
+            proc.join(timeout=60.0)
+            if proc.is_alive():
+                proc.kill()
+                proc.join()
+    if failed:
+        raise RuntimeError(f"{len(failed)} case(s) failed (exit codes {failed})")
+    return not stop.requested
 
 
 def run_job(config_file: str, cases: list[str], duration: float, out: str | Path, jobs: int = 2,
-            quiet: bool = False) -> dict:
+            quiet: bool = False) -> dict | None:
     """``rotor-rig run``: the cases (:func:`run_cases`), then ``summary.json`` and the figures in
-    ``out``; returns the summary."""
+    ``out``; returns the summary, or None when SIGINT/SIGTERM interrupted the cases (their
+    recordings closed and readable)."""
     from ..analysis.runup_plots import plot_runup
     from ..analysis.runup_summary import load_streams, summarize
     from ..config import load_config
@@ -156,11 +201,16 @@ def run_job(config_file: str, cases: list[str], duration: float, out: str | Path
     cfg = load_config(config_file)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    stop = StopSignal().install()
     tic = time.perf_counter()
     if not quiet:
         print(f"rotor-rig run: {config_file}, {', '.join(cases)}, {duration:g} s simulated each, "
               f"{max(1, min(jobs, len(cases)))} at a time -> {out}/", flush=True)
-    run_cases(config_file, cases, duration, out, jobs=max(1, jobs), quiet=quiet)
+    if not run_cases(config_file, cases, duration, out, jobs=max(1, jobs), quiet=quiet, stop=stop):
+        if not quiet:
+            print(f"rotor-rig run: interrupted; the recordings in {out}/ are closed and readable "
+                  "(no summary, no figures)", flush=True)
+        return None
     streams = {c: load_streams(out / f"{c}_streams.npz") for c in cases}
     summaries = {c: summarize(cfg, s) for c, s in streams.items()}
     wall = time.perf_counter() - tic

@@ -1,5 +1,6 @@
-"""What every node of the suite shares: parameter descriptors with ranges, and the
-``main()`` that inits, spins and shuts down cleanly (``demo_nodes_py`` style)."""
+"""What every node of the suite shares: the namespace, parameter descriptors with ranges,
+and the ``main()`` that inits, spins and shuts down cleanly on SIGINT and SIGTERM
+(``demo_nodes_py`` style)."""
 
 from __future__ import annotations
 
@@ -8,10 +9,12 @@ from collections.abc import Callable
 
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 from ..config import ConfigError
+from ..stop_signal import StopSignal
 
 __all__ = ["NAMESPACE", "float_param", "int_param", "run_node"]
 
@@ -31,19 +34,30 @@ def int_param(desc: str, lo: int, hi: int) -> ParameterDescriptor:
 
 
 def run_node(make: Callable[[], Node], name: str, args: list[str] | None = None) -> int:
-    """Init rclpy, spin the node ``make()`` builds until SIGINT/shutdown, tear down. A
-    config error while building ends with one line on stderr and exit code 2."""
-    rclpy.init(args=args)
+    """Init rclpy (without its signal handlers), spin the node ``make()`` builds until SIGINT,
+    SIGTERM or shutdown, tear down, exit 0. A config error while building ends with one line
+    on stderr and exit code 2; so does a node that refuses to run (its ``refused`` attribute
+    set to a message, e.g. a second rig in the same namespace)."""
+    stop = StopSignal().install()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node = None
+    executor = SingleThreadedExecutor()
     try:
         node = make()
-        rclpy.spin(node)
+        executor.add_node(node)
+        while not stop.requested and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+            refused = getattr(node, "refused", None)
+            if refused:
+                print(f"{name}: {refused}", file=sys.stderr)
+                return 2
     except ConfigError as exc:
         print(f"{name}: config error: {exc}", file=sys.stderr)
         return 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        executor.shutdown(timeout_sec=1.0)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

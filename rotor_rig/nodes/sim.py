@@ -48,6 +48,9 @@ __all__ = ["PACING", "SimNode", "main"]
 
 PACING = ("realtime", "max", "lockstep")
 DAMAGE_KEYS = ("bearing", "location", "depth", "width", "phase_deg")
+TICK = 0.0005          # s (wall): the stepping timer's period while the rig can advance
+HEARTBEAT = 0.5        # s (wall): lockstep re-sends the last joint state this often while it waits
+SERVICE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 
 
 
@@ -70,6 +73,9 @@ class SimNode(Node):
         self.declare_parameter("diagnostics_period", 1.0, float_param("wall seconds between /diagnostics", 0.05, 60.0))
         self.declare_parameter("tangential_accelerometers", False, ParameterDescriptor(
             description="also publish the circumferential accelerations", read_only=True))
+        self.declare_parameter("discovery_wait", 1.0, float_param(
+            "wall s to wait at start for other sims in this namespace before running (0: no check)", 0.0, 10.0,
+            read_only=True))
         self.declare_parameter("publish_internals", False, ParameterDescriptor(
             description="also publish 'internals': bearing forces, cage centres, slip, ring coordinates",
             read_only=True))
@@ -103,17 +109,21 @@ class SimNode(Node):
         self.pub_clock = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
         self.create_subscription(Float64, "motor_torque", self._on_torque, QoSProfile(depth=50))
-        self.create_service(SetBool, "set_damage", self._on_set_damage)
-        self.create_service(Trigger, "reset", self._on_reset)
-        self.create_service(SetBool, "pause", self._on_pause)
+        # a deep request queue: a burst of calls is answered, not dropped (the default keeps 10)
+        self.create_service(SetBool, "set_damage", self._on_set_damage, qos_profile=SERVICE_QOS)
+        self.create_service(Trigger, "reset", self._on_reset, qos_profile=SERVICE_QOS)
+        self.create_service(SetBool, "pause", self._on_pause, qos_profile=SERVICE_QOS)
 
         self._torque = 0.0
         self._torque_count = 0
         self._chunks = 0
         self._last_cmd_t = 0.0
         self._timed_out = False
-        self._paused = False             # a user's pause (service) or a numerical failure
+        self._paused = False             # the user's pause (the pause service)
+        self._failed = False             # paused by a numerical failure (cleared by reset or pause:=false)
         self._held = False               # an orchestrator's hold (:meth:`hold`), apart from the user's pause
+        self._awaiting = False           # lockstep: a chunk published, its torque command not yet in
+        self._last_joint: JointState | None = None
         self._failures = 0
         self._last_failure = ""
         self._rejected = 0
@@ -122,11 +132,22 @@ class SimNode(Node):
         self._sim0 = 0.0
         self._rtf_mark = (time.monotonic(), 0.0)
         self._rtf = 0.0
-        self.stop_at = math.inf          # simulated time at which to pause (the run job's duration)
+        self._stop_at = math.inf         # simulated time at which to stop advancing (the run job's duration)
         self.chunk_listeners: list = []  # in-process consumers of every published chunk
         self.published = 0               # messages published (blocks, joint states, clock)
-        self.create_timer(0.0005, self._tick)
-        self.create_timer(float(self.get_parameter("diagnostics_period").value), self._publish_diagnostics)
+        self.refused: str | None = None  # set when this rig must not run (another sim in the namespace)
+        # the tick runs only while the rig can advance: it is cancelled while paused, held or
+        # waiting, and woken by whatever ends the wait (an idle rig takes no CPU)
+        self._tick_timer = self.create_timer(TICK, self._tick)
+        self._wake_timer = None
+        self._diag_timer = self.create_timer(float(self.get_parameter("diagnostics_period").value),
+                                             self._publish_diagnostics)
+        self.create_timer(HEARTBEAT, self._heartbeat)
+        # another sim in this namespace? Look once discovery has had time (docs: README, "One rig
+        # per namespace"); until then the rig holds at t = 0
+        wait = float(self.get_parameter("discovery_wait").value)
+        self._checking = wait > 0.0
+        self._check_timer = self.create_timer(wait, self._check_namespace) if self._checking else None
         self.get_logger().info(
             f"rig from {self.get_parameter('config_file').value}: h = {self.engine.h * 1e6:.3f} µs, "
             f"chunks of {self.chunk * 1e3:.2f} ms, pacing {self.get_parameter('pacing').value}")
@@ -142,6 +163,11 @@ class SimNode(Node):
                 changes[p.name.split(".", 1)[1]] = p.value
             if p.name == "pacing":
                 self._wall0, self._sim0 = time.monotonic(), self.engine.t
+                self._awaiting, self._waiting_since = False, None   # no stale lockstep wait or warning
+                self._wake()
+            if p.name == "diagnostics_period":
+                self.destroy_timer(self._diag_timer)
+                self._diag_timer = self.create_timer(float(p.value), self._publish_diagnostics)
         if changes:
             current = {k: self.get_parameter(f"damage.{k}").value for k in DAMAGE_KEYS}
             current.update(changes)
@@ -153,13 +179,19 @@ class SimNode(Node):
 
     # -- inputs ----------------------------------------------------------------------------
     def _on_torque(self, msg: Float64) -> None:
-        if not math.isfinite(msg.data):
+        limit = self.cfg.scenario.max_motor_torque
+        if not (math.isfinite(msg.data) and abs(msg.data) <= limit):
             self._rejected += 1
-            self.get_logger().warning(f"motor_torque {msg.data!r} rejected: not finite; holding {self._torque:g} N m")
+            why = "not finite" if not math.isfinite(msg.data) else f"beyond the motor's limit ±{limit:g} N m"
+            self.get_logger().warning(f"motor_torque {msg.data!r} rejected: {why}; holding {self._torque:g} N m",
+                                      throttle_duration_sec=1.0)
             return
         self._torque = float(msg.data)
         self._torque_count += 1
         self._last_cmd_t = self.engine.t
+        if self._awaiting:
+            self._awaiting = False
+            self._wake()
         if self._timed_out:
             self.get_logger().info("motor_torque commands resumed")
         self._timed_out = False
@@ -184,18 +216,22 @@ class SimNode(Node):
         self.engine.reset()
         self._torque, self._last_cmd_t, self._timed_out = 0.0, 0.0, False
         self._chunks, self._torque_count = 0, 0
-        self._paused = False
-        self._waiting_since = None
+        self._failed = False         # reset recovers from a numerical failure; a user's pause stays
+        self._awaiting, self._waiting_since = False, None
         self._wall0, self._sim0 = time.monotonic(), 0.0
         self._rtf_mark = (time.monotonic(), 0.0)
-        resp.success, resp.message = True, "reset to the initial state (t = 0, torque 0)"
+        resp.success = True
+        resp.message = "reset to the initial state (t = 0, torque 0)" + (", still paused" if self._paused else "")
         self.get_logger().info(resp.message)
+        self._wake()
         return resp
 
     def _on_pause(self, req: SetBool.Request, resp: SetBool.Response) -> SetBool.Response:
         self._paused = bool(req.data)
         if not self._paused:
+            self._failed = False     # resuming also goes on after a numerical failure
             self._wall0, self._sim0 = time.monotonic(), self.engine.t
+            self._wake()
         resp.success = True
         resp.message = f"{'paused' if self._paused else 'running'} at t = {self.engine.t:.6f} s"
         return resp
@@ -210,22 +246,85 @@ class SimNode(Node):
         """End a :meth:`hold`; realtime pacing restarts its wall-clock reference here."""
         self._held = False
         self._wall0, self._sim0 = time.monotonic(), self.engine.t
+        self._wake()
 
     @property
     def held(self) -> bool:
         """True between :meth:`hold` and :meth:`release`."""
         return self._held
 
+    @property
+    def stop_at(self) -> float:
+        """Simulated time (s) beyond which the rig does not advance (∞: runs on)."""
+        return self._stop_at
+
+    @stop_at.setter
+    def stop_at(self, t: float) -> None:
+        self._stop_at = float(t)
+        self._wake()
+
+    def _wake(self) -> None:
+        """Restart the stepping timer (after a wait ended)."""
+        if self._wake_timer is not None:
+            self.destroy_timer(self._wake_timer)
+            self._wake_timer = None
+        if self._tick_timer.is_canceled():
+            self._tick_timer.reset()
+
+    def _sleep(self, seconds: float | None) -> None:
+        """Stop the stepping timer; ``seconds``: wake by itself after that long (realtime pacing)."""
+        self._tick_timer.cancel()
+        if seconds is not None and self._wake_timer is None:
+            self._wake_timer = self.create_timer(seconds, self._wake)
+
+    def _check_namespace(self) -> None:
+        """Refuse to run beside another sim in this namespace (their streams would interleave
+        and both would obey every service call)."""
+        self.destroy_timer(self._check_timer)
+        self._check_timer = None
+        ns = self.get_namespace()
+        others = [n for n, s in self.get_node_names_and_namespaces() if n == self.get_name() and s == ns]
+        if len(others) > 1:
+            self.refused = (f"another sim is already running in namespace {ns}: start this one in a namespace of "
+                            f"its own (--ros-args -r __ns:=/rig2) or another ROS_DOMAIN_ID")
+            self.get_logger().error(self.refused)
+            return
+        if self.count_publishers("/clock") > 1:
+            self.get_logger().warning(
+                "another node publishes /clock: sim-time subscribers will see two clocks; give each rig its own "
+                "ROS_DOMAIN_ID (or remap /clock)")
+        self._checking = False
+        self._wall0, self._sim0 = time.monotonic(), self.engine.t
+        self._wake()
+
+    def _heartbeat(self) -> None:
+        """Lockstep: while waiting for the torque command of the last chunk, re-send its last
+        joint state, so that a controller that started late (or restarted) answers it; a
+        controller that already did ignores the repeat (one command per control instant)."""
+        if (self._awaiting and self._last_joint is not None and self._waiting_since is not None
+                and time.monotonic() - self._waiting_since >= HEARTBEAT):
+            self.pub_joint.publish(self._last_joint)
+
     # -- running ---------------------------------------------------------------------------
     def _may_advance(self) -> bool:
-        if self._paused or self._held or self.engine.t + self.chunk > self.stop_at + 1e-9:
+        """True when the next chunk may run now; otherwise the stepping timer sleeps until
+        whatever ends the wait (a command, a service, a release) or, in realtime pacing, until
+        wall time has caught up."""
+        if self._paused or self._failed or self._held or self._checking or self.refused \
+                or self.engine.t + self.chunk > self._stop_at + 1e-9:
+            self._sleep(None)
             return False
         pacing = self.get_parameter("pacing").value
         if pacing == "realtime":
-            return self.engine.t + self.chunk <= self._sim0 + (time.monotonic() - self._wall0) + 1e-9
-        if pacing == "lockstep" and self._chunks > 0 and self._torque_count < self._chunks:
+            ahead = self.engine.t + self.chunk - self._sim0 - (time.monotonic() - self._wall0)
+            if ahead > 1e-9:
+                if ahead > 2 * TICK:   # a longer wait sleeps; a short one is the next tick
+                    self._sleep(ahead)
+                return False
+        if pacing == "lockstep" and self._awaiting:
             if self._waiting_since is None:
                 self._waiting_since = time.monotonic()
+            self._sleep(None)
             return False
         self._waiting_since = None
         return True
@@ -245,12 +344,13 @@ class SimNode(Node):
             chunk = e.advance(self.chunk)
         except NumericalFailure as exc:
             self._failures += 1
-            self._paused = True
+            self._failed = True
             self._last_failure = str(exc)
             self.get_logger().error(f"numerical failure: {exc}; paused (reset or pause:=false to go on)")
             self._publish_diagnostics()
             return
         self._chunks += 1
+        self._awaiting = self.get_parameter("pacing").value == "lockstep"
         self._publish(chunk)
 
     def _publish(self, chunk) -> None:
@@ -281,6 +381,7 @@ class SimNode(Node):
             msg.velocity = [row[ix["rotor_speed"]]] + [row[ix[f"cage{b + 1}_speed"]] for b in range(nb)]
             msg.effort = [row[ix["motor_torque"]]] + [0.0] * nb
             self.pub_joint.publish(msg)
+            self._last_joint = msg
         self.pub_clock.publish(Clock(clock=stamp(chunk.t_end)))
         self.published += 1 + sp.data.shape[0] + int(acc.data.shape[0] > 0) + int(disp.data.shape[0] > 0) + int(
             self.pub_int is not None and internals.data.shape[0] > 0)
@@ -296,14 +397,14 @@ class SimNode(Node):
         self._rtf_mark = (now, e.t)
         g = e.damage_config.damage
         problems = []   # (level, text), worst first in the message
-        if self._failures and self._paused:
+        if self._failed:
             problems.append((DiagnosticStatus.ERROR, f"numerical failure, paused: {self._last_failure}"))
         if self._timed_out:
             problems.append((DiagnosticStatus.WARN, f"no motor_torque command for > "
                                                     f"{self.get_parameter('torque_timeout').value:g} s: torque 0"))
-        if self._waiting_since is not None and now - self._waiting_since > 2.0:
+        if self._awaiting and self._waiting_since is not None and now - self._waiting_since > 2.0:
             problems.append((DiagnosticStatus.WARN, "lockstep: waiting for a motor_torque command"))
-        if self._paused and not self._failures:
+        if self._paused:
             problems.append((DiagnosticStatus.OK, "paused"))
         problems.sort(key=lambda p: -p[0][0])   # levels are one byte: OK b"\x00" … ERROR b"\x02"
         level = problems[0][0] if problems else DiagnosticStatus.OK
@@ -313,7 +414,7 @@ class SimNode(Node):
             "sim_time_s": f"{e.t:.6f}",
             "real_time_factor": f"{self._rtf:.4f}",
             "pacing": str(self.get_parameter("pacing").value),
-            "paused": str(self._paused).lower(),
+            "paused": str(self._paused or self._failed).lower(),
             "motor_torque_Nm": f"{self._torque:.6g}",
             "torque_timed_out": str(self._timed_out).lower(),
             "power_balance_residual": f"{e.power_balance_residual():.3e}" if healthy else "n/a",

@@ -4,7 +4,8 @@ Reads the rotor speed from ``joint_states`` (joint ``rotor``) and publishes the 
 command ``motor_torque`` (std_msgs/Float64, N m) at ``rate`` Hz of *simulated* time: the
 control instants are k/rate on the stamps of the joint states (the sim's clock), so the loop
 is the same whatever the pacing, and in the sim's ``lockstep`` pacing deterministic across
-processes. The law::
+processes (a controller that starts or restarts while the sim waits answers the sim's
+re-sent last joint state at once). The law::
 
     e = ω_ref − ω,   τ = sat(kp e + ki ∫e dt, ±torque_limit)
 
@@ -93,8 +94,8 @@ class SpeedController(Node):
         if t < self._t_last:   # the sim was reset: start afresh
             self._integral, self._next_k = 0.0, None
         self._t_last = t
-        if self._next_k is None:
-            self._next_k = math.ceil(t * rate - 1e-9)
+        if self._next_k is None:   # the first sample (a start, a restart, a reset) is acted on at once
+            self._next_k = math.floor(t * rate + 1e-9)
         if t < self._next_k / rate - 1e-9:
             return
         # one command per control instant k/rate, from the first sample at or after it

@@ -1,0 +1,199 @@
+"""The rig across processes, as users meet it: any start order and a controller restart in
+lockstep, an idle rig that takes no CPU, clean ends on SIGINT and SIGTERM, a burst of
+service calls, bad input, a second rig in the same namespace. Every node is the installed
+executable (``ros2 run`` from a colcon install), the test process a plain ROS 2 peer."""
+
+from __future__ import annotations
+
+import itertools
+import os
+import signal
+import time
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from helpers import REPO
+from rclpy.qos import QoSProfile
+from rosgraph_msgs.msg import Clock
+from rosutil import Harness, start_node, stop_node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool
+
+from rotor_rig.nodes.blocks import to_seconds
+
+FAST = REPO / "config" / "fast.yaml"
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+
+
+def sim(install, *params: str, ns: str | None = None):
+    args = ["-p", f"config_file:={FAST}", *[a for p in params for a in ("-p", p)]]
+    if ns:
+        args += ["-r", f"__ns:={ns}"]
+    return start_node(install, "sim", *args)
+
+
+def clock_of(h: Harness) -> list[float]:
+    clock: list[float] = []
+    h.probe.create_subscription(Clock, "/clock", lambda m: clock.append(to_seconds(m.clock)), 100)
+    return clock
+
+
+def cpu_seconds(pid: int) -> float:
+    fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLK_TCK   # utime + stime
+
+
+def cpu_share(pid: int, seconds: float) -> float:
+    """Fraction of one core the process used over the next ``seconds`` of wall time."""
+    c0, t0 = cpu_seconds(pid), time.monotonic()
+    time.sleep(seconds)
+    return (cpu_seconds(pid) - c0) / (time.monotonic() - t0)
+
+
+def assert_clean(rc: int, err: str) -> None:
+    assert rc == 0 and "Traceback" not in err, err[-2000:]
+
+
+@pytest.mark.timeout(400)
+@pytest.mark.parametrize("order", ["sim_first", "controller_first"])
+def test_lockstep_runs_in_any_start_order_and_after_a_controller_kill(colcon_install, order):
+    """Lockstep waits for one command per chunk; a controller that starts after the sim's
+    first chunk, or is killed (-9) and restarted, gets the re-sent last joint state and the
+    loop goes on."""
+    rig = ctl = None
+    try:
+        with Harness() as h:
+            clock = clock_of(h)
+            if order == "sim_first":
+                rig = sim(colcon_install, "pacing:=lockstep")
+                h.spin_until(lambda: clock, 90, "the sim's first chunk")
+                h.spin_for(1.0)                                # its joint states went unheard
+                ctl = start_node(colcon_install, "speed_controller")
+            else:
+                ctl = start_node(colcon_install, "speed_controller")
+                h.spin_for(2.0)
+                rig = sim(colcon_install, "pacing:=lockstep")
+            h.spin_until(lambda: clock and clock[-1] >= 0.3, 120, "lockstep past 0.3 s")
+            ctl.kill()
+            ctl.communicate(timeout=20)
+            h.spin_for(1.5)
+            stalled = clock[-1]
+            h.spin_for(1.0)
+            assert clock[-1] == stalled                        # the rig waits for its controller
+            ctl = start_node(colcon_install, "speed_controller")
+            h.spin_until(lambda: clock[-1] >= stalled + 0.3, 120, "the loop resumed after the restart")
+    finally:
+        results = [stop_node(p) for p in (rig, ctl) if p is not None]
+    for rc, err in results:
+        assert_clean(rc, err)
+
+
+@pytest.mark.timeout(300)
+def test_an_idle_sim_takes_no_cpu(colcon_install):
+    """Paused, or waiting in lockstep for a command that does not come: < 5 % of a core."""
+    waiting = sim(colcon_install, "pacing:=lockstep")
+    paused = sim(colcon_install, "pacing:=max", ns="/rig2")
+    try:
+        with Harness() as h:
+            joints: list = []
+            h.probe.create_subscription(JointState, "/rotor_rig/joint_states", joints.append, 100)
+            h.spin_until(lambda: joints, 90, "the lockstep sim's first chunk")
+            pause = h.probe.create_client(SetBool, "/rig2/pause")
+            assert h.call(pause, SetBool.Request(data=True), timeout=30).success
+            h.spin_for(1.0)
+            share_waiting, share_paused = cpu_share(waiting.pid, 4.0), cpu_share(paused.pid, 4.0)
+    finally:
+        results = [stop_node(p) for p in (waiting, paused)]
+    print(f"\nidle CPU: waiting in lockstep {100 * share_waiting:.1f} %, paused {100 * share_paused:.1f} % of a core")
+    assert share_waiting < 0.05 and share_paused < 0.05
+    for rc, err in results:
+        assert_clean(rc, err)
+
+
+@pytest.mark.timeout(400)
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+@pytest.mark.parametrize("pacing", ["max", "realtime", "lockstep"])
+def test_sigint_and_sigterm_end_the_sim_cleanly(colcon_install, sig, pacing):
+    """Exit 0, no traceback, in every pacing, stopped while it publishes (twice each)."""
+    for delay in (0.0, 0.37):
+        proc = sim(colcon_install, f"pacing:={pacing}", "discovery_wait:=0.0")
+        with Harness() as h:
+            heard: list = []    # joint states: lockstep without a controller re-sends its last one
+            h.probe.create_subscription(JointState, "/rotor_rig/joint_states", heard.append, 100)
+            h.spin_until(heard.__len__, 90, "running")
+            h.spin_for(delay)
+        rc, err = stop_node(proc, sig)
+        assert_clean(rc, err)
+
+
+@pytest.mark.timeout(300)
+def test_a_burst_of_service_calls_is_answered(colcon_install):
+    """200 set_damage calls at once from another process: every one answered."""
+    proc = sim(colcon_install, "pacing:=max")
+    try:
+        with Harness() as h:
+            client = h.probe.create_client(SetBool, "/rotor_rig/set_damage", qos_profile=QoSProfile(depth=1000))
+            h.spin_until(client.service_is_ready, 60, "the service")
+            futures = [client.call_async(SetBool.Request(data=i % 2 == 0)) for i in range(200)]
+            h.spin_until(lambda: all(f.done() for f in futures), 60, "200 replies")
+            assert all(f.result().success for f in futures)
+    finally:
+        rc, err = stop_node(proc)
+    assert_clean(rc, err)
+
+
+@pytest.mark.timeout(300)
+def test_absurd_torque_is_rejected_across_processes(colcon_install):
+    proc = sim(colcon_install, "pacing:=max", "diagnostics_period:=0.2")
+    try:
+        with Harness() as h:
+            diags: list = []
+            h.probe.create_subscription(DiagnosticArray, "/diagnostics", diags.append, 100)
+            pub = h.probe.create_publisher(Float64, "/rotor_rig/motor_torque", 10)
+            h.spin_until(lambda: pub.get_subscription_count() > 0 and diags, 90, "the sim")
+            pub.publish(Float64(data=1e308))
+            pub.publish(Float64(data=0.3))
+
+            def values():
+                return {kv.key: kv.value for kv in diags[-1].status[0].values}
+
+            h.spin_until(lambda: values()["rejected_torque_commands"] == "1" and values()["motor_torque_Nm"] == "0.3",
+                         30, "the rejection reported")
+            t = float(values()["sim_time_s"])
+            h.spin_until(lambda: float(values()["sim_time_s"]) > t + 0.1, 30, "running on")
+            assert values()["numerical_failures"] == "0"
+    finally:
+        rc, err = stop_node(proc)
+    assert_clean(rc, err)
+
+
+@pytest.mark.timeout(300)
+def test_a_second_sim_in_the_namespace_refuses_to_run(colcon_install):
+    first = sim(colcon_install, "pacing:=max")
+    try:
+        with Harness() as h:
+            clock = clock_of(h)
+            h.spin_until(lambda: clock, 90, "the first sim")
+            second = sim(colcon_install, "pacing:=max")
+            _, err = second.communicate(timeout=120)
+            assert second.returncode == 2, err
+            last = [ln for ln in err.splitlines() if ln.strip()][-1]
+            assert last.startswith("sim: another sim is already running in namespace /rotor_rig"), err
+            assert "Traceback" not in err
+            n = len(clock)
+            h.spin_until(lambda: len(clock) > n + 5, 30, "the first sim running on")
+            assert all(b >= a for a, b in itertools.pairwise(clock))   # one clock, never back
+    finally:
+        rc, err = stop_node(first)
+    assert_clean(rc, err)
+
+
+def test_a_binary_config_file_is_one_line_and_exit_2(colcon_install, tmp_path):
+    blob = tmp_path / "config.yaml"
+    blob.write_bytes(bytes(range(256)) * 4)
+    proc = start_node(colcon_install, "sim", "-p", f"config_file:={blob}")
+    _, err = proc.communicate(timeout=120)
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert proc.returncode == 2 and "Traceback" not in err, err
+    assert lines[-1].startswith("sim: config error: <file> = ") and "not a text file" in lines[-1]
