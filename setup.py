@@ -15,6 +15,7 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml"))),
+        (f"share/{PACKAGE}", ["params/rig.params.yaml", "foxglove/rotor_rig.foxglove-layout.json"]),
     ],
     install_requires=["setuptools"],   # the rest: requirements.txt (pip) or package.xml (rosdep)
     zip_safe=False,
@@ -29,6 +30,7 @@ setup(
             "sim = rotor_rig.nodes.sim:main",
             "speed_controller = rotor_rig.nodes.speed_controller:main",
             "envelope_monitor = rotor_rig.nodes.envelope_monitor:main",
+            "foxglove_bridge = rotor_rig.nodes.foxglove_bridge:main",
         ],
     },
 )

@@ -407,3 +407,74 @@ def test_torque_beyond_the_motors_limit_is_rejected_and_reset_keeps_a_pause():
         assert sim.engine.t == 0.0                      # reset, and still paused
         assert h.call(pause, SetBool.Request(data=False)).success
         h.spin_until(lambda: sim.engine.t > 0.02, 30, "running after resume")
+
+
+@pytest.mark.parametrize("profile, reliable_hears",
+                         [("reliable", True), ("best_effort", False), ("sensor_data", False)])
+def test_qos_per_topic_group_and_which_subscriber_connects(profile, reliable_hears):
+    """A reliable publisher reaches reliable and best-effort subscribers; a best-effort one
+    (or the sensor-data preset) only best-effort ones (README, QoS table)."""
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    with Harness() as h:
+        got = {"reliable": [], "best_effort": []}
+        for name, rel in (("reliable", ReliabilityPolicy.RELIABLE), ("best_effort", ReliabilityPolicy.BEST_EFFORT)):
+            h.probe.create_subscription(PointCloud2, "/rotor_rig/accelerometer", got[name].append,
+                                        QoSProfile(depth=100, reliability=rel))
+        sim = sim_node(h, **{"qos.blocks.profile": profile, "qos.blocks.depth": 50})
+        h.spin_until(lambda: len(got["best_effort"]) >= 3, 60, "blocks at the best-effort subscriber")
+        h.spin_for(0.5)
+        assert bool(got["reliable"]) == reliable_hears
+        assert sim.get_parameter("qos.blocks.depth").value == 50
+
+
+def test_features_are_named_per_channel_and_match_the_block():
+    """``features`` (sensor_msgs/JointState): one entry per feature and channel,
+    ``<channel>/<feature>`` in ``name``, the value in ``position``, stamped with the block."""
+    from rotor_rig.analysis.features import FEATURES, block_features
+
+    with Harness() as h:
+        rec = Recorder(h)
+        feats: list = []
+        h.probe.create_subscription(JointState, "/rotor_rig/features", feats.append, 500)
+        sim_node(h)
+        h.spin_until(lambda: len(feats) >= 5 and len(rec.msgs["acc"]) >= 5, 60, "features")
+        drain(h)
+        blocks = {to_seconds(m.header.stamp): m for m in rec.msgs["acc"]}
+        f = feats[2]
+        acc = blocks[to_seconds(f.header.stamp)]
+        a = block_array(acc)
+        channels = [n for n in a.dtype.names if n not in ("t", "index")]
+        assert f.name == [f"{c.split('[')[0]}/{k}" for k in FEATURES for c in channels]
+        want = block_features(np.column_stack([a[c] for c in channels])).ravel()
+        np.testing.assert_allclose(f.position, want, rtol=1e-5)   # the block travels as float32
+        values = dict(zip(f.name, f.position, strict=True))
+        rms, peak = values[f"{channels[0].split('[')[0]}/rms"], values[f"{channels[0].split('[')[0]}/peak"]
+        assert values[f"{channels[0].split('[')[0]}/crest_factor"] == pytest.approx(peak / rms)
+
+
+def test_ros2_control_effort_commands_drive_the_rotor():
+    """The topic-based ros2_control interface: sensor_msgs/JointState on ``joint_commands``
+    with an effort for ``rotor`` sets the motor torque (limits as for motor_torque)."""
+    with Harness() as h:
+        sim = sim_node(h)
+        pub = h.probe.create_publisher(JointState, "/rotor_rig/joint_commands", 10)
+        h.spin_until(lambda: pub.get_subscription_count() > 0, 10)
+        pub.publish(JointState(name=["cage_1", "rotor"], effort=[0.0, 0.4]))
+        h.spin_until(lambda: sim._torque == 0.4, 10, "the effort applied")
+        pub.publish(JointState(name=["rotor"], effort=[1e9]))
+        h.spin_until(lambda: sim._rejected == 1, 10, "the absurd effort rejected")
+        assert sim._torque == 0.4
+
+
+def test_control_surface_off_is_a_read_only_rig():
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = sim_node(h, control_surface=False)
+        h.spin_until(lambda: len(rec.msgs["acc"]) >= 2, 60, "publishing")
+        result = sim.set_parameters([Parameter("pacing", value="realtime")])[0]
+        assert not result.successful and "control surface is off" in result.reason
+        names = {n for n, _ in sim.get_service_names_and_types_by_node("sim", "/rotor_rig")}
+        assert not names & {"/rotor_rig/set_damage", "/rotor_rig/reset", "/rotor_rig/pause"}
+        assert sim.count_subscribers("/rotor_rig/motor_torque") == 0
+        assert sim.count_subscribers("/rotor_rig/joint_commands") == 0

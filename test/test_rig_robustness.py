@@ -118,12 +118,14 @@ def test_sigint_and_sigterm_end_the_sim_cleanly(colcon_install, sig, pacing):
     """Exit 0, no traceback, in every pacing, stopped while it publishes (twice each)."""
     for delay in (0.0, 0.37):
         proc = sim(colcon_install, f"pacing:={pacing}", "discovery_wait:=0.0")
-        with Harness() as h:
-            heard: list = []    # joint states: lockstep without a controller re-sends its last one
-            h.probe.create_subscription(JointState, "/rotor_rig/joint_states", heard.append, 100)
-            h.spin_until(heard.__len__, 90, "running")
-            h.spin_for(delay)
-        rc, err = stop_node(proc, sig)
+        try:
+            with Harness() as h:
+                heard: list = []    # joint states: lockstep without a controller re-sends its last one
+                h.probe.create_subscription(JointState, "/rotor_rig/joint_states", heard.append, 100)
+                h.spin_until(heard.__len__, 90, "running")
+                h.spin_for(delay)
+        finally:
+            rc, err = stop_node(proc, sig)
         assert_clean(rc, err)
 
 
@@ -176,7 +178,11 @@ def test_a_second_sim_in_the_namespace_refuses_to_run(colcon_install):
             clock = clock_of(h)
             h.spin_until(lambda: clock, 90, "the first sim")
             second = sim(colcon_install, "pacing:=max")
-            _, err = second.communicate(timeout=120)
+            try:
+                _, err = second.communicate(timeout=120)
+            finally:
+                if second.poll() is None:
+                    stop_node(second)
             assert second.returncode == 2, err
             last = [ln for ln in err.splitlines() if ln.strip()][-1]
             assert last.startswith("sim: another sim is already running in namespace /rotor_rig"), err
@@ -197,3 +203,43 @@ def test_a_binary_config_file_is_one_line_and_exit_2(colcon_install, tmp_path):
     lines = [ln for ln in err.splitlines() if ln.strip()]
     assert proc.returncode == 2 and "Traceback" not in err, err
     assert lines[-1].startswith("sim: config error: <file> = ") and "not a text file" in lines[-1]
+
+
+@pytest.mark.timeout(300)
+def test_the_installed_params_file_configures_both_nodes(colcon_install, tmp_path):
+    """``--ros-args --params-file``: the commented share/rotor_rig/rig.params.yaml loads as it
+    is installed, and an edited copy sets the sim's and the controller's parameters."""
+    import yaml
+    from rcl_interfaces.srv import GetParameters
+
+    installed = colcon_install / "rotor_rig" / "share" / "rotor_rig" / "rig.params.yaml"
+    data = yaml.safe_load(installed.read_text())
+    sim_p, ctl_p = data["/**/sim"]["ros__parameters"], data["/**/speed_controller"]["ros__parameters"]
+    assert sim_p["pacing"] == "realtime" and ctl_p["gains"] == "paper"
+    sim_p.update(pacing="max", config_file=str(FAST), diagnostics_period=0.25)
+    sim_p["qos"]["blocks"]["depth"] = 123
+    ctl_p.update(setpoint=200.0, gains="custom", kp=0.05)
+    edited = tmp_path / "rig.params.yaml"
+    edited.write_text(yaml.safe_dump(data))
+    procs = [start_node(colcon_install, "sim", "--params-file", str(installed), "-p", f"config_file:={FAST}"),
+             start_node(colcon_install, "sim", "--params-file", str(edited), "-r", "__ns:=/rig2"),
+             start_node(colcon_install, "speed_controller", "--params-file", str(edited), "-r", "__ns:=/rig2")]
+    try:
+        with Harness() as h:
+            def get(node: str, names: list[str]) -> list:
+                client = h.probe.create_client(GetParameters, f"{node}/get_parameters")
+                reply = h.call(client, GetParameters.Request(names=names), timeout=90)
+                return [v.string_value or v.double_value or v.integer_value for v in reply.values]
+
+            assert get("/rotor_rig/sim", ["pacing", "qos.blocks.depth"]) == ["realtime", 200]   # as installed
+            assert get("/rig2/sim", ["pacing", "config_file", "diagnostics_period", "qos.blocks.depth"]) == [
+                "max", str(FAST), 0.25, 123]
+            assert get("/rig2/speed_controller", ["setpoint", "gains", "kp"]) == [200.0, "custom", 0.05]
+            joints: dict[str, list] = {"/rotor_rig": [], "/rig2": []}   # both running before they are stopped
+            for ns, got in joints.items():
+                h.probe.create_subscription(JointState, f"{ns}/joint_states", got.append, 100)
+            h.spin_until(lambda: all(joints.values()), 240, "both sims running")
+    finally:
+        results = [stop_node(p) for p in procs]
+    for rc, err in results:
+        assert_clean(rc, err)

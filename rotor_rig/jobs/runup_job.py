@@ -78,7 +78,8 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
         nodes.append(ctl)
         ns = f"/{NAMESPACE}"
         topics = {f"{ns}/accelerometer": PointCloud2, f"{ns}/displacement": PointCloud2,
-                  f"{ns}/internals": PointCloud2, f"{ns}/joint_states": JointState, f"{ns}/motor_torque": Float64,
+                  f"{ns}/internals": PointCloud2, f"{ns}/features": JointState, f"{ns}/joint_states": JointState,
+                  f"{ns}/motor_torque": Float64,
                   "/clock": Clock, "/diagnostics": DiagnosticArray}
         rec = McapRecorder(out / f"{case}.mcap", topics, context=ctx)
         nodes.append(rec)

@@ -11,12 +11,13 @@ import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
 
 from ..config import ConfigError
 from ..stop_signal import StopSignal
 
-__all__ = ["NAMESPACE", "float_param", "int_param", "run_node"]
+__all__ = ["NAMESPACE", "QOS_PROFILES", "float_param", "int_param", "qos_parameters", "run_node"]
 
 NAMESPACE = "rotor_rig"
 """The suite's one namespace: every node's default, the prefix of its relative topic names."""
@@ -31,6 +32,34 @@ def float_param(desc: str, lo: float, hi: float, read_only: bool = False) -> Par
 def int_param(desc: str, lo: int, hi: int) -> ParameterDescriptor:
     """Descriptor of an integer parameter limited to [lo, hi]."""
     return ParameterDescriptor(description=desc, integer_range=[IntegerRange(from_value=lo, to_value=hi, step=1)])
+
+
+QOS_PROFILES = ("reliable", "best_effort", "sensor_data")
+
+
+def qos_parameters(node: Node, group: str, depth: int, profile: str = "reliable") -> QoSProfile:
+    """Declare ``qos.<group>.profile`` (reliable | best_effort | sensor_data) and
+    ``qos.<group>.depth`` (history depth), read-only, and return the QoS they give. A publisher
+    with ``reliable`` connects to reliable and best-effort subscribers; ``best_effort`` and
+    ``sensor_data`` (rclpy's sensor-data preset: best effort, volatile) only to best-effort ones.
+    A value outside the choices raises :class:`ConfigError` (exit 2 at start)."""
+    key = f"qos.{group}"
+    node.declare_parameter(f"{key}.profile", profile, ParameterDescriptor(
+        description=f"QoS of the {group} publishers: reliable | best_effort | sensor_data", read_only=True))
+    node.declare_parameter(f"{key}.depth", depth, ParameterDescriptor(
+        description=f"history depth of the {group} publishers", read_only=True,
+        integer_range=[IntegerRange(from_value=1, to_value=100000, step=1)]))
+    chosen = node.get_parameter(f"{key}.profile").value
+    if chosen not in QOS_PROFILES:
+        raise ConfigError(f"{key}.profile", chosen, "must be one of " + ", ".join(QOS_PROFILES))
+    n = int(node.get_parameter(f"{key}.depth").value)
+    if chosen == "sensor_data":
+        qos = QoSProfile(**{k: getattr(qos_profile_sensor_data, k) for k in ("reliability", "durability", "history")},
+                         depth=n)
+    else:
+        qos = QoSProfile(depth=n, reliability=ReliabilityPolicy.RELIABLE if chosen == "reliable"
+                         else ReliabilityPolicy.BEST_EFFORT)
+    return qos
 
 
 def run_node(make: Callable[[], Node], name: str, args: list[str] | None = None) -> int:

@@ -39,10 +39,11 @@ from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool, Trigger
 
+from ..analysis.features import FEATURES, block_features
 from ..config import ConfigError, default_config_path, load_config
 from ..engine.engine import Engine, NumericalFailure
 from .blocks import block_message, stamp
-from .common import NAMESPACE, float_param, int_param, run_node
+from .common import NAMESPACE, float_param, int_param, qos_parameters, run_node
 
 __all__ = ["PACING", "SimNode", "main"]
 
@@ -62,7 +63,7 @@ class SimNode(Node):
         kwargs.setdefault("namespace", NAMESPACE)
         super().__init__("sim", **kwargs)
         self.declare_parameter("config_file", str(config_file or default_config_path()), ParameterDescriptor(
-            description="scenario YAML (config/paper.yaml by default); read at start", read_only=True))
+            description="scenario YAML (\"\": the package's config/paper.yaml); read at start", read_only=True))
         self.declare_parameter("pacing", "realtime", ParameterDescriptor(
             description="realtime: never faster than wall time; max: as fast as possible (follow /clock); "
                         "lockstep: each chunk waits for a motor_torque command"))
@@ -76,10 +77,15 @@ class SimNode(Node):
         self.declare_parameter("discovery_wait", 1.0, float_param(
             "wall s to wait at start for other sims in this namespace before running (0: no check)", 0.0, 10.0,
             read_only=True))
+        self.declare_parameter("control_surface", True, ParameterDescriptor(
+            description="false: a read-only rig — no services, no torque inputs, every parameter set rejected "
+                        "(for a shared lab network)", read_only=True))
         self.declare_parameter("publish_internals", False, ParameterDescriptor(
             description="also publish 'internals': bearing forces, cage centres, slip, ring coordinates",
             read_only=True))
-        cfg = load_config(self.get_parameter("config_file").value)   # ConfigError propagates
+        # "" (a params file's default): the package's scenario
+        self.config_path = str(self.get_parameter("config_file").value or default_config_path())
+        cfg = load_config(self.config_path)   # ConfigError propagates
         self.cfg = cfg
         d = cfg.damage
         self.declare_parameter("damage.bearing", d.bearing, int_param(
@@ -100,19 +106,25 @@ class SimNode(Node):
         keep_t = bool(self.get_parameter("tangential_accelerometers").value)
         self._acc_cols = [i for i, n in enumerate(acc_names) if keep_t or n.endswith("_radial")]
 
-        blocks_qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE)   # ≈ 2 s of blocks
+        blocks_qos = qos_parameters(self, "blocks", 200)              # ≈ 2 s of blocks
         self.pub_acc = self.create_publisher(PointCloud2, "accelerometer", blocks_qos)
         self.pub_disp = self.create_publisher(PointCloud2, "displacement", blocks_qos)
         self.pub_int = (self.create_publisher(PointCloud2, "internals", blocks_qos)
                         if self.get_parameter("publish_internals").value else None)
-        self.pub_joint = self.create_publisher(JointState, "joint_states", QoSProfile(depth=500))
+        self.pub_feat = self.create_publisher(JointState, "features", qos_parameters(self, "features", 200))
+        self.pub_joint = self.create_publisher(JointState, "joint_states", qos_parameters(self, "joint_states", 500))
         self.pub_clock = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
-        self.create_subscription(Float64, "motor_torque", self._on_torque, QoSProfile(depth=50))
-        # a deep request queue: a burst of calls is answered, not dropped (the default keeps 10)
-        self.create_service(SetBool, "set_damage", self._on_set_damage, qos_profile=SERVICE_QOS)
-        self.create_service(Trigger, "reset", self._on_reset, qos_profile=SERVICE_QOS)
-        self.create_service(SetBool, "pause", self._on_pause, qos_profile=SERVICE_QOS)
+        self.control = bool(self.get_parameter("control_surface").value)
+        if self.control:
+            self.create_subscription(Float64, "motor_torque", self._on_torque, QoSProfile(depth=50))
+            # ros2_control's topic-based hardware interface: effort commands as JointState
+            self.create_subscription(JointState, "joint_commands", self._on_joint_command, QoSProfile(depth=50))
+            # a deep request queue: a burst of calls is answered, not dropped (the default keeps 10)
+            self.create_service(SetBool, "set_damage", self._on_set_damage, qos_profile=SERVICE_QOS)
+            self.create_service(Trigger, "reset", self._on_reset, qos_profile=SERVICE_QOS)
+            self.create_service(SetBool, "pause", self._on_pause, qos_profile=SERVICE_QOS)
+        self._feature_names = [f"{acc_names[i]}/{f}" for f in FEATURES for i in self._acc_cols]
 
         self._torque = 0.0
         self._torque_count = 0
@@ -149,11 +161,13 @@ class SimNode(Node):
         self._checking = wait > 0.0
         self._check_timer = self.create_timer(wait, self._check_namespace) if self._checking else None
         self.get_logger().info(
-            f"rig from {self.get_parameter('config_file').value}: h = {self.engine.h * 1e6:.3f} µs, "
+            f"rig from {self.config_path}: h = {self.engine.h * 1e6:.3f} µs, "
             f"chunks of {self.chunk * 1e3:.2f} ms, pacing {self.get_parameter('pacing').value}")
 
     # -- parameters ------------------------------------------------------------------------
     def _on_set_parameters(self, params: Sequence[Parameter]) -> SetParametersResult:
+        if not getattr(self, "control", True):
+            return SetParametersResult(successful=False, reason="the control surface is off (control_surface:=false)")
         changes = {}
         for p in params:
             if p.name == "pacing" and p.value not in PACING:
@@ -179,14 +193,30 @@ class SimNode(Node):
 
     # -- inputs ----------------------------------------------------------------------------
     def _on_torque(self, msg: Float64) -> None:
-        limit = self.cfg.scenario.max_motor_torque
-        if not (math.isfinite(msg.data) and abs(msg.data) <= limit):
+        self._command(msg.data, "motor_torque")
+
+    def _on_joint_command(self, msg: JointState) -> None:
+        """ros2_control's topic-based interface: the effort of joint ``rotor`` is the motor torque;
+        other joints (the cages) are not driven."""
+        if "rotor" not in msg.name:
+            return
+        i = msg.name.index("rotor")
+        if i >= len(msg.effort):
             self._rejected += 1
-            why = "not finite" if not math.isfinite(msg.data) else f"beyond the motor's limit ±{limit:g} N m"
-            self.get_logger().warning(f"motor_torque {msg.data!r} rejected: {why}; holding {self._torque:g} N m",
+            self.get_logger().warning("joint_commands for rotor without an effort rejected (effort interface only)",
                                       throttle_duration_sec=1.0)
             return
-        self._torque = float(msg.data)
+        self._command(msg.effort[i], "joint_commands")
+
+    def _command(self, value: float, source: str) -> None:
+        limit = self.cfg.scenario.max_motor_torque
+        if not (math.isfinite(value) and abs(value) <= limit):
+            self._rejected += 1
+            why = "not finite" if not math.isfinite(value) else f"beyond the motor's limit ±{limit:g} N m"
+            self.get_logger().warning(f"{source} {value!r} rejected: {why}; holding {self._torque:g} N m",
+                                      throttle_duration_sec=1.0)
+            return
+        self._torque = float(value)
         self._torque_count += 1
         self._last_cmd_t = self.engine.t
         if self._awaiting:
@@ -360,6 +390,12 @@ class SimNode(Node):
             self.pub_acc.publish(block_message(f"{NAMESPACE}/accelerometer", acc.t0, acc.rate, acc.first_index,
                                                [acc.names[i] for i in cols], [acc.units[i] for i in cols],
                                                acc.data[:, cols]))
+        if acc.data.shape[0]:
+            feat = JointState()
+            feat.header.stamp = stamp(acc.t0)
+            feat.name = self._feature_names
+            feat.position = block_features(acc.data[:, cols]).ravel().tolist()
+            self.pub_feat.publish(feat)
         disp = chunk.blocks["displacement"]
         if disp.data.shape[0]:
             self.pub_disp.publish(block_message(f"{NAMESPACE}/displacement", disp.t0, disp.rate, disp.first_index,
@@ -383,7 +419,7 @@ class SimNode(Node):
             self.pub_joint.publish(msg)
             self._last_joint = msg
         self.pub_clock.publish(Clock(clock=stamp(chunk.t_end)))
-        self.published += 1 + sp.data.shape[0] + int(acc.data.shape[0] > 0) + int(disp.data.shape[0] > 0) + int(
+        self.published += 1 + sp.data.shape[0] + 2 * int(acc.data.shape[0] > 0) + int(disp.data.shape[0] > 0) + int(
             self.pub_int is not None and internals.data.shape[0] > 0)
         for listener in self.chunk_listeners:
             listener(chunk)
