@@ -37,6 +37,22 @@ def stop_node(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout: float =
     return proc.returncode, err
 
 
+def stop_all(*procs: subprocess.Popen | None, sig: int = signal.SIGINT) -> list[tuple[int, str]]:
+    """:func:`stop_node` for each process (None skipped); every one is stopped (or killed)
+    before the first failure is raised, so a failing test leaves no process behind."""
+    results, failure = [], None
+    for proc in procs:
+        if proc is None:
+            continue
+        try:
+            results.append(stop_node(proc, sig))
+        except AssertionError as exc:
+            failure = failure or exc
+    if failure is not None:
+        raise failure
+    return results
+
+
 class Harness:
     """Nodes on one in-process executor in a fresh context; ``probe`` is a plain node for the
     test's own subscriptions, clients and publishers."""

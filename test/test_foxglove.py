@@ -15,7 +15,7 @@ import pytest
 import websockets
 from helpers import REPO
 from rclpy.serialization import deserialize_message
-from rosutil import start_node, stop_node
+from rosutil import start_node, stop_all
 from sensor_msgs.msg import JointState, PointCloud2
 
 from rotor_rig.analysis.features import FEATURES
@@ -87,7 +87,7 @@ def test_a_foxglove_client_subscribes_and_decodes_the_rig(colcon_install):
         topics = ["/rotor_rig/accelerometer", "/rotor_rig/features", "/rotor_rig/joint_states", "/diagnostics"]
         session = asyncio.run(foxglove_session(port, topics, count=3))
     finally:
-        results = [stop_node(p) for p in (bridge, sim)]
+        results = stop_all(bridge, sim)
     for rc, err in results:
         assert rc == 0 and "Traceback" not in err, err[-2000:]
     info, channels, msgs = session["info"], session["channels"], session["messages"]

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import yaml
 from helpers import REPO
-from rosutil import Harness, start_node, stop_node
+from rosutil import Harness, start_node, stop_all, stop_node
 from sensor_msgs.msg import JointState, PointCloud2
 
 from rotor_rig.config import read_yaml
@@ -28,8 +28,7 @@ def test_executables_run_across_processes_and_stop_on_sigint(colcon_install):
             assert blocks and blocks[-1].width > 0
             assert joints[-1].effort[0] > 0   # the controller's torque, reported back by the sim
     finally:
-        rc_sim, err_sim = stop_node(sim)
-        rc_ctl, err_ctl = stop_node(ctl)
+        (rc_sim, err_sim), (rc_ctl, err_ctl) = stop_all(sim, ctl)
     assert rc_sim == 0 and "Traceback" not in err_sim, err_sim
     assert rc_ctl == 0 and "Traceback" not in err_ctl, err_ctl
 

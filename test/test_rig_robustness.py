@@ -15,7 +15,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from helpers import REPO
 from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
-from rosutil import Harness, start_node, stop_node
+from rosutil import Harness, start_node, stop_all, stop_node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
@@ -84,7 +84,7 @@ def test_lockstep_runs_in_any_start_order_and_after_a_controller_kill(colcon_ins
             ctl = start_node(colcon_install, "speed_controller")
             h.spin_until(lambda: clock[-1] >= stalled + 0.3, 120, "the loop resumed after the restart")
     finally:
-        results = [stop_node(p) for p in (rig, ctl) if p is not None]
+        results = stop_all(rig, ctl)
     for rc, err in results:
         assert_clean(rc, err)
 
@@ -104,7 +104,7 @@ def test_an_idle_sim_takes_no_cpu(colcon_install):
             h.spin_for(1.0)
             share_waiting, share_paused = cpu_share(waiting.pid, 4.0), cpu_share(paused.pid, 4.0)
     finally:
-        results = [stop_node(p) for p in (waiting, paused)]
+        results = stop_all(waiting, paused)
     print(f"\nidle CPU: waiting in lockstep {100 * share_waiting:.1f} %, paused {100 * share_paused:.1f} % of a core")
     assert share_waiting < 0.05 and share_paused < 0.05
     for rc, err in results:
@@ -240,6 +240,6 @@ def test_the_installed_params_file_configures_both_nodes(colcon_install, tmp_pat
                 h.probe.create_subscription(JointState, f"{ns}/joint_states", got.append, 100)
             h.spin_until(lambda: all(joints.values()), 240, "both sims running")
     finally:
-        results = [stop_node(p) for p in procs]
+        results = stop_all(*procs)
     for rc, err in results:
         assert_clean(rc, err)
