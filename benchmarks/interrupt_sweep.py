@@ -2,10 +2,11 @@
 
     .venv/bin/python benchmarks/interrupt_sweep.py [--runs 10] [--duration 3] [--config config/fast.yaml]
 
-One full run first (the reference message counts), then ``--runs`` interrupted runs,
-alternating Ctrl-C (SIGINT to the whole process group, as a terminal sends it) and SIGTERM
-to the job's own process (as a supervisor sends it), each at a random wall time after both
-recordings were opened. For every run: the exit code, whether stderr holds a traceback,
+One full run first (the reference message counts and its length), then ``--runs``
+interrupted runs, alternating Ctrl-C (SIGINT to the whole process group, as a terminal
+sends it) and SIGTERM to the job's own process (as a supervisor sends it), each at a random
+wall time between the opening of both recordings and the end of the full run (simulation,
+summary, figures). For every run: the exit code, whether stderr holds a traceback,
 processes left behind, and for each MCAP whether the standard reader opens it
 (``mcap.reader.make_reader``: summary and footer present), whether it holds every message of
 its last complete chunk (one ``/clock``, accelerometer and displacement block per chunk) and
@@ -74,11 +75,13 @@ def run(args: list[str], out: Path, interrupt: tuple[int, float, bool] | None) -
     proc = subprocess.Popen([str(exe), "run", *args, "--out", str(out), "--quiet"], cwd=REPO,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     kids: set[int] = set()
+    deadline = time.monotonic() + 120
+    while not all((out / f"{c}.mcap").exists() for c in CASES) and time.monotonic() < deadline \
+            and proc.poll() is None:
+        time.sleep(0.05)
+    opened = time.monotonic()
     if interrupt is not None:
         sig, delay, group = interrupt
-        deadline = time.monotonic() + 120
-        while not all((out / f"{c}.mcap").exists() for c in CASES) and time.monotonic() < deadline:
-            time.sleep(0.05)
         time.sleep(delay)
         kids = descendants(proc.pid)
         if group:
@@ -86,10 +89,12 @@ def run(args: list[str], out: Path, interrupt: tuple[int, float, bool] | None) -
         else:
             proc.send_signal(sig)
     _, err = proc.communicate(timeout=600)
+    span = time.monotonic() - opened
     time.sleep(0.5)
     left = sorted(k for k in kids if alive(k))
     files = {c: inspect(out / f"{c}.mcap") for c in CASES}
-    return {"rc": proc.returncode, "traceback": "Traceback" in err, "left": left, "files": files, "stderr": err}
+    return {"rc": proc.returncode, "traceback": "Traceback" in err, "left": left, "files": files, "stderr": err,
+            "span": span}
 
 
 def main() -> int:
@@ -104,11 +109,12 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         full = run(job, Path(tmp) / "full", None)
         ref = {c: sum(f["counts"].values()) for c, f in full["files"].items()}
-        print(f"full run: exit {full['rc']}, messages {ref}")
+        print(f"full run: exit {full['rc']}, messages {ref}, {full['span']:.1f} s from the recordings' start "
+              "to the end")
         good = 0
         for i in range(a.runs):
             sig, group = (signal.SIGINT, True) if i % 2 == 0 else (signal.SIGTERM, False)
-            delay = rng.uniform(0.0, 2.0 * a.duration / 1.9)   # somewhere in the simulation (RTF ≈ 1.9)
+            delay = rng.uniform(0.0, full["span"])   # anywhere from the recordings' start to the job's end
             r = run(job, Path(tmp) / f"cut{i}", (sig, delay, group))
             files = r["files"]
             kept = {c: sum(f["counts"].values()) for c, f in files.items()}
