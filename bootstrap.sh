@@ -41,5 +41,5 @@ export AMENT_PREFIX_PATH="$venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
 export PATH="$venv/bin:$PATH"
 case "$job" in
   main) exec "$venv/bin/rotor-rig" run --config config/paper.yaml "$@" ;;
-  test) "$venv/bin/ruff" check . && exec "$venv/bin/python" -m pytest "$@" ;;
+  test) "$venv/bin/ruff" check --no-cache . && exec "$venv/bin/python" -m pytest "$@" ;;
 esac

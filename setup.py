@@ -15,7 +15,7 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml"))),
-        (f"share/{PACKAGE}", ["params/rig.params.yaml", "foxglove/rotor_rig.foxglove-layout.json"]),
+        (f"share/{PACKAGE}", ["params/rig.params.yaml", "layouts/rotor_rig.foxglove-layout.json"]),
     ],
     install_requires=["setuptools"],   # the rest: requirements.txt (pip) or package.xml (rosdep)
     zip_safe=False,

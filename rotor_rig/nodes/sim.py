@@ -166,22 +166,14 @@ class SimNode(Node):
 
     # -- parameters ------------------------------------------------------------------------
     def _on_set_parameters(self, params: Sequence[Parameter]) -> SetParametersResult:
+        """Validate the whole set first (nothing changes on a rejection), then apply it."""
         if not getattr(self, "control", True):
             return SetParametersResult(successful=False, reason="the control surface is off (control_surface:=false)")
-        changes = {}
+        changes = {p.name.split(".", 1)[1]: p.value for p in params if p.name.startswith("damage.")}
         for p in params:
             if p.name == "pacing" and p.value not in PACING:
                 return SetParametersResult(successful=False,
                                            reason=f"pacing = {p.value!r}: must be one of {', '.join(PACING)}")
-            if p.name.startswith("damage."):
-                changes[p.name.split(".", 1)[1]] = p.value
-            if p.name == "pacing":
-                self._wall0, self._sim0 = time.monotonic(), self.engine.t
-                self._awaiting, self._waiting_since = False, None   # no stale lockstep wait or warning
-                self._wake()
-            if p.name == "diagnostics_period":
-                self.destroy_timer(self._diag_timer)
-                self._diag_timer = self.create_timer(float(p.value), self._publish_diagnostics)
         if changes:
             current = {k: self.get_parameter(f"damage.{k}").value for k in DAMAGE_KEYS}
             current.update(changes)
@@ -189,6 +181,14 @@ class SimNode(Node):
                 self.engine.damage_geometry(**current)
             except ConfigError as exc:
                 return SetParametersResult(successful=False, reason=str(exc))
+        for p in params:
+            if p.name == "pacing":
+                self._wall0, self._sim0 = time.monotonic(), self.engine.t
+                self._awaiting, self._waiting_since = False, None   # no stale lockstep wait or warning
+                self._wake()
+            if p.name == "diagnostics_period":
+                self.destroy_timer(self._diag_timer)
+                self._diag_timer = self.create_timer(float(p.value), self._publish_diagnostics)
         return SetParametersResult(successful=True)
 
     # -- inputs ----------------------------------------------------------------------------
