@@ -169,10 +169,9 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                offsets: NDArray[np.int64], rings: tuple, ring_offsets: NDArray[np.int64], ring_phi: tuple,
                ring_gamma: tuple, ring_gamma1: tuple, ring_forces_prev: Array, damaged: NDArray[np.bool_],
                prescribed: bool, torque: float, speed_start: float, speed_end: float, ramp_start: float,
-                 ramp_time: float,
-               sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array, rec_speed: Array,
-               rec_int: Array,
-               step0: int, jac_every: int, ball_mats: Array, ring_mats: Array, ring_piv: NDArray[np.int64]) -> bool:
+               ramp_time: float, sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array,
+               rec_speed: Array, rec_int: Array, step0: int, jac_every: int, ball_mats: Array, ring_mats: Array,
+               ring_piv: NDArray[np.int64]) -> bool:
     """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
 
     ``ring_forces_prev`` (n_b, m_max) holds the previous step's ring forces (for the slope ΔQ)

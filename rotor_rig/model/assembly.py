@@ -42,9 +42,8 @@ Array = NDArray[np.float64]
 def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: tuple, offsets: NDArray[np.int64],
                  rings: tuple, ring_offsets: NDArray[np.int64], damaged: NDArray[np.bool_], prescribed: bool,
                  torque: float, speed_start: float, speed_end: float, ramp_start: float,
-                 ramp_time: float, sensor_angles: Array,
-                 dy: Array, contacts: Array, bearing_out: Array, sensors: Array, ring_forces: Array,
-                 work: Array) -> None:
+                 ramp_time: float, sensor_angles: Array, dy: Array, contacts: Array, bearing_out: Array,
+                 sensors: Array, ring_forces: Array, work: Array) -> None:
     """dy/dt of [rotor, bearings, outer rings (q, q̇ each), W_in, W_diss].
 
     Per-step outputs: ``contacts`` (n_b, Z, 4, 4: δ, N, F_t, s of every contact),
@@ -308,8 +307,7 @@ class RotorBearingSystem:
 @nb.njit(cache=True)
 def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: float, fx_ext: float, fy_ext: float,
                     gx: float, gy: float, speed_start: float, speed_end: float, ramp_start: float,
-                 ramp_time: float, damaged: bool,
-                    dy: Array, contacts: Array) -> None:
+                    ramp_time: float, damaged: bool, dy: Array, contacts: Array) -> None:
     """dy/dt of [bearing, inner ring x, y, θ, ẋ, ẏ, θ̇, W_in, W_diss]: a rigid inner-ring body
     (mass m_ir, damper c_ir to ground, external force, gravity) with a prescribed spin."""
     size = 6 * p.Z + 6

@@ -265,8 +265,8 @@ def rotor_accelerations(p: RotorParams, qX: Array, qY: Array, theta: float, vX: 
 
 @nb.njit(cache=True)
 def rotor_state_derivative(p: RotorParams, t: float, y: Array, QX: Array, QY: Array, torque: float, prescribed: bool,
-                           speed_start: float, speed_end: float, ramp_start: float,
-                 ramp_time: float, dy: Array, work: Array) -> float:
+                           speed_start: float, speed_end: float, ramp_start: float, ramp_time: float,
+                           dy: Array, work: Array) -> float:
     """d/dt of the rotor's states (the first 4n+2 entries of ``y``) into ``dy``, given the
     generalized forces of whatever carries it and the torque on the spin; with
     ``prescribed`` the spin follows :func:`smooth_speed_profile`; ``work`` ≥ 6n floats of

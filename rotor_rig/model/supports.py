@@ -38,8 +38,7 @@ class LinearSupports:
 @nb.njit(cache=True)
 def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: float, c: float,
                           prescribed: bool, torque: float, speed_start: float, speed_end: float, ramp_start: float,
-                 ramp_time: float,
-                          dy: Array) -> None:
+                          ramp_time: float, dy: Array) -> None:
     """dy/dt of [rotor states, W_in, W_diss]: W_in = ∫ drive torque·θ̇ dt,
     W_diss = ∫ (q̇ᵀCq̇ + Σ c|v_b|²) dt (J)."""
     n = p.K.shape[0]
