@@ -9,7 +9,7 @@
     chunk_duration: 0.01            # s simulated per chunk = block length = lockstep period (read-only)
     torque_timeout: 0.5             # s simulated without a command before the torque goes to 0
     diagnostics_period: 1.0         # s wall between /diagnostics
-    discovery_wait: 1.0             # s wall at start to look for another sim in the namespace (0: no check)
+    discovery_wait: 2.0             # s wall at start to look for another sim in the namespace (0: no check)
     tangential_accelerometers: false  # also the circumferential accelerations (read-only)
     publish_internals: false        # bearing forces, cage centres, slip, ring coordinates (read-only)
     control_surface: true           # false: no services, no torque inputs, parameter sets rejected

@@ -50,7 +50,8 @@ def drain(h: Harness, seconds: float = 0.5) -> None:
 
 
 def sim_node(h: Harness, pacing: str = "max", **params) -> SimNode:
-    overrides = [Parameter("pacing", value=pacing), Parameter("diagnostics_period", value=0.1)]
+    overrides = [Parameter("pacing", value=pacing), Parameter("diagnostics_period", value=0.1),
+                 Parameter("discovery_wait", value=0.0)]   # one sim per test (the check: test_rig_robustness)
     overrides += [Parameter(k, value=v) for k, v in params.items()]
     return h.add(SimNode(config_file=FAST, context=h.ctx, parameter_overrides=overrides))
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import itertools
 import os
 import signal
+import subprocess
 import time
 
 import pytest
@@ -171,24 +172,27 @@ def test_absurd_torque_is_rejected_across_processes(colcon_install):
 
 
 @pytest.mark.timeout(300)
-def test_a_second_sim_in_the_namespace_refuses_to_run(colcon_install):
+@pytest.mark.parametrize("wait", ["2.0", "0.1"])
+def test_a_second_sim_in_the_namespace_refuses_to_run(colcon_install, wait):
+    """Found at start (the default 2 s window), or — with a window shorter than discovery —
+    as soon as the earlier sim's /diagnostics arrive: the newcomer exits 2, the first runs on."""
     first = sim(colcon_install, "pacing:=max")
     try:
         with Harness() as h:
             clock = clock_of(h)
             h.spin_until(lambda: clock, 90, "the first sim")
-            second = sim(colcon_install, "pacing:=max")
+            second = sim(colcon_install, "pacing:=max", f"discovery_wait:={wait}")
             try:
-                _, err = second.communicate(timeout=120)
-            finally:
-                if second.poll() is None:
-                    stop_node(second)
+                _, err = second.communicate(timeout=60)
+            except subprocess.TimeoutExpired:
+                _, err = stop_node(second)
+                raise AssertionError(f"the second sim ran on:\n{err}") from None
             assert second.returncode == 2, err
             last = [ln for ln in err.splitlines() if ln.strip()][-1]
             assert last.startswith("sim: another sim is already running in namespace /rotor_rig"), err
             assert "Traceback" not in err
-            n = len(clock)
-            h.spin_until(lambda: len(clock) > n + 5, 30, "the first sim running on")
+            clock.clear()
+            h.spin_until(lambda: len(clock) > 5, 30, "the first sim running on")
             assert all(b >= a for a, b in itertools.pairwise(clock))   # one clock, never back
     finally:
         rc, err = stop_node(first)
@@ -243,3 +247,23 @@ def test_the_installed_params_file_configures_both_nodes(colcon_install, tmp_pat
         results = stop_all(*procs)
     for rc, err in results:
         assert_clean(rc, err)
+
+
+@pytest.mark.timeout(200)
+@pytest.mark.parametrize("exe, node", [("speed_controller", "/rotor_rig/speed_controller"),
+                                       ("envelope_monitor", "/rotor_rig/envelope_monitor"),
+                                       ("foxglove_bridge", "/rotor_rig/foxglove_bridge")])
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_every_other_executable_ends_cleanly(colcon_install, exe, node, sig):
+    """The suite's other nodes, once up (their parameter service answers): exit 0, no traceback."""
+    from rcl_interfaces.srv import ListParameters
+
+    args = ("-p", "port:=0") if exe == "foxglove_bridge" else ()
+    proc = start_node(colcon_install, exe, *args)
+    try:
+        with Harness() as h:
+            h.call(h.probe.create_client(ListParameters, f"{node}/list_parameters"), ListParameters.Request(),
+                   timeout=90)
+    finally:
+        (rc, err), = stop_all(proc, sig=sig)
+    assert_clean(rc, err)

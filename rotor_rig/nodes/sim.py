@@ -24,6 +24,8 @@ Block layout: :mod:`rotor_rig.nodes.blocks`. Parameters: README.
 from __future__ import annotations
 
 import math
+import os
+import socket
 import sys
 import time
 from collections.abc import Sequence
@@ -74,8 +76,8 @@ class SimNode(Node):
         self.declare_parameter("diagnostics_period", 1.0, float_param("wall seconds between /diagnostics", 0.05, 60.0))
         self.declare_parameter("tangential_accelerometers", False, ParameterDescriptor(
             description="also publish the circumferential accelerations", read_only=True))
-        self.declare_parameter("discovery_wait", 1.0, float_param(
-            "wall s to wait at start for other sims in this namespace before running (0: no check)", 0.0, 10.0,
+        self.declare_parameter("discovery_wait", 2.0, float_param(
+            "wall s to wait at start for other sims in this namespace before running (0: no check)", 0.0, 30.0,
             read_only=True))
         self.declare_parameter("control_surface", True, ParameterDescriptor(
             description="false: a read-only rig — no services, no torque inputs, every parameter set rejected "
@@ -159,7 +161,14 @@ class SimNode(Node):
         # per namespace"); until then the rig holds at t = 0
         wait = float(self.get_parameter("discovery_wait").value)
         self._checking = wait > 0.0
-        self._check_timer = self.create_timer(wait, self._check_namespace) if self._checking else None
+        self._check_until = time.monotonic() + wait
+        self._check_timer = self.create_timer(min(wait, 0.25), self._check_namespace) if self._checking else None
+        # ... and for as long as it runs: a sim in this namespace that started earlier (its
+        # /diagnostics say when) makes this one stop, whenever discovery brings it in
+        self.started_ns = time.time_ns()
+        self.instance = f"{os.getpid()}@{socket.gethostname()}"
+        if wait > 0.0:
+            self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, QoSProfile(depth=10))
         self.get_logger().info(
             f"rig from {self.config_path}: h = {self.engine.h * 1e6:.3f} µs, "
             f"chunks of {self.chunk * 1e3:.2f} ms, pacing {self.get_parameter('pacing').value}")
@@ -308,17 +317,19 @@ class SimNode(Node):
             self._wake_timer = self.create_timer(seconds, self._wake)
 
     def _check_namespace(self) -> None:
-        """Refuse to run beside another sim in this namespace (their streams would interleave
-        and both would obey every service call)."""
+        """Start-up: refuse to run beside another sim in this namespace (their streams would
+        interleave and both would obey every service call); looked for every 0.25 s until
+        ``discovery_wait`` has passed, then the rig starts."""
+        ns = self.get_namespace()
+        names = [n for n, s in self.get_node_names_and_namespaces() if n == self.get_name() and s == ns]
+        if len(names) > 1:
+            self._refuse(f"another sim is already running in namespace {ns}")
+        if self.refused or time.monotonic() < self._check_until:
+            if self.refused:
+                self.destroy_timer(self._check_timer)
+            return
         self.destroy_timer(self._check_timer)
         self._check_timer = None
-        ns = self.get_namespace()
-        others = [n for n, s in self.get_node_names_and_namespaces() if n == self.get_name() and s == ns]
-        if len(others) > 1:
-            self.refused = (f"another sim is already running in namespace {ns}: start this one in a namespace of "
-                            f"its own (--ros-args -r __ns:=/rig2) or another ROS_DOMAIN_ID")
-            self.get_logger().error(self.refused)
-            return
         if self.count_publishers("/clock") > 1:
             self.get_logger().warning(
                 "another node publishes /clock: sim-time subscribers will see two clocks; give each rig its own "
@@ -326,6 +337,32 @@ class SimNode(Node):
         self._checking = False
         self._wall0, self._sim0 = time.monotonic(), self.engine.t
         self._wake()
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        """Another sim of this namespace on /diagnostics: the later started of the two stops."""
+        for st in msg.status:
+            if st.name != self._status_name:
+                continue
+            kv = {v.key: v.value for v in st.values}
+            other = (int(kv.get("started_ns", "0") or 0), kv.get("instance", ""))
+            if other[1] == self.instance or self.refused:
+                continue
+            if other < (self.started_ns, self.instance):
+                self._refuse(f"another sim is already running in namespace {self.get_namespace()} "
+                             f"(started earlier, {other[1]})")
+            else:
+                self.get_logger().warning(f"a second sim ({other[1]}) appeared in this namespace; it will stop",
+                                          throttle_duration_sec=10.0)
+
+    def _refuse(self, why: str) -> None:
+        self.refused = (f"{why}: start this one in a namespace of its own (--ros-args -r __ns:=/rig2) or "
+                        "another ROS_DOMAIN_ID")
+        self.get_logger().error(self.refused)
+        self._sleep(None)
+
+    @property
+    def _status_name(self) -> str:
+        return f"{self.get_namespace().rstrip('/')}/sim".lstrip("/")
 
     def _heartbeat(self) -> None:
         """Lockstep: while waiting for the torque command of the last chunk, re-send its last
@@ -460,8 +497,10 @@ class SimNode(Node):
                                f"{g.phase_deg:g} deg",
             "numerical_failures": str(self._failures),
             "rejected_torque_commands": str(self._rejected),
+            "started_ns": str(self.started_ns),
+            "instance": self.instance,
         }
-        st = DiagnosticStatus(level=level, name=f"{self.get_namespace().rstrip('/')}/sim".lstrip("/"),
+        st = DiagnosticStatus(level=level, name=self._status_name,
                               message=message, hardware_id=NAMESPACE,
                               values=[KeyValue(key=k, value=v) for k, v in values.items()])
         arr = DiagnosticArray(status=[st])
