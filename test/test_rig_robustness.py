@@ -174,8 +174,9 @@ def test_absurd_torque_is_rejected_across_processes(colcon_install):
 @pytest.mark.timeout(300)
 @pytest.mark.parametrize("wait", ["2.0", "0.1"])
 def test_a_second_sim_in_the_namespace_refuses_to_run(colcon_install, wait):
-    """Found at start (the default 2 s window), or — with a window shorter than discovery —
-    as soon as the earlier sim's /diagnostics arrive: the newcomer exits 2, the first runs on."""
+    """Found at start (the default 2 s window), or — with a window shorter than discovery, or a
+    discovery slower than the window — as soon as the earlier sim's /diagnostics arrive: the
+    newcomer exits 2, the first runs on alone."""
     first = sim(colcon_install, "pacing:=max")
     try:
         with Harness() as h:
@@ -191,6 +192,7 @@ def test_a_second_sim_in_the_namespace_refuses_to_run(colcon_install, wait):
             last = [ln for ln in err.splitlines() if ln.strip()][-1]
             assert last.startswith("sim: another sim is already running in namespace /rotor_rig"), err
             assert "Traceback" not in err
+            h.spin_for(1.0)   # what the newcomer sent before it stopped (a window shorter than discovery)
             clock.clear()
             h.spin_until(lambda: len(clock) > 5, 30, "the first sim running on")
             assert all(b >= a for a, b in itertools.pairwise(clock))   # one clock, never back
