@@ -129,7 +129,6 @@ class SimNode(Node):
         self._feature_names = [f"{acc_names[i]}/{f}" for f in FEATURES for i in self._acc_cols]
 
         self._torque = 0.0
-        self._torque_count = 0
         self._chunks = 0
         self._last_cmd_t = 0.0
         self._timed_out = False
@@ -226,7 +225,6 @@ class SimNode(Node):
                                       throttle_duration_sec=1.0)
             return
         self._torque = float(value)
-        self._torque_count += 1
         self._last_cmd_t = self.engine.t
         if self._awaiting:
             self._awaiting = False
@@ -254,7 +252,7 @@ class SimNode(Node):
     def _on_reset(self, req: Trigger.Request, resp: Trigger.Response) -> Trigger.Response:
         self.engine.reset()
         self._torque, self._last_cmd_t, self._timed_out = 0.0, 0.0, False
-        self._chunks, self._torque_count = 0, 0
+        self._chunks = 0
         self._failed = False         # reset recovers from a numerical failure; a user's pause stays
         self._awaiting, self._waiting_since = False, None
         self._wall0, self._sim0 = time.monotonic(), 0.0
