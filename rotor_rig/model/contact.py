@@ -44,6 +44,7 @@ __all__ = [
     "OUT_SLIP",
     "BearingParams",
     "cage_guidance",
+    "friction_and_record",
     "inner_race_contact",
     "kragelsky",
     "normal_force",
@@ -154,6 +155,23 @@ def pit_depth(x: float, radius: float, depth: float, width: float) -> tuple[floa
     return sag, (-slope if x > 0.0 else slope)
 
 
+@nb.njit(cache=True, inline="always")
+def friction_and_record(p: BearingParams, delta: float, ddelta: float, N: float, s: float, out: Array
+                        ) -> tuple[float, float]:
+    """What every contact does once its δ, δ̇, N and slip s are known: the Kragelsky friction
+    F_t = −μ(s) max(N, 0) (N), the contact's dissipated power |F_t s| + c δ̇² where damping
+    applies (W), and its row of the contact table (δ, N, F_t, s). Returns (F_t, dissipation)."""
+    Ft = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
+    diss = -Ft * s
+    if damping_applies(delta, p.damp_in_contact):
+        diss += p.c_n * ddelta * ddelta
+    out[OUT_DELTA] = delta
+    out[OUT_NORMAL] = N
+    out[OUT_FRICTION] = Ft
+    out[OUT_SLIP] = s
+    return Ft, diss
+
+
 # --------------------------------------------------------------------------- contacts
 
 @nb.njit(cache=True)
@@ -197,17 +215,10 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
             dmg_ball = -dD * p.r_b
     N = normal_force(delta, ddelta, p.k_i, p.c_n, p.damp_in_contact)
     s = ut - p.r_b * bw - p.r_i * om
-    Ft = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
+    Ft, diss = friction_and_record(p, delta, ddelta, N, s, out)
     ft_total = N * g_t + Ft
     fx = N * nx + ft_total * tx
     fy = N * ny + ft_total * ty
-    diss = -Ft * s
-    if damping_applies(delta, p.damp_in_contact):
-        diss += p.c_n * ddelta * ddelta
-    out[OUT_DELTA] = delta
-    out[OUT_NORMAL] = N
-    out[OUT_FRICTION] = Ft
-    out[OUT_SLIP] = s
     return fx, fy, -p.r_b * Ft + N * dmg_ball, -p.r_i * Ft + N * dmg_ring, diss
 
 
@@ -252,19 +263,12 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
         dmg_ball = -dD * p.r_b
     N = normal_force(delta, ddelta, p.k_o, p.c_n, p.damp_in_contact)
     s = vt + p.r_b * bw - uthd - p.ring_speed * p.r_o
-    Ft = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
+    Ft, diss = friction_and_record(p, delta, ddelta, N, s, out)
     ft_total = N * g_t + Ft
     fx = -N * nx + ft_total * tx
     fy = -N * ny + ft_total * ty
     if ring_Q.size > 0:
         ring_load(theta_c, ring_order, ring_coef, N, -Ft, ring_Q)
-    diss = -Ft * s
-    if damping_applies(delta, p.damp_in_contact):
-        diss += p.c_n * ddelta * ddelta
-    out[OUT_DELTA] = delta
-    out[OUT_NORMAL] = N
-    out[OUT_FRICTION] = Ft
-    out[OUT_SLIP] = s
     return fx, fy, p.r_b * Ft + N * dmg_ball, diss, p.ring_speed * (N * duR + Ft * p.r_o)
 
 
@@ -296,18 +300,11 @@ def pocket_contact(p: BearingParams, side: float, bx: float, by: float, bvx: flo
     v_ball = bvx * erx + bvy * ery - side * p.r_b * bw
     v_cage = cvx * erx + cvy * ery - cw * arm_t
     s = v_ball - v_cage
-    Ff = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
+    Ff, diss = friction_and_record(p, delta, ddelta, N, s, out)
     fx = -N * side * etx + Ff * erx
     fy = -N * side * ety + Ff * ery
     tq_ball = -side * p.r_b * Ff
     tq_cage = N * side * a + Ff * arm_t
-    diss = -Ff * s
-    if damping_applies(delta, p.damp_in_contact):
-        diss += p.c_n * ddelta * ddelta
-    out[OUT_DELTA] = delta
-    out[OUT_NORMAL] = N
-    out[OUT_FRICTION] = Ff
-    out[OUT_SLIP] = s
     return fx, fy, tq_ball, tq_cage, diss, e
 
 
