@@ -48,15 +48,12 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
         os.environ["ROS_DOMAIN_ID"] = str(domain_id)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     import rclpy
-    from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.parameter import Parameter
     from rclpy.signals import SignalHandlerOptions
-    from rosgraph_msgs.msg import Clock
-    from sensor_msgs.msg import JointState, PointCloud2
     from std_msgs.msg import Float64
 
-    from ..nodes.common import NAMESPACE
+    from ..nodes.common import GLOBAL_TOPICS, NAMESPACE, RIG_TOPICS
     from ..nodes.recorder import McapRecorder
     from ..nodes.sim import SimNode
     from ..nodes.speed_controller import SpeedController
@@ -77,10 +74,8 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
                                                                 Parameter("setpoint", value=rated)])
         nodes.append(ctl)
         ns = f"/{NAMESPACE}"
-        topics = {f"{ns}/accelerometer": PointCloud2, f"{ns}/displacement": PointCloud2,
-                  f"{ns}/internals": PointCloud2, f"{ns}/features": JointState, f"{ns}/joint_states": JointState,
-                  f"{ns}/motor_torque": Float64,
-                  "/clock": Clock, "/diagnostics": DiagnosticArray}
+        topics = {f"{ns}/{t}": cls for t, cls in RIG_TOPICS.items()} | GLOBAL_TOPICS
+        topics[f"{ns}/motor_torque"] = Float64   # the controller's commands too
         rec = McapRecorder(out / f"{case}.mcap", topics, context=ctx)
         nodes.append(rec)
         chunks: list = []
@@ -154,13 +149,14 @@ def run_cases(config_file: str, cases: list[str], duration: float, out: str | Pa
     behind; returns False then, True when every case finished."""
     stop = stop or StopSignal().install()
     base = 120 + os.getpid() % 60
-    work = [(config_file, c, duration, str(out), base + i, quiet) for i, c in enumerate(cases)]
-    if jobs <= 1 or len(work) == 1:
-        for config_file, case, duration, out, domain_id, quiet in work:
+    domains = {case: base + i for i, case in enumerate(cases)}   # a ROS domain per case
+    if jobs <= 1 or len(cases) == 1:
+        for case, domain_id in domains.items():
             if stop.requested or run_case(config_file, case, duration, out, domain_id=domain_id, quiet=quiet,
                                           stop=stop) is None:
                 return False
         return True
+    work = [(config_file, case, duration, str(out), domain_id, quiet) for case, domain_id in domains.items()]
     ctx = mp.get_context("spawn")
     pending, running, failed = list(work), [], []
     try:

@@ -8,19 +8,29 @@ import sys
 from collections.abc import Callable
 
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState, PointCloud2
 
 from ..config import ConfigError
 from ..stop_signal import StopSignal
 
-__all__ = ["NAMESPACE", "QOS_PROFILES", "float_param", "int_param", "qos_parameters", "run_node"]
+__all__ = ["GLOBAL_TOPICS", "NAMESPACE", "QOS_PROFILES", "RIG_TOPICS", "float_param", "int_param", "qos_parameters",
+           "run_node"]
 
 NAMESPACE = "rotor_rig"
 """The suite's one namespace: every node's default, the prefix of its relative topic names."""
+
+RIG_TOPICS = {"accelerometer": PointCloud2, "displacement": PointCloud2, "internals": PointCloud2,
+              "features": JointState, "joint_states": JointState}
+"""What the sim publishes under its namespace (relative name → message class)."""
+GLOBAL_TOPICS = {"/clock": Clock, "/diagnostics": DiagnosticArray}
+"""What the sim publishes under global names."""
 
 
 def float_param(desc: str, lo: float, hi: float, read_only: bool = False) -> ParameterDescriptor:
@@ -29,9 +39,10 @@ def float_param(desc: str, lo: float, hi: float, read_only: bool = False) -> Par
                                floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi, step=0.0)])
 
 
-def int_param(desc: str, lo: int, hi: int) -> ParameterDescriptor:
+def int_param(desc: str, lo: int, hi: int, read_only: bool = False) -> ParameterDescriptor:
     """Descriptor of an integer parameter limited to [lo, hi]."""
-    return ParameterDescriptor(description=desc, integer_range=[IntegerRange(from_value=lo, to_value=hi, step=1)])
+    return ParameterDescriptor(description=desc, read_only=read_only,
+                               integer_range=[IntegerRange(from_value=lo, to_value=hi, step=1)])
 
 
 QOS_PROFILES = ("reliable", "best_effort", "sensor_data")
@@ -46,9 +57,8 @@ def qos_parameters(node: Node, group: str, depth: int, profile: str = "reliable"
     key = f"qos.{group}"
     node.declare_parameter(f"{key}.profile", profile, ParameterDescriptor(
         description=f"QoS of the {group} publishers: reliable | best_effort | sensor_data", read_only=True))
-    node.declare_parameter(f"{key}.depth", depth, ParameterDescriptor(
-        description=f"history depth of the {group} publishers", read_only=True,
-        integer_range=[IntegerRange(from_value=1, to_value=100000, step=1)]))
+    node.declare_parameter(f"{key}.depth", depth, int_param(f"history depth of the {group} publishers", 1, 100000,
+                                                            read_only=True))
     chosen = node.get_parameter(f"{key}.profile").value
     if chosen not in QOS_PROFILES:
         raise ConfigError(f"{key}.profile", chosen, "must be one of " + ", ".join(QOS_PROFILES))

@@ -18,29 +18,19 @@ from __future__ import annotations
 import sys
 
 import foxglove
-from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
-from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState, PointCloud2
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
-from .blocks import to_seconds
-from .common import NAMESPACE, int_param, run_node
-from .recorder import msg_definition
+from .common import GLOBAL_TOPICS, NAMESPACE, RIG_TOPICS, int_param, run_node
+from .recorder import clock_ns, msg_definition, type_name
 
 __all__ = ["FoxgloveBridge", "main"]
 
-RIG_TOPICS = {"accelerometer": PointCloud2, "displacement": PointCloud2, "internals": PointCloud2,
-              "features": JointState, "joint_states": JointState}
 INPUTS = {"motor_torque": Float64, "joint_commands": JointState}
-
-
-def type_name(cls: type) -> str:
-    """``pkg/msg/Name`` of a message class."""
-    return f"{cls.__module__.split('.')[0]}/msg/{cls.__name__}"
 
 
 class _ClientInputs(foxglove.ServerListener):
@@ -85,8 +75,7 @@ class FoxgloveBridge(Node):
             capabilities=capabilities, server_listener=listener, supported_encodings=["cdr"])
         self._t_ns = 0
         self.forwarded = 0
-        topics = {self._resolved(t): cls for t, cls in RIG_TOPICS.items()}
-        topics.update({"/clock": Clock, "/diagnostics": DiagnosticArray})
+        topics = {self._resolved(t): cls for t, cls in RIG_TOPICS.items()} | GLOBAL_TOPICS
         qos = QoSProfile(depth=200)
         for topic, cls in topics.items():
             name = type_name(cls)
@@ -103,7 +92,7 @@ class FoxgloveBridge(Node):
     def _forwarder(self, channel: foxglove.Channel, is_clock: bool):
         def forward(data: bytes) -> None:
             if is_clock:
-                self._t_ns = max(self._t_ns, round(to_seconds(deserialize_message(data, Clock).clock) * 1e9))
+                self._t_ns = max(self._t_ns, clock_ns(data))
                 self.server.broadcast_time(self._t_ns)
             channel.log(data, log_time=self._t_ns)
             self.forwarded += 1

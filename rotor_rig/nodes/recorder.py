@@ -15,11 +15,12 @@ from pathlib import Path
 from mcap.writer import CompressionType, Writer
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 
 from .blocks import to_seconds
 
-__all__ = ["McapRecorder", "msg_definition"]
+__all__ = ["McapRecorder", "clock_ns", "msg_definition", "type_name"]
 
 _PRIMITIVE = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32", "uint32",
               "int64", "uint64", "string", "wstring"}
@@ -35,6 +36,16 @@ def _msg_file(pkg: str, name: str) -> Path:
         if p.is_file():
             return p
     raise FileNotFoundError(f"{pkg}/msg/{name}.msg not found under AMENT_PREFIX_PATH or {sys.prefix}")
+
+
+def type_name(cls: type) -> str:
+    """``pkg/msg/Name`` of a message class."""
+    return f"{cls.__module__.split('.')[0]}/msg/{cls.__name__}"
+
+
+def clock_ns(data: bytes) -> int:
+    """The time (ns) in a serialized ``rosgraph_msgs/Clock``."""
+    return round(to_seconds(deserialize_message(data, Clock).clock) * 1e9)
 
 
 def msg_definition(type_name: str) -> str:
@@ -77,19 +88,16 @@ class McapRecorder(Node):
         self.counts: dict[str, int] = {}
         qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
         for topic, cls in topics.items():
-            type_name = f"{cls.__module__.split('.')[0]}/msg/{cls.__name__}"
-            schema = self._writer.register_schema(name=type_name, encoding="ros2msg",
-                                                  data=msg_definition(type_name).encode())
+            name = type_name(cls)
+            schema = self._writer.register_schema(name=name, encoding="ros2msg", data=msg_definition(name).encode())
             channel = self._writer.register_channel(topic=topic, message_encoding="cdr", schema_id=schema)
             self.counts[topic] = 0
             self.create_subscription(cls, topic, self._writer_for(topic, channel, cls is Clock), qos, raw=True)
 
     def _writer_for(self, topic: str, channel: int, is_clock: bool):
-        from rclpy.serialization import deserialize_message
-
         def write(data: bytes) -> None:
             if is_clock:
-                self._t_ns = max(self._t_ns, round(to_seconds(deserialize_message(data, Clock).clock) * 1e9))
+                self._t_ns = max(self._t_ns, clock_ns(data))
             self._writer.add_message(channel, log_time=self._t_ns, data=data, publish_time=self._t_ns,
                                      sequence=self.counts[topic])
             self.counts[topic] += 1

@@ -82,6 +82,7 @@ class SimNode(Node):
         self.declare_parameter("control_surface", True, ParameterDescriptor(
             description="false: a read-only rig — no services, no torque inputs, every parameter set rejected "
                         "(for a shared lab network)", read_only=True))
+        self.control = bool(self.get_parameter("control_surface").value)
         self.declare_parameter("publish_internals", False, ParameterDescriptor(
             description="also publish 'internals': bearing forces, cage centres, slip, ring coordinates",
             read_only=True))
@@ -100,7 +101,6 @@ class SimNode(Node):
                                                                cfg.bearing.ball_diameter))
         self.declare_parameter("damage.phase_deg", d.phase_deg, float_param("spall angle (deg); next set_damage",
                                                                        -360.0, 360.0))
-        self.add_on_set_parameters_callback(self._on_set_parameters)
 
         self.engine = Engine(cfg)
         self.chunk = self.engine.h * max(1, round(self.get_parameter("chunk_duration").value / self.engine.h))
@@ -117,7 +117,6 @@ class SimNode(Node):
         self.pub_joint = self.create_publisher(JointState, "joint_states", qos_parameters(self, "joint_states", 500))
         self.pub_clock = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
-        self.control = bool(self.get_parameter("control_surface").value)
         if self.control:
             self.create_subscription(Float64, "motor_torque", self._on_torque, QoSProfile(depth=50))
             # ros2_control's topic-based hardware interface: effort commands as JointState
@@ -168,6 +167,7 @@ class SimNode(Node):
         self.instance = f"{os.getpid()}@{socket.gethostname()}"
         if wait > 0.0:
             self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, QoSProfile(depth=10))
+        self.add_on_set_parameters_callback(self._on_set_parameters)   # run-time sets (declarations done)
         self.get_logger().info(
             f"rig from {self.config_path}: h = {self.engine.h * 1e6:.3f} µs, "
             f"chunks of {self.chunk * 1e3:.2f} ms, pacing {self.get_parameter('pacing').value}")
@@ -175,7 +175,7 @@ class SimNode(Node):
     # -- parameters ------------------------------------------------------------------------
     def _on_set_parameters(self, params: Sequence[Parameter]) -> SetParametersResult:
         """Validate the whole set first (nothing changes on a rejection), then apply it."""
-        if not getattr(self, "control", True):
+        if not self.control:
             return SetParametersResult(successful=False, reason="the control surface is off (control_surface:=false)")
         changes = {p.name.split(".", 1)[1]: p.value for p in params if p.name.startswith("damage.")}
         for p in params:
@@ -322,12 +322,12 @@ class SimNode(Node):
         names = [n for n, s in self.get_node_names_and_namespaces() if n == self.get_name() and s == ns]
         if len(names) > 1:
             self._refuse(f"another sim is already running in namespace {ns}")
-        if self.refused or time.monotonic() < self._check_until:
-            if self.refused:
-                self.destroy_timer(self._check_timer)
+        elif time.monotonic() < self._check_until:
             return
         self.destroy_timer(self._check_timer)
         self._check_timer = None
+        if self.refused:
+            return
         if self.count_publishers("/clock") > 1:
             self.get_logger().warning(
                 "another node publishes /clock: sim-time subscribers will see two clocks; give each rig its own "
@@ -422,14 +422,13 @@ class SimNode(Node):
         acc = chunk.blocks["accelerometer"]
         cols = self._acc_cols
         if acc.data.shape[0]:
+            block = acc.data[:, cols]
             self.pub_acc.publish(block_message(f"{NAMESPACE}/accelerometer", acc.t0, acc.rate, acc.first_index,
-                                               [acc.names[i] for i in cols], [acc.units[i] for i in cols],
-                                               acc.data[:, cols]))
-        if acc.data.shape[0]:
+                                               [acc.names[i] for i in cols], [acc.units[i] for i in cols], block))
             feat = JointState()
             feat.header.stamp = stamp(acc.t0)
             feat.name = self._feature_names
-            feat.position = block_features(acc.data[:, cols]).ravel().tolist()
+            feat.position = block_features(block).ravel().tolist()
             self.pub_feat.publish(feat)
         disp = chunk.blocks["displacement"]
         if disp.data.shape[0]:
