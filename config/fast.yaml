@@ -93,7 +93,8 @@ scenario:                       # the paper's run-up (§5)
   duration: 30.0                # s
   max_motor_torque: 20.0        # N m, the motor's limit (larger commands are rejected)
 
-simulation:                     # fast integrator and sensor sampling
+simulation:                     # integrator and sensor sampling
+  integrator: linearly_implicit_euler  # rosenbrock_w2 (second order, dynamic balls) | linearly_implicit_euler
   accelerometer_rate: 25600.0   # Hz
   oversampling: 4               # integrator steps per accelerometer sample (h = 9.766 µs)
   displacement_decimation: 5    # -> shaft displacements at 5120 Hz

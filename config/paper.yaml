@@ -90,7 +90,8 @@ scenario:                       # the paper's run-up (§5)
   duration: 30.0                # s
   max_motor_torque: 20.0        # N m, the motor's limit (larger commands are rejected)
 
-simulation:                     # fast integrator and sensor sampling
+simulation:                     # integrator and sensor sampling
+  integrator: linearly_implicit_euler  # rosenbrock_w2 (second order, dynamic balls) | linearly_implicit_euler
   accelerometer_rate: 51200.0   # Hz
   oversampling: 20              # integrator steps per accelerometer sample (h = 0.977 µs)
   displacement_decimation: 5    # -> shaft displacements at 10240 Hz

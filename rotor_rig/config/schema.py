@@ -275,7 +275,10 @@ class ScenarioConfig:
 
 @dataclass(frozen=True)
 class SimulationConfig:
-    """Fast integrator and sensor sampling (docs/engine.md)."""
+    """Integrator and sensor sampling (docs/engine.md)."""
+    integrator: Literal["rosenbrock_w2", "linearly_implicit_euler"] = num(
+        doc="rosenbrock_w2: second-order ROS2 step (dynamic balls, docs/engine.md §2); "
+            "linearly_implicit_euler: the first-order step (either ball model, docs/engine.md §2)")
     accelerometer_rate: float = num("Hz", ge=1000, le=200000, doc="outer-ring accelerometer sample rate")
     oversampling: int = num("-", ge=2, le=64, doc="integrator steps per accelerometer sample: h = 1/(rate·this)")
     displacement_decimation: int = num("-", ge=1, le=1000, doc="accelerometer samples per displacement sample")
@@ -296,6 +299,9 @@ class SimulationConfig:
 # (20–40 kHz) with the explicit contact forces; the quasi-static bearing's stiffest coupled
 # modes (shaft and outer ring on the ball springs, ≤ 10 kHz; docs/model.md §6.1, docs/engine.md)
 MAX_STEP = {"dynamic": 5e-6, "quasi_static": 25e-6}
+# the ROS2 step treats each ball's contact stiffness implicitly: the dynamic balls' limit is
+# then the explicit coupling of balls, cage, rotor and rings (docs/engine.md §2)
+MAX_STEP_ROSENBROCK = 12e-6
 
 
 @dataclass(frozen=True)
@@ -329,7 +335,10 @@ class RigConfig:
         if ring.variant == "stationary" and ring.angular_velocity != 0.0:
             raise ConfigError(f"{pre}outer_ring.angular_velocity", ring.angular_velocity,
                               "must be 0 for the stationary variant (use rotating or inextensional)")
-        h_max = MAX_STEP[brg.ball_model]
+        if self.simulation.integrator == "rosenbrock_w2" and brg.ball_model != "dynamic":
+            raise ConfigError(f"{pre}simulation.integrator", self.simulation.integrator,
+                              "needs bearing.ball_model dynamic (quasi-static bearings use linearly_implicit_euler)")
+        h_max = MAX_STEP_ROSENBROCK if self.simulation.integrator == "rosenbrock_w2" else MAX_STEP[brg.ball_model]
         if self.simulation.step > h_max:
             raise ConfigError(f"{pre}simulation.oversampling", self.simulation.oversampling,
                               f"gives a step of {self.simulation.step * 1e6:.3g} µs; with bearing.ball_model "

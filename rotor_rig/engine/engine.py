@@ -23,11 +23,19 @@ from ..model.assembly import RotorBearingSystem
 from ..model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_SLIP
 from ..model.rotor import Drive
 from .fast import fast_steps, system_step_arrays
+from .recording import StepRecords
+from .rosenbrock import DriveInputs, ring_solve, rosenbrock_state, rosenbrock_steps, system_model
 from .sensors import Decimator, SampleBlock
 
 __all__ = ["Chunk", "Engine", "EngineSnapshot", "NumericalFailure"]
 
 Array = NDArray[np.float64]
+
+
+def _copied(arrays: tuple) -> tuple:
+    """A copy of a tuple (or NamedTuple) of arrays."""
+    copies = [a.copy() for a in arrays]
+    return type(arrays)(*copies) if hasattr(arrays, "_fields") else tuple(copies)
 
 
 class NumericalFailure(RuntimeError):
@@ -39,9 +47,7 @@ class EngineSnapshot:
     y: Array
     step: int
     ring_forces_prev: Array
-    ball_mats: Array
-    ring_mats: Array
-    ring_piv: Array
+    integrator_state: tuple   # the step's stored matrices (first order: balls, rings, pivots; ROS2: RosenbrockState)
     drive: Drive
     damaged: Array
     energy_offset: float
@@ -79,6 +85,10 @@ class Engine:
         rotor = self.system.rotor
         self._probes = np.ascontiguousarray(np.vstack([rotor.section_shape(cfg.rotor.discs[0].position),
                                                        rotor.bearing_shapes]))
+        self.second_order = sim.integrator == "rosenbrock_w2"
+        if self.second_order:
+            self._model = system_model(self.system, self._probes)
+            self._ring_solve = ring_solve(self.system.rings)
         nb = len(self.system.bearings)
         acc_names, acc_units = [], []
         for b in range(nb):
@@ -122,10 +132,12 @@ class Engine:
         self.step = 0
         self._ring_forces_last: Array | None = None   # the last step's ring forces
         nb_ = len(self.system.bearings)
-        self._ball_mats = np.zeros((nb_, self.cfg.bearing.ball_count, 3, 3))
-        m2 = 2 * self.system.ring_forces.shape[1]
-        self._ring_mats = np.zeros((nb_, m2, m2))
-        self._ring_piv = np.zeros((nb_, m2), dtype=np.int64)
+        Z = self.cfg.bearing.ball_count
+        if self.second_order:
+            self._istate: tuple = rosenbrock_state(nb_, Z, self._ring_solve)
+        else:   # each ball's I − hJ, each ring's LU factors and pivots
+            m2 = 2 * self.system.ring_forces.shape[1]
+            self._istate = (np.zeros((nb_, Z, 3, 3)), np.zeros((nb_, m2, m2)), np.zeros((nb_, m2), dtype=np.int64))
         self.system.drive = Drive()
         self.system.set_damage(self.cfg.damage.enabled)
         self._e0 = self.system.energy(0.0, self.y)
@@ -143,8 +155,8 @@ class Engine:
         return self.step * self.h
 
     def snapshot(self) -> EngineSnapshot:
-        return EngineSnapshot(self.y.copy(), self.step, self._ring_forces_prev().copy(), self._ball_mats.copy(),
-                              self._ring_mats.copy(), self._ring_piv.copy(), self.system.drive,
+        return EngineSnapshot(self.y.copy(), self.step, self._ring_forces_prev().copy(),
+                              _copied(self._istate), self.system.drive,
                               self.system.damaged.copy(), self._e_offset, copy.deepcopy(self._rng.bit_generator.state),
                               [[d.state() for d in chain] for chain in self._dec.values()])
 
@@ -152,9 +164,7 @@ class Engine:
         self.y = snap.y.copy()
         self.step = snap.step
         self._ring_forces_last = snap.ring_forces_prev.copy()
-        self._ball_mats = snap.ball_mats.copy()
-        self._ring_mats = snap.ring_mats.copy()
-        self._ring_piv = snap.ring_piv.copy()
+        self._istate = _copied(snap.integrator_state)
         self.system.drive = snap.drive
         self.system.damaged[:] = snap.damaged
         self._e_offset = snap.energy_offset
@@ -248,13 +258,20 @@ class Engine:
         rec_disp = np.empty((n, 2 * self._probes.shape[0]))
         rec_speed = np.empty((n, len(self.streams["speed"][0])))
         rec_int = np.empty((n, len(self.streams["internals"][0])))
-        ok = fast_steps(n, self.h, self.t, self.y, sysm.rotor.params, sysm._shapes, sysm._bparams, sysm._offsets,
-                        sysm._rparams, sysm.ring_offsets, self._phi, self._gamma, self._gamma1,
-                        self._ring_forces_prev(), sysm.damaged, d.prescribed,
-                        d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time, sysm.sensor_angles,
-                        self._probes, rec_acc, rec_disp, rec_speed, rec_int, self.step,
-                        self.cfg.simulation.jacobian_every,
-                        self._ball_mats, self._ring_mats, self._ring_piv)
+        if self.second_order:
+            inputs = DriveInputs(sysm.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start,
+                                 d.ramp_time)
+            ok = rosenbrock_steps(n, self.h, self.t, self.y, self._model, inputs, self._istate, self._ring_solve,
+                                  StepRecords(rec_acc, rec_disp, rec_speed, rec_int), self.step,
+                                  self.cfg.simulation.jacobian_every)
+        else:
+            ok = fast_steps(n, self.h, self.t, self.y, sysm.rotor.params, sysm._shapes, sysm._bparams, sysm._offsets,
+                            sysm._rparams, sysm.ring_offsets, self._phi, self._gamma, self._gamma1,
+                            self._ring_forces_prev(), sysm.damaged, d.prescribed,
+                            d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time, sysm.sensor_angles,
+                            self._probes, rec_acc, rec_disp, rec_speed, rec_int, self.step,
+                            self.cfg.simulation.jacobian_every,
+                            *self._istate)
         if not ok or not np.all(np.isfinite(rec_acc)):
             self.restore(snap)
             raise NumericalFailure(f"non-finite state within [{self.t:.6f}, {self.t + duration:.6f}] s; "
