@@ -269,7 +269,7 @@ class Engine:
                             sysm._rparams, sysm.ring_offsets, self._phi, self._gamma, self._gamma1,
                             self._ring_forces_prev(), sysm.damaged, d.prescribed,
                             d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time, sysm.sensor_angles,
-                            self._probes, rec_acc, rec_disp, rec_speed, rec_int, self.step,
+                            self._probes, StepRecords(rec_acc, rec_disp, rec_speed, rec_int), self.step,
                             self.cfg.simulation.jacobian_every,
                             *self._istate)
         if not ok or not np.all(np.isfinite(rec_acc)):

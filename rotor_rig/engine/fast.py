@@ -36,6 +36,8 @@ re-contacts last ≈ 20 µs).
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 from numpy.typing import NDArray
@@ -43,10 +45,11 @@ from scipy.linalg import expm
 
 from ..model.assembly import RotorBearingSystem, assembly_rhs, assembly_work_size
 from ..model.bearing import ball_contacts
-from ..model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_SLIP
+from ..model.contact import CONTACT_COLS
 from ..model.quasi_static_bearing import quasi_static_ring_jacobian
 from ..model.ring import OuterRing
 from ..model.rotor import section_kinematics, smooth_speed_profile
+from .recording import StepRecords, record_step
 
 __all__ = ["fast_steps", "lu_factor", "lu_solve", "ring_step_matrices", "system_step_arrays"]
 
@@ -169,8 +172,8 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                offsets: NDArray[np.int64], rings: tuple, ring_offsets: NDArray[np.int64], ring_phi: tuple,
                ring_gamma: tuple, ring_gamma1: tuple, ring_forces_prev: Array, damaged: NDArray[np.bool_],
                prescribed: bool, torque: float, speed_start: float, speed_end: float, ramp_start: float,
-               ramp_time: float, sensor_angles: Array, probe_shapes: Array, rec_acc: Array, rec_disp: Array,
-               rec_speed: Array, rec_int: Array, step0: int, jac_every: int, ball_mats: Array, ring_mats: Array,
+               ramp_time: float, sensor_angles: Array, probe_shapes: Array, records: StepRecords, step0: int,
+               jac_every: int, ball_mats: Array, ring_mats: Array,
                ring_piv: NDArray[np.int64]) -> bool:
     """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
 
@@ -180,12 +183,9 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
     between (a stale J changes neither the fixed points nor the chunking invariance).
     ``ring_mats`` (n_b, 2m, 2m) and ``ring_piv`` (n_b, 2m) hold the LU factors of each ring's
     implicit matrix (quasi-static bearings), rebuilt on the same schedule.
-    Records, for every step (at its start time): ``rec_acc`` (nsteps, n_b·n_s·2) outer-ring
-    accelerations; ``rec_disp`` (nsteps, 2·n_probes) x, y of the probe sections
-    (``probe_shapes``, rows Y(s)); ``rec_int`` (nsteps, 5 n_b + Σ m): per bearing the force on
-    the shaft (x, y), the cage centre (the inner ring's for a quasi-static bearing) and the
-    largest race slip |s|, then every ring coordinate; ``rec_speed`` (nsteps, 3 + 2 n_b) rotor θ, θ̇, applied
-    torque, then θ_c, θ̇_c of each cage. Returns False (and stops) on a non-finite state.
+    Records every step's start values into ``records`` (:func:`~rotor_rig.engine.recording.record_step`;
+    ``probe_shapes``: rows Y(s) of the displacement probes). Returns False (and stops) on a
+    non-finite state.
     """
     n_b = len(bearings)
     n = rp.K.shape[0]
@@ -195,11 +195,11 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
     for b in range(n_b):
         m_max = max(m_max, rings[b].order.size)
     dy = np.empty_like(y)
-    contacts = np.empty((n_b, Z, 4, 4))
+    contacts = np.empty((n_b, Z, 4, CONTACT_COLS))
     bearing_out = np.empty((n_b, 4))
     sensors = np.empty((n_b, ns, 2))
     ring_forces = np.zeros((n_b, m_max))
-    scratch_out = np.empty((4, 4))
+    scratch_out = np.empty((4, CONTACT_COLS))
     scratch_Q = np.zeros(m_max)   # ring forces of the Jacobian probes (discarded)
     a0 = np.empty(3)
     work = np.empty(assembly_work_size(n, m_max))
@@ -212,28 +212,11 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
         assembly_rhs(t, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, prescribed, torque,
                      speed_start, speed_end, ramp_start, ramp_time, sensor_angles, dy, contacts, bearing_out, sensors,
                      ring_forces, work)
-        # -- record (values at the start of the step)
-        k = 0
-        for b in range(n_b):
-            for s in range(ns):
-                rec_acc[step, k] = sensors[b, s, 0]
-                rec_acc[step, k + 1] = sensors[b, s, 1]
-                k += 2
-        for pi in range(probe_shapes.shape[0]):
-            px = 0.0
-            py = 0.0
-            for i in range(n):
-                px += probe_shapes[pi, i] * y[i]
-                py += probe_shapes[pi, i] * y[n + i]
-            rec_disp[step, 2 * pi] = px
-            rec_disp[step, 2 * pi + 1] = py
-        rec_speed[step, 0] = y[2 * n]
-        rec_speed[step, 1] = y[4 * n + 1]
-        rec_speed[step, 2] = torque
+        record_step(step, y, rp, shapes, bearings, rings, ring_offsets, offsets, probe_shapes, contacts, bearing_out,
+                    sensors, torque, records)
         # -- balls: linearly implicit in their own velocities (before anything moves)
         qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
         vX, vY, om = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1], y[4 * n + 1]
-        ring_int = 5 * n_b
         for b in range(n_b):
             p = bearings[b]
             o = offsets[b]
@@ -245,32 +228,12 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
             rq = y[ro:ro + m]
             rqd = y[ro + m:ro + 2 * m]
             dummy_Q = scratch_Q[:m]
-            if p.quasi_static:   # no bearing states; the cage is kinematic
-                rec_speed[step, 3 + 2 * b] = p.cage_ratio * th
-                rec_speed[step, 4 + 2 * b] = p.cage_ratio * om
-                Z_dyn = 0
-            else:
-                Z_dyn = Z
+            Z_dyn = 0 if p.quasi_static else Z   # the quasi-static bearing has no states
             c0 = o + 3 * Z
             cx = cy = cth = cvx = cvy = cw = 0.0
             if Z_dyn > 0:
                 cx, cy, cth = y[c0], y[c0 + 1], y[c0 + 2]
                 cvx, cvy, cw = y[c0 + npos], y[c0 + npos + 1], y[c0 + npos + 2]
-                rec_speed[step, 3 + 2 * b] = cth
-                rec_speed[step, 4 + 2 * b] = cw
-            # -- internals: bearing force, cage centre, largest race slip, ring coordinates
-            rec_int[step, 5 * b] = bearing_out[b, 0]
-            rec_int[step, 5 * b + 1] = bearing_out[b, 1]
-            rec_int[step, 5 * b + 2] = cx if Z_dyn > 0 else rx
-            rec_int[step, 5 * b + 3] = cy if Z_dyn > 0 else ry
-            smax = 0.0
-            for j in range(Z):
-                smax = max(smax, abs(contacts[b, j, CONTACT_INNER, OUT_SLIP]),
-                           abs(contacts[b, j, CONTACT_OUTER, OUT_SLIP]))
-            rec_int[step, 5 * b + 4] = smax
-            for kk in range(m):
-                rec_int[step, ring_int + kk] = rq[kk]
-            ring_int += m
             for j in range(Z_dyn):
                 ix = o + j
                 iy = o + Z + j
@@ -293,9 +256,9 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                             e = 1e-7 * max(abs(w0b), 1.0)
                             wb += e
                         fbx, fby, tqb, _, _, _, _, _, _, _, _ = ball_contacts(
-                            p, j, y[ix], y[iy], y[ip], vx, vy, wb, cx, cy, cth, cvx, cvy, cw, rx, ry, rvx,
-                            rvy, th, om, damaged[b], rg.order, rg.coef, p.ring_speed * t, rq, rqd, dummy_Q,
-                            scratch_out)
+                            p, j, y[ix], y[iy], y[ip], vx, vy, wb, cx, cy, math.cos(cth), math.sin(cth), cvx, cvy,
+                            cw, rx, ry, rvx, rvy, th, om, damaged[b], rg.order, rg.coef,
+                            math.cos(p.ring_speed * t), math.sin(p.ring_speed * t), rq, rqd, dummy_Q, scratch_out)
                         Jm[0, kk] = -h * (fbx / p.m_b - a0[0]) / e
                         Jm[1, kk] = -h * (fby / p.m_b - a0[1]) / e
                         Jm[2, kk] = -h * (tqb / p.I_b - a0[2]) / e

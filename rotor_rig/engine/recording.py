@@ -33,7 +33,7 @@ def record_step(step: int, y: Array, rp, shapes: Array, bearings: tuple, rings: 
                 ring_offsets: NDArray[np.int64], offsets: NDArray[np.int64], probe_shapes: Array, contacts: Array,
                 bearing_out: Array, sensors: Array, torque: float, rec: StepRecords) -> None:
     """Row ``step`` of every stream from state ``y`` and the outputs of f(t, y): ``contacts``
-    (n_b, Z, 4, 4), ``bearing_out`` (n_b, 4), ``sensors`` (n_b, n_s, 2). A quasi-static bearing
+    (n_b, Z, 4, CONTACT_COLS), ``bearing_out`` (n_b, 4), ``sensors`` (n_b, n_s, 2). A quasi-static bearing
     records its kinematic cage (θ_c = ξθ) and the inner ring's centre as the cage's."""
     n = rp.K.shape[0]
     n_b = len(bearings)

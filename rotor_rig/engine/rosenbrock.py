@@ -39,9 +39,19 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..model.assembly import RotorBearingSystem, assembly_rhs, assembly_work_size
-from ..model.bearing import ball_contacts
-from ..model.contact import CONTACT_OUTER, OUT_DELTA, OUT_NORMAL, OUT_SLIP, damping_applies, kragelsky, pocket_contact
-from ..model.ring import OuterRing
+from ..model.contact import (
+    CONTACT_COLS,
+    CONTACT_OUTER,
+    OUT_DAMPING,
+    OUT_G,
+    OUT_G_CAGE,
+    OUT_MU,
+    OUT_MU_SLOPE,
+    OUT_STIFFNESS,
+    OUT_T,
+    OUT_T_CAGE,
+)
+from ..model.ring import OuterRing, ring_harmonic
 from ..model.rotor import smooth_speed_profile
 from .recording import StepRecords, record_step
 
@@ -50,7 +60,8 @@ __all__ = ["GAMMA", "DriveInputs", "RingSolve", "RosenbrockState", "SystemModel"
 
 Array = NDArray[np.float64]
 
-GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
+GAMMA = 1.0 + 1.0 / math.sqrt(2.0)        # balls and cages: the stiff friction strongly damped
+GAMMA_RING = 1.0 - 1.0 / math.sqrt(2.0)   # rings: their oscillating modes barely damped
 
 
 class SystemModel(NamedTuple):
@@ -100,6 +111,7 @@ class RosenbrockState(NamedTuple):
     ball_p: Array     # (n_b, Z, 6, 6)
     cage_sinv: Array  # (n_b, 6, 6)
     ring_inv: Array   # (n_b, g_max, 2 k_max, 2 k_max) W⁻¹ of each ring's order block
+    jac_table: Array  # (n_b, Z, 4, CONTACT_COLS) the contact table J was built from
 
 
 def rosenbrock_state(n_bearings: int, Z: int, rs: RingSolve) -> RosenbrockState:
@@ -107,7 +119,46 @@ def rosenbrock_state(n_bearings: int, Z: int, rs: RingSolve) -> RosenbrockState:
     z3 = np.zeros((n_bearings, Z, 3, 3))
     g_max, k_max = rs.index.shape[1], rs.index.shape[2]
     return RosenbrockState(z3, z3.copy(), z3.copy(), z3.copy(), np.zeros((n_bearings, Z, 6, 6)),
-                           np.zeros((n_bearings, 6, 6)), np.zeros((n_bearings, g_max, 2 * k_max, 2 * k_max)))
+                           np.zeros((n_bearings, 6, 6)), np.zeros((n_bearings, g_max, 2 * k_max, 2 * k_max)),
+                           np.zeros((n_bearings, Z, 4, CONTACT_COLS)))
+
+
+@nb.njit(cache=True)
+def linearisation_jumped(h: float, built: Array, now: Array, model: SystemModel) -> bool:
+    """True when a contact of ``now`` (the stage-2 table) is much stiffer for the implicit
+    step than in the table J was ``built`` from — a contact closing, a pit edge's damping
+    spike: measured on the ball as σ = h²k/m_b + h(c + μ′N)/m_b, jumped when σ_now > 2σ_built + 0.1."""
+    for b in range(len(model.bearings)):
+        p = model.bearings[b]
+        if p.quasi_static:
+            continue
+        a2 = h * h / p.m_b
+        a1 = h / p.m_b
+        for j in range(p.Z):
+            for c in range(4):
+                rb = built[b, j, c]
+                rn = now[b, j, c]
+                s_b = a2 * rb[OUT_STIFFNESS] + a1 * (rb[OUT_DAMPING] + rb[OUT_MU_SLOPE])
+                s_n = a2 * rn[OUT_STIFFNESS] + a1 * (rn[OUT_DAMPING] + rn[OUT_MU_SLOPE])
+                if s_n > 2.0 * s_b + 0.1:
+                    return True
+    return False
+
+
+@nb.njit(cache=True)
+def merge_linearisation(built: Array, now: Array) -> None:
+    """``built`` ← per contact the stiffer of the two linearisations (k, c, μ′N each the
+    larger; μ from the row with the larger μ′N), its directions kept."""
+    for b in range(built.shape[0]):
+        for j in range(built.shape[1]):
+            for c in range(4):
+                rb = built[b, j, c]
+                rn = now[b, j, c]
+                if rn[OUT_MU_SLOPE] > rb[OUT_MU_SLOPE]:
+                    rb[OUT_MU_SLOPE] = rn[OUT_MU_SLOPE]
+                    rb[OUT_MU] = rn[OUT_MU]
+                rb[OUT_STIFFNESS] = max(rb[OUT_STIFFNESS], rn[OUT_STIFFNESS])
+                rb[OUT_DAMPING] = max(rb[OUT_DAMPING], rn[OUT_DAMPING])
 
 
 def system_model(system: RotorBearingSystem, probe_shapes: Array) -> SystemModel:
@@ -149,69 +200,70 @@ def ring_solve(rings: list[OuterRing]) -> RingSolve:
 def ring_jacobians(t: float, h: float, y: Array, contacts: Array, model: SystemModel, rs: RingSolve,
                    st: RosenbrockState) -> None:
     """Rebuild W⁻¹ of every ring's order blocks: the linear modal system plus the outer-race
-    contacts' ∂Q/∂(q, q̇) with the balls held (analytic, from the contact table of f(t, y)):
-    per contact, with shapes φ (radial), ψ (circumferential) at its ring angle, Hertz slope
-    k = 1.5κ√δ, damping c, μ and μ′N of the Kragelsky law,
-    ∂Q_k/∂q_l = −k φ_l(φ_k + μψ_k), ∂Q_k/∂q̇_l = −c φ_l(φ_k + μψ_k) − μ′N ψ_k ψ_l."""
-    gh = GAMMA * h
+    contacts' ∂Q/∂(q, q̇) with the balls held, from the contact table of f(t, y): per contact,
+    with shapes φ (radial), ψ (circumferential) at its ring angle and the row's k, c, μ, μ′N,
+    ∂Q_k/∂q_l = −k φ_l(φ_k + μψ_k), ∂Q_k/∂q̇_l = −c φ_l(φ_k + μψ_k) − μ′N ψ_k ψ_l
+    (docs/engine.md §2.2; the terms coupling different orders are left out)."""
+    gh = GAMMA_RING * h
+    k_max = rs.index.shape[2]
+    g_max = rs.index.shape[1]
+    dqq = np.empty((g_max, k_max, k_max))
+    dqv = np.empty((g_max, k_max, k_max))
+    W = np.empty((2 * k_max, 2 * k_max))
     for b in range(len(model.bearings)):
         p = model.bearings[b]
         rg = model.rings[b]
-        if rs.count[b] == 0:
+        m = rg.order.size
+        if rs.count[b] == 0 or p.quasi_static:
             continue
         o = model.offsets[b]
         Z = p.Z
+        phi = np.empty(m)
+        psi = np.empty(m)
+        dqq[:] = 0.0
+        dqv[:] = 0.0
+        ca, sa = math.cos(p.ring_speed * t), math.sin(p.ring_speed * t)
+        for j in range(Z):
+            row = contacts[b, j, CONTACT_OUTER]
+            kn = row[OUT_STIFFNESS]
+            cn = row[OUT_DAMPING]
+            mu = row[OUT_MU]
+            mun = row[OUT_MU_SLOPE]
+            bx = y[o + j]
+            by = y[o + Z + j]
+            rho = math.sqrt(bx * bx + by * by)
+            c1 = (bx * ca + by * sa) / rho     # material angle α − Ωt of the contact
+            s1 = (by * ca - bx * sa) / rho
+            n_cur, cs, sn = 0, 1.0, 0.0
+            for i in range(m):
+                n_cur, cs, sn = ring_harmonic(rg.order[i], n_cur, cs, sn, c1, s1)
+                phi[i] = rg.coef[i, 0] * cs + rg.coef[i, 1] * sn
+                psi[i] = rg.coef[i, 2] * cs + rg.coef[i, 3] * sn
+            for g in range(rs.count[b]):
+                for i in range(rs.size[b, g]):
+                    ii = rs.index[b, g, i]
+                    w_i = phi[ii] + mu * psi[ii]
+                    for jj in range(rs.size[b, g]):
+                        kk = rs.index[b, g, jj]
+                        dqq[g, i, jj] -= kn * phi[kk] * w_i
+                        dqv[g, i, jj] -= cn * phi[kk] * w_i + mun * psi[ii] * psi[kk]
         for g in range(rs.count[b]):
             k = rs.size[b, g]
-            dqq = np.zeros((k, k))
-            dqv = np.zeros((k, k))
-            phi = np.empty(k)
-            psi = np.empty(k)
-            for j in range(Z):
-                c = contacts[b, j, CONTACT_OUTER]
-                delta, N, s = c[OUT_DELTA], c[OUT_NORMAL], c[OUT_SLIP]
-                kn = 1.5 * p.k_o * math.sqrt(delta) if delta > 0.0 else 0.0
-                cn = p.c_n if damping_applies(delta, p.damp_in_contact) else 0.0
-                if N > 0.0:
-                    mu = kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d)
-                    x = abs(s)
-                    dmu_n = (p.mu_b - p.mu_c * (p.mu_a + p.mu_b * x)) * math.exp(-p.mu_c * x) * N
-                else:
-                    mu = 0.0
-                    dmu_n = 0.0
-                    kn = 0.0
-                if p.quasi_static:
-                    continue
-                bx = y[o + j]
-                by = y[o + Z + j]
-                theta = math.atan2(by, bx) - p.ring_speed * t
-                for i in range(k):
-                    ci = rs.index[b, g, i]
-                    n = rg.order[ci]
-                    cs = math.cos(n * theta)
-                    sn = math.sin(n * theta)
-                    phi[i] = rg.coef[ci, 0] * cs + rg.coef[ci, 1] * sn
-                    psi[i] = rg.coef[ci, 2] * cs + rg.coef[ci, 3] * sn
-                for i in range(k):
-                    w_i = phi[i] + mu * psi[i]
-                    for jj in range(k):
-                        dqq[i, jj] -= kn * phi[jj] * w_i
-                        dqv[i, jj] -= cn * phi[jj] * w_i + dmu_n * psi[i] * psi[jj]
-            W = np.zeros((2 * k, 2 * k))
             Mi = rs.m_inv[b, g]
+            for i in range(2 * k):
+                for jj in range(2 * k):
+                    W[i, jj] = 1.0 if i == jj else 0.0
             for i in range(k):
-                W[i, i] = 1.0
-                W[k + i, k + i] = 1.0
                 W[i, k + i] = -gh
                 for jj in range(k):
                     aq = -rs.mk[b, g, i, jj]
                     av = -rs.md[b, g, i, jj]
                     for kk in range(k):
-                        aq += Mi[i, kk] * dqq[kk, jj]
-                        av += Mi[i, kk] * dqv[kk, jj]
+                        aq += Mi[i, kk] * dqq[g, kk, jj]
+                        av += Mi[i, kk] * dqv[g, kk, jj]
                     W[k + i, jj] -= gh * aq
                     W[k + i, k + jj] -= gh * av
-            _inverse(W, st.ring_inv[b, g, :2 * k, :2 * k])
+            _inverse(W[:2 * k, :2 * k], st.ring_inv[b, g, :2 * k, :2 * k])
 
 
 @nb.njit(cache=True, inline="always")
@@ -234,25 +286,6 @@ def _inv3(A: Array, out: Array) -> None:
 
 
 @nb.njit(cache=True, inline="always")
-def _pocket_pair(p, j: int, bx: float, by: float, bvx: float, bvy: float, bw: float, cx: float, cy: float,
-                 cth: float, cvx: float, cvy: float, cw: float, out: Array
-                 ) -> tuple[float, float, float, float, float, float]:
-    """Both pocket sides of ball j: (force, torque on the ball; force, torque on the cage)."""
-    psi = cth + p.pocket_angle[j]
-    fbx = fby = tb = fcx = fcy = tc = 0.0
-    for k in range(2):
-        side = 1.0 if k == 0 else -1.0
-        fx, fy, tq_b, tq_c, _, _ = pocket_contact(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, psi, cw, out[k])
-        fbx += fx
-        fby += fy
-        tb += tq_b
-        fcx -= fx
-        fcy -= fy
-        tc += tq_c
-    return fbx, fby, tb, fcx, fcy, tc
-
-
-@nb.njit(cache=True, inline="always")
 def _ball_block_solve(gh: float, Aq: Array, Si: Array, r: Array, out: Array) -> None:
     """out = W_jj⁻¹ r for one ball (r, out: 6 = positions then velocities): the 3×3 Schur
     form k_v = S⁻¹(r_v + γh A_q r_q), k_q = r_q + γh k_v."""
@@ -271,141 +304,103 @@ def _ball_block_solve(gh: float, Aq: Array, Si: Array, r: Array, out: Array) -> 
 
 
 @nb.njit(cache=True)
-def bearing_jacobians(t: float, h: float, y: Array, dy: Array, model: SystemModel, inputs: DriveInputs,
-                      st: RosenbrockState, w: Array) -> None:
-    """Rebuild each dynamic bearing's J block (balls, cage, their pocket coupling; races,
-    rotor and rings held) by finite differences of the contact kernels at (t, y), ``dy`` =
-    f(t, y), and store W = I − γhJ factored in ``st`` (:class:`RosenbrockState`).
-    ``w``: scratch of ≥ 64 floats."""
-    rp = model.rotor
-    n = rp.K.shape[0]
-    qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
-    vX, vY, om = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1], y[4 * n + 1]
+def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: RosenbrockState, w: Array) -> None:
+    """Rebuild each dynamic bearing's J block — balls, cage and their pocket coupling, the
+    races, rotor and rings held — from the linearisation columns of the contact table of
+    f(t, y) (``contacts``, docs/engine.md §2.2), and store W = I − γhJ factored in ``st``.
+
+    A contact with directions G = −∂δ/∂q, T = ∂s/∂q̇ over (ball; cage), slope k = dN/dδ,
+    damping c, μ and μ′N⁺ exerts N G + F_t T, so with U = G − μT:
+    ∂F/∂q = −k U Gᵀ, ∂F/∂q̇ = −c U Gᵀ − μ′N T Tᵀ (the geometric terms N ∂G/∂q, of relative
+    size N/(kρ) ≈ 1e-4, are left out: a W-method keeps its order with any J).
+    ``w``: scratch of ≥ 60 floats."""
     gh = GAMMA * h
-    out = np.empty((4, 4))
     r = w[0:6]
     col = w[6:12]
-    u = w[12:18]
-    c0v = w[18:24]
     Sc = w[24:60].reshape((6, 6))
+    Jq = np.empty((6, 6))
+    Jv = np.empty((6, 6))
+    Bq = np.empty((3, 3))
+    Bv = np.empty((3, 3))
+    Av = np.empty((3, 3))
+    S = np.empty((3, 3))
+    Dq = np.empty((3, 3))
+    Dv = np.empty((3, 3))
     for b in range(len(model.bearings)):
         p = model.bearings[b]
         if p.quasi_static:
             continue
         Z = p.Z
-        o = model.offsets[b]
-        npos = 3 * Z + 3
-        sh = model.shapes[b]
-        rx = ry = rvx = rvy = 0.0
-        for i in range(n):
-            rx += sh[i] * qX[i]
-            ry += sh[i] * qY[i]
-            rvx += sh[i] * vX[i]
-            rvy += sh[i] * vY[i]
-        rg = model.rings[b]
-        m = rg.order.size
-        ro = model.ring_offsets[b]
-        rq = y[ro:ro + m]
-        rqd = y[ro + m:ro + 2 * m]
-        ring_Q = np.zeros(m)
-        ci = o + 3 * Z
-        for k in range(3):
-            c0v[k] = y[ci + k]
-            c0v[3 + k] = y[ci + npos + k]
-        ring_angle = p.ring_speed * t
-        dmg = inputs.damaged[b]
-        # the cage's own block: guidance (linear), plus every pocket below
-        Dq = np.zeros((3, 3))
-        Dv = np.zeros((3, 3))
+        inert = (p.m_b, p.m_b, p.I_b, p.m_c, p.m_c, p.I_c)
+        # the cage's own block starts with its guidance (linear)
+        Dq[:] = 0.0
+        Dv[:] = 0.0
         Dq[0, 0] = Dq[1, 1] = -p.k_g / p.m_c
         Dv[0, 0] = Dv[1, 1] = -p.c_g / p.m_c
         Dv[2, 2] = -p.c_r / p.I_c
-        inert_c = (p.m_c, p.m_c, p.I_c)
-        inert_b = (p.m_b, p.m_b, p.I_b)
         for j in range(Z):
-            idx = (o + j, o + Z + j, o + 2 * Z + j)
-            for k in range(3):
-                u[k] = y[idx[k]]
-                u[3 + k] = y[idx[k] + npos]
-            a0 = (dy[idx[0] + npos], dy[idx[1] + npos], dy[idx[2] + npos])
-            _, _, _, _, _, _, fc0x, fc0y, tc0, _, _ = ball_contacts(
-                p, j, u[0], u[1], u[2], u[3], u[4], u[5], c0v[0], c0v[1], c0v[2], c0v[3], c0v[4], c0v[5], rx, ry, rvx,
-                rvy, th, om, dmg, rg.order, rg.coef, ring_angle, rq, rqd, ring_Q, out)
-            fc0 = (fc0x, fc0y, tc0)
+            Jq[:] = 0.0
+            Jv[:] = 0.0
+            for c in range(4):
+                row = contacts[b, j, c]
+                k = row[OUT_STIFFNESS]
+                cd = row[OUT_DAMPING]
+                mu = row[OUT_MU]
+                mun = row[OUT_MU_SLOPE]
+                for i in range(6):
+                    gi = row[OUT_G + i] if i < 3 else row[OUT_G_CAGE + i - 3]
+                    ti = row[OUT_T + i] if i < 3 else row[OUT_T_CAGE + i - 3]
+                    ui = (gi - mu * ti) / inert[i]
+                    ti_m = ti / inert[i]
+                    for jj in range(6):
+                        gj = row[OUT_G + jj] if jj < 3 else row[OUT_G_CAGE + jj - 3]
+                        tj = row[OUT_T + jj] if jj < 3 else row[OUT_T_CAGE + jj - 3]
+                        Jq[i, jj] -= k * ui * gj
+                        Jv[i, jj] -= cd * ui * gj + mun * ti_m * tj
             Aq = st.ball_aq[b, j]
-            Av = np.empty((3, 3))
             Cq = st.ball_cq[b, j]
             Cv = st.ball_cv[b, j]
-            for kk in range(6):   # ball columns x, y, φ, ẋ, ẏ, φ̇ (φ only moves a ball defect)
-                if kk == 2:
-                    for rr in range(3):
-                        Aq[rr, 2] = 0.0
-                        Cq[rr, 2] = 0.0
-                    continue
-                e = 1e-10 if kk < 2 else 1e-7 * max(abs(u[kk]), 1e-2 if kk < 5 else 1.0)
-                save = u[kk]
-                u[kk] = save + e
-                fbx, fby, tqb, _, _, _, fcx, fcy, tqc, _, _ = ball_contacts(
-                    p, j, u[0], u[1], u[2], u[3], u[4], u[5], c0v[0], c0v[1], c0v[2], c0v[3], c0v[4], c0v[5], rx, ry,
-                    rvx, rvy, th, om, dmg, rg.order, rg.coef, ring_angle, rq, rqd, ring_Q, out)
-                u[kk] = save
-                da = ((fbx / inert_b[0] - a0[0]) / e, (fby / inert_b[1] - a0[1]) / e, (tqb / inert_b[2] - a0[2]) / e)
-                dc = ((fcx - fc0[0]) / (inert_c[0] * e), (fcy - fc0[1]) / (inert_c[1] * e),
-                      (tqc - fc0[2]) / (inert_c[2] * e))
-                for rr in range(3):
-                    if kk < 3:
-                        Aq[rr, kk] = da[rr]
-                        Cq[rr, kk] = dc[rr]
-                    else:
-                        Av[rr, kk - 3] = da[rr]
-                        Cv[rr, kk - 3] = dc[rr]
-            S = np.empty((3, 3))
-            for rr in range(3):
-                for cc in range(3):
-                    S[rr, cc] = (1.0 if rr == cc else 0.0) - gh * Av[rr, cc] - gh * gh * Aq[rr, cc]
+            for i in range(3):
+                for jj in range(3):
+                    Aq[i, jj] = Jq[i, jj]
+                    Av[i, jj] = Jv[i, jj]
+                    Bq[i, jj] = Jq[i, 3 + jj]
+                    Bv[i, jj] = Jv[i, 3 + jj]
+                    Cq[i, jj] = Jq[3 + i, jj]
+                    Cv[i, jj] = Jv[3 + i, jj]
+                    Dq[i, jj] += Jq[3 + i, 3 + jj]
+                    Dv[i, jj] += Jv[3 + i, 3 + jj]
+            for i in range(3):
+                for jj in range(3):
+                    S[i, jj] = (1.0 if i == jj else 0.0) - gh * Av[i, jj] - gh * gh * Aq[i, jj]
             _inv3(S, st.ball_sinv[b, j])
-            # cage columns: only the pockets of ball j depend on the cage
-            pb = _pocket_pair(p, j, u[0], u[1], u[3], u[4], u[5], c0v[0], c0v[1], c0v[2], c0v[3], c0v[4], c0v[5], out)
-            P = st.ball_p[b, j]
+            P = st.ball_p[b, j]   # P_j = W_jj⁻¹ W_jc, W_jc = −γh [0 0; B_q B_v]
             for kk in range(6):
-                e = 1e-10 if kk < 2 else (1e-9 if kk == 2 else 1e-7 * max(abs(c0v[kk]), 1e-2 if kk < 5 else 1.0))
-                save = c0v[kk]
-                c0v[kk] = save + e
-                pf = _pocket_pair(p, j, u[0], u[1], u[3], u[4], u[5], c0v[0], c0v[1], c0v[2], c0v[3], c0v[4],
-                                  c0v[5], out)
-                c0v[kk] = save
-                # ∂a_ball/∂cage (W_jc = −γh [0; that]) → P_j column = W_jj⁻¹ W_jc column
                 r[0] = r[1] = r[2] = 0.0
-                for rr in range(3):
-                    r[3 + rr] = -gh * (pf[rr] - pb[rr]) / (inert_b[rr] * e)
+                for i in range(3):
+                    r[3 + i] = -gh * (Bq[i, kk] if kk < 3 else Bv[i, kk - 3])
                 _ball_block_solve(gh, Aq, st.ball_sinv[b, j], r, col)
-                for rr in range(6):
-                    P[rr, kk] = col[rr]
-                for rr in range(3):   # the cage's own derivative, this pocket's share
-                    dcage = (pf[3 + rr] - pb[3 + rr]) / (inert_c[rr] * e)
-                    if kk < 3:
-                        Dq[rr, kk] += dcage
-                    else:
-                        Dv[rr, kk - 3] += dcage
-        # cage Schur complement S_c = W_cc − Σ_j W_cj P_j, W_cj = −γh [0; C_q C_v]
-        for rr in range(6):
-            for cc in range(6):
-                Sc[rr, cc] = 1.0 if rr == cc else 0.0
-        for rr in range(3):
-            Sc[rr, 3 + rr] -= gh
-            for cc in range(3):
-                Sc[3 + rr, cc] -= gh * Dq[rr, cc]
-                Sc[3 + rr, 3 + cc] -= gh * Dv[rr, cc]
+                for i in range(6):
+                    P[i, kk] = col[i]
+        # cage Schur complement S_c = W_cc − Σ_j W_cj P_j, W_cj = −γh [0 0; C_q C_v]
+        for i in range(6):
+            for jj in range(6):
+                Sc[i, jj] = 1.0 if i == jj else 0.0
+        for i in range(3):
+            Sc[i, 3 + i] -= gh
+            for jj in range(3):
+                Sc[3 + i, jj] -= gh * Dq[i, jj]
+                Sc[3 + i, 3 + jj] -= gh * Dv[i, jj]
         for j in range(Z):
             Cq = st.ball_cq[b, j]
             Cv = st.ball_cv[b, j]
             P = st.ball_p[b, j]
-            for rr in range(3):
-                for cc in range(6):
+            for i in range(3):
+                for jj in range(6):
                     acc = 0.0
                     for kk in range(3):
-                        acc += Cq[rr, kk] * P[kk, cc] + Cv[rr, kk] * P[3 + kk, cc]
-                    Sc[3 + rr, cc] += gh * acc
+                        acc += Cq[i, kk] * P[kk, jj] + Cv[i, kk] * P[3 + kk, jj]
+                    Sc[3 + i, jj] += gh * acc
         _inverse(Sc, st.cage_sinv[b])
 
 
@@ -507,6 +502,35 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
 
 
 @nb.njit(cache=True)
+def record_step_acceleration(step: int, t: float, k1: Array, k2: Array, model: SystemModel, rec: StepRecords
+                             ) -> None:
+    """The accelerometer row of the step: the outer rings' mean acceleration over the step,
+    Δq̇/h = (3/2) k1 + (1/2) k2 of the ring rates, at each sensor angle (m/s²). This is what
+    the step applies — the stiff components L-damped — where f(t_n, y_n)'s own q̈ carries the
+    O(h²) state error of the contact modes multiplied by their ω² (docs/engine.md §2.3)."""
+    k = 0
+    for b in range(len(model.bearings)):
+        rg = model.rings[b]
+        m = rg.order.size
+        ro = model.ring_offsets[b]
+        p = model.bearings[b]
+        for s in range(model.sensor_angles.size):
+            theta = model.sensor_angles[s] - p.ring_speed * t
+            c1, s1 = math.cos(theta), math.sin(theta)
+            a_r = 0.0
+            a_t = 0.0
+            n_cur, cs, sn = 0, 1.0, 0.0
+            for i in range(m):
+                n_cur, cs, sn = ring_harmonic(rg.order[i], n_cur, cs, sn, c1, s1)
+                a = 1.5 * k1[ro + m + i] + 0.5 * k2[ro + m + i]
+                a_r += (rg.coef[i, 0] * cs + rg.coef[i, 1] * sn) * a
+                a_t += (rg.coef[i, 2] * cs + rg.coef[i, 3] * sn) * a
+            rec.acc[step, k] = a_r
+            rec.acc[step, k + 1] = a_t
+            k += 2
+
+
+@nb.njit(cache=True)
 def rosenbrock_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
                      st: RosenbrockState, rs: RingSolve, rec: StepRecords, step0: int, jac_every: int) -> bool:
     """Advance ``y`` in place by ``nsteps`` ROS2 steps of h from t0 (module docstring);
@@ -521,11 +545,12 @@ def rosenbrock_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemMo
     for b in range(n_b):
         m_max = max(m_max, model.rings[b].order.size)
     ns = model.sensor_angles.size
+    f1 = np.empty_like(y)
     k1 = np.empty_like(y)
     k2 = np.empty_like(y)
     y2 = np.empty_like(y)
-    contacts = np.empty((n_b, Z, 4, 4))
-    contacts2 = np.empty((n_b, Z, 4, 4))
+    contacts = np.empty((n_b, Z, 4, CONTACT_COLS))
+    contacts2 = np.empty((n_b, Z, 4, CONTACT_COLS))
     bearing_out = np.empty((n_b, 4))
     bearing_out2 = np.empty((n_b, 4))
     sensors = np.empty((n_b, ns, 2))
@@ -543,23 +568,36 @@ def rosenbrock_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemMo
         t = t0 + step * h
         assembly_rhs(t, y, rp, model.shapes, model.bearings, model.offsets, model.rings, model.ring_offsets,
                      d.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time,
-                     model.sensor_angles, k1, contacts, bearing_out, sensors, ring_forces, work)
+                     model.sensor_angles, f1, contacts, bearing_out, sensors, ring_forces, work)
         record_step(step, y, model.rotor, model.shapes, model.bearings, model.rings, model.ring_offsets,
                     model.offsets, model.probe_shapes, contacts, bearing_out, sensors, d.torque, rec)
         if (step0 + step) % jac_every == 0:
-            bearing_jacobians(t, h, y, k1, model, d, st, jw)
-            ring_jacobians(t, h, y, contacts, model, rs, st)
-        apply_w_inverse(h, k1, model, st, rs, buf, tb)
-        for i in range(last):
-            y2[i] = y[i] + h * k1[i]
-        assembly_rhs(t + h, y2, rp, model.shapes, model.bearings, model.offsets, model.rings, model.ring_offsets,
-                     d.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time,
-                     model.sensor_angles, k2, contacts2, bearing_out2, sensors2, ring_forces2, work)
+            st.jac_table[:] = contacts
+            bearing_jacobians(h, st.jac_table, model, st, jw)
+            ring_jacobians(t, h, y, st.jac_table, model, rs, st)
+        for attempt in range(3):
+            for i in range(last):
+                k1[i] = f1[i]
+            apply_w_inverse(h, k1, model, st, rs, buf, tb)
+            for i in range(last):
+                y2[i] = y[i] + h * k1[i]
+            assembly_rhs(t + h, y2, rp, model.shapes, model.bearings, model.offsets, model.rings,
+                         model.ring_offsets, d.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end,
+                         d.ramp_start, d.ramp_time, model.sensor_angles, k2, contacts2, bearing_out2, sensors2,
+                         ring_forces2, work)
+            if attempt == 2 or not linearisation_jumped(h, st.jac_table, contacts2, model):
+                break
+            # a contact stiffened within the step (closing, a pit edge): W from the stiffer of
+            # the two linearisations, the step redone (W only changes: still ROS2)
+            merge_linearisation(st.jac_table, contacts2)
+            bearing_jacobians(h, st.jac_table, model, st, jw)
+            ring_jacobians(t, h, y, st.jac_table, model, rs, st)
         for i in range(last):
             k2[i] -= 2.0 * k1[i]
         apply_w_inverse(h, k2, model, st, rs, buf, tb)
         for i in range(last):
             y[i] += h * (1.5 * k1[i] + 0.5 * k2[i])
+        record_step_acceleration(step, t, k1, k2, model, rec)
         if d.prescribed:   # the spin follows its profile exactly
             w_new, _ = smooth_speed_profile(t0 + (step + 1) * h, d.speed_start, d.speed_end, d.ramp_start,
                                             d.ramp_time)

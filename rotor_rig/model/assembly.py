@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from ..config import RigConfig
 from .bearing import Bearing, bearing_dynamics
-from .contact import BearingParams
+from .contact import CONTACT_COLS, BearingParams
 from .quasi_static_bearing import quasi_static_bearing
 from .ring import OuterRing, ring_accelerations, ring_point_values
 from .rotor import (
@@ -152,7 +152,7 @@ class RotorBearingSystem:
         self._bparams = tuple(b.params for b in self.bearings)
         self._offsets = np.array([b.layout.offset for b in self.bearings], dtype=np.int64)
         Z = cfg.bearing.ball_count
-        self.contacts = np.zeros((len(self.bearings), Z, 4, 4))
+        self.contacts = np.zeros((len(self.bearings), Z, 4, CONTACT_COLS))
         self.bearing_out = np.zeros((len(self.bearings), 4))
         self.sensors = np.zeros((len(self.bearings), self.sensor_angles.size, 2))
         self.ring_forces = np.zeros((len(self.rings), max([r.size for r in self.rings] + [1])))
@@ -258,7 +258,7 @@ class RotorBearingSystem:
         return dy
 
     def outputs(self, t: float, y: Array) -> tuple[Array, Array]:
-        """(contacts (n_b, Z, 4, 4), bearing_out (n_b, 4)) at state y: copies."""
+        """(contacts (n_b, Z, 4, CONTACT_COLS), bearing_out (n_b, 4)) at state y: copies."""
         self.rhs(t, y)
         return self.contacts.copy(), self.bearing_out.copy()
 
@@ -355,7 +355,7 @@ class BearingRig:
         self.ir = self.bearing.layout.size
         self.size = self.ir + 8
         Z = cfg.bearing.ball_count
-        self.contacts = np.zeros((Z, 4, 4))
+        self.contacts = np.zeros((Z, 4, CONTACT_COLS))
 
     def paper_start(self) -> Array:
         y = np.zeros(self.size)
@@ -380,6 +380,6 @@ class BearingRig:
         return out
 
     def outputs(self, t: float, y: Array) -> Array:
-        """Contact table (Z, 4, 4) at state y: a copy."""
+        """Contact table (Z, 4, CONTACT_COLS) at state y: a copy."""
         self.rhs(t, y)
         return self.contacts.copy()

@@ -41,7 +41,7 @@ from .contact import (
     cage_guidance,
     inner_race_contact,
     outer_race_contact,
-    pocket_contact,
+    pocket_contact_cs,
 )
 
 __all__ = ["Bearing", "BearingLayout", "ball_contacts", "bearing_dynamics"]
@@ -108,16 +108,18 @@ class BearingLayout:
 
 # --------------------------------------------------------------------------- one bearing
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def ball_contacts(p: BearingParams, j: int, bx: float, by: float, bphi: float, bvx: float, bvy: float, bw: float,
-                  cx: float, cy: float, cth: float, cvx: float, cvy: float, cw: float, rx: float, ry: float,
-                  rvx: float, rvy: float, th: float, om: float, damaged: bool, ring_order: NDArray[np.int64],
-                  ring_coef: Array, ring_angle: float, ring_q: Array, ring_qd: Array, ring_Q: Array, out: Array
+                  cx: float, cy: float, cage_cos: float, cage_sin: float, cvx: float, cvy: float, cw: float,
+                  rx: float, ry: float, rvx: float, rvy: float, th: float, om: float, damaged: bool,
+                  ring_order: NDArray[np.int64], ring_coef: Array, ring_cos: float, ring_sin: float, ring_q: Array,
+                  ring_qd: Array, ring_Q: Array, out: Array
                   ) -> tuple[float, float, float, float, float, float, float, float, float, float, float]:
     """All contacts of ball j (inner race, outer race, both pocket sides; the 0-junctions of
-    Fig. 4). Returns, in this order: force and torque on the ball (incl. gravity), force on
-    the inner ring, torque on the rotor, force and torque on the cage, dissipated power,
-    ring-drive power. ``out`` (4, 4) receives δ, N, F_t, s per contact."""
+    Fig. 4). The cage angle θ_c and the ring angle Ωt enter as (cos, sin). Returns, in this
+    order: force and torque on the ball (incl. gravity), force on the inner ring, torque on
+    the rotor, force and torque on the cage, dissipated power, ring-drive power. ``out``
+    (4, CONTACT_COLS) receives each contact's row (δ, N, F_t, s, its linearisation)."""
     fx, fy, tq_b, tq_r, diss = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, damaged,
                                                   out[CONTACT_INNER])
     f_irx = -fx
@@ -126,19 +128,20 @@ def ball_contacts(p: BearingParams, j: int, bx: float, by: float, bphi: float, b
     fby = fy + p.m_b * p.gy
     tqb = tq_b
     fx, fy, tq_b, d, p_ring = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, damaged, ring_order, ring_coef,
-                                                 ring_angle, ring_q, ring_qd, ring_Q, out[CONTACT_OUTER])
+                                                 ring_cos, ring_sin, ring_q, ring_qd, ring_Q, out[CONTACT_OUTER])
     fbx += fx
     fby += fy
     tqb += tq_b
     diss += d
-    psi = cth + p.pocket_angle[j]
+    erx = cage_cos * p.pocket_cos[j] - cage_sin * p.pocket_sin[j]   # e_r(ψ), ψ = θ_c + 2πj/Z
+    ery = cage_sin * p.pocket_cos[j] + cage_cos * p.pocket_sin[j]
     fcx = 0.0
     fcy = 0.0
     tq_c = 0.0
     for k in range(2):
         side = 1.0 if k == 0 else -1.0
-        fx, fy, tq_b, tq_cage, d, _ = pocket_contact(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, psi, cw,
-                                                     out[CONTACT_POCKET_PLUS + k])
+        fx, fy, tq_b, tq_cage, d, _ = pocket_contact_cs(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, erx, ery,
+                                                        cw, out[CONTACT_POCKET_PLUS + k])
         fbx += fx
         fby += fy
         tqb += tq_b
@@ -157,7 +160,7 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
     """Time derivative of one bearing's state ``y`` (layout in the module docstring) into ``dy``.
 
     Inner ring: centre (rx, ry), velocity (rvx, rvy), spin angle th and speed om.
-    ``contacts`` (Z, 4, 4) receives δ, N, F_t, s of every contact; ``ring_Q`` the generalized
+    ``contacts`` (Z, 4, CONTACT_COLS) receives every contact's row; ``ring_Q`` the generalized
     forces on the outer-ring coordinates (table ``ring_order``/``ring_coef``, empty for a
     rigid ring).  Returns the force on the inner ring (F_x, F_y), the torque on the rotor,
     the power dissipated in the bearing and the ring-drive power.
@@ -174,11 +177,13 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
     p_ring = 0.0
     fcx += p.m_c * p.gx
     fcy += p.m_c * p.gy
+    c_cage, s_cage = math.cos(cth), math.sin(cth)
+    c_ring, s_ring = (1.0, 0.0) if ring_angle == 0.0 else (math.cos(ring_angle), math.sin(ring_angle))
     for j in range(Z):
         fbx, fby, tqb, fx, fy, tr, cfx, cfy, ctq, d, pr = ball_contacts(
-            p, j, y[j], y[Z + j], y[2 * Z + j], y[npos + j], y[npos + Z + j], y[npos + 2 * Z + j], cx, cy, cth,
-            cvx, cvy, cw, rx, ry, rvx, rvy, th, om, damaged, ring_order, ring_coef, ring_angle, ring_q, ring_qd,
-            ring_Q, contacts[j])
+            p, j, y[j], y[Z + j], y[2 * Z + j], y[npos + j], y[npos + Z + j], y[npos + 2 * Z + j], cx, cy, c_cage,
+            s_cage, cvx, cvy, cw, rx, ry, rvx, rvy, th, om, damaged, ring_order, ring_coef, c_ring, s_ring, ring_q,
+            ring_qd, ring_Q, contacts[j])
         f_irx += fx
         f_iry += fy
         tq_rotor += tr
@@ -225,6 +230,8 @@ class Bearing:
             dmg_depth=dmg.depth, dmg_width=dmg.width, dmg_phase=math.radians(dmg.phase_deg),
             ring_speed=cfg.outer_ring.angular_velocity,
             pocket_angle=2 * np.pi * np.arange(Z) / Z,
+            pocket_cos=np.cos(2 * np.pi * np.arange(Z) / Z),
+            pocket_sin=np.sin(2 * np.pi * np.arange(Z) / Z),
             quasi_static=b.ball_model == "quasi_static",
             k_s=k_series,
             c_s=0.5 * c.damping,

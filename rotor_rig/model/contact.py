@@ -26,9 +26,10 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from .ring import ring_deformation, ring_load
+from .ring import ring_deformation_at, ring_load_at
 
 __all__ = [
+    "CONTACT_COLS",
     "CONTACT_INNER",
     "CONTACT_OUTER",
     "CONTACT_POCKET_MINUS",
@@ -38,19 +39,29 @@ __all__ = [
     "DAMAGE_INNER",
     "DAMAGE_NONE",
     "DAMAGE_OUTER",
+    "OUT_DAMPING",
     "OUT_DELTA",
     "OUT_FRICTION",
+    "OUT_G",
+    "OUT_G_CAGE",
+    "OUT_MU",
+    "OUT_MU_SLOPE",
     "OUT_NORMAL",
     "OUT_SLIP",
+    "OUT_STIFFNESS",
+    "OUT_T",
+    "OUT_T_CAGE",
     "BearingParams",
     "cage_guidance",
     "friction_and_record",
     "inner_race_contact",
     "kragelsky",
+    "kragelsky_slope",
     "normal_force",
     "outer_race_contact",
     "pit_depth",
     "pocket_contact",
+    "pocket_contact_cs",
     "wrap_angle",
 ]
 
@@ -58,9 +69,16 @@ Array = NDArray[np.float64]
 
 DAMAGE_NONE, DAMAGE_INNER, DAMAGE_OUTER, DAMAGE_BALL = 0, 1, 2, 3
 DAMAGE_CODES = {"inner_race": DAMAGE_INNER, "outer_race": DAMAGE_OUTER, "ball": DAMAGE_BALL}
-# contact index and quantity index of the per-contact output table (Z, 4, 4)
+# contact index and quantity index of the per-contact output table (Z, 4, CONTACT_COLS)
 CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS, CONTACT_POCKET_MINUS = 0, 1, 2, 3
 OUT_DELTA, OUT_NORMAL, OUT_FRICTION, OUT_SLIP = 0, 1, 2, 3
+# the contact's linearisation, for the implicit step's Jacobian (docs/engine.md §2.2): dN/dδ,
+# the damping c that applies, μ and μ′(s)N⁺ (both 0 when N ≤ 0), and the generalized
+# directions over (x, y, φ) of the ball and (x_c, y_c, θ_c) of the cage: G = −∂δ/∂q (the
+# normal force's direction, N G is the force), T = ∂s/∂q̇ (the friction's, F_t T)
+OUT_STIFFNESS, OUT_DAMPING, OUT_MU, OUT_MU_SLOPE = 4, 5, 6, 7
+OUT_G, OUT_T, OUT_G_CAGE, OUT_T_CAGE = 8, 11, 14, 17   # 3 columns each
+CONTACT_COLS = 20
 
 
 class BearingParams(NamedTuple):
@@ -96,6 +114,8 @@ class BearingParams(NamedTuple):
     dmg_phase: float    # θ_D (rad): body angle on the inner ring / ball, fixed angle for the outer race
     ring_speed: float   # Ω of the outer ring (rad/s)
     pocket_angle: Array  # (Z,) 2πj/Z
+    pocket_cos: Array    # (Z,) cos 2πj/Z
+    pocket_sin: Array    # (Z,) sin 2πj/Z
     quasi_static: bool  # massless balls on a kinematic cage (:func:`quasi_static_bearing`)
     k_s: float          # κ of the inner and outer contact in series (N/m^1.5)
     c_s: float          # contact damping of the pair in series, c/2 (N s/m)
@@ -114,6 +134,13 @@ def kragelsky(s: float, a: float, b: float, c: float, d: float) -> float:
     x = abs(s)
     mu = (a + b * x) * math.exp(-c * x) + d
     return mu if s > 0.0 else -mu
+
+
+@nb.njit(cache=True, inline="always")
+def kragelsky_slope(s: float, a: float, b: float, c: float, d: float) -> float:
+    """dμ/ds of :func:`kragelsky` (s/m): [b − c(a + b|s|)] e^(−c|s|), even in s."""
+    x = abs(s)
+    return (b - c * (a + b * x)) * math.exp(-c * x)
 
 
 @nb.njit(cache=True, inline="always")
@@ -156,25 +183,52 @@ def pit_depth(x: float, radius: float, depth: float, width: float) -> tuple[floa
 
 
 @nb.njit(cache=True, inline="always")
-def friction_and_record(p: BearingParams, delta: float, ddelta: float, N: float, s: float, out: Array
+def friction_and_record(p: BearingParams, kappa: float, delta: float, ddelta: float, N: float, s: float, out: Array
                         ) -> tuple[float, float]:
     """What every contact does once its δ, δ̇, N and slip s are known: the Kragelsky friction
     F_t = −μ(s) max(N, 0) (N), the contact's dissipated power |F_t s| + c δ̇² where damping
-    applies (W), and its row of the contact table (δ, N, F_t, s). Returns (F_t, dissipation)."""
-    Ft = -kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d) * max(N, 0.0)
+    applies (W), and its row of the contact table (δ, N, F_t, s and the linearisation
+    dN/dδ = 1.5κ√δ, c, μ, max(μ′, 0) N⁺; the caller writes the directions). Returns (F_t, dissipation)."""
+    damped = damping_applies(delta, p.damp_in_contact)
+    if N > 0.0:
+        mu = kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d)
+        # the falling branch (μ′ < 0 beyond ≈ 10 mm/s) is a physical instability: left out of
+        # the linearisation, so that W = I − γhJ keeps no pole near it (docs/engine.md §2.2)
+        out[OUT_MU_SLOPE] = max(kragelsky_slope(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d), 0.0) * N
+    else:
+        mu = 0.0
+        out[OUT_MU_SLOPE] = 0.0
+    Ft = -mu * N if N > 0.0 else 0.0
     diss = -Ft * s
-    if damping_applies(delta, p.damp_in_contact):
+    if damped:
         diss += p.c_n * ddelta * ddelta
     out[OUT_DELTA] = delta
     out[OUT_NORMAL] = N
     out[OUT_FRICTION] = Ft
     out[OUT_SLIP] = s
+    out[OUT_STIFFNESS] = 1.5 * kappa * math.sqrt(delta) if delta > 0.0 else 0.0
+    out[OUT_DAMPING] = p.c_n if damped else 0.0
+    out[OUT_MU] = mu
     return Ft, diss
+
+
+@nb.njit(cache=True, inline="always")
+def _directions(out: Array, gx: float, gy: float, gw: float, tx: float, ty: float, tw: float) -> None:
+    """The ball's G and T of a contact row; the cage's zero (race contacts)."""
+    out[OUT_G] = gx
+    out[OUT_G + 1] = gy
+    out[OUT_G + 2] = gw
+    out[OUT_T] = tx
+    out[OUT_T + 1] = ty
+    out[OUT_T + 2] = tw
+    for k in range(3):
+        out[OUT_G_CAGE + k] = 0.0
+        out[OUT_T_CAGE + k] = 0.0
 
 
 # --------------------------------------------------------------------------- contacts
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
                        rx: float, ry: float, rvx: float, rvy: float, th: float, om: float, damaged: bool,
                        out: Array) -> tuple[float, float, float, float, float]:
@@ -215,19 +269,21 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
             dmg_ball = -dD * p.r_b
     N = normal_force(delta, ddelta, p.k_i, p.c_n, p.damp_in_contact)
     s = ut - p.r_b * bw - p.r_i * om
-    Ft, diss = friction_and_record(p, delta, ddelta, N, s, out)
+    Ft, diss = friction_and_record(p, p.k_i, delta, ddelta, N, s, out)
+    _directions(out, nx + g_t * tx, ny + g_t * ty, dmg_ball, tx, ty, -p.r_b)
     ft_total = N * g_t + Ft
     fx = N * nx + ft_total * tx
     fy = N * ny + ft_total * ty
     return fx, fy, -p.r_b * Ft + N * dmg_ball, -p.r_i * Ft + N * dmg_ring, diss
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
-                       damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
-                       ring_q: Array, ring_qd: Array, ring_Q: Array, out: Array
+                       damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_cos: float,
+                       ring_sin: float, ring_q: Array, ring_qd: Array, ring_Q: Array, out: Array
                        ) -> tuple[float, float, float, float, float]:
-    """Ball–outer race (ring centre fixed at O, ring turned by ``ring_angle`` = Ωt).
+    """Ball–outer race (ring centre fixed at O, ring turned by the angle Ωt whose cosine and
+    sine are ``ring_cos``, ``ring_sin``).
 
     The ring deformation is evaluated at the material angle θ_c = α − Ωt (docs/model.md §3.2, §4.2).
     Returns (F_x, F_y, torque on the ball, dissipated power, ring-drive power); adds the
@@ -239,23 +295,24 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     ny = by / rho
     tx = -ny
     ty = nx
-    alpha = math.atan2(ny, nx)
     vt = bvx * tx + bvy * ty
     alphad = vt / rho
-    theta_c = alpha - ring_angle
-    uR, duR, uRd, uthd = ring_deformation(theta_c, ring_order, ring_coef, ring_q, ring_qd)
+    # material angle θ_c = α − Ωt of the contact, as (cos, sin) by angle subtraction
+    c_th = nx * ring_cos + ny * ring_sin
+    s_th = ny * ring_cos - nx * ring_sin
+    uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, ring_order, ring_coef, ring_q, ring_qd)
     delta = p.d0_o + rho + p.r_b - p.r_o - uR
     ddelta = (bvx * nx + bvy * ny) - uRd - duR * (alphad - p.ring_speed)
     g_t = duR / rho   # the moving-load term (paper MTF2)
     dmg_ball = 0.0
     if damaged and p.dmg_location == DAMAGE_OUTER:   # pit fixed in the outer race
-        x = p.r_o * wrap_angle(alpha - p.dmg_phase)
+        x = p.r_o * wrap_angle(math.atan2(ny, nx) - p.dmg_phase)
         D, dD = pit_depth(x, p.r_b, p.dmg_depth, p.dmg_width)
         delta -= D
         ddelta -= dD * p.r_o * alphad
         g_t += dD * p.r_o / rho
     elif damaged and p.dmg_location == DAMAGE_BALL:  # defect on the ball, touching at +n
-        x = p.r_b * wrap_angle(alpha - bphi - p.dmg_phase)
+        x = p.r_b * wrap_angle(math.atan2(ny, nx) - bphi - p.dmg_phase)
         D, dD = pit_depth(x, p.r_o, p.dmg_depth, p.dmg_width)
         delta -= D
         ddelta -= dD * p.r_b * (alphad - bw)
@@ -263,16 +320,17 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
         dmg_ball = -dD * p.r_b
     N = normal_force(delta, ddelta, p.k_o, p.c_n, p.damp_in_contact)
     s = vt + p.r_b * bw - uthd - p.ring_speed * p.r_o
-    Ft, diss = friction_and_record(p, delta, ddelta, N, s, out)
+    Ft, diss = friction_and_record(p, p.k_o, delta, ddelta, N, s, out)
+    _directions(out, -nx + g_t * tx, -ny + g_t * ty, dmg_ball, tx, ty, p.r_b)
     ft_total = N * g_t + Ft
     fx = -N * nx + ft_total * tx
     fy = -N * ny + ft_total * ty
     if ring_Q.size > 0:
-        ring_load(theta_c, ring_order, ring_coef, N, -Ft, ring_Q)
+        ring_load_at(c_th, s_th, ring_order, ring_coef, N, -Ft, ring_Q)
     return fx, fy, p.r_b * Ft + N * dmg_ball, diss, p.ring_speed * (N * duR + Ft * p.r_o)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def pocket_contact(p: BearingParams, side: float, bx: float, by: float, bvx: float, bvy: float, bw: float,
                    cx: float, cy: float, cvx: float, cvy: float, psi: float, cw: float, out: Array
                    ) -> tuple[float, float, float, float, float, float]:
@@ -281,8 +339,15 @@ def pocket_contact(p: BearingParams, side: float, bx: float, by: float, bvx: flo
     Returns (F_x, F_y, torque on the ball, torque on the cage about P_c, dissipated power,
     e); the cage gets −F at the contact point P_j ± r_b e_t (variable arms, paper eqs 18–19).
     """
-    erx = math.cos(psi)
-    ery = math.sin(psi)
+    return pocket_contact_cs(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, math.cos(psi), math.sin(psi), cw,
+                             out)
+
+
+@nb.njit(cache=True, inline="always")
+def pocket_contact_cs(p: BearingParams, side: float, bx: float, by: float, bvx: float, bvy: float, bw: float,
+                      cx: float, cy: float, cvx: float, cvy: float, erx: float, ery: float, cw: float, out: Array
+                      ) -> tuple[float, float, float, float, float, float]:
+    """:func:`pocket_contact` with the pocket direction e_r(ψ) = (cos ψ, sin ψ) given."""
     etx = -ery
     ety = erx
     rx = bx - cx
@@ -300,7 +365,19 @@ def pocket_contact(p: BearingParams, side: float, bx: float, by: float, bvx: flo
     v_ball = bvx * erx + bvy * ery - side * p.r_b * bw
     v_cage = cvx * erx + cvy * ery - cw * arm_t
     s = v_ball - v_cage
-    Ff, diss = friction_and_record(p, delta, ddelta, N, s, out)
+    Ff, diss = friction_and_record(p, p.k_c, delta, ddelta, N, s, out)
+    out[OUT_G] = -side * etx
+    out[OUT_G + 1] = -side * ety
+    out[OUT_G + 2] = 0.0
+    out[OUT_T] = erx
+    out[OUT_T + 1] = ery
+    out[OUT_T + 2] = -side * p.r_b
+    out[OUT_G_CAGE] = side * etx
+    out[OUT_G_CAGE + 1] = side * ety
+    out[OUT_G_CAGE + 2] = side * a
+    out[OUT_T_CAGE] = -erx
+    out[OUT_T_CAGE + 1] = -ery
+    out[OUT_T_CAGE + 2] = arm_t
     fx = -N * side * etx + Ff * erx
     fy = -N * side * ety + Ff * ery
     tq_ball = -side * p.r_b * Ff
@@ -308,7 +385,7 @@ def pocket_contact(p: BearingParams, side: float, bx: float, by: float, bvx: flo
     return fx, fy, tq_ball, tq_cage, diss, e
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def cage_guidance(p: BearingParams, cx: float, cy: float, cvx: float, cvy: float, cw: float,
                   rx: float, ry: float, rvx: float, rvy: float, om: float
                   ) -> tuple[float, float, float, float]:

@@ -77,10 +77,9 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
             c, s = c * cz - s * sz, s * cz + c * sz
         e_n = rx * c + ry * s
         e_t = -rx * s + ry * c
-        theta_r = psi - ring_angle
         c_r = c * cr + s * sr    # cos, sin of θ_r = ψ − Ωt
         s_r = s * cr - c * sr
-        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, theta_r, ring_order, ring_coef, ring_q, ring_qd)
+        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, ring_order, ring_coef, ring_q, ring_qd)
         delta = d0 + e_n - uR
         d_psi = e_t - duR            # ∂δ/∂ψ
         d_th = 0.0                   # ∂δ/∂θ at fixed ψ
@@ -118,7 +117,7 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
             tq -= N * dd_th
             p_ring += N * duR * p.ring_speed
             if ring_Q.size > 0:
-                ring_load_at(c_r, s_r, theta_r, ring_order, ring_coef, N, 0.0, ring_Q)
+                ring_load_at(c_r, s_r, ring_order, ring_coef, N, 0.0, ring_Q)
     return fx, fy, tq, diss, p_ring
 
 
@@ -140,7 +139,7 @@ def quasi_static_ring_jacobian(p: BearingParams, th: float, ring_order: NDArray[
         delta = contacts[j, CONTACT_INNER, OUT_DELTA] / p.qs_split
         kn = 1.5 * p.k_s * math.sqrt(max(delta, 0.0))
         theta_r = psi_c + p.pocket_angle[j] - ring_angle
-        ring_radial_shapes(math.cos(theta_r), math.sin(theta_r), theta_r, ring_order, ring_coef, shape)
+        ring_radial_shapes(math.cos(theta_r), math.sin(theta_r), ring_order, ring_coef, shape)
         for i in range(m):
             for k in range(m):
                 ff = shape[i] * shape[k]

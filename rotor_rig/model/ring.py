@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 
 from ..config import RigConfig
 
-__all__ = ["OuterRing", "RingParams", "order_matrices", "ring_accelerations", "ring_point_values"]
+__all__ = ["OuterRing", "RingParams", "order_matrices", "ring_accelerations", "ring_harmonic", "ring_point_values"]
 
 Array = NDArray[np.float64]
 
@@ -50,12 +50,11 @@ class RingParams(NamedTuple):
 
 
 @nb.njit(cache=True, inline="always")
-def _harmonic(n: int, n_cur: int, c: float, s: float, c1: float, s1: float, theta: float
-              ) -> tuple[int, float, float]:
-    """Advance (cos n_cur θ, sin n_cur θ) to order n by angle addition (orders ascending is
-    the fast path; any order is correct)."""
+def ring_harmonic(n: int, n_cur: int, c: float, s: float, c1: float, s1: float) -> tuple[int, float, float]:
+    """Advance (cos n_cur θ, sin n_cur θ) to order n by angle addition from (cos θ, sin θ) =
+    (c1, s1); orders ascending is the fast path (a lower order restarts from 0)."""
     if n < n_cur:
-        return n, math.cos(n * theta), math.sin(n * theta)
+        n_cur, c, s = 0, 1.0, 0.0
     while n_cur < n:
         c, s = c * c1 - s * s1, s * c1 + c * s1
         n_cur += 1
@@ -63,7 +62,7 @@ def _harmonic(n: int, n_cur: int, c: float, s: float, c1: float, s1: float, thet
 
 
 @nb.njit(cache=True, inline="always")
-def ring_deformation_at(c1: float, s1: float, theta: float, order: NDArray[np.int64], coef: Array, q: Array,
+def ring_deformation_at(c1: float, s1: float, order: NDArray[np.int64], coef: Array, q: Array,
                         qd: Array) -> tuple[float, float, float, float]:
     """:func:`ring_deformation` with cos θ, sin θ given (callers that have them already)."""
     uR = 0.0
@@ -73,7 +72,7 @@ def ring_deformation_at(c1: float, s1: float, theta: float, order: NDArray[np.in
     n_cur, c, s = 0, 1.0, 0.0
     for k in range(q.size):
         n = order[k]
-        n_cur, c, s = _harmonic(n, n_cur, c, s, c1, s1, theta)
+        n_cur, c, s = ring_harmonic(n, n_cur, c, s, c1, s1)
         rad = coef[k, 0] * c + coef[k, 1] * s
         uR += rad * q[k]
         duR += n * (coef[k, 1] * c - coef[k, 0] * s) * q[k]
@@ -92,16 +91,16 @@ def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Arr
     serves the full, inextensional and stationary variants; an empty table is the rigid
     ring.  Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ.
     """
-    return ring_deformation_at(math.cos(theta), math.sin(theta), theta, order, coef, q, qd)
+    return ring_deformation_at(math.cos(theta), math.sin(theta), order, coef, q, qd)
 
 
 @nb.njit(cache=True, inline="always")
-def ring_load_at(c1: float, s1: float, theta: float, order: NDArray[np.int64], coef: Array, f_radial: float,
+def ring_load_at(c1: float, s1: float, order: NDArray[np.int64], coef: Array, f_radial: float,
                  f_tangential: float, Q: Array) -> None:
     """:func:`ring_load` with cos θ, sin θ given."""
     n_cur, c, s = 0, 1.0, 0.0
     for k in range(Q.size):
-        n_cur, c, s = _harmonic(order[k], n_cur, c, s, c1, s1, theta)
+        n_cur, c, s = ring_harmonic(order[k], n_cur, c, s, c1, s1)
         Q[k] += (coef[k, 0] * c + coef[k, 1] * s) * f_radial + (coef[k, 2] * c + coef[k, 3] * s) * f_tangential
 
 
@@ -110,16 +109,16 @@ def ring_load(theta: float, order: NDArray[np.int64], coef: Array, f_radial: flo
               Q: Array) -> None:
     """Generalized forces Q_k += shape_k(θ)·(F_R, F_θ) of a point load at ring angle θ
     (F_R outward, F_θ along +θ); Q·q̇ = F·u̇ (docs/model.md §4.2)."""
-    ring_load_at(math.cos(theta), math.sin(theta), theta, order, coef, f_radial, f_tangential, Q)
+    ring_load_at(math.cos(theta), math.sin(theta), order, coef, f_radial, f_tangential, Q)
 
 
 @nb.njit(cache=True, inline="always")
-def ring_radial_shapes(c1: float, s1: float, theta: float, order: NDArray[np.int64], coef: Array,
+def ring_radial_shapes(c1: float, s1: float, order: NDArray[np.int64], coef: Array,
                        out: Array) -> None:
     """Radial shape of every coordinate at ring angle θ: out_k = ∂u_R(θ)/∂q_k."""
     n_cur, c, s = 0, 1.0, 0.0
     for k in range(out.size):
-        n_cur, c, s = _harmonic(order[k], n_cur, c, s, c1, s1, theta)
+        n_cur, c, s = ring_harmonic(order[k], n_cur, c, s, c1, s1)
         out[k] = coef[k, 0] * c + coef[k, 1] * s
 
 
@@ -158,7 +157,7 @@ def ring_point_values(p: RingParams, theta: float, v: Array) -> tuple[float, flo
     s1 = math.sin(theta)
     n_cur, c, s = 0, 1.0, 0.0
     for k in range(v.size):
-        n_cur, c, s = _harmonic(p.order[k], n_cur, c, s, c1, s1, theta)
+        n_cur, c, s = ring_harmonic(p.order[k], n_cur, c, s, c1, s1)
         a_r += (p.coef[k, 0] * c + p.coef[k, 1] * s) * v[k]
         a_t += (p.coef[k, 2] * c + p.coef[k, 3] * s) * v[k]
     return a_r, a_t
