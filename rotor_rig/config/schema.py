@@ -301,7 +301,7 @@ class SimulationConfig:
 MAX_STEP = {"dynamic": 5e-6, "quasi_static": 25e-6}
 # the ROS2 step treats each ball's contact stiffness implicitly: the dynamic balls' limit is
 # then the explicit coupling of balls, cage, rotor and rings (docs/engine.md §2)
-MAX_STEP_ROSENBROCK = 12e-6
+MAX_STEP_ROSENBROCK = 25e-6
 
 
 @dataclass(frozen=True)

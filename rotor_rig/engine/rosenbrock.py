@@ -42,6 +42,8 @@ from ..model.assembly import RotorBearingSystem, assembly_rhs, assembly_work_siz
 from ..model.contact import (
     CONTACT_COLS,
     CONTACT_OUTER,
+    DAMAGE_INNER,
+    DAMAGE_OUTER,
     OUT_DAMPING,
     OUT_G,
     OUT_G_CAGE,
@@ -50,6 +52,7 @@ from ..model.contact import (
     OUT_STIFFNESS,
     OUT_T,
     OUT_T_CAGE,
+    wrap_angle,
 )
 from ..model.ring import OuterRing, ring_harmonic
 from ..model.rotor import smooth_speed_profile
@@ -112,6 +115,7 @@ class RosenbrockState(NamedTuple):
     cage_sinv: Array  # (n_b, 6, 6)
     ring_inv: Array   # (n_b, g_max, 2 k_max, 2 k_max) W⁻¹ of each ring's order block
     jac_table: Array  # (n_b, Z, 4, CONTACT_COLS) the contact table J was built from
+    jac_h: Array      # (1,) the step W = I − γhJ was factored for (0: not yet)
 
 
 def rosenbrock_state(n_bearings: int, Z: int, rs: RingSolve) -> RosenbrockState:
@@ -120,7 +124,7 @@ def rosenbrock_state(n_bearings: int, Z: int, rs: RingSolve) -> RosenbrockState:
     g_max, k_max = rs.index.shape[1], rs.index.shape[2]
     return RosenbrockState(z3, z3.copy(), z3.copy(), z3.copy(), np.zeros((n_bearings, Z, 6, 6)),
                            np.zeros((n_bearings, 6, 6)), np.zeros((n_bearings, g_max, 2 * k_max, 2 * k_max)),
-                           np.zeros((n_bearings, Z, 4, CONTACT_COLS)))
+                           np.zeros((n_bearings, Z, 4, CONTACT_COLS)), np.zeros(1))
 
 
 @nb.njit(cache=True)
@@ -320,6 +324,8 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
     Sc = w[24:60].reshape((6, 6))
     Jq = np.empty((6, 6))
     Jv = np.empty((6, 6))
+    g6 = np.empty(6)
+    t6 = np.empty(6)
     Bq = np.empty((3, 3))
     Bv = np.empty((3, 3))
     Av = np.empty((3, 3))
@@ -331,7 +337,7 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
         if p.quasi_static:
             continue
         Z = p.Z
-        inert = (p.m_b, p.m_b, p.I_b, p.m_c, p.m_c, p.I_c)
+        inert = np.array([p.m_b, p.m_b, p.I_b, p.m_c, p.m_c, p.I_c])
         # the cage's own block starts with its guidance (linear)
         Dq[:] = 0.0
         Dv[:] = 0.0
@@ -347,16 +353,18 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
                 cd = row[OUT_DAMPING]
                 mu = row[OUT_MU]
                 mun = row[OUT_MU_SLOPE]
-                for i in range(6):
-                    gi = row[OUT_G + i] if i < 3 else row[OUT_G_CAGE + i - 3]
-                    ti = row[OUT_T + i] if i < 3 else row[OUT_T_CAGE + i - 3]
-                    ui = (gi - mu * ti) / inert[i]
-                    ti_m = ti / inert[i]
-                    for jj in range(6):
-                        gj = row[OUT_G + jj] if jj < 3 else row[OUT_G_CAGE + jj - 3]
-                        tj = row[OUT_T + jj] if jj < 3 else row[OUT_T_CAGE + jj - 3]
-                        Jq[i, jj] -= k * ui * gj
-                        Jv[i, jj] -= cd * ui * gj + mun * ti_m * tj
+                n6 = 3 if c < 2 else 6   # race contacts touch the ball only
+                for i in range(3):
+                    g6[i] = row[OUT_G + i]
+                    t6[i] = row[OUT_T + i]
+                    g6[3 + i] = row[OUT_G_CAGE + i]
+                    t6[3 + i] = row[OUT_T_CAGE + i]
+                for i in range(n6):
+                    ui = (g6[i] - mu * t6[i]) / inert[i]
+                    tm = mun * t6[i] / inert[i]
+                    for jj in range(n6):
+                        Jq[i, jj] -= k * ui * g6[jj]
+                        Jv[i, jj] -= cd * ui * g6[jj] + tm * t6[jj]
             Aq = st.ball_aq[b, j]
             Cq = st.ball_cq[b, j]
             Cv = st.ball_cv[b, j]
@@ -502,12 +510,12 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
 
 
 @nb.njit(cache=True)
-def record_step_acceleration(step: int, t: float, k1: Array, k2: Array, model: SystemModel, rec: StepRecords
-                             ) -> None:
-    """The accelerometer row of the step: the outer rings' mean acceleration over the step,
-    Δq̇/h = (3/2) k1 + (1/2) k2 of the ring rates, at each sensor angle (m/s²). This is what
-    the step applies — the stiff components L-damped — where f(t_n, y_n)'s own q̈ carries the
-    O(h²) state error of the contact modes multiplied by their ω² (docs/engine.md §2.3)."""
+def record_step_acceleration(step: int, t: float, acc: Array, model: SystemModel, rec: StepRecords) -> None:
+    """The accelerometer row of the step: the outer rings' mean acceleration over the step
+    (``acc`` = Δẏ/h of the whole state; its ring-rate entries are used) at each sensor angle
+    (m/s²). This is what the step applies — the stiff components L-damped — where
+    f(t_n, y_n)'s own q̈ carries the O(h²) state error of the contact modes multiplied by
+    their ω² (docs/engine.md §2.3)."""
     k = 0
     for b in range(len(model.bearings)):
         rg = model.rings[b]
@@ -522,7 +530,7 @@ def record_step_acceleration(step: int, t: float, k1: Array, k2: Array, model: S
             n_cur, cs, sn = 0, 1.0, 0.0
             for i in range(m):
                 n_cur, cs, sn = ring_harmonic(rg.order[i], n_cur, cs, sn, c1, s1)
-                a = 1.5 * k1[ro + m + i] + 0.5 * k2[ro + m + i]
+                a = acc[ro + m + i]
                 a_r += (rg.coef[i, 0] * cs + rg.coef[i, 1] * sn) * a
                 a_t += (rg.coef[i, 2] * cs + rg.coef[i, 3] * sn) * a
             rec.acc[step, k] = a_r
@@ -531,77 +539,187 @@ def record_step_acceleration(step: int, t: float, k1: Array, k2: Array, model: S
 
 
 @nb.njit(cache=True)
-def rosenbrock_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
-                     st: RosenbrockState, rs: RingSolve, rec: StepRecords, step0: int, jac_every: int) -> bool:
-    """Advance ``y`` in place by ``nsteps`` ROS2 steps of h from t0 (module docstring);
-    records every step's start values into ``rec`` (:func:`record_step`). J is rebuilt when
-    the global step index ``step0`` + step is a multiple of ``jac_every``. Returns False (and
-    stops) on a non-finite state."""
-    rp = model.rotor
-    n = rp.K.shape[0]
+def pit_coordinate(y: Array, model: SystemModel, b: int, j: int) -> float:
+    """Arc length (m) from the centre of bearing b's race pit to ball j's contact: the
+    argument x of :func:`~rotor_rig.model.contact.pit_depth` (inner race: moving with the
+    shaft; outer race: fixed)."""
+    p = model.bearings[b]
+    o = model.offsets[b]
+    bx = y[o + j]
+    by = y[o + p.Z + j]
+    if p.dmg_location == DAMAGE_INNER:
+        n = model.rotor.K.shape[0]
+        sh = model.shapes[b]
+        rx = ry = 0.0
+        for i in range(n):
+            rx += sh[i] * y[i]
+            ry += sh[i] * y[n + i]
+        return p.r_i * wrap_angle(math.atan2(by - ry, bx - rx) - y[2 * n] - p.dmg_phase)
+    return p.r_o * wrap_angle(math.atan2(by, bx) - p.dmg_phase)
+
+
+@nb.njit(cache=True)
+def pit_crossing(y: Array, y2: Array, model: SystemModel, damaged: NDArray[np.bool_]) -> float:
+    """Fraction θ ∈ (0, 1] of the step at which a ball's contact first crosses a corner of a
+    race pit between y and the stage-2 state y2 (linear in between), 1 if none: where the
+    drop D(x) meets the pit's flat bottom (or, for a pit too narrow to have one, its centre)
+    its slope jumps, and with it δ̇ and the damping force (docs/model.md §3.5): f is
+    discontinuous there and a step across it is first order (docs/engine.md §2.4)."""
+    theta = 1.0
+    for b in range(len(model.bearings)):
+        p = model.bearings[b]
+        if not damaged[b] or p.quasi_static or not (p.dmg_location == DAMAGE_INNER or p.dmg_location == DAMAGE_OUTER):
+            continue
+        rr = p.r_b - p.dmg_depth
+        x_b = 0.5 * p.dmg_width - math.sqrt(p.r_b * p.r_b - rr * rr)
+        if x_b < 0.0:
+            x_b = 0.0
+        for j in range(p.Z):
+            x1 = pit_coordinate(y, model, b, j)
+            if abs(x1) > p.dmg_width:
+                continue
+            x2 = pit_coordinate(y2, model, b, j)
+            if abs(x2 - x1) > p.dmg_width:
+                continue
+            for side in range(2):
+                xk = x_b if side == 0 else -x_b
+                if (x1 - xk) * (x2 - xk) < 0.0:
+                    theta = min(theta, (xk - x1) / (x2 - x1))
+    return theta
+
+
+class StepWork(NamedTuple):
+    """Scratch of one ROS2 step (allocated once per chunk by :func:`step_work`)."""
+    f1: Array           # f(t_n, y_n)
+    k1: Array
+    k2: Array
+    y2: Array           # the stage-2 state y_n + h k1
+    acc: Array          # the step's mean Δẏ/h
+    contacts: Array     # contact table of f1
+    contacts2: Array    # contact table of the stage-2 evaluation
+    bearing_out: Array
+    bearing_out2: Array
+    sensors: Array
+    sensors2: Array
+    ring_forces: Array
+    ring_forces2: Array
+    rhs: Array          # assembly_rhs scratch
+    jac: Array          # Jacobian scratch
+    balls: Array        # (Z, 6) per-ball solve scratch
+    ring: Array         # ring block solve scratch
+
+
+@nb.njit(cache=True)
+def step_work(y: Array, model: SystemModel, rs: RingSolve) -> StepWork:
     n_b = len(model.bearings)
     Z = model.bearings[0].Z
     m_max = 1
     for b in range(n_b):
         m_max = max(m_max, model.rings[b].order.size)
     ns = model.sensor_angles.size
-    f1 = np.empty_like(y)
-    k1 = np.empty_like(y)
-    k2 = np.empty_like(y)
-    y2 = np.empty_like(y)
-    contacts = np.empty((n_b, Z, 4, CONTACT_COLS))
-    contacts2 = np.empty((n_b, Z, 4, CONTACT_COLS))
-    bearing_out = np.empty((n_b, 4))
-    bearing_out2 = np.empty((n_b, 4))
-    sensors = np.empty((n_b, ns, 2))
-    sensors2 = np.empty((n_b, ns, 2))
-    ring_forces = np.zeros((n_b, m_max))
-    ring_forces2 = np.zeros((n_b, m_max))
-    work = np.empty(assembly_work_size(n, m_max))
-    jw = np.empty(64)
-    tb = np.empty((Z, 6))
-    k_max = rs.index.shape[2]
-    buf = np.empty(4 * max(k_max, 1))
+    n = model.rotor.K.shape[0]
+    return StepWork(np.empty_like(y), np.empty_like(y), np.empty_like(y), np.empty_like(y), np.zeros_like(y),
+                    np.empty((n_b, Z, 4, CONTACT_COLS)), np.empty((n_b, Z, 4, CONTACT_COLS)), np.empty((n_b, 4)),
+                    np.empty((n_b, 4)), np.empty((n_b, ns, 2)), np.empty((n_b, ns, 2)), np.zeros((n_b, m_max)),
+                    np.zeros((n_b, m_max)), np.empty(assembly_work_size(n, m_max)), np.empty(64), np.empty((Z, 6)),
+                    np.empty(4 * max(rs.index.shape[2], 1)))
+
+
+@nb.njit(cache=True, inline="always")
+def _rhs(t: float, y: Array, model: SystemModel, d: DriveInputs, f: Array, contacts: Array, bearing_out: Array,
+         sensors: Array, ring_forces: Array, work: Array) -> None:
+    assembly_rhs(t, y, model.rotor, model.shapes, model.bearings, model.offsets, model.rings, model.ring_offsets,
+                 d.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time,
+                 model.sensor_angles, f, contacts, bearing_out, sensors, ring_forces, work)
+
+
+@nb.njit(cache=True)
+def build_w(hs: float, t: float, y: Array, table: Array, model: SystemModel, rs: RingSolve, st: RosenbrockState,
+            w: StepWork) -> None:
+    """Factor W = I − γ hs J from the contact table of f(t, y)."""
+    st.jac_table[:] = table
+    bearing_jacobians(hs, st.jac_table, model, st, w.jac)
+    ring_jacobians(t, hs, y, st.jac_table, model, rs, st)
+    st.jac_h[0] = hs
+
+
+@nb.njit(cache=True)
+def ros2_stages(hs: float, t: float, y: Array, model: SystemModel, d: DriveInputs, st: RosenbrockState,
+                rs: RingSolve, w: StepWork) -> None:
+    """k1 = W⁻¹ f1, y2 = y + hs k1, w.k2 ← f(t + hs, y2); when a contact stiffens within the
+    step (closing, a pit edge's damping) W is rebuilt from the stiffer of the two
+    linearisations and the stages redone (W only changes: still ROS2)."""
     last = y.size
+    for attempt in range(3):
+        for i in range(last):
+            w.k1[i] = w.f1[i]
+        apply_w_inverse(hs, w.k1, model, st, rs, w.ring, w.balls)
+        for i in range(last):
+            w.y2[i] = y[i] + hs * w.k1[i]
+        _rhs(t + hs, w.y2, model, d, w.k2, w.contacts2, w.bearing_out2, w.sensors2, w.ring_forces2, w.rhs)
+        if attempt == 2 or not linearisation_jumped(hs, st.jac_table, w.contacts2, model):
+            break
+        merge_linearisation(st.jac_table, w.contacts2)
+        bearing_jacobians(hs, st.jac_table, model, st, w.jac)
+        ring_jacobians(t, hs, y, st.jac_table, model, rs, st)
+
+
+@nb.njit(cache=True)
+def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInputs, st: RosenbrockState,
+                rs: RingSolve, w: StepWork, acc_weight: float) -> None:
+    """k2 = W⁻¹(f2 − 2k1), y ← y + hs(3/2 k1 + 1/2 k2); adds acc_weight·(3/2 k1 + 1/2 k2)
+    to w.acc; a prescribed spin is set to its profile at t + hs."""
+    last = y.size
+    for i in range(last):
+        w.k2[i] -= 2.0 * w.k1[i]
+    apply_w_inverse(hs, w.k2, model, st, rs, w.ring, w.balls)
+    for i in range(last):
+        inc = 1.5 * w.k1[i] + 0.5 * w.k2[i]
+        y[i] += hs * inc
+        w.acc[i] += acc_weight * inc
+    if d.prescribed:   # the spin follows its profile exactly
+        n = model.rotor.K.shape[0]
+        w_new, _ = smooth_speed_profile(t + hs, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time)
+        y[4 * n + 1] = w_new
+
+
+@nb.njit(cache=True)
+def rosenbrock_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
+                     st: RosenbrockState, rs: RingSolve, rec: StepRecords, step0: int, jac_every: int,
+                     split_at_pits: bool) -> bool:
+    """Advance ``y`` in place by ``nsteps`` ROS2 steps of h from t0 (module docstring);
+    records every step's start values into ``rec`` (:func:`record_step`,
+    :func:`record_step_acceleration`). W is refactored when the global step index
+    ``step0`` + step is a multiple of ``jac_every`` (or was last built for another step
+    size). With ``split_at_pits`` a step whose stage-2 state shows a ball crossing a pit
+    corner (:func:`pit_crossing`) is taken as two ROS2 steps split there. Returns False (and
+    stops) on a non-finite state."""
+    w = step_work(y, model, rs)
     d = inputs
+    last = y.size
     for step in range(nsteps):
         t = t0 + step * h
-        assembly_rhs(t, y, rp, model.shapes, model.bearings, model.offsets, model.rings, model.ring_offsets,
-                     d.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time,
-                     model.sensor_angles, f1, contacts, bearing_out, sensors, ring_forces, work)
+        _rhs(t, y, model, d, w.f1, w.contacts, w.bearing_out, w.sensors, w.ring_forces, w.rhs)
         record_step(step, y, model.rotor, model.shapes, model.bearings, model.rings, model.ring_offsets,
-                    model.offsets, model.probe_shapes, contacts, bearing_out, sensors, d.torque, rec)
-        if (step0 + step) % jac_every == 0:
-            st.jac_table[:] = contacts
-            bearing_jacobians(h, st.jac_table, model, st, jw)
-            ring_jacobians(t, h, y, st.jac_table, model, rs, st)
-        for attempt in range(3):
-            for i in range(last):
-                k1[i] = f1[i]
-            apply_w_inverse(h, k1, model, st, rs, buf, tb)
-            for i in range(last):
-                y2[i] = y[i] + h * k1[i]
-            assembly_rhs(t + h, y2, rp, model.shapes, model.bearings, model.offsets, model.rings,
-                         model.ring_offsets, d.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end,
-                         d.ramp_start, d.ramp_time, model.sensor_angles, k2, contacts2, bearing_out2, sensors2,
-                         ring_forces2, work)
-            if attempt == 2 or not linearisation_jumped(h, st.jac_table, contacts2, model):
-                break
-            # a contact stiffened within the step (closing, a pit edge): W from the stiffer of
-            # the two linearisations, the step redone (W only changes: still ROS2)
-            merge_linearisation(st.jac_table, contacts2)
-            bearing_jacobians(h, st.jac_table, model, st, jw)
-            ring_jacobians(t, h, y, st.jac_table, model, rs, st)
+                    model.offsets, model.probe_shapes, w.contacts, w.bearing_out, w.sensors, d.torque, rec)
+        if (step0 + step) % jac_every == 0 or st.jac_h[0] != h:
+            build_w(h, t, y, w.contacts, model, rs, st, w)
+        ros2_stages(h, t, y, model, d, st, rs, w)
+        w.acc[:] = 0.0
+        theta = pit_crossing(y, w.y2, model, d.damaged) if split_at_pits else 1.0
+        if 0.02 < theta < 0.98:
+            h1 = theta * h
+            build_w(h1, t, y, w.contacts, model, rs, st, w)
+            ros2_stages(h1, t, y, model, d, st, rs, w)
+            ros2_finish(h1, t, y, model, d, st, rs, w, theta)
+            _rhs(t + h1, y, model, d, w.f1, w.contacts, w.bearing_out, w.sensors, w.ring_forces, w.rhs)
+            build_w(h - h1, t + h1, y, w.contacts, model, rs, st, w)
+            ros2_stages(h - h1, t + h1, y, model, d, st, rs, w)
+            ros2_finish(h - h1, t + h1, y, model, d, st, rs, w, 1.0 - theta)
+        else:
+            ros2_finish(h, t, y, model, d, st, rs, w, 1.0)
+        record_step_acceleration(step, t, w.acc, model, rec)
         for i in range(last):
-            k2[i] -= 2.0 * k1[i]
-        apply_w_inverse(h, k2, model, st, rs, buf, tb)
-        for i in range(last):
-            y[i] += h * (1.5 * k1[i] + 0.5 * k2[i])
-        record_step_acceleration(step, t, k1, k2, model, rec)
-        if d.prescribed:   # the spin follows its profile exactly
-            w_new, _ = smooth_speed_profile(t0 + (step + 1) * h, d.speed_start, d.speed_end, d.ramp_start,
-                                            d.ramp_time)
-            y[4 * n + 1] = w_new
-        if not np.all(np.isfinite(y)):
-            return False
+            if not math.isfinite(y[i]):
+                return False
     return True
