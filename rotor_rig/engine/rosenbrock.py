@@ -49,6 +49,7 @@ from ..model.contact import (
     OUT_G_CAGE,
     OUT_MU,
     OUT_MU_SLOPE,
+    OUT_NORMAL,
     OUT_STIFFNESS,
     OUT_T,
     OUT_T_CAGE,
@@ -588,6 +589,25 @@ def pit_crossing(y: Array, y2: Array, model: SystemModel, damaged: NDArray[np.bo
     return theta
 
 
+@nb.njit(cache=True)
+def contact_transient(before: Array, after: Array, model: SystemModel) -> bool:
+    """True when a loaded contact's normal force changes by more than a quarter within the
+    step (f1 → stage 2; the larger of the two values or 1 N as the scale): an impact — a ball
+    meeting a pit's far edge at δ̇ ≈ 1 m/s loads its contact in ≈ 20 µs —, which a step of a
+    few µs resolves only to first order (docs/engine.md §2.4)."""
+    for b in range(len(model.bearings)):
+        p = model.bearings[b]
+        if p.quasi_static:
+            continue
+        for j in range(p.Z):
+            for c in range(4):
+                n1 = before[b, j, c, OUT_NORMAL]
+                n2 = after[b, j, c, OUT_NORMAL]
+                if abs(n2 - n1) > 0.25 * max(abs(n1), abs(n2), 1.0):
+                    return True
+    return False
+
+
 class StepWork(NamedTuple):
     """Scratch of one ROS2 step (allocated once per chunk by :func:`step_work`)."""
     f1: Array           # f(t_n, y_n)
@@ -686,14 +706,15 @@ def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
 @nb.njit(cache=True)
 def rosenbrock_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
                      st: RosenbrockState, rs: RingSolve, rec: StepRecords, step0: int, jac_every: int,
-                     split_at_pits: bool) -> bool:
+                     split_at_pits: bool, substeps: int) -> bool:
     """Advance ``y`` in place by ``nsteps`` ROS2 steps of h from t0 (module docstring);
     records every step's start values into ``rec`` (:func:`record_step`,
     :func:`record_step_acceleration`). W is refactored when the global step index
     ``step0`` + step is a multiple of ``jac_every`` (or was last built for another step
     size). With ``split_at_pits`` a step whose stage-2 state shows a ball crossing a pit
-    corner (:func:`pit_crossing`) is taken as two ROS2 steps split there. Returns False (and
-    stops) on a non-finite state."""
+    corner (:func:`pit_crossing`) is taken as two ROS2 steps split there; a step in which a
+    contact's load jumps (:func:`contact_transient`) as ``substeps`` equal ROS2 steps.
+    Returns False (and stops) on a non-finite state."""
     w = step_work(y, model, rs)
     d = inputs
     last = y.size
@@ -706,6 +727,20 @@ def rosenbrock_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemMo
             build_w(h, t, y, w.contacts, model, rs, st, w)
         ros2_stages(h, t, y, model, d, st, rs, w)
         w.acc[:] = 0.0
+        if substeps > 1 and contact_transient(w.contacts, w.contacts2, model):
+            hs = h / substeps
+            for k in range(substeps):
+                ts = t + k * hs
+                if k > 0:
+                    _rhs(ts, y, model, d, w.f1, w.contacts, w.bearing_out, w.sensors, w.ring_forces, w.rhs)
+                build_w(hs, ts, y, w.contacts, model, rs, st, w)
+                ros2_stages(hs, ts, y, model, d, st, rs, w)
+                ros2_finish(hs, ts, y, model, d, st, rs, w, 1.0 / substeps)
+            record_step_acceleration(step, t, w.acc, model, rec)
+            for i in range(last):
+                if not math.isfinite(y[i]):
+                    return False
+            continue
         theta = pit_crossing(y, w.y2, model, d.damaged) if split_at_pits else 1.0
         if 0.02 < theta < 0.98:
             h1 = theta * h
