@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import copy
 import math
-import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -87,8 +86,6 @@ class Engine:
         self._probes = np.ascontiguousarray(np.vstack([rotor.section_shape(cfg.rotor.discs[0].position),
                                                        rotor.bearing_shapes]))
         self.second_order = sim.integrator == "rosenbrock_w2"
-        self._split_at_pits = True
-        self._substeps = int(os.environ.get('RR_SUBSTEPS', '4'))
         if self.second_order:
             self._model = system_model(self.system, self._probes)
             self._ring_solve = ring_solve(self.system.rings)
@@ -266,7 +263,7 @@ class Engine:
                                  d.ramp_time)
             ok = rosenbrock_steps(n, self.h, self.t, self.y, self._model, inputs, self._istate, self._ring_solve,
                                   StepRecords(rec_acc, rec_disp, rec_speed, rec_int), self.step,
-                                  self.cfg.simulation.jacobian_every, self._split_at_pits, self._substeps)
+                                  self.cfg.simulation.jacobian_every)
         else:
             ok = fast_steps(n, self.h, self.t, self.y, sysm.rotor.params, sysm._shapes, sysm._bparams, sysm._offsets,
                             sysm._rparams, sysm.ring_offsets, self._phi, self._gamma, self._gamma1,

@@ -42,18 +42,14 @@ from ..model.assembly import RotorBearingSystem, assembly_rhs, assembly_work_siz
 from ..model.contact import (
     CONTACT_COLS,
     CONTACT_OUTER,
-    DAMAGE_INNER,
-    DAMAGE_OUTER,
     OUT_DAMPING,
     OUT_G,
     OUT_G_CAGE,
     OUT_MU,
     OUT_MU_SLOPE,
-    OUT_NORMAL,
     OUT_STIFFNESS,
     OUT_T,
     OUT_T_CAGE,
-    wrap_angle,
 )
 from ..model.ring import OuterRing, ring_harmonic
 from ..model.rotor import smooth_speed_profile
@@ -539,75 +535,6 @@ def record_step_acceleration(step: int, t: float, acc: Array, model: SystemModel
             k += 2
 
 
-@nb.njit(cache=True)
-def pit_coordinate(y: Array, model: SystemModel, b: int, j: int) -> float:
-    """Arc length (m) from the centre of bearing b's race pit to ball j's contact: the
-    argument x of :func:`~rotor_rig.model.contact.pit_depth` (inner race: moving with the
-    shaft; outer race: fixed)."""
-    p = model.bearings[b]
-    o = model.offsets[b]
-    bx = y[o + j]
-    by = y[o + p.Z + j]
-    if p.dmg_location == DAMAGE_INNER:
-        n = model.rotor.K.shape[0]
-        sh = model.shapes[b]
-        rx = ry = 0.0
-        for i in range(n):
-            rx += sh[i] * y[i]
-            ry += sh[i] * y[n + i]
-        return p.r_i * wrap_angle(math.atan2(by - ry, bx - rx) - y[2 * n] - p.dmg_phase)
-    return p.r_o * wrap_angle(math.atan2(by, bx) - p.dmg_phase)
-
-
-@nb.njit(cache=True)
-def pit_crossing(y: Array, y2: Array, model: SystemModel, damaged: NDArray[np.bool_]) -> float:
-    """Fraction θ ∈ (0, 1] of the step at which a ball's contact first crosses a corner of a
-    race pit between y and the stage-2 state y2 (linear in between), 1 if none: where the
-    drop D(x) meets the pit's flat bottom (or, for a pit too narrow to have one, its centre)
-    its slope jumps, and with it δ̇ and the damping force (docs/model.md §3.5): f is
-    discontinuous there and a step across it is first order (docs/engine.md §2.4)."""
-    theta = 1.0
-    for b in range(len(model.bearings)):
-        p = model.bearings[b]
-        if not damaged[b] or p.quasi_static or not (p.dmg_location == DAMAGE_INNER or p.dmg_location == DAMAGE_OUTER):
-            continue
-        rr = p.r_b - p.dmg_depth
-        x_b = 0.5 * p.dmg_width - math.sqrt(p.r_b * p.r_b - rr * rr)
-        if x_b < 0.0:
-            x_b = 0.0
-        for j in range(p.Z):
-            x1 = pit_coordinate(y, model, b, j)
-            if abs(x1) > p.dmg_width:
-                continue
-            x2 = pit_coordinate(y2, model, b, j)
-            if abs(x2 - x1) > p.dmg_width:
-                continue
-            for side in range(2):
-                xk = x_b if side == 0 else -x_b
-                if (x1 - xk) * (x2 - xk) < 0.0:
-                    theta = min(theta, (xk - x1) / (x2 - x1))
-    return theta
-
-
-@nb.njit(cache=True)
-def contact_transient(before: Array, after: Array, model: SystemModel) -> bool:
-    """True when a loaded contact's normal force changes by more than a quarter within the
-    step (f1 → stage 2; the larger of the two values or 1 N as the scale): an impact — a ball
-    meeting a pit's far edge at δ̇ ≈ 1 m/s loads its contact in ≈ 20 µs —, which a step of a
-    few µs resolves only to first order (docs/engine.md §2.4)."""
-    for b in range(len(model.bearings)):
-        p = model.bearings[b]
-        if p.quasi_static:
-            continue
-        for j in range(p.Z):
-            for c in range(4):
-                n1 = before[b, j, c, OUT_NORMAL]
-                n2 = after[b, j, c, OUT_NORMAL]
-                if abs(n2 - n1) > 0.25 * max(abs(n1), abs(n2), 1.0):
-                    return True
-    return False
-
-
 class StepWork(NamedTuple):
     """Scratch of one ROS2 step (allocated once per chunk by :func:`step_work`)."""
     f1: Array           # f(t_n, y_n)
@@ -706,15 +633,12 @@ def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
 @nb.njit(cache=True)
 def rosenbrock_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
                      st: RosenbrockState, rs: RingSolve, rec: StepRecords, step0: int, jac_every: int,
-                     split_at_pits: bool, substeps: int) -> bool:
+) -> bool:
     """Advance ``y`` in place by ``nsteps`` ROS2 steps of h from t0 (module docstring);
     records every step's start values into ``rec`` (:func:`record_step`,
     :func:`record_step_acceleration`). W is refactored when the global step index
     ``step0`` + step is a multiple of ``jac_every`` (or was last built for another step
-    size). With ``split_at_pits`` a step whose stage-2 state shows a ball crossing a pit
-    corner (:func:`pit_crossing`) is taken as two ROS2 steps split there; a step in which a
-    contact's load jumps (:func:`contact_transient`) as ``substeps`` equal ROS2 steps.
-    Returns False (and stops) on a non-finite state."""
+    size). Returns False (and stops) on a non-finite state."""
     w = step_work(y, model, rs)
     d = inputs
     last = y.size
@@ -727,32 +651,7 @@ def rosenbrock_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemMo
             build_w(h, t, y, w.contacts, model, rs, st, w)
         ros2_stages(h, t, y, model, d, st, rs, w)
         w.acc[:] = 0.0
-        if substeps > 1 and contact_transient(w.contacts, w.contacts2, model):
-            hs = h / substeps
-            for k in range(substeps):
-                ts = t + k * hs
-                if k > 0:
-                    _rhs(ts, y, model, d, w.f1, w.contacts, w.bearing_out, w.sensors, w.ring_forces, w.rhs)
-                build_w(hs, ts, y, w.contacts, model, rs, st, w)
-                ros2_stages(hs, ts, y, model, d, st, rs, w)
-                ros2_finish(hs, ts, y, model, d, st, rs, w, 1.0 / substeps)
-            record_step_acceleration(step, t, w.acc, model, rec)
-            for i in range(last):
-                if not math.isfinite(y[i]):
-                    return False
-            continue
-        theta = pit_crossing(y, w.y2, model, d.damaged) if split_at_pits else 1.0
-        if 0.02 < theta < 0.98:
-            h1 = theta * h
-            build_w(h1, t, y, w.contacts, model, rs, st, w)
-            ros2_stages(h1, t, y, model, d, st, rs, w)
-            ros2_finish(h1, t, y, model, d, st, rs, w, theta)
-            _rhs(t + h1, y, model, d, w.f1, w.contacts, w.bearing_out, w.sensors, w.ring_forces, w.rhs)
-            build_w(h - h1, t + h1, y, w.contacts, model, rs, st, w)
-            ros2_stages(h - h1, t + h1, y, model, d, st, rs, w)
-            ros2_finish(h - h1, t + h1, y, model, d, st, rs, w, 1.0 - theta)
-        else:
-            ros2_finish(h, t, y, model, d, st, rs, w, 1.0)
+        ros2_finish(h, t, y, model, d, st, rs, w, 1.0)
         record_step_acceleration(step, t, w.acc, model, rec)
         for i in range(last):
             if not math.isfinite(y[i]):
