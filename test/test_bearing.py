@@ -17,6 +17,7 @@ from rotor_rig.engine.reference import integrate_reference
 from rotor_rig.model.assembly import BearingRig, Drive, RotorBearingSystem
 from rotor_rig.model.bearing import Bearing
 from rotor_rig.model.contact import (
+    CONTACT_COLS,
     CONTACT_INNER,
     CONTACT_OUTER,
     CONTACT_POCKET_MINUS,
@@ -120,7 +121,7 @@ def test_inner_contact_force_is_gradient_of_its_potential(cfg, location):
     bphi = a + math.pi - p.dmg_phase - 0.9e-3 / p.r_b
     ring = np.array([2e-6, -1e-6])
     damaged = location != 0
-    out = np.zeros(4)
+    out = np.zeros(CONTACT_COLS)
 
     def contact(x):
         return inner_race_contact(p, x[0], x[1], 0, 0, x[5], 0, x[2], x[3], 0, 0, x[4], 0, damaged, out)
@@ -157,11 +158,11 @@ def test_outer_contact_with_ring_deformation_is_gradient_of_its_potential(cfg, l
     a = math.radians(40.0)   # ball 0.55 mm from the pit centre (38°), on its slope
     bphi = a - math.radians(38.0) - 0.9e-3 / p.r_b
     damaged = location != 0
-    out = np.zeros(4)
+    out = np.zeros(CONTACT_COLS)
 
     def contact(x, Q):
-        return outer_race_contact(p, x[0], x[1], 0, 0, x[2], 0, damaged, order, coef, 0.0, x[3:], np.zeros(q.size), Q,
-                                  out)
+        return outer_race_contact(p, x[0], x[1], 0, 0, x[2], 0, damaged, order, coef, 1.0, 0.0, x[3:],
+                                  np.zeros(q.size), Q, out)
 
     x0 = np.concatenate([b.pitch_radius * np.array([math.cos(a), math.sin(a)]), [bphi], q])
     contact(x0, np.zeros(q.size))
@@ -190,7 +191,7 @@ def test_pocket_contact_is_gradient_of_its_potential(cfg):
     r_p = Bearing(cfg, 0).pitch_radius
     bx = cx + r_p * math.cos(psi) - (0.5 * p.c_p + 3e-6) * math.sin(psi)
     by = cy + r_p * math.sin(psi) + (0.5 * p.c_p + 3e-6) * math.cos(psi)
-    out = np.zeros(4)
+    out = np.zeros(CONTACT_COLS)
 
     def V(x):
         pocket_contact(p, 1.0, x[0], x[1], 0, 0, 0, x[2], x[3], 0, 0, x[4] + p.pocket_angle[1], 0, out)

@@ -15,7 +15,7 @@ from rotor_rig.config import load_config
 from rotor_rig.engine.reference import integrate_reference, scaled_fd_jacobian
 from rotor_rig.model.assembly import Drive, RotorBearingSystem
 from rotor_rig.model.bearing import Bearing
-from rotor_rig.model.contact import OUT_NORMAL, outer_race_contact
+from rotor_rig.model.contact import CONTACT_COLS, OUT_NORMAL, outer_race_contact
 from rotor_rig.model.ring import OuterRing, ring_accelerations, ring_deformation, ring_load, ring_point_values
 from rotor_rig.units import RPM
 
@@ -121,7 +121,7 @@ def moving_load_run(cfg, with_coupling: bool):
     m = ring.size
     rho0 = p.r_o - p.r_b - p.d0_o + (50.0 / p.k_o) ** (2 / 3)
     w = 2 * math.pi * 150
-    out = np.zeros(4)
+    out = np.zeros(CONTACT_COLS)
 
     def ball(t):
         a = w * t
@@ -134,7 +134,7 @@ def moving_load_run(cfg, with_coupling: bool):
         q, qd = s[:m], s[m:2 * m]
         x, y, vx, vy, phi, spin = ball(t)
         Q = np.zeros(m)
-        fx, fy, tq, diss, _ = outer_race_contact(p, x, y, vx, vy, phi, spin, False, rp.order, rp.coef, 0.0, q, qd,
+        fx, fy, tq, diss, _ = outer_race_contact(p, x, y, vx, vy, phi, spin, False, rp.order, rp.coef, 1.0, 0.0, q, qd,
                                                  Q, out)
         if not with_coupling:   # drop the moving-load (MTF2) force on the ball, as if it were not there
             r = math.hypot(x, y)
@@ -149,7 +149,7 @@ def moving_load_run(cfg, with_coupling: bool):
     def energy(t, s):
         q, qd = s[:m], s[m:2 * m]
         x, y, vx, vy, phi, spin = ball(t)
-        outer_race_contact(p, x, y, vx, vy, phi, spin, False, rp.order, rp.coef, 0.0, q, qd, np.zeros(m), out)
+        outer_race_contact(p, x, y, vx, vy, phi, spin, False, rp.order, rp.coef, 1.0, 0.0, q, qd, np.zeros(m), out)
         return ring.energy(q, qd) + 0.4 * p.k_o * max(out[0], 0.0) ** 2.5
 
     s0 = np.zeros(2 * m + 2)

@@ -23,9 +23,10 @@ from ..model.assembly import RotorBearingSystem
 from ..model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_SLIP
 from ..model.rotor import Drive
 from .fast import fast_steps, system_step_arrays
-from .recording import StepRecords
+from .recording import StepRecords, record_step
 from .rosenbrock import DriveInputs, ring_solve, rosenbrock_state, rosenbrock_steps, system_model
 from .sensors import Decimator, SampleBlock
+from .streams import stream_layout
 
 __all__ = ["Chunk", "Engine", "EngineSnapshot", "NumericalFailure"]
 
@@ -89,30 +90,12 @@ class Engine:
         if self.second_order:
             self._model = system_model(self.system, self._probes)
             self._ring_solve = ring_solve(self.system.rings)
-        nb = len(self.system.bearings)
-        acc_names, acc_units = [], []
-        for b in range(nb):
-            for ang in sim.sensor_angles_deg:
-                acc_names += [f"bearing{b + 1}_{ang:g}deg_radial", f"bearing{b + 1}_{ang:g}deg_tangential"]
-                acc_units += ["m/s^2", "m/s^2"]
-        disp_names = ["disc_x", "disc_y"] + [f"inner_ring{b + 1}_{a}" for b in range(nb) for a in "xy"]
-        speed_names = ["rotor_angle", "rotor_speed", "motor_torque"] + [
-            f"cage{b + 1}_{q}" for b in range(nb) for q in ("angle", "speed")]
-        speed_units = ["rad", "rad/s", "N m"] + ["rad", "rad/s"] * nb
-        int_names, int_units = [], []
-        for b in range(nb):
-            int_names += [f"bearing{b + 1}_force_x", f"bearing{b + 1}_force_y", f"cage{b + 1}_x", f"cage{b + 1}_y",
-                          f"bearing{b + 1}_max_slip"]
-            int_units += ["N", "N", "m", "m", "m/s"]
-        for b, ring in enumerate(self.system.rings):
-            int_names += [f"ring{b + 1}_{c}" for c in ring.coordinate_names]
-            int_units += ["m"] * ring.size
-        self.streams = {
-            "accelerometer": (tuple(acc_names), tuple(acc_units)),
-            "displacement": (tuple(disp_names), ("m",) * len(disp_names)),
-            "speed": (tuple(speed_names), tuple(speed_units)),
-            "internals": (tuple(int_names), tuple(int_units)),
-        }
+        self.streams = stream_layout(len(self.system.bearings), sim.sensor_angles_deg,
+                                     [ring.coordinate_names for ring in self.system.rings])
+        acc_names = self.streams["accelerometer"][0]
+        disp_names = self.streams["displacement"][0]
+        speed_names = self.streams["speed"][0]
+        int_names = self.streams["internals"][0]
         k = sim.oversampling
         self._dec = {
             "accelerometer": [Decimator(self.rate_internal, k, len(acc_names))],
@@ -294,20 +277,12 @@ class Engine:
         return Chunk(self.t, blocks)
 
     def _record_now(self) -> dict[str, Array]:
-        """Sensor values at the present state (to prime the filters)."""
+        """Sensor values at the present state (to prime the filters): one row of the recording
+        kernel from f(t, y)'s outputs."""
         sysm = self.system
-        acc = sysm.ring_accelerations_at_sensors(self.t, self.y).reshape(-1)
-        L = sysm.rotor.layout
-        disp = np.ravel([[s @ self.y[L.qX], s @ self.y[L.qY]] for s in self._probes])
-        sp = [self.y[L.theta], self.y[L.omega], sysm.drive.torque]
-        for b in sysm.bearings:
-            sp += list(b.cage(self.y, self.y[L.theta], self.y[L.omega]))
-        contacts, forces = sysm.outputs(self.t, self.y)
-        internals = []
-        for b, (c, f) in enumerate(zip(contacts, forces, strict=True)):
-            brg = sysm.bearings[b]
-            cage = disp[2 + 2 * b:4 + 2 * b] if brg.quasi_static else self.y[brg.layout.cage][:2]
-            internals += [f[0], f[1], cage[0], cage[1], float(np.abs(c[:, :2, 3]).max())]
-        for i in range(len(sysm.rings)):
-            internals += list(self.y[sysm.ring_slices(i)[0]])
-        return {"accelerometer": acc, "displacement": disp, "speed": np.array(sp), "internals": np.array(internals)}
+        sysm.rhs(self.t, self.y)
+        rows = StepRecords(*(np.empty((1, len(self.streams[name][0])))
+                             for name in ("accelerometer", "displacement", "speed", "internals")))
+        record_step(0, self.y, sysm.rotor.params, sysm._shapes, sysm._bparams, sysm._rparams, sysm.ring_offsets,
+                    sysm._offsets, self._probes, sysm.contacts, sysm.bearing_out, sysm.sensors, sysm.drive.torque, rows)
+        return dict(zip(("accelerometer", "displacement", "speed", "internals"), (r[0] for r in rows), strict=True))

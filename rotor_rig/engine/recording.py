@@ -14,6 +14,24 @@ from numpy.typing import NDArray
 
 from ..model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_SLIP
 from ..model.rotor import section_kinematics
+from .streams import (
+    ACC_N_PER_SENSOR,
+    ACC_RADIAL,
+    ACC_TANGENTIAL,
+    INT_CAGE_X,
+    INT_CAGE_Y,
+    INT_FORCE_X,
+    INT_FORCE_Y,
+    INT_MAX_SLIP,
+    INT_N_PER_BEARING,
+    SPEED_ANGLE,
+    SPEED_CAGE_ANGLE,
+    SPEED_CAGE_SPEED,
+    SPEED_N_FIXED,
+    SPEED_N_PER_BEARING,
+    SPEED_SPEED,
+    SPEED_TORQUE,
+)
 
 __all__ = ["StepRecords", "record_step"]
 
@@ -21,11 +39,12 @@ Array = NDArray[np.float64]
 
 
 class StepRecords(NamedTuple):
-    """Per-step rows of the raw streams (nsteps rows each)."""
-    acc: Array        # (·, n_b·n_s·2) outer-ring radial, circumferential acceleration per sensor (m/s²)
-    disp: Array       # (·, 2 n_probes) x, y of each probe section (m)
-    speed: Array      # (·, 3 + 2 n_b) rotor θ, θ̇, applied torque, then θ_c, θ̇_c per cage
-    internals: Array  # (·, 5 n_b + Σ m) per bearing F_x, F_y on the shaft, cage centre, largest race slip; ring q
+    """Per-step rows of the raw streams (nsteps rows each), columns as
+    :func:`~rotor_rig.engine.streams.stream_layout` names them."""
+    acc: Array        # accelerometer: per bearing, per sensor, radial and circumferential (m/s²)
+    disp: Array       # displacement: x, y of each probe section (m)
+    speed: Array      # speed: rotor θ, θ̇, applied torque, then θ_c, θ̇_c per cage
+    internals: Array  # internals: per bearing F_x, F_y on the shaft, cage centre, largest race slip; ring q
 
 
 @nb.njit(cache=True)
@@ -41,9 +60,9 @@ def record_step(step: int, y: Array, rp, shapes: Array, bearings: tuple, rings: 
     k = 0
     for b in range(n_b):
         for s in range(ns):
-            rec.acc[step, k] = sensors[b, s, 0]
-            rec.acc[step, k + 1] = sensors[b, s, 1]
-            k += 2
+            rec.acc[step, k + ACC_RADIAL] = sensors[b, s, 0]
+            rec.acc[step, k + ACC_TANGENTIAL] = sensors[b, s, 1]
+            k += ACC_N_PER_SENSOR
     for pi in range(probe_shapes.shape[0]):
         px = 0.0
         py = 0.0
@@ -54,31 +73,33 @@ def record_step(step: int, y: Array, rp, shapes: Array, bearings: tuple, rings: 
         rec.disp[step, 2 * pi + 1] = py
     th = y[2 * n]
     om = y[4 * n + 1]
-    rec.speed[step, 0] = th
-    rec.speed[step, 1] = om
-    rec.speed[step, 2] = torque
-    ring_int = 5 * n_b
+    rec.speed[step, SPEED_ANGLE] = th
+    rec.speed[step, SPEED_SPEED] = om
+    rec.speed[step, SPEED_TORQUE] = torque
+    ring_int = INT_N_PER_BEARING * n_b
     for b in range(n_b):
         p = bearings[b]
+        sp = SPEED_N_FIXED + SPEED_N_PER_BEARING * b
         if p.quasi_static:
             rx, ry, _, _ = section_kinematics(shapes[b], y[0:n], y[n:2 * n], y[0:n], y[n:2 * n])
-            rec.speed[step, 3 + 2 * b] = p.cage_ratio * th
-            rec.speed[step, 4 + 2 * b] = p.cage_ratio * om
+            rec.speed[step, sp + SPEED_CAGE_ANGLE] = p.cage_ratio * th
+            rec.speed[step, sp + SPEED_CAGE_SPEED] = p.cage_ratio * om
             cx, cy = rx, ry
         else:
             c0 = offsets[b] + 3 * p.Z
             npos = 3 * p.Z + 3
             cx, cy = y[c0], y[c0 + 1]
-            rec.speed[step, 3 + 2 * b] = y[c0 + 2]
-            rec.speed[step, 4 + 2 * b] = y[c0 + npos + 2]
-        rec.internals[step, 5 * b] = bearing_out[b, 0]
-        rec.internals[step, 5 * b + 1] = bearing_out[b, 1]
-        rec.internals[step, 5 * b + 2] = cx
-        rec.internals[step, 5 * b + 3] = cy
+            rec.speed[step, sp + SPEED_CAGE_ANGLE] = y[c0 + 2]
+            rec.speed[step, sp + SPEED_CAGE_SPEED] = y[c0 + npos + 2]
+        ib = INT_N_PER_BEARING * b
+        rec.internals[step, ib + INT_FORCE_X] = bearing_out[b, 0]
+        rec.internals[step, ib + INT_FORCE_Y] = bearing_out[b, 1]
+        rec.internals[step, ib + INT_CAGE_X] = cx
+        rec.internals[step, ib + INT_CAGE_Y] = cy
         smax = 0.0
         for j in range(p.Z):
             smax = max(smax, abs(contacts[b, j, CONTACT_INNER, OUT_SLIP]), abs(contacts[b, j, CONTACT_OUTER, OUT_SLIP]))
-        rec.internals[step, 5 * b + 4] = smax
+        rec.internals[step, ib + INT_MAX_SLIP] = smax
         m = rings[b].order.size
         ro = ring_offsets[b]
         for kk in range(m):
