@@ -180,7 +180,7 @@ def test_a_step_beyond_the_ball_models_limit_is_rejected_with_the_key(preset):
 
     data = read_yaml(REPO / "config" / f"{preset}.yaml")
     sim = data["simulation"]
-    h_max = MAX_STEP[data["bearing"]["ball_model"]]
+    h_max = MAX_STEP[(data["bearing"]["ball_model"], sim["integrator"])]
     sim["oversampling"] = 2
     sim["accelerometer_rate"] = 0.99 / (2 * h_max)      # h = 1.0101 h_max
     with pytest.raises(ConfigError, match=r"^simulation\.oversampling = 2: .* h ≤"):

@@ -298,10 +298,11 @@ class SimulationConfig:
 # largest integrator step per bearing model: the dynamic balls' Hertz contact modes
 # (20–40 kHz) with the explicit contact forces; the quasi-static bearing's stiffest coupled
 # modes (shaft and outer ring on the ball springs, ≤ 10 kHz; docs/model.md §6.1, docs/engine.md)
-MAX_STEP = {"dynamic": 5e-6, "quasi_static": 25e-6}
-# the ROS2 step treats each ball's contact stiffness implicitly: the dynamic balls' limit is
-# then the explicit coupling of balls, cage, rotor and rings (docs/engine.md §2)
-MAX_STEP_ROSENBROCK = 25e-6
+# with the second-order step every ball's contact stiffness, damping and friction slope and the
+# cage's pocket coupling are implicit: the bound is then the explicit rotor on the ball springs
+# (≤ 3.6 kHz) and the largest step measured stable through the spall (19.5 µs, docs/engine.md §2.5)
+MAX_STEP = {("dynamic", "linearly_implicit_euler"): 5e-6, ("quasi_static", "linearly_implicit_euler"): 25e-6,
+            ("dynamic", "rosenbrock_w2"): 20e-6}
 
 
 @dataclass(frozen=True)
@@ -338,11 +339,12 @@ class RigConfig:
         if self.simulation.integrator == "rosenbrock_w2" and brg.ball_model != "dynamic":
             raise ConfigError(f"{pre}simulation.integrator", self.simulation.integrator,
                               "needs bearing.ball_model dynamic (quasi-static bearings use linearly_implicit_euler)")
-        h_max = MAX_STEP_ROSENBROCK if self.simulation.integrator == "rosenbrock_w2" else MAX_STEP[brg.ball_model]
+        h_max = MAX_STEP[(brg.ball_model, self.simulation.integrator)]
         if self.simulation.step > h_max:
             raise ConfigError(f"{pre}simulation.oversampling", self.simulation.oversampling,
                               f"gives a step of {self.simulation.step * 1e6:.3g} µs; with bearing.ball_model "
-                              f"{brg.ball_model} the stiffest modes need h ≤ {h_max * 1e6:g} µs: "
+                              f"{brg.ball_model} and simulation.integrator {self.simulation.integrator} the "
+                              f"stiffest modes need h ≤ {h_max * 1e6:g} µs: "
                               "raise the oversampling")
         if brg.ball_model == "quasi_static" and self.damage.location == "ball":
             raise ConfigError(f"{pre}damage.location", self.damage.location,
