@@ -1,11 +1,17 @@
-"""Benchmark (c): the fast integrator against the tight-tolerance SciPy reference.
+"""Benchmark: the engine against the tight-tolerance SciPy reference, in two windows.
 
-From the same start state (the rig spun up to 3600 rpm and rolling, spall on), integrate a
-20 ms window with both and print the errors the issue sets targets for:
-disc and inner-ring displacement (max error / peak-to-peak), cage speed (max relative),
-outer-ring acceleration RMS and dominant spectral peaks, mean contact slip, drag torque.
+From the same start state, integrate a 20 ms window with both and print the errors the
+accuracy targets are set for: disc and inner-ring displacement (max error / peak-to-peak),
+cage speed (max relative), outer-ring acceleration RMS and dominant spectral peaks, mean
+contact slip, drag torque. Windows (``--case``):
 
-    .venv/bin/python benchmarks/accuracy.py [--config config/paper.yaml] [--window 0.02]
+- ``steady``: the rig spun up to 3600 rpm and rolling (prescribed speed), spall on;
+- ``transient``: the torque-driven spin-up near the first critical speed — spun to 2200 rpm,
+  then a free spin under a constant motor torque (``--torque``, N m), spall on: the large
+  orbit, the speed changing under the drive.
+
+    .venv/bin/python benchmarks/accuracy.py [--config config/paper.yaml] [--case steady|transient|both]
+        [--set simulation.integrator=rosenbrock_w2 --set simulation.oversampling=5]
 """
 
 from __future__ import annotations
@@ -20,27 +26,53 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from rotor_rig.config import load_config
+from rotor_rig.config import load_config, with_changes
 from rotor_rig.engine.engine import Engine
 from rotor_rig.engine.reference import integrate_reference
 from rotor_rig.engine.sensors import Decimator
 from rotor_rig.units import RPM
 
 
+def _value(text: str) -> object:
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", default=str(Path(__file__).resolve().parents[1] / "config" / "paper.yaml"))
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="config change, e.g. simulation.oversampling=10 (repeatable)")
+    ap.add_argument("--case", choices=("steady", "transient", "both"), default="both")
     ap.add_argument("--window", type=float, default=0.02)
     ap.add_argument("--spinup", type=float, default=0.06)
+    ap.add_argument("--torque", type=float, default=2.0, help="motor torque of the transient window (N m)")
     ap.add_argument("--rtol", type=float, default=1e-8)
     args = ap.parse_args()
     cfg = load_config(args.config)
+    changes = dict(kv.split("=", 1) for kv in args.set)
+    cfg = with_changes(cfg, **{k: _value(v) for k, v in changes.items()})
     cfg = dc.replace(cfg, damage=dc.replace(cfg.damage, enabled=True),
                      simulation=dc.replace(cfg.simulation, accelerometer_noise=0.0))   # compare the model only
+    sim = cfg.simulation
+    print(f"{args.config} {' '.join(args.set)}: integrator {sim.integrator}, h = {sim.step * 1e6:.3f} µs")
+    for case in (("steady", "transient") if args.case == "both" else (args.case,)):
+        compare_window(cfg, case, args)
+
+
+def compare_window(cfg, case: str, args: argparse.Namespace) -> None:
     e = Engine(cfg)
-    w = 3600 * RPM
-    e.set_speed_profile(w, 0.02)
-    e.advance(e.h * round(args.spinup / e.h))
+    if case == "steady":
+        e.set_speed_profile(3600 * RPM, 0.02)
+        e.advance(e.h * round(args.spinup / e.h))
+    else:
+        e.set_speed_profile(2200 * RPM, 0.02)
+        e.advance(e.h * round(args.spinup / e.h))
+        e.set_motor_torque(args.torque)
     sysm = e.system
     y0 = e.y.copy()
     t0 = e.t
@@ -75,8 +107,10 @@ def main() -> None:
     L = sysm.rotor.layout
     probes = {"disc": sysm.rotor.section_shape(cfg.rotor.discs[0].position),
               "inner ring 1": sysm.rotor.bearing_shapes[0], "inner ring 2": sysm.rotor.bearing_shapes[1]}
-    print(f"window {window * 1e3:.2f} ms from a state at {3600} rpm, spall on; fast {wall_fast:.1f} s, "
-          f"reference (Radau rtol {args.rtol:g}) {wall_ref:.1f} s")
+    speed = e.y[sysm.rotor.layout.omega] / RPM
+    what = "rolling at" if case == "steady" else f"torque-driven ({args.torque:g} N m) through"
+    print(f"[{case}] window {window * 1e3:.2f} ms {what} {y0[sysm.rotor.layout.omega] / RPM:.0f}–{speed:.0f} rpm, "
+          f"spall on; engine {wall_fast:.1f} s, reference (Radau rtol {args.rtol:g}) {wall_ref:.1f} s")
     for name, P in probes.items():
         for ax, sl in (("x", L.qX), ("y", L.qY)):
             r, f = P @ ref_states[sl], P @ fast[sl]

@@ -29,7 +29,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from rotor_rig.config import RigConfig, load_config  # noqa: E402
+from rotor_rig.config import RigConfig, load_config, with_changes  # noqa: E402
 from rotor_rig.engine.engine import Engine  # noqa: E402
 from rotor_rig.model.assembly import assembly_rhs  # noqa: E402
 from rotor_rig.units import RPM  # noqa: E402
@@ -84,31 +84,42 @@ def profile(cfg: RigConfig) -> tuple[float, float]:
     return per_step, per_rhs
 
 
+def variants(paper: RigConfig, fast: RigConfig) -> list[tuple[str, RigConfig]]:
+    ros2 = {"simulation.integrator": "rosenbrock_w2"}
+    live = {**ros2, "outer_ring.variant": "inextensional", "outer_ring.orders": [2, 3, 4],
+            "outer_ring.breathing_mode": False, "simulation.accelerometer_rate": 25600.0,
+            "simulation.oversampling": 4, "simulation.speed_decimation": 25}
+    out = [("paper preset", paper)]
+    if paper.simulation.integrator != "linearly_implicit_euler":
+        out.append(("paper model, first order", with_changes(paper, **{
+            "simulation.integrator": "linearly_implicit_euler", "simulation.oversampling": 20})))
+    for over in (20, 15, 5):
+        if not (paper.simulation.integrator == "rosenbrock_w2" and paper.simulation.oversampling == over):
+            out.append(("paper model, ROS2", with_changes(paper, **ros2, **{"simulation.oversampling": over})))
+    return [*out, ("reduced ring, ROS2", with_changes(paper, **live)), ("fast preset", fast)]
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per run for (a), (b)")
+    ap.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per run")
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--scaling-seconds", type=float, default=0.05, help="simulated seconds per point of (d)")
+    ap.add_argument("--scaling", action="store_true", help="also the cost against balls and ring orders")
+    ap.add_argument("--scaling-seconds", type=float, default=0.05, help="simulated seconds per scaling point")
     args = ap.parse_args()
     paper = load_config(ROOT / "config" / "paper.yaml")
     fast = load_config(ROOT / "config" / "fast.yaml")
     print(f"one core (NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']}); 3600 rpm, spall on; "
           f"{args.seconds:g} s simulated per run, median of {args.repeats}")
-    for name, cfg, target in (("(a) paper", paper, 1.0), ("(b) fast", fast, 20.0)):
+    print(f"{'variant':28s} {'h (µs)':>7s} {'acc. rate':>9s} {'RTF':>7s}  {'runs':24s} {'µs/step':>8s} {'µs/RHS':>7s}")
+    for name, cfg in variants(paper, fast):
         med, runs = rtf(cfg, args.seconds, args.repeats)
         step, rhs = profile(cfg)
         sim = cfg.simulation
-        print(f"{name:10s} real-time factor {med:.4f} (runs {', '.join(f'{r:.4f}' for r in runs)}) "
-              f"[target {target:g}]; h = {sim.step * 1e6:.3f} µs, accelerometers {sim.accelerometer_rate:.0f} Hz")
-        if cfg.bearing.ball_model == "dynamic":
-            rest = (f"the {2 * cfg.bearing.ball_count} balls' implicit solves (3 extra contact evaluations each, "
-                    f"every {cfg.simulation.jacobian_every} steps), ring update, filters")
-        else:
-            rest = (f"the rings' implicit update (ball-spring Jacobian and LU every {cfg.simulation.jacobian_every} "
-                    f"steps), filters")
-        print(f"{'':10s} profile: {step:.2f} µs per step (chunks and sensor filtering included), of which one "
-              f"right-hand side {rhs:.2f} µs; the rest: {rest}")
-    print("(d) wall seconds per simulated second (paper preset):")
+        print(f"{name:28s} {sim.step * 1e6:7.3f} {sim.accelerometer_rate / 1e3:7.1f} k {med:7.4f}  "
+              f"{', '.join(f'{r:.4f}' for r in runs):24s} {step:8.2f} {rhs:7.2f}")
+    if not args.scaling:
+        return
+    print("wall seconds per simulated second (paper preset):")
     for Z in (4, 8, 16):
         # cost only: 16 balls of this size overlap in a 6202 (the model has no ball–ball contact,
         # so they simply share the races)

@@ -23,8 +23,22 @@ def _numba_cache_dir() -> None:
     for path in sorted(root.rglob("*.py")):
         digest.update(path.relative_to(root).as_posix().encode())
         digest.update(path.read_bytes())
-    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    numba.config.CACHE_DIR = str(base / "rotor_rig" / "numba" / digest.hexdigest()[:16])
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "rotor_rig" / "numba"
+    here = base / digest.hexdigest()[:16]
+    numba.config.CACHE_DIR = str(here)
+    _prune(base, keep=here)
+
+
+def _prune(base: Path, keep: Path, versions: int = 4) -> None:
+    """Remove all but the ``versions`` most recently created cache folders (other source versions)."""
+    import shutil
+
+    try:
+        old = sorted((p for p in base.iterdir() if p.is_dir() and p != keep), key=lambda p: p.stat().st_mtime)
+    except OSError:
+        return
+    for path in old[:max(0, len(old) - (versions - 1))]:
+        shutil.rmtree(path, ignore_errors=True)
 
 
 _numba_cache_dir()

@@ -278,7 +278,7 @@ class SimulationConfig:
     """Integrator and sensor sampling (docs/engine.md)."""
     integrator: Literal["rosenbrock_w2", "linearly_implicit_euler"] = num(
         doc="rosenbrock_w2: second-order ROS2 step (dynamic balls, docs/engine.md §2); "
-            "linearly_implicit_euler: the first-order step (either ball model, docs/engine.md §2)")
+            "linearly_implicit_euler: the first-order step (either ball model, docs/engine.md §3)")
     accelerometer_rate: float = num("Hz", ge=1000, le=200000, doc="outer-ring accelerometer sample rate")
     oversampling: int = num("-", ge=2, le=64, doc="integrator steps per accelerometer sample: h = 1/(rate·this)")
     displacement_decimation: int = num("-", ge=1, le=1000, doc="accelerometer samples per displacement sample")

@@ -1,4 +1,4 @@
-"""What every integrator step records: the raw streams before anti-aliasing (docs/engine.md §3).
+"""What every integrator step records: the raw streams before anti-aliasing (docs/engine.md §4).
 
 One helper, :func:`record_step`, shared by both integrators, writes one row of each stream
 from the state at the start of the step and the outputs of its first right-hand side.

@@ -1,32 +1,34 @@
-"""The second-order engine for dynamic balls: Rosenbrock-W method ROS2 (docs/engine.md §2).
+"""The second-order step for dynamic balls: the Rosenbrock-W method ROS2 (docs/engine.md §2).
 
-Verwer, Spee, Blom & Hundsdorfer (SIAM J. Sci. Comput. 20, 1999): with γ = 1 + 1/√2 and
-W = I − γ h J for *any* approximation J of ∂f/∂y,
+Verwer, Spee, Blom & Hundsdorfer (SIAM J. Sci. Comput. 20, 1999): with W = I − hΓJ for *any*
+approximation J of ∂f/∂y (and any Γ),
 
     W k1 = f(t_n, y_n)
     W k2 = f(t_n + h, y_n + h k1) − 2 k1
     y_{n+1} = y_n + (3/2) h k1 + (1/2) h k2
 
-is second order, L-stable for the part J captures, and needs one factorisation of W and two
-right-hand sides per step. If f(y*) = 0 then k1 = k2 = 0: a fixed point of the model is a
-fixed point of the step, so steady slip and drag torque are the model's, not the step's
+is second order, needs one factorisation of W and two right-hand sides per step, and is
+L-stable for the part J captures. If f(y*) = 0 then k1 = k2 = 0: a fixed point of the model
+is a fixed point of the step, so steady slip and drag torque are the model's, not the step's
 (docs/model.md §6.1).
 
-J is block-diagonal, each block what makes its part stiff (docs/engine.md §2):
+J is block-diagonal, each block what makes its part stiff (docs/engine.md §2.2):
 
-- **each ball** (x, y, φ; ẋ, ẏ, φ̇): the derivatives of its own contact forces (Hertz
-  stiffness, contact damping, friction slope) with the races, the cage and the rings held —
-  by finite differences of :func:`~rotor_rig.model.bearing.ball_contacts`, rebuilt every
-  ``jac_every`` steps (a W-method keeps its order with a stale J). The 6×6 solve reduces to
-  one 3×3 solve with the Schur complement S = I − γh A_v − γ²h² A_q (stored inverted);
-- **each outer ring** ([q; q̇], its linear modal system): exact and constant, W⁻¹
-  precomputed per Fourier order (the ring matrices are block-diagonal by order); its
-  extensional roots (111–255 kHz) are L-damped instead of resolved;
-- rotor, cages, accounting states: J = 0 (the step is Heun's there; their modes are ≤ 3.6 kHz).
+- **each bearing**: its balls (x, y, φ; ẋ, ẏ, φ̇) and its cage (x_c, y_c, θ_c and rates)
+  with their pocket coupling — an arrowhead solved by the cage's Schur complement — built
+  analytically from the linearisation columns the contact kernels write (Hertz slope,
+  damping, friction slope, directions; :func:`bearing_jacobians`), γ = 1 + 1/√2;
+- **each outer ring** ([q; q̇]): its linear modal system plus the outer contacts' ∂Q/∂(q, q̇),
+  per Fourier order (:func:`ring_jacobians`), γ = 1 − 1/√2, which barely damps the ring's
+  oscillations;
+- rotor, accounting states: J = 0 (Heun's method there; their modes are ≤ 3.6 kHz).
 
-The kernel is composed of named helpers: :func:`record_step` (the streams),
-:func:`ball_jacobians`, :func:`apply_w_inverse` and the right-hand side
-:func:`~rotor_rig.model.assembly.assembly_rhs`.
+A contact that stiffens within the step (closing, the damping spike at a pit's corner)
+rebuilds W from the stiffer of the two linearisations and redoes the stages
+(:func:`ros2_stages`); the accelerometer rows are the step's mean ring acceleration
+(:func:`record_step_acceleration`). The kernel is composed of named helpers:
+:func:`build_w`, :func:`ros2_stages`, :func:`ros2_finish`, :func:`apply_w_inverse`,
+:func:`~rotor_rig.engine.recording.record_step`.
 """
 
 from __future__ import annotations

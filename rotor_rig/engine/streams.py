@@ -1,4 +1,4 @@
-"""The engine's raw streams, defined once (docs/engine.md §3): every channel's name, unit and
+"""The engine's raw streams, defined once (docs/engine.md §4): every channel's name, unit and
 column, for the Engine (names and units of its sample blocks), the recording kernel
 (:func:`~rotor_rig.engine.recording.record_step` writes by the column constants here) and
 everything downstream (topics, MCAP, figures read the names).
