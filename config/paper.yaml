@@ -91,12 +91,12 @@ scenario:                       # the paper's run-up (§5)
   max_motor_torque: 20.0        # N m, the motor's limit (larger commands are rejected)
 
 simulation:                     # integrator and sensor sampling
-  integrator: linearly_implicit_euler  # rosenbrock_w2 (second order, dynamic balls) | linearly_implicit_euler
+  integrator: rosenbrock_w2      # second-order ROS2 step (docs/engine.md §2) | linearly_implicit_euler (first order)
   accelerometer_rate: 51200.0   # Hz
-  oversampling: 20              # integrator steps per accelerometer sample (h = 0.977 µs)
+  oversampling: 15              # integrator steps per accelerometer sample (h = 1.30 µs)
   displacement_decimation: 5    # -> shaft displacements at 10240 Hz
   speed_decimation: 50          # -> speeds and angles at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
-  jacobian_every: 4              # steps between rebuilds of each ball's implicit (I − hJ)
+  jacobian_every: 4              # steps between refactorisations of W = I − γhJ (balls, cages, rings)
   accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)
   noise_seed: 1                 # sensor noise seed (same seed, same noise)

@@ -284,7 +284,7 @@ class SimulationConfig:
     displacement_decimation: int = num("-", ge=1, le=1000, doc="accelerometer samples per displacement sample")
     speed_decimation: int = num("-", ge=1, le=10000, doc="accelerometer samples per speed/angle sample")
     sensor_angles_deg: tuple[float, ...] = num("deg", ge=-360, le=360, doc="accelerometer angles on each ring")
-    jacobian_every: int = num("-", ge=1, le=100, doc="steps between rebuilds of each ball's implicit matrix")
+    jacobian_every: int = num("-", ge=1, le=100, doc="steps between rebuilds of the implicit matrices (balls; ROS2: W)")
     accelerometer_noise: float = num("m/s^2", ge=0, le=1000,
                                      doc="RMS white noise added to each accelerometer channel (the sensor's floor)")
     noise_seed: int = num("-", ge=0, le=2**31 - 1, doc="seed of the sensor noise (runs stay deterministic)")
