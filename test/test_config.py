@@ -83,7 +83,7 @@ BAD = [
     ("gravity.direction", [0.0, -2.0], "gravity.direction", "unit vector"),
     ("outer_ring.variant", "floppy", "outer_ring.variant", "inextensional"),
     ("scenario.start", "hot", "scenario.start", "paper"),
-    ("simulation.oversampling", 2, "simulation.oversampling", "h ≤ 5 µs"),
+    ("simulation.accelerometer_rate", 3000.0, "simulation.oversampling", "h ≤ 20 µs"),
     ("simulation.jacobian_every", 0, "simulation.jacobian_every", "≥ 1"),
     ("simulation.sensor_angles_deg", [], "simulation.sensor_angles_deg", "at least one"),
     ("rotor.discs", {"position": 0.3}, "rotor.discs", "list"),
@@ -103,6 +103,9 @@ def test_bad_value_is_rejected_naming_the_key(config_dict, path, value, key, wor
 
 def test_quasi_static_bearing_rules(config_dict):
     config_dict["bearing"]["ball_model"] = "quasi_static"
+    with pytest.raises(ConfigError, match=r"simulation\.integrator = 'rosenbrock_w2': needs bearing\.ball_model"):
+        config_from_dict(config_dict)
+    config_dict["simulation"]["integrator"] = "linearly_implicit_euler"
     config_dict["damage"]["location"] = "ball"
     with pytest.raises(ConfigError, match=r"damage\.location = 'ball': must be inner_race or outer_race"):
         config_from_dict(config_dict)

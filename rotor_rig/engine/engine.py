@@ -87,6 +87,10 @@ class Engine:
         self._probes = np.ascontiguousarray(np.vstack([rotor.section_shape(cfg.rotor.discs[0].position),
                                                        rotor.bearing_shapes]))
         self.second_order = sim.integrator == "rosenbrock_w2"
+        if self.second_order and any(b.quasi_static for b in self.system.bearings):
+            # a config changed past its validation (dataclasses.replace): the same rule
+            raise ConfigError("simulation.integrator", sim.integrator,
+                              "needs bearing.ball_model dynamic (quasi-static bearings use linearly_implicit_euler)")
         if self.second_order:
             self._model = system_model(self.system, self._probes)
             self._ring_solve = ring_solve(self.system.rings)
