@@ -234,6 +234,10 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
             if Z_dyn > 0:
                 cx, cy, cth = y[c0], y[c0 + 1], y[c0 + 2]
                 cvx, cvy, cw = y[c0 + npos], y[c0 + npos + 1], y[c0 + npos + 2]
+            c_cage, s_cage, c_ring, s_ring = 1.0, 0.0, 1.0, 0.0
+            if Z_dyn > 0 and (step0 + step) % jac_every == 0:   # for the Jacobian probes below
+                c_cage, s_cage = math.cos(cth), math.sin(cth)
+                c_ring, s_ring = math.cos(p.ring_speed * t), math.sin(p.ring_speed * t)
             for j in range(Z_dyn):
                 ix = o + j
                 iy = o + Z + j
@@ -256,9 +260,9 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, be
                             e = 1e-7 * max(abs(w0b), 1.0)
                             wb += e
                         fbx, fby, tqb, _, _, _, _, _, _, _, _ = ball_contacts(
-                            p, j, y[ix], y[iy], y[ip], vx, vy, wb, cx, cy, math.cos(cth), math.sin(cth), cvx, cvy,
-                            cw, rx, ry, rvx, rvy, th, om, damaged[b], rg.order, rg.coef,
-                            math.cos(p.ring_speed * t), math.sin(p.ring_speed * t), rq, rqd, dummy_Q, scratch_out)
+                            p, j, y[ix], y[iy], y[ip], vx, vy, wb, cx, cy, c_cage, s_cage, cvx, cvy, cw, rx, ry,
+                            rvx, rvy, th, om, damaged[b], rg.order, rg.coef, c_ring, s_ring, rq, rqd, dummy_Q,
+                            scratch_out)
                         Jm[0, kk] = -h * (fbx / p.m_b - a0[0]) / e
                         Jm[1, kk] = -h * (fby / p.m_b - a0[1]) / e
                         Jm[2, kk] = -h * (tqb / p.I_b - a0[2]) / e
