@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from helpers import REPO, fast_and_reference
 
-from rotor_rig.config import load_config
+from rotor_rig.config import load_config, with_changes
 from rotor_rig.engine.engine import Engine, NumericalFailure
 from rotor_rig.engine.sensors import Decimator
 from rotor_rig.units import RPM
@@ -34,9 +34,17 @@ def concat(chunks, name):
     return np.vstack([c.blocks[name].data for c in chunks])
 
 
-@pytest.mark.parametrize("preset", ["fast", "paper"])
+def preset_config(preset: str):
+    """The fast or paper preset, or the paper model on the first-order step."""
+    if preset == "paper_first_order":
+        return with_changes(load_config(PAPER), **{"simulation.integrator": "linearly_implicit_euler",
+                                                   "simulation.oversampling": 20})
+    return load_config(FAST if preset == "fast" else PAPER)
+
+
+@pytest.mark.parametrize("preset", ["fast", "paper", "paper_first_order"])
 def test_chunked_advance_equals_one_long_advance(preset):
-    cfg = load_config(FAST if preset == "fast" else PAPER)
+    cfg = preset_config(preset)
     a = spun_up(cfg)
     b = spun_up(cfg)
     total = round(0.006 / a.h)
