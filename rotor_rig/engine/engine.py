@@ -82,7 +82,6 @@ class Engine:
         self.rate_internal = sim.accelerometer_rate * sim.oversampling
         start = start or cfg.scenario.start
         self._y0 = self.system.static_start() if start == "static_equilibrium" else self.system.paper_start()
-        self._phi, self._gamma, self._gamma1 = system_step_arrays(self.system, self.h)
         rotor = self.system.rotor
         self._probes = np.ascontiguousarray(np.vstack([rotor.section_shape(cfg.rotor.discs[0].position),
                                                        rotor.bearing_shapes]))
@@ -94,6 +93,8 @@ class Engine:
         if self.second_order:
             self._model = system_model(self.system, self._probes)
             self._ring_solve = ring_solve(self.system.rings)
+        else:   # the first-order step's exact ring propagators (the ROS2 step needs none)
+            self._phi, self._gamma, self._gamma1 = system_step_arrays(self.system, self.h)
         self.streams = stream_layout(len(self.system.bearings), sim.sensor_angles_deg,
                                      [ring.coordinate_names for ring in self.system.rings])
         acc_names = self.streams["accelerometer"][0]
