@@ -21,7 +21,8 @@ rotor:
     length: 0.600               # m
     flexible_modes: 5           # free-free flexible modes per plane (N); + 2 rigid
     basis: free_free            # free_free (paper) | free_free_attachment
-    modal_damping_ratio: 0.1    # -, on the flexible modes
+    modal_damping: 0.1          # Table 1's modal damping coefficient, on the flexible modes
+    modal_damping_reading: ratio  # ratio (ζ on each free-free mode) | mass_normalised_coefficient (1/s)
   bearing_positions: [0.010, 0.590]   # m from the shaft end
   discs:
     - position: 0.300           # m
@@ -74,6 +75,7 @@ damage:
   depth: 0.25e-3                # m
   width: 3.0e-3                 # m
   phase_deg: 50.0               # deg
+  formulation: pit_geometry     # pit_geometry (the pit in the contact geometry) | velocity_source (paper §3.5)
 
 outer_ring:
   model: flexible               # flexible | rigid
@@ -99,6 +101,7 @@ simulation:                     # integrator and sensor sampling
   oversampling: 4               # integrator steps per accelerometer sample (h = 9.766 µs)
   displacement_decimation: 5    # -> shaft displacements at 5120 Hz
   speed_decimation: 25          # -> speeds and angles at 1024 Hz
+  internals_decimation: 25      # -> internals at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
   jacobian_every: 4              # steps between rebuilds of each ball's implicit (I − hJ)
   accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)

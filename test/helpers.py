@@ -17,7 +17,7 @@ PAPER_YAML = REPO / "config" / "paper.yaml"
 
 
 def make_config(data: dict, **edits):
-    """Config from a dict with dotted-path edits, e.g. make_config(d, **{"rotor.shaft.modal_damping_ratio": 0})."""
+    """Config from a dict with dotted-path edits, e.g. make_config(d, **{"rotor.shaft.modal_damping": 0})."""
     from rotor_rig.config import config_from_dict
 
     data = copy.deepcopy(data)

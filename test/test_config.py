@@ -152,7 +152,7 @@ def test_yaml_exponent_floats_are_numbers(tmp_path):
 
 def test_error_value_is_shown_and_values_are_not_clamped(config_dict):
     with pytest.raises(ConfigError) as err:
-        make_config(config_dict, **{"rotor.shaft.modal_damping_ratio": 1.5})
+        make_config(config_dict, **{"rotor.shaft.modal_damping": 1.5})
     assert "1.5" in str(err.value) and "< 1" in str(err.value)
 
 

@@ -36,7 +36,7 @@ def lateral_start(rotor: Rotor, omega: float, seed: int = 1) -> np.ndarray:
 def test_free_spinning_rotor_conserves_energy():
     """No damping, no torque, gravity and the exact imbalance on: T + U + V_g + springs is
     constant; the spin exchanges energy with the lateral motion through G and the imbalance."""
-    cfg = paper(**{"rotor.shaft.modal_damping_ratio": 0.0})
+    cfg = paper(**{"rotor.shaft.modal_damping": 0.0})
     rotor = Rotor.from_config(cfg)
     system = RotorOnSupports(rotor, LinearSupports(1e7, 0.0))
     y0 = lateral_start(rotor, 2 * math.pi * 60)

@@ -71,7 +71,17 @@ class ShaftConfig:
     basis: Literal["free_free", "free_free_attachment"] = num(
         doc="free_free: rigid + N free-free modes (paper); free_free_attachment: plus one "
             "residual-flexibility attachment mode per bearing section")
-    modal_damping_ratio: float = num("-", ge=0, lt=1)
+    modal_damping: float = num("- or 1/s", ge=0, le=1000,
+                               doc="Table 1's modal damping coefficient, read as modal_damping_reading says")
+    modal_damping_reading: Literal["ratio", "mass_normalised_coefficient"] = num(
+        doc="ratio: ζ on each flexible free-free mode (c_n = 2ζω_n m_n); mass_normalised_coefficient: "
+            "the value in 1/s on the mass-normalised modal velocities (c_n = value·m_n, ζ_n = value/(2ω_n)); "
+            "docs/model.md §2.2")
+
+    def check(self, path: str) -> None:
+        if self.modal_damping_reading == "ratio" and self.modal_damping >= 1.0:
+            raise ConfigError(f"{path}.modal_damping", self.modal_damping,
+                              "must be < 1 when modal_damping_reading is ratio (a damping ratio ζ)")
 
 
 @dataclass(frozen=True)
@@ -241,7 +251,16 @@ class DamageConfig:
     depth: float = num("m", gt=0)
     width: float = num("m", gt=0)
     phase_deg: float = num("deg", ge=-360, le=360, doc="body angle θ_D")
+    formulation: Literal["pit_geometry", "velocity_source"] = num(
+        doc="pit_geometry: the pit's depth in the contact geometry, its normal force turned with the "
+            "pit's slope (conservative); velocity_source: the paper's §3.5 / Fig. 5 modulated flow source, a "
+            "trapezoidal velocity profile on δ̇ of the inner-race contact, frame not turned, no tangential "
+            "force (a power source; docs/model.md §3.5)")
 
+    def check(self, path: str) -> None:
+        if self.formulation == "velocity_source" and self.location != "inner_race":
+            raise ConfigError(f"{path}.formulation", self.formulation,
+                              "velocity_source is the paper's inner-race damage: needs location inner_race")
 
     @property
     def bearing_index(self) -> int:
@@ -283,6 +302,8 @@ class SimulationConfig:
     oversampling: int = num("-", ge=2, le=64, doc="integrator steps per accelerometer sample: h = 1/(rate·this)")
     displacement_decimation: int = num("-", ge=1, le=1000, doc="accelerometer samples per displacement sample")
     speed_decimation: int = num("-", ge=1, le=10000, doc="accelerometer samples per speed/angle sample")
+    internals_decimation: int = num("-", ge=1, le=10000,
+                                    doc="accelerometer samples per internals sample (forces, cage centres, sums)")
     sensor_angles_deg: tuple[float, ...] = num("deg", ge=-360, le=360, doc="accelerometer angles on each ring")
     jacobian_every: int = num("-", ge=1, le=100, doc="steps between rebuilds of the implicit matrices (balls; ROS2: W)")
     accelerometer_noise: float = num("m/s^2", ge=0, le=1000,
@@ -350,6 +371,9 @@ class RigConfig:
             raise ConfigError(f"{pre}damage.location", self.damage.location,
                               "must be inner_race or outer_race with bearing.ball_model quasi_static "
                               "(massless balls have no spin angle to carry a defect)")
+        if brg.ball_model == "quasi_static" and self.damage.formulation == "velocity_source":
+            raise ConfigError(f"{pre}damage.formulation", self.damage.formulation,
+                              "needs bearing.ball_model dynamic (the source acts on each ball's own contact)")
         if not self.simulation.sensor_angles_deg:
             raise ConfigError(f"{pre}simulation.sensor_angles_deg", [], "needs at least one angle")
         if len(set(ring.orders)) != len(ring.orders):

@@ -69,8 +69,8 @@ class Engine:
     Streams: ``accelerometer`` (each bearing, each sensor angle, radial and circumferential,
     m/s², ``simulation.accelerometer_rate``), ``displacement`` (disc and both inner rings, x
     and y, m), ``speed`` (rotor angle, speed, applied torque; each cage angle and speed),
-    ``internals`` at the speed rate (what a real rig cannot measure: each bearing's force on
-    the shaft, cage centre, largest race slip; the outer rings' modal coordinates).
+    ``internals`` at the internals rate (what a real rig cannot measure: each bearing's force on
+    the shaft, cage centre, largest race slip, the train's contact sums; the outer rings' modal coordinates).
     """
 
     def __init__(self, cfg: RigConfig, start: str | None = None) -> None:
@@ -109,7 +109,7 @@ class Engine:
             "speed": [Decimator(self.rate_internal, k, len(speed_names), window="bartlett"),
                       Decimator(sim.accelerometer_rate, sim.speed_decimation, len(speed_names), window="bartlett")],
             "internals": [Decimator(self.rate_internal, k, len(int_names)),
-                          Decimator(sim.accelerometer_rate, sim.speed_decimation, len(int_names))],
+                          Decimator(sim.accelerometer_rate, sim.internals_decimation, len(int_names))],
         }
         self.reset()
 

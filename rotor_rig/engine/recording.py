@@ -12,7 +12,18 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from ..model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_SLIP
+from ..model.contact import (
+    CONTACT_INNER,
+    CONTACT_OUTER,
+    CONTACT_POCKET_PLUS,
+    OUT_FRICTION,
+    OUT_G_CAGE,
+    OUT_MU_SLOPE,
+    OUT_NORMAL,
+    OUT_SLIP,
+    OUT_SOURCE,
+    OUT_T_CAGE,
+)
 from ..model.rotor import section_kinematics
 from .streams import (
     ACC_N_PER_SENSOR,
@@ -20,10 +31,16 @@ from .streams import (
     ACC_TANGENTIAL,
     INT_CAGE_X,
     INT_CAGE_Y,
+    INT_DAMAGE_POWER,
     INT_FORCE_X,
     INT_FORCE_Y,
+    INT_GUIDANCE_TORQUE,
+    INT_INNER_LOAD,
+    INT_INNER_TRACTION,
     INT_MAX_SLIP,
     INT_N_PER_BEARING,
+    INT_POCKET_TORQUE,
+    INT_SLIDING,
     SPEED_ANGLE,
     SPEED_CAGE_ANGLE,
     SPEED_CAGE_SPEED,
@@ -80,18 +97,40 @@ def record_step(step: int, y: Array, rp, shapes: Array, bearings: tuple, rings: 
     for b in range(n_b):
         p = bearings[b]
         sp = SPEED_N_FIXED + SPEED_N_PER_BEARING * b
+        ib = INT_N_PER_BEARING * b
         if p.quasi_static:
             rx, ry, _, _ = section_kinematics(shapes[b], y[0:n], y[n:2 * n], y[0:n], y[n:2 * n])
             rec.speed[step, sp + SPEED_CAGE_ANGLE] = p.cage_ratio * th
             rec.speed[step, sp + SPEED_CAGE_SPEED] = p.cage_ratio * om
             cx, cy = rx, ry
+            guide = p.c_r * (1.0 - p.cage_ratio) * om
+            pocket = traction = sliding = source = 0.0
         else:
             c0 = offsets[b] + 3 * p.Z
             npos = 3 * p.Z + 3
             cx, cy = y[c0], y[c0 + 1]
             rec.speed[step, sp + SPEED_CAGE_ANGLE] = y[c0 + 2]
             rec.speed[step, sp + SPEED_CAGE_SPEED] = y[c0 + npos + 2]
-        ib = INT_N_PER_BEARING * b
+            guide = p.c_r * (om - y[c0 + npos + 2])
+            pocket = traction = sliding = source = 0.0
+            for j in range(p.Z):
+                for k in range(2):
+                    row = contacts[b, j, CONTACT_POCKET_PLUS + k]
+                    pocket += row[OUT_NORMAL] * row[OUT_G_CAGE + 2] + row[OUT_FRICTION] * row[OUT_T_CAGE + 2]
+                for k in (CONTACT_INNER, CONTACT_OUTER):
+                    if contacts[b, j, k, OUT_NORMAL] > 0.0 and contacts[b, j, k, OUT_MU_SLOPE] == 0.0:
+                        sliding += 1.0
+                traction += abs(contacts[b, j, CONTACT_INNER, OUT_FRICTION])
+                source += contacts[b, j, CONTACT_INNER, OUT_SOURCE]
+        load = 0.0
+        for j in range(p.Z):
+            load += max(contacts[b, j, CONTACT_INNER, OUT_NORMAL], 0.0)
+        rec.internals[step, ib + INT_GUIDANCE_TORQUE] = guide
+        rec.internals[step, ib + INT_POCKET_TORQUE] = pocket
+        rec.internals[step, ib + INT_INNER_LOAD] = load
+        rec.internals[step, ib + INT_INNER_TRACTION] = traction
+        rec.internals[step, ib + INT_SLIDING] = sliding
+        rec.internals[step, ib + INT_DAMAGE_POWER] = source
         rec.internals[step, ib + INT_FORCE_X] = bearing_out[b, 0]
         rec.internals[step, ib + INT_FORCE_Y] = bearing_out[b, 1]
         rec.internals[step, ib + INT_CAGE_X] = cx

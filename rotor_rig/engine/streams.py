@@ -18,8 +18,15 @@ ACCELEROMETER_PER_SENSOR = (("bearing{b}_{angle}deg_radial", "m/s^2"), ("bearing
 DISPLACEMENT_PROBES = ("disc", "inner_ring{b}")   # x, y of each, m: the disc, then each inner ring
 SPEED_FIXED = (("rotor_angle", "rad"), ("rotor_speed", "rad/s"), ("motor_torque", "N m"))
 SPEED_PER_BEARING = (("cage{b}_angle", "rad"), ("cage{b}_speed", "rad/s"))
+# the train's torque and traction balance (docs/model.md §3.7): on the cage, the guidance's
+# rotational damping c_r(θ̇ − θ̇_c) and the balls' push through the pockets; at the inner race,
+# the sum of the loads N⁺, the sum of the tractions |F_t|, the loaded race contacts past the
+# friction peak (μ′ < 0: sliding) and the damage velocity source's power
 INTERNALS_PER_BEARING = (("bearing{b}_force_x", "N"), ("bearing{b}_force_y", "N"), ("cage{b}_x", "m"),
-                         ("cage{b}_y", "m"), ("bearing{b}_max_slip", "m/s"))
+                         ("cage{b}_y", "m"), ("bearing{b}_max_slip", "m/s"),
+                         ("cage{b}_guidance_torque", "N m"), ("cage{b}_pocket_torque", "N m"),
+                         ("bearing{b}_inner_load", "N"), ("bearing{b}_inner_traction", "N"),
+                         ("bearing{b}_sliding_contacts", "-"), ("bearing{b}_damage_power", "W"))
 
 
 def _column(channels: tuple, name: str) -> int:
@@ -39,6 +46,12 @@ INT_FORCE_Y = _column(INTERNALS_PER_BEARING, "bearing{b}_force_y")
 INT_CAGE_X = _column(INTERNALS_PER_BEARING, "cage{b}_x")
 INT_CAGE_Y = _column(INTERNALS_PER_BEARING, "cage{b}_y")
 INT_MAX_SLIP = _column(INTERNALS_PER_BEARING, "bearing{b}_max_slip")
+INT_GUIDANCE_TORQUE = _column(INTERNALS_PER_BEARING, "cage{b}_guidance_torque")
+INT_POCKET_TORQUE = _column(INTERNALS_PER_BEARING, "cage{b}_pocket_torque")
+INT_INNER_LOAD = _column(INTERNALS_PER_BEARING, "bearing{b}_inner_load")
+INT_INNER_TRACTION = _column(INTERNALS_PER_BEARING, "bearing{b}_inner_traction")
+INT_SLIDING = _column(INTERNALS_PER_BEARING, "bearing{b}_sliding_contacts")
+INT_DAMAGE_POWER = _column(INTERNALS_PER_BEARING, "bearing{b}_damage_power")
 INT_N_PER_BEARING = len(INTERNALS_PER_BEARING)
 ACC_RADIAL = _column(ACCELEROMETER_PER_SENSOR, "bearing{b}_{angle}deg_radial")
 ACC_TANGENTIAL = _column(ACCELEROMETER_PER_SENSOR, "bearing{b}_{angle}deg_tangential")

@@ -6,7 +6,7 @@ bodies and contacts together exactly as the bond graph does: the rotor's bearing
 give the inner-ring flows (:func:`~rotor_rig.model.rotor.section_kinematics`), the bearing
 kernels return the efforts, and :func:`~rotor_rig.model.rotor.add_section_force` maps them
 back to the modal coordinates.  Two accounting states close each state vector:
-W_in (work of the drive and of external loads) and W_diss (all dissipation), so the power
+W_in (work of the drive, of external loads and of the damage velocity source) and W_diss (all dissipation), so the power
 balance E(t) − E(0) = W_in − W_diss is integrated at the solver's accuracy.
 """
 
@@ -316,8 +316,8 @@ def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: flo
     no_order = np.zeros(0, dtype=np.int64)   # rigid outer ring
     no_coef = np.zeros((0, 4))
     no_q = np.zeros(0)
-    fx, fy, tb, d, _ = bearing_dynamics(p, y[0:size], rx, ry, rvx, rvy, th, om, damaged, no_order, no_coef, 0.0,
-                                        no_q, no_q, no_q, dy[0:size], contacts)
+    fx, fy, tb, d, p_src = bearing_dynamics(p, y[0:size], rx, ry, rvx, rvy, th, om, damaged, no_order, no_coef,
+                                            0.0, no_q, no_q, no_q, dy[0:size], contacts)
     _, alpha = smooth_speed_profile(t, speed_start, speed_end, ramp_start, ramp_time)
     dy[o] = rvx
     dy[o + 1] = rvy
@@ -326,7 +326,7 @@ def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: flo
     dy[o + 4] = (fy + fy_ext + m_ir * gy - c_ir * rvy) / m_ir
     dy[o + 5] = alpha
     # the drive holds the prescribed spin against the bearing torque (massless spin)
-    dy[o + 6] = -tb * om + fx_ext * rvx + fy_ext * rvy
+    dy[o + 6] = -tb * om + fx_ext * rvx + fy_ext * rvy + p_src   # + the damage velocity source (§3.5)
     dy[o + 7] = d + c_ir * (rvx * rvx + rvy * rvy)
 
 

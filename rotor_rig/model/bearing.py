@@ -37,6 +37,7 @@ from .contact import (
     DAMAGE_CODES,
     DAMAGE_NONE,
     OUT_DELTA,
+    OUT_SOURCE,
     BearingParams,
     cage_guidance,
     inner_race_contact,
@@ -163,7 +164,8 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
     ``contacts`` (Z, 4, CONTACT_COLS) receives every contact's row; ``ring_Q`` the generalized
     forces on the outer-ring coordinates (table ``ring_order``/``ring_coef``, empty for a
     rigid ring).  Returns the force on the inner ring (F_x, F_y), the torque on the rotor,
-    the power dissipated in the bearing and the ring-drive power.
+    the power dissipated in the bearing and the power put in: the ring drive's, and the damage
+    velocity source's (docs/model.md §3.5).
     """
     Z = p.Z
     npos = 3 * Z + 3
@@ -191,7 +193,7 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
         fcy += cfy
         tq_c += ctq
         diss += d
-        p_ring += pr
+        p_ring += pr + contacts[j, CONTACT_INNER, OUT_SOURCE]
         dy[npos + j] = fbx / p.m_b
         dy[npos + Z + j] = fby / p.m_b
         dy[npos + 2 * Z + j] = tqb / p.I_b
@@ -228,6 +230,7 @@ class Bearing:
             c_r=b.cage.rotational_damping, gx=g[0], gy=g[1],
             dmg_location=DAMAGE_CODES[dmg.location] if self.has_damage_site else DAMAGE_NONE,
             dmg_depth=dmg.depth, dmg_width=dmg.width, dmg_phase=math.radians(dmg.phase_deg),
+            dmg_source=dmg.formulation == "velocity_source",
             ring_speed=cfg.outer_ring.angular_velocity,
             pocket_angle=2 * np.pi * np.arange(Z) / Z,
             pocket_cos=np.cos(2 * np.pi * np.arange(Z) / Z),

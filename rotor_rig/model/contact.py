@@ -14,7 +14,10 @@ contact table, columns ``OUT_*``):
 The normal force of every contact acts along −∂δ/∂(coordinates), so the damage depth D
 and the ring deformation u_R(α), both functions of the contact angle α, give their exact
 tangential components (the paper's MTF "moving load"); the potential of a contact is
-(2/5) κ δ^2.5 H(δ) and power balances with no source terms (docs/model.md §3.6, §5.3).
+(2/5) κ δ^2.5 H(δ) and power balances with no source terms (docs/model.md §3.6, §5.3) —
+but for the paper's damage formulation (``damage.formulation: velocity_source``,
+:func:`source_depth`): its velocity on δ̇ is a flow source whose power N v_D each damaged
+inner-race contact writes into its ``OUT_SOURCE`` column (docs/model.md §3.5).
 """
 
 from __future__ import annotations
@@ -48,6 +51,7 @@ __all__ = [
     "OUT_MU_SLOPE",
     "OUT_NORMAL",
     "OUT_SLIP",
+    "OUT_SOURCE",
     "OUT_STIFFNESS",
     "OUT_T",
     "OUT_T_CAGE",
@@ -62,6 +66,7 @@ __all__ = [
     "pit_depth",
     "pocket_contact",
     "pocket_contact_cs",
+    "source_depth",
     "wrap_angle",
 ]
 
@@ -78,7 +83,10 @@ OUT_DELTA, OUT_NORMAL, OUT_FRICTION, OUT_SLIP = 0, 1, 2, 3
 # normal force's direction, N G is the force), T = ∂s/∂q̇ (the friction's, F_t T)
 OUT_STIFFNESS, OUT_DAMPING, OUT_MU, OUT_MU_SLOPE = 4, 5, 6, 7
 OUT_G, OUT_T, OUT_G_CAGE, OUT_T_CAGE = 8, 11, 14, 17   # 3 columns each
-CONTACT_COLS = 20
+# power the damage's velocity source puts into the contact, N v_D (W; 0 but in a damaged
+# inner-race contact with damage.formulation velocity_source, docs/model.md §3.5)
+OUT_SOURCE = 20
+CONTACT_COLS = 21
 
 
 class BearingParams(NamedTuple):
@@ -112,6 +120,7 @@ class BearingParams(NamedTuple):
     dmg_depth: float    # h_d (m)
     dmg_width: float    # w_d (m)
     dmg_phase: float    # θ_D (rad): body angle on the inner ring / ball, fixed angle for the outer race
+    dmg_source: bool    # the paper's velocity source on δ̇ (inner race) instead of the pit geometry
     ring_speed: float   # Ω of the outer ring (rad/s)
     pocket_angle: Array  # (Z,) 2πj/Z
     pocket_cos: Array    # (Z,) cos 2πj/Z
@@ -182,6 +191,36 @@ def pit_depth(x: float, radius: float, depth: float, width: float) -> tuple[floa
     return sag, (-slope if x > 0.0 else slope)
 
 
+SOURCE_RAMP = 0.1   # rise and fall of each trapezoidal lobe, as a fraction of the lobe (w_d/2)
+
+
+@nb.njit(cache=True, inline="always")
+def source_depth(x: float, depth: float, width: float) -> tuple[float, float]:
+    """Depth D(x) the paper's damage velocity source has taken out of δ at arc position x
+    from the damage centre, and dD/dx (docs/model.md §3.5, paper §3.5, Fig. 5).
+
+    The source's velocity is v_D = −(dD/dx) ẋ: two trapezoidal lobes, down over the half of
+    the spall the ball meets first and up over the other, each with a rise and fall of
+    ``SOURCE_RAMP`` of its length; their height makes D reach h_d at the centre, so δ is back
+    where it was when the ball leaves (for any passing speed).
+    """
+    half = 0.5 * width
+    ax = abs(x)
+    if ax >= half:
+        return 0.0, 0.0
+    u = (half - ax) / half          # 0 at the edge, 1 at the centre
+    r = SOURCE_RAMP
+    slope = depth / (half * (1.0 - r))
+    if u <= r:
+        f, g = 0.5 * u * u / r, u / r
+    elif u <= 1.0 - r:
+        f, g = u - 0.5 * r, 1.0
+    else:
+        f, g = (1.0 - r) - 0.5 * (1.0 - u) * (1.0 - u) / r, (1.0 - u) / r
+    dD = slope * g            # dD/du / half
+    return slope * half * f, (-dD if x > 0.0 else dD)
+
+
 @nb.njit(cache=True, inline="always")
 def friction_and_record(p: BearingParams, kappa: float, delta: float, ddelta: float, N: float, s: float, out: Array
                         ) -> tuple[float, float]:
@@ -209,6 +248,7 @@ def friction_and_record(p: BearingParams, kappa: float, delta: float, ddelta: fl
     out[OUT_STIFFNESS] = 1.5 * kappa * math.sqrt(delta) if delta > 0.0 else 0.0
     out[OUT_DAMPING] = p.c_n if damped else 0.0
     out[OUT_MU] = mu
+    out[OUT_SOURCE] = 0.0
     return Ft, diss
 
 
@@ -250,10 +290,17 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     g_t = 0.0        # tangential share of the normal force, −∂δ/∂α / ρ
     dmg_ball = 0.0   # −∂δ/∂φ_ball per unit N
     dmg_ring = 0.0   # −∂δ/∂θ per unit N
+    v_source = 0.0   # the velocity source's v_D on δ̇ (m/s)
     if damaged and (p.dmg_location == DAMAGE_INNER or p.dmg_location == DAMAGE_BALL):
         alpha = math.atan2(ny, nx)
         alphad = ut / rho
-        if p.dmg_location == DAMAGE_INNER:   # pit on the inner race, moving with the shaft
+        if p.dmg_location == DAMAGE_INNER and p.dmg_source:   # the paper's flow source on δ̇
+            x = p.r_i * wrap_angle(alpha - th - p.dmg_phase)
+            D, dD = source_depth(x, p.dmg_depth, p.dmg_width)
+            v_source = -dD * p.r_i * (alphad - om)
+            delta -= D
+            ddelta += v_source
+        elif p.dmg_location == DAMAGE_INNER:   # pit on the inner race, moving with the shaft
             x = p.r_i * wrap_angle(alpha - th - p.dmg_phase)
             D, dD = pit_depth(x, p.r_b, p.dmg_depth, p.dmg_width)
             delta -= D
@@ -270,6 +317,7 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     N = normal_force(delta, ddelta, p.k_i, p.c_n, p.damp_in_contact)
     s = ut - p.r_b * bw - p.r_i * om
     Ft, diss = friction_and_record(p, p.k_i, delta, ddelta, N, s, out)
+    out[OUT_SOURCE] = N * v_source
     _directions(out, nx + g_t * tx, ny + g_t * ty, dmg_ball, tx, ty, -p.r_b)
     ft_total = N * g_t + Ft
     fx = N * nx + ft_total * tx

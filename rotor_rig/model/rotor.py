@@ -335,7 +335,8 @@ class Rotor:
             attachments += ((d.position / L, 0, "disc force"), (d.position / L, 1, "disc moment"))
         shaft_basis = ShaftBasis(L, r.shaft.flexible_modes if flexible_modes is None else flexible_modes,
                                  basis or r.shaft.basis, attachments)
-        shaft = ShaftElement(L, r.shaft.diameter, mat.youngs_modulus, mat.density, r.shaft.modal_damping_ratio)
+        shaft = ShaftElement(L, r.shaft.diameter, mat.youngs_modulus, mat.density, r.shaft.modal_damping,
+                             r.shaft.modal_damping_reading)
         discs = []
         for d in r.discs:
             ix, iz = d.inertias(mat.density)

@@ -128,13 +128,17 @@ class ElementMatrices:
 class ShaftElement:
     """Uniform Euler–Bernoulli shaft with rotary inertia and modal damping.
 
-    length (m), diameter (m), youngs_modulus (Pa), density (kg/m³), damping_ratio ζ_s.
+    length (m), diameter (m), youngs_modulus (Pa), density (kg/m³), ``damping``: Table 1's
+    modal damping coefficient as ``damping_reading`` reads it — ``ratio``: ζ_s on each flexible
+    free–free mode; ``mass_normalised_coefficient``: c (1/s) on the mass-normalised modal
+    velocities, i.e. ζ_n = c/(2ω_n) (docs/model.md §2.2).
     """
     length: float
     diameter: float
     youngs_modulus: float
     density: float
-    damping_ratio: float
+    damping: float
+    damping_reading: str = "ratio"
 
     @property
     def area(self) -> float:
@@ -154,6 +158,12 @@ class ShaftElement:
         return betas**2 * math.sqrt(self.youngs_modulus * self.second_moment /
                                     (self.density * self.area * self.length**4))
 
+    def modal_damping_ratios(self, betas: Array) -> Array:
+        """ζ_n of the flexible free–free modes (β_n ``betas``) under the damping reading."""
+        if self.damping_reading == "ratio":
+            return np.full(betas.shape, self.damping)
+        return self.damping / (2 * self.free_free_omegas(betas))
+
     def matrices(self, basis: ShaftBasis) -> ElementMatrices:
         """M = ρAL∫YᵀY + ρI_A L∫Y'ᵀY'/L², G = ρI_A L∫Y'ᵀY'/L², K = EI_A L∫Y''ᵀY''/L⁴,
         C = Tᵀ diag(2ζ ω_n m_n) T on the flexible free–free coordinates (docs/model.md §2.2)."""
@@ -166,7 +176,8 @@ class ShaftElement:
         n_flex = basis.betas_ext.size
         c_ext = np.zeros(2 + n_flex)
         # m_n = ρAL∫φ_n² = ρAL for unit-mean-square modes; ω_n of the bare shaft.
-        c_ext[2:] = 2 * self.damping_ratio * self.free_free_omegas(basis.betas_ext) * rho * A * L
+        zeta = self.modal_damping_ratios(basis.betas_ext)
+        c_ext[2:] = 2 * zeta * self.free_free_omegas(basis.betas_ext) * rho * A * L
         T = basis.transform
         C = T.T @ (c_ext[:, None] * T)
         gravity_load = rho * A * L * (w @ Y)

@@ -12,7 +12,8 @@ namespace, default ``/rotor_rig``):
   motor torque as effort), ``cage_1``, ``cage_2`` (angle, speed);
 - ``internals`` (PointCloud2 block, with ``publish_internals``): what a real rig cannot
   measure — each bearing's force on the shaft (N), cage centre (m), largest race slip (m/s),
-  the outer rings' modal coordinates (m), at the joint-state rate;
+  the train's contact sums (README), the outer rings' modal coordinates (m), at
+  ``simulation.accelerometer_rate / internals_decimation``;
 - ``/clock`` (rosgraph_msgs/Clock) at the end of every chunk;
 - ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) every ``diagnostics_period`` wall s.
 
