@@ -81,6 +81,10 @@ def _build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", default="results", help="output folder (default: results)")
     r.add_argument("--jobs", type=_mode_count, default=2, help="cases run in parallel processes (default 2)")
     r.add_argument("--quiet", action="store_true", help="no progress lines")
+    s = sub.add_parser("signatures", help="the paper's damaged-bearing signatures of finished runs: "
+                                          "signatures.json in each, a markdown table row per run")
+    s.add_argument("runs", nargs="+", metavar="RUN_DIR", help="folders of `rotor-rig run` (summary.json, streams)")
+    s.add_argument("--config", default=None, help="scenario YAML (default: the one each summary.json names)")
     return p
 
 
@@ -134,6 +138,28 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_signatures(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .analysis.paper_signatures import TABLE_HEADER, signatures, table_row
+    from .analysis.runup_summary import load_streams
+
+    rows = []
+    for run in map(Path, args.runs):
+        try:
+            summary = json.loads((run / "summary.json").read_text())
+        except (OSError, ValueError) as exc:
+            raise _BadInput(f"{run}: no readable summary.json of a finished `rotor-rig run` ({exc})") from None
+        cfg = load_config(args.config or summary["config"])
+        cases = {c: load_streams(run / f"{c}_streams.npz") for c in summary["cases"]}
+        sig = signatures(cfg, cases, summary["cases"])
+        (run / "signatures.json").write_text(json.dumps(sig, indent=2) + "\n")
+        rows.append(table_row(run.name, sig))
+    print(TABLE_HEADER)
+    print("\n".join(rows))
+    return 0
+
+
 class _BadInput(Exception):
     """A bad option value: one line on stderr, exit code 2."""
 
@@ -157,6 +183,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_modes(args)
         if args.command == "run":
             return _cmd_run(args)
+        if args.command == "signatures":
+            return _cmd_signatures(args)
     except ConfigError as exc:
         print(f"rotor-rig: config error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -29,11 +29,14 @@ from rotor_rig.model.contact import (
     OUT_FRICTION,
     OUT_NORMAL,
     OUT_SLIP,
+    OUT_SOURCE,
+    SOURCE_RAMP,
     inner_race_contact,
     kragelsky,
     outer_race_contact,
     pit_depth,
     pocket_contact,
+    source_depth,
 )
 from rotor_rig.model.ring import ring_deformation
 from rotor_rig.units import RPM
@@ -341,14 +344,20 @@ def test_power_balance_full_model_50ms(cfg):
     assert worst < 1e-6
 
 
-def test_spall_impulse_rate_equals_ball_pass_frequency(cfg):
+@pytest.fixture(scope="module")
+def spun_up_3600(cfg):
+    """A single-bearing rig (no load but the preload) 30 ms into a 10 ms ramp to 3600 rpm."""
+    spin_up = BearingRig(cfg, inner_ring_mass=0.5, inner_ring_damping=3000.0,
+                         drive=Drive(mode="speed", speed_end=3600 * RPM, ramp_time=0.01), damaged=False)
+    return radau(spin_up, spin_up.paper_start(), 0.03).y[:, -1]
+
+
+def test_spall_impulse_rate_equals_ball_pass_frequency(cfg, spun_up_3600):
     """Constant 3600 rpm, preload only (every ball loaded), spall on: each ball loses contact
     over the pit and hits its exit edge; the pass rate over 0.1 s equals Z(ω_s − ω_c)/2π
     with the simulated cage speed."""
     w = 3600 * RPM
-    spin_up = BearingRig(cfg, inner_ring_mass=0.5, inner_ring_damping=3000.0,
-                         drive=Drive(mode="speed", speed_end=w, ramp_time=0.01), damaged=False)
-    y1 = radau(spin_up, spin_up.paper_start(), 0.03).y[:, -1]
+    y1 = spun_up_3600
     rig = BearingRig(with_damage(cfg, enabled=True), inner_ring_mass=0.5, inner_ring_damping=3000.0,
                      drive=Drive.constant_speed(w))
     t_eval = np.linspace(0.0, 0.1, 50001)
@@ -397,3 +406,66 @@ def test_damage_switch_is_model_state(cfg):
     system.set_damage(False)
     again, _ = system.outputs(0.0, y)
     np.testing.assert_array_equal(again, off)
+
+
+# --------------------------------------------------------------------------- the paper's damage formulation
+
+def test_velocity_source_depth_is_a_trapezoidal_velocity_profile(cfg):
+    """docs/model.md §3.5: D(x) reaches h_d at the spall's centre and is 0 outside it; its
+    slope (the source's velocity per unit passing speed) is two trapezoids, down then up, of
+    height 2h_d/(w_d(1 − r)) with ramps of r = SOURCE_RAMP of each half; D is the slope's integral."""
+    h, w = cfg.damage.depth, cfg.damage.width
+    x = np.linspace(-0.6 * w, 0.6 * w, 24001)
+    D, dD = np.array([source_depth(v, h, w) for v in x]).T
+    assert D.max() == pytest.approx(h, rel=1e-6) and D[np.abs(x) >= w / 2].max() == 0.0
+    height = 2 * h / (w * (1 - SOURCE_RAMP))
+    assert dD.max() == pytest.approx(height, rel=1e-3) and dD.min() == pytest.approx(-height, rel=1e-3)
+    flat = np.abs(np.abs(dD) - height) < 1e-9 * height
+    assert flat.mean() == pytest.approx((1 - 2 * SOURCE_RAMP) / 1.2, rel=1e-2)   # x spans 1.2 w_d
+    np.testing.assert_allclose(np.cumsum(dD) * (x[1] - x[0]), D, atol=1e-3 * h)
+
+
+def test_velocity_source_contact_is_radial_and_puts_in_n_times_v(cfg):
+    """The paper's formulation (§3.5): on the source's down-slope the contact force stays
+    along the ball–ring line (no tangential component, no torque on the rotor but friction's),
+    δ is the geometric one less D(x), and the contact's source power is N v_D with
+    v_D = −(dD/dx) r_i (α̇ − θ̇)."""
+    b = Bearing(with_damage(cfg, enabled=True, formulation="velocity_source"), 0)
+    healthy = Bearing(cfg, 0)
+    p = b.params
+    a = math.radians(40.0)
+    om = 300.0
+    th = a - p.dmg_phase + 0.9e-3 / p.r_i   # 0.9 mm from the centre: on a lobe's flat slope
+    r = b.pitch_radius - 2e-6
+    bx, by = r * math.cos(a), r * math.sin(a)
+    bw = -om * p.r_i / p.r_b             # rolling spin: no slip against the turning ring
+    out, ref = np.zeros(CONTACT_COLS), np.zeros(CONTACT_COLS)
+    fx, fy, _, tq_rotor, _ = inner_race_contact(p, bx, by, 0, 0, 0, bw, 0, 0, 0, 0, th, om, True, out)
+    inner_race_contact(healthy.params, bx, by, 0, 0, 0, bw, 0, 0, 0, 0, th, om, False, ref)
+    x = p.r_i * (a - th - p.dmg_phase)
+    D, dD = source_depth(x, p.dmg_depth, p.dmg_width)
+    assert D > 0.3 * p.dmg_depth
+    assert out[OUT_DELTA] == pytest.approx(ref[OUT_DELTA] - D, rel=1e-9)
+    assert abs(fx * math.sin(a) - fy * math.cos(a)) < 1e-9 * math.hypot(fx, fy)   # along n
+    assert tq_rotor == pytest.approx(-p.r_i * out[OUT_FRICTION], abs=1e-12)
+    v_source = -dD * p.r_i * (0.0 - om)
+    assert out[OUT_SOURCE] == pytest.approx(out[OUT_NORMAL] * v_source, rel=1e-9)
+    assert abs(out[OUT_SOURCE]) > 1e-3
+
+
+def test_velocity_source_power_enters_the_balance(cfg, spun_up_3600):
+    """docs/model.md §3.5, §5.3: with the paper's velocity source on, 20 ms at 3600 rpm against
+    Radau: E − E0 = W_in − W_diss holds to 1e-6 with the source's power in W_in — and the
+    source's own work is a thousand times that tolerance, so the balance needs it."""
+    rig = BearingRig(with_damage(cfg, enabled=True, formulation="velocity_source"), inner_ring_mass=0.5,
+                     inner_ring_damping=3000.0, drive=Drive.constant_speed(3600 * RPM))
+    t_eval = np.linspace(0.0, 0.02, 8001)
+    res = radau(rig, spun_up_3600, 0.02, t_eval=t_eval)
+    worst = power_balance_error(rig, spun_up_3600, res)
+    p_src = np.array([rig.outputs(t, res.y[:, i])[:, CONTACT_INNER, OUT_SOURCE].sum() for i, t in enumerate(t_eval)])
+    w_src = float(np.sum(0.5 * (p_src[1:] + p_src[:-1]) * np.diff(t_eval)))
+    y = res.y[:, -1]
+    scale = max(rig.work_in(y), rig.work_dissipated(y))
+    print(f"\nvelocity source: ∫N v_D dt = {w_src:.3e} J of W = {scale:.3e} J; balance error {worst:.2e}")
+    assert worst < 1e-6
+    assert abs(w_src) > 1e-3 * scale

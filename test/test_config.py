@@ -88,6 +88,10 @@ BAD = [
     ("simulation.sensor_angles_deg", [], "simulation.sensor_angles_deg", "at least one"),
     ("rotor.discs", {"position": 0.3}, "rotor.discs", "list"),
     ("bearing.ball_model", "massless", "bearing.ball_model", "quasi_static"),
+    ("rotor.shaft.modal_damping", 1.5, "rotor.shaft.modal_damping", "< 1 when modal_damping_reading is ratio"),
+    ("rotor.shaft.modal_damping_reading", "rayleigh", "rotor.shaft.modal_damping_reading", "mass_normalised"),
+    ("damage.formulation", "flow", "damage.formulation", "velocity_source"),
+    ("simulation.internals_decimation", 0, "simulation.internals_decimation", "≥ 1"),
 ]
 
 
@@ -117,6 +121,27 @@ def test_quasi_static_bearing_rules(config_dict):
     config_dict["simulation"]["accelerometer_rate"] = 12000.0   # 41.7 µs: not
     with pytest.raises(ConfigError, match=r"h ≤ 25 µs"):
         config_from_dict(config_dict)
+
+
+def test_velocity_source_damage_rules(config_dict):
+    """The paper's damage formulation is an inner-race contact's source on dynamic balls."""
+    config_dict["damage"]["formulation"] = "velocity_source"
+    config_dict["damage"]["location"] = "outer_race"
+    with pytest.raises(ConfigError, match=r"damage\.formulation = 'velocity_source': .* needs location inner_race"):
+        config_from_dict(config_dict)
+    config_dict["damage"]["location"] = "inner_race"
+    config_dict["bearing"]["ball_model"] = "quasi_static"
+    config_dict["simulation"]["integrator"] = "linearly_implicit_euler"
+    with pytest.raises(ConfigError, match=r"damage\.formulation = 'velocity_source': needs bearing\.ball_model"):
+        config_from_dict(config_dict)
+
+
+def test_every_scenario_file_loads():
+    """Every committed scenario (config/ and the study's config/study/) passes validation."""
+    files = sorted((REPO / "config").glob("*.yaml")) + sorted((REPO / "config" / "study").glob("*.yaml"))
+    assert len(files) >= 4
+    for f in files:
+        load_config(f)
 
 
 def test_stationary_ring_cannot_spin(config_dict):

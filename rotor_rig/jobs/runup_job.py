@@ -191,6 +191,7 @@ def run_job(config_file: str, cases: list[str], duration: float, out: str | Path
     """``rotor-rig run``: the cases (:func:`run_cases`), then ``summary.json`` and the figures in
     ``out``; returns the summary, or None when SIGINT/SIGTERM interrupted the cases (their
     recordings closed and readable)."""
+    from ..analysis.paper_signatures import signatures
     from ..analysis.runup_plots import plot_runup
     from ..analysis.runup_summary import load_streams, summarize
     from ..config import load_config
@@ -213,7 +214,8 @@ def run_job(config_file: str, cases: list[str], duration: float, out: str | Path
     wall = time.perf_counter() - tic
     shown = Path(config_file).resolve()   # relative to the working folder where it lies under it
     shown = shown.relative_to(Path.cwd()) if shown.is_relative_to(Path.cwd()) else shown
-    result = {"config": str(shown), "duration_s": duration, "wall_s": round(wall, 1), "cases": summaries}
+    result = {"config": str(shown), "duration_s": duration, "wall_s": round(wall, 1), "cases": summaries,
+              "paper_signatures": signatures(cfg, streams, summaries)}
     (out / "summary.json").write_text(json.dumps(result, indent=2) + "\n")
     paths = plot_runup(cfg, streams, summaries, out)
     if not quiet:
