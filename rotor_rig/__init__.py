@@ -6,7 +6,6 @@ import hashlib
 import os
 from pathlib import Path
 
-
 KERNEL_PACKAGES = ("model", "engine")   # where the numba kernels live (and all they read at compile time)
 
 
