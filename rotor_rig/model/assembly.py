@@ -383,3 +383,20 @@ class BearingRig:
         """Contact table (Z, 4, CONTACT_COLS) at state y: a copy."""
         self.rhs(t, y)
         return self.contacts.copy()
+
+    def energy(self, t: float, y: Array) -> float:
+        """Balls and cage kinetic, Hertz potentials, guidance spring, gravity; the inner ring's
+        translation (its spin is prescribed and massless: the drive's work is in W_in) (J)."""
+        o = self.ir
+        contacts = self.outputs(t, y)
+        ring = (float(y[o]), float(y[o + 1]))
+        return (self.bearing.kinetic_energy(y) + self.bearing.potential_energy(y, contacts, ring)
+                + 0.5 * self.m_ir * (y[o + 3] ** 2 + y[o + 4] ** 2)
+                - self.m_ir * (self.gravity[0] * ring[0] + self.gravity[1] * ring[1]))
+
+    def work_in(self, y: Array) -> float:
+        """Work of the drive, the external load and the damage velocity source (J)."""
+        return float(y[-2])
+
+    def work_dissipated(self, y: Array) -> float:
+        return float(y[-1])
