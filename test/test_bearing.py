@@ -459,9 +459,11 @@ def test_velocity_source_power_enters_the_balance(cfg, spun_up_3600):
     source's own work is a thousand times that tolerance, so the balance needs it."""
     rig = BearingRig(with_damage(cfg, enabled=True, formulation="velocity_source"), inner_ring_mass=0.5,
                      inner_ring_damping=3000.0, drive=Drive.constant_speed(3600 * RPM))
+    y0 = spun_up_3600.copy()
+    y0[-2:] = 0.0   # W_in, W_diss counted from here
     t_eval = np.linspace(0.0, 0.02, 8001)
-    res = radau(rig, spun_up_3600, 0.02, t_eval=t_eval)
-    worst = power_balance_error(rig, spun_up_3600, res)
+    res = radau(rig, y0, 0.02, t_eval=t_eval)
+    worst = power_balance_error(rig, y0, res)
     p_src = np.array([rig.outputs(t, res.y[:, i])[:, CONTACT_INNER, OUT_SOURCE].sum() for i, t in enumerate(t_eval)])
     w_src = float(np.sum(0.5 * (p_src[1:] + p_src[:-1]) * np.diff(t_eval)))
     y = res.y[:, -1]
