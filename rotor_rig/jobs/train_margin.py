@@ -26,7 +26,7 @@ from ..engine.engine import Engine
 from ..stop_signal import StopSignal
 from ..units import RPM
 
-__all__ = ["margin_at", "main"]
+__all__ = ["main", "margin_at"]
 
 
 def margin_at(config_file: str, preload: float, duration: float, window: float,
