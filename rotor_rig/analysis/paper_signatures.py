@@ -119,7 +119,8 @@ def _revolutions(t: Array, x: Array, y: Array, t0: float, span: float, about_mea
     if about_mean:
         xx, yy = xx - xx.mean(), yy - yy.mean()
     ang = np.unwrap(np.arctan2(yy, xx))
-    return float(ang[-1] - ang[0]) / (2 * math.pi)
+    tt = t[m]
+    return float(ang[-1] - ang[0]) / (2 * math.pi) * span / float(tt[-1] - tt[0])   # per sample span
 
 
 def whirl_ratios(streams: dict, b: int, times: tuple[float, ...] = WHIRL_TIMES, turns: float = 2.0) -> dict:
