@@ -106,6 +106,7 @@ def free_vibration(streams: dict, b: int, t_passage: float, window: float = 0.5,
             decay = float(-np.polyfit(t0s_a[:last], np.log(free_a[:last]), 1)[0])
     return {"line_hz": f_line, "free_below_synchronous_s": t_end,
             "persistence_after_passage_s": None if t_end is None else t_end - t_passage,
+            "passage_s": t_passage, "last_window_s": float(t0s_a[-1]) if t0s_a.size else None,
             "decay_rate_1_s": decay,
             "free_amplitude_N": free_a.tolist()[:1] + ([float(free_a[-1])] if free_a.size else []),
             "synchronous_amplitude_N": float(np.median(sync_a)) if sync_a.size else None}
@@ -265,6 +266,8 @@ def table_row(name: str, sig: dict) -> str:
         if c is None:
             return "—"
         fv = c["free_vibration"]
+        if fv["persistence_after_passage_s"] is None and fv.get("last_window_s") is not None:   # never crossed
+            return f"{_f(fv['line_hz'], '.1f')} Hz, the whole run (> {fv['last_window_s'] - fv['passage_s']:.0f} s)"
         return f"{_f(fv['line_hz'], '.1f')} Hz, {_f(fv['persistence_after_passage_s'], '.2f')} s"
 
     cells = [name, f"{persist(u)} / {persist(d)}"]

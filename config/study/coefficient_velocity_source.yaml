@@ -1,4 +1,4 @@
-# rotor_rig damaged-bearing study: the shaft's modal damping calibrated to the paper's free vibration (ζ_s = 0.013: ζ = 0.0022 on the first system mode, the force vector turning at the first natural frequency until ≈ 5 s), with the paper's velocity-source damage.
+# rotor_rig damaged-bearing study: Table 1's modal damping read as a coefficient on mass-normalised modal velocities, with the paper's velocity-source damage (§3.5).
 # The paper preset (config/paper.yaml) but for the lines marked 'study:' (docs/reproduction.md, the damaged-bearing study).
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is
 # required; derived quantities (masses, inertias, contact radii, preload approach δ0)
@@ -19,8 +19,8 @@ rotor:
     length: 0.600               # m
     flexible_modes: 5           # free-free flexible modes per plane (N); + 2 rigid
     basis: free_free            # free_free (paper) | free_free_attachment
-    modal_damping: 0.013          # study: calibrated to the paper's ≈ 5 s free vibration (ζ = 0.0022 on the first system mode)
-    modal_damping_reading: ratio  # ratio (ζ on each free-free mode) | mass_normalised_coefficient (1/s)
+    modal_damping: 0.1          # Table 1's modal damping coefficient, on the flexible modes
+    modal_damping_reading: mass_normalised_coefficient  # study: c = 0.1 1/s, ζ_n = c/(2ω_n)
   bearing_positions: [0.010, 0.590]   # m from the shaft end
   discs:
     - position: 0.300           # m
