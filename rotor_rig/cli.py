@@ -83,7 +83,8 @@ def _build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quiet", action="store_true", help="no progress lines")
     s = sub.add_parser("signatures", help="the paper's damaged-bearing signatures of finished runs: "
                                           "signatures.json in each, a markdown table row per run")
-    s.add_argument("runs", nargs="+", metavar="RUN_DIR", help="folders of `rotor-rig run` (summary.json, streams)")
+    s.add_argument("runs", nargs="+", metavar="RUN_DIR",
+                   help="folders of `rotor-rig run` (summary.json, and the streams or a signatures.json)")
     s.add_argument("--config", default=None, help="scenario YAML (default: the one each summary.json names)")
     return p
 
@@ -150,10 +151,16 @@ def _cmd_signatures(args: argparse.Namespace) -> int:
             summary = json.loads((run / "summary.json").read_text())
         except (OSError, ValueError) as exc:
             raise _BadInput(f"{run}: no readable summary.json of a finished `rotor-rig run` ({exc})") from None
-        cfg = load_config(args.config or summary["config"])
-        cases = {c: load_streams(run / f"{c}_streams.npz") for c in summary["cases"]}
-        sig = signatures(cfg, cases, summary["cases"])
-        (run / "signatures.json").write_text(json.dumps(sig, indent=2) + "\n")
+        streams = [run / f"{c}_streams.npz" for c in summary["cases"]]
+        if all(f.is_file() for f in streams):
+            cfg = load_config(args.config or summary["config"])
+            cases = {c: load_streams(f) for c, f in zip(summary["cases"], streams, strict=True)}
+            sig = signatures(cfg, cases, summary["cases"])
+            (run / "signatures.json").write_text(json.dumps(sig, indent=2) + "\n")
+        elif (run / "signatures.json").is_file():   # streams not kept (docs/results/study): the stored row
+            sig = json.loads((run / "signatures.json").read_text())
+        else:
+            raise _BadInput(f"{run}: neither the streams ({', '.join(f.name for f in streams)}) nor a signatures.json")
         rows.append(table_row(run.name, sig))
     print(TABLE_HEADER)
     print("\n".join(rows))
