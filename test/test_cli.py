@@ -1,4 +1,4 @@
-"""``rotor-rig modes`` output shape and bad-input handling."""
+"""``rotor-rig modes`` output shape, ``signatures`` and the train-margin job: bad-input handling."""
 
 from __future__ import annotations
 
@@ -152,3 +152,30 @@ def test_run_rejects_bad_options_with_one_line(tmp_path, args, words):
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr, proc.stderr
     assert words.format(file=file, blob=blob) in proc.stderr
+
+
+def test_signatures_bad_input_is_one_line_exit_2(tmp_path):
+    """`rotor-rig signatures` on a folder without a finished run: one line, exit 2."""
+    proc = run("signatures", str(tmp_path))
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "summary.json" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_signatures_of_stored_runs_print_the_study_table():
+    """The committed study runs keep their signatures: the table has the header and a row each."""
+    runs = sorted((REPO / "docs" / "results" / "study").glob("*/signatures.json"))
+    assert len(runs) >= 7
+    proc = run("signatures", *(str(r.parent) for r in runs))
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert lines[0].startswith("| variant |") and len(lines) == 2 + len(runs)
+    assert any(line.startswith("| paper_20sim |") for line in lines)
+
+
+@pytest.mark.parametrize("args", [["--preloads", "-1"], ["--preloads", "ten"], ["--duration", "0.1"],
+                                  ["--config", "/nonexistent.yaml"]])
+def test_train_margin_bad_input_is_one_line_exit_2(args):
+    proc = subprocess.run([sys.executable, "-m", "rotor_rig.jobs.train_margin", *args], capture_output=True,
+                          text=True, cwd=REPO, timeout=120)
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr

@@ -22,7 +22,6 @@ import numpy as np
 
 from ..analysis.paper_signatures import friction_peak
 from ..config import ConfigError, load_config, with_changes
-from ..engine.engine import Engine
 from ..stop_signal import StopSignal
 from ..units import RPM
 
@@ -33,6 +32,8 @@ def margin_at(config_file: str, preload: float, duration: float, window: float,
               stop: StopSignal | None = None) -> dict | None:
     """One preload (N): the damaged case's train over the last ``window`` s of ``duration`` s
     (None when SIGINT/SIGTERM stopped it)."""
+    from ..engine.engine import Engine   # the kernels load only for a run, not to check the arguments
+
     cfg = with_changes(load_config(config_file), **{"contact.preload": preload, "damage.enabled": True})
     b = cfg.damage.bearing
     e = Engine(cfg)
