@@ -32,7 +32,7 @@ def margin_at(config_file: str, preload: float, duration: float, window: float,
               stop: StopSignal | None = None) -> dict | None:
     """One preload (N): the damaged case's train over the last ``window`` s of ``duration`` s
     (None when SIGINT/SIGTERM stopped it)."""
-    from ..engine.engine import Engine   # the kernels load only for a run, not to check the arguments
+    from ..engine.engine import Engine  # the kernels load only for a run, not to check the arguments
 
     cfg = with_changes(load_config(config_file), **{"contact.preload": preload, "damage.enabled": True})
     b = cfg.damage.bearing
