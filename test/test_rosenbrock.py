@@ -78,15 +78,38 @@ def test_numerical_failure_rolls_back():
     assert e.step == step
 
 
-def test_power_balance_through_the_spall():
-    """E − E0 = W_in − W_diss (docs/model.md §5.3) holds to the step's accuracy through 20 ms
-    of rolling over the spall at 3600 rpm, h = 3.9 µs."""
+@pytest.fixture(scope="module")
+def spall_run():
+    """20 ms of rolling over the spall at 3600 rpm, h = 3.9 µs, after a 15 ms spin-up:
+    (engine, the 20 ms chunk)."""
     e = Engine(ros2())
     e.set_speed_profile(3600 * RPM, 0.01)
     e.advance(e.h * round(0.015 / e.h))
     e.set_damage(True)
-    e.advance(e.h * round(0.02 / e.h))
+    return e, e.advance(e.h * round(0.02 / e.h))
+
+
+def test_power_balance_through_the_spall(spall_run):
+    """E − E0 = W_in − W_diss (docs/model.md §5.3) holds to the step's accuracy through 20 ms
+    of rolling over the spall at 3600 rpm, h = 3.9 µs."""
+    e, _ = spall_run
     assert abs(e.power_balance_residual()) < 1e-3
+
+
+def test_the_train_balance_channels_close_the_cage_torque(spall_run):
+    """The internals' train channels (docs/engine.md §4): at steady speed the cage guidance's
+    pull c_r(θ̇ − θ̇_c) and the balls' push through the pockets cancel (I_c θ̈_c ≈ 0) to 2 %;
+    the inner-race load is the balls' preload and more; the pit (no velocity source) puts in
+    no power; the traction use stays below the friction limit."""
+    e, chunk = spall_run
+    blk = chunk.blocks["internals"]
+    ch = {n: blk.data[:, i] for i, n in enumerate(blk.names)}
+    guide, pocket = ch["cage1_guidance_torque"].mean(), ch["cage1_pocket_torque"].mean()
+    assert guide == pytest.approx(e.cfg.bearing.cage.rotational_damping * (1 - 0.3824) * 3600 * RPM, rel=0.02)
+    assert abs(guide + pocket) < 0.02 * guide
+    assert ch["bearing1_inner_load"].mean() > 0.9 * e.cfg.bearing.ball_count * e.cfg.contact.preload
+    assert np.all(ch["bearing1_damage_power"] == 0.0)
+    assert 0.0 < ch["bearing1_inner_traction"].mean() < 0.12 * ch["bearing1_inner_load"].mean()
 
 
 def test_second_order_against_the_reference():

@@ -18,7 +18,7 @@ ACCELEROMETER_PER_SENSOR = (("bearing{b}_{angle}deg_radial", "m/s^2"), ("bearing
 DISPLACEMENT_PROBES = ("disc", "inner_ring{b}")   # x, y of each, m: the disc, then each inner ring
 SPEED_FIXED = (("rotor_angle", "rad"), ("rotor_speed", "rad/s"), ("motor_torque", "N m"))
 SPEED_PER_BEARING = (("cage{b}_angle", "rad"), ("cage{b}_speed", "rad/s"))
-# the train's torque and traction balance (docs/model.md §3.7): on the cage, the guidance's
+# the train's torque and traction balance (docs/model.md §3.3, §3.4): on the cage, the guidance's
 # rotational damping c_r(θ̇ − θ̇_c) and the balls' push through the pockets; at the inner race,
 # the sum of the loads N⁺, the sum of the tractions |F_t|, the loaded race contacts past the
 # friction peak (μ′ < 0: sliding) and the damage velocity source's power
