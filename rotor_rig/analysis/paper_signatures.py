@@ -34,7 +34,6 @@ __all__ = ["SLIP_BURST_THRESHOLD", "TABLE_HEADER", "free_vibration", "friction_p
 
 Array = NDArray[np.float64]
 SLIP_BURST_THRESHOLD = 0.05   # m/s: 5× the Kragelsky law's peak slip (≈ 0.01 m/s): gross sliding
-WHIRL_TIMES = (1.0, 5.4, 10.0, 25.3)
 
 
 def _names(streams: dict, stream: str) -> list[str]:
@@ -124,7 +123,7 @@ def _revolutions(t: Array, x: Array, y: Array, t0: float, span: float, about_mea
     return float(ang[-1] - ang[0]) / (2 * math.pi) * span / float(tt[-1] - tt[0])   # per sample span
 
 
-def whirl_ratios(streams: dict, b: int, times: tuple[float, ...] = WHIRL_TIMES, turns: float = 2.0) -> dict:
+def whirl_ratios(streams: dict, b: int, times: tuple[float, ...] = ORBIT_TIMES, turns: float = 2.0) -> dict:
     """As the paper reads Figs 10 and 11: the revolutions of the inner ring of bearing b's orbit
     (about the orbit's centre) and of the bearing force vector (about the origin) per shaft
     revolution, over ``turns`` shaft rotations from each time."""
@@ -211,7 +210,7 @@ def train_balance(cfg: RigConfig, streams: dict, b: int, times: tuple[float, ...
 
     def ch(name: str) -> Array | None:
         n = name.format(b=b)
-        return streams["internals"]["data"][:, names.index(n)] if n in names else None
+        return col(streams, "internals", n)[1] if n in names else None
 
     guide = cfg.bearing.cage.rotational_damping * (w - wc)
     pocket, load, traction = ch("cage{b}_pocket_torque"), ch("bearing{b}_inner_load"), ch("bearing{b}_inner_traction")

@@ -24,12 +24,14 @@ import numpy as np
 from ..stop_signal import StopSignal
 from ..units import RPM
 
-__all__ = ["CASES", "run_case", "run_cases", "run_job"]
+__all__ = ["CASES", "concat_blocks", "run_case", "run_cases", "run_job"]
 
 CASES = ("undamaged", "damaged")
 
 
-def _concat(chunks: list, name: str) -> dict[str, np.ndarray]:
+def concat_blocks(chunks: list, name: str) -> dict[str, np.ndarray]:
+    """Stream ``name`` of a run's engine chunks as one dictionary (t, data, names, units, rate), the
+    form :func:`~rotor_rig.analysis.runup_summary.load_streams` gives."""
     blocks = [c.blocks[name] for c in chunks if c.blocks[name].data.shape[0]]
     data = np.vstack([b.data for b in blocks])
     first = blocks[0].first_index
@@ -117,7 +119,8 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
                 print(f"[{case}] interrupted at t = {sim.engine.t:g} s: {sum(rec.counts.values())} messages kept "
                       f"in {rec.path}", flush=True)
             return None
-        streams = {name: _concat(chunks, name) for name in ("accelerometer", "displacement", "speed", "internals")}
+        streams = {name: concat_blocks(chunks, name)
+                   for name in ("accelerometer", "displacement", "speed", "internals")}
         np.savez_compressed(out / f"{case}_streams.npz",
                             **{f"{s}_{k}": v for s, d in streams.items() for k, v in d.items()})
         if not quiet:

@@ -21,9 +21,11 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.paper_signatures import friction_peak
+from ..analysis.runup_summary import col
 from ..config import ConfigError, load_config, with_changes
 from ..stop_signal import StopSignal
 from ..units import RPM
+from .runup_job import concat_blocks
 
 __all__ = ["main", "margin_at"]
 
@@ -38,34 +40,26 @@ def margin_at(config_file: str, preload: float, duration: float, window: float,
     b = cfg.damage.bearing
     e = Engine(cfg)
     e.set_speed_profile(cfg.scenario.target_speed_rpm * RPM, 1.0)
-    rows: dict[str, list] = {"speed": [], "internals": []}
-    names: dict[str, list[str]] = {}
-    chunk = 0.05
+    chunks = []
     while e.t < duration - 1e-9:
         if stop is not None and stop.requested:
             return None
-        out = e.advance(e.h * round(min(chunk, duration - e.t) / e.h))
-        for s in rows:
-            blk = out.blocks[s]
-            names[s] = list(blk.names)
-            t = blk.t0 + np.arange(blk.data.shape[0]) / blk.rate
-            rows[s].append(np.column_stack([t, blk.data]))
-    sp, it = np.vstack(rows["speed"]), np.vstack(rows["internals"])
-    s_ix = {n: i + 1 for i, n in enumerate(names["speed"])}
-    i_ix = {n: i + 1 for i, n in enumerate(names["internals"])}
-    ms, mi = sp[:, 0] >= duration - window, it[:, 0] >= duration - window
+        chunks.append(e.advance(e.h * round(min(0.05, duration - e.t) / e.h)))
+    streams = {s: concat_blocks(chunks, s) for s in ("speed", "internals")}
     mu_max, _ = friction_peak(cfg)
 
-    def mean(name: str) -> float:
-        return float(it[mi, i_ix[name.format(b=b)]].mean())
+    def mean(stream: str, name: str, reduce=np.mean) -> float:
+        t, x = col(streams, stream, name.format(b=b))
+        return float(reduce(x[t >= duration - window]))
 
-    load, traction = mean("bearing{b}_inner_load"), mean("bearing{b}_inner_traction")
+    load, traction = mean("internals", "bearing{b}_inner_load"), mean("internals", "bearing{b}_inner_traction")
     return {"preload_N": preload,
-            "cage_to_shaft": float(sp[ms, s_ix[f"cage{b}_speed"]].mean() / sp[ms, s_ix["rotor_speed"]].mean()),
+            "cage_to_shaft": mean("speed", "cage{b}_speed") / mean("speed", "rotor_speed"),
             "inner_load_N": load, "traction_use": traction / (mu_max * load) if load > 0 else None,
-            "sliding_contacts": mean("bearing{b}_sliding_contacts"),
-            "guidance_torque_N_m": mean("cage{b}_guidance_torque"), "pocket_torque_N_m": mean("cage{b}_pocket_torque"),
-            "max_slip_m_s": float(it[mi, i_ix[f"bearing{b}_max_slip"]].max())}
+            "sliding_contacts": mean("internals", "bearing{b}_sliding_contacts"),
+            "guidance_torque_N_m": mean("internals", "cage{b}_guidance_torque"),
+            "pocket_torque_N_m": mean("internals", "cage{b}_pocket_torque"),
+            "max_slip_m_s": mean("internals", "bearing{b}_max_slip", np.max)}
 
 
 def main(argv: list[str] | None = None) -> int:
