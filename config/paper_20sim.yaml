@@ -52,6 +52,15 @@ bearing:
     guidance_stiffness: 1.0e6   # N/m
     guidance_damping: 24.0      # N s/m
     rotational_damping: 5.0e-4  # N m s
+  waviness:                     # race-radius profiles r + Σ A_k cos(k φ + ψ_k) (docs/model.md §3.10)
+    inner:
+      orders: []                # lobes per turn k ([] = a round race)
+      amplitudes: []            # m, A_k
+      phases_deg: []            # deg, ψ_k
+    outer:
+      orders: []
+      amplitudes: []
+      phases_deg: []
 
 contact:
   preload: 10.0                 # N, every race contact at the paper start
@@ -87,6 +96,12 @@ outer_ring:
   orders: [2, 3, 4, 5]          # bending orders n
   breathing_mode: true          # n = 0 transverse coordinate
 
+load:                           # operating load (docs/model.md §2.5)
+  radial_force: 0.0             # N, static radial load on the shaft
+  direction_deg: -90.0          # deg from +X toward +Y (-90: along gravity)
+  position: 0.300               # m from the shaft end
+  brake_torque: 0.0             # N m, load torque opposing the spin (a brake)
+
 scenario:                       # the paper's run-up (§5)
   start: paper                  # paper (preloaded, at rest) | static_equilibrium
   target_speed_rpm: 3600.0      # rpm
@@ -104,3 +119,6 @@ simulation:                     # integrator and sensor sampling
   jacobian_every: 4              # steps between refactorisations of W = I − γhJ (balls, cages, rings)
   accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)
   noise_seed: 1                 # sensor noise seed (same seed, same noise)
+  accelerometer_resonance: 0.0   # Hz, mounted resonance of each accelerometer (0 = an ideal sensor)
+  accelerometer_resonance_damping: 0.05  # -, its damping ratio
+  tachometer_pulse_deg: 10.0     # deg, width of the once-per-revolution tachometer pulse

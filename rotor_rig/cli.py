@@ -86,7 +86,38 @@ def _build_parser() -> argparse.ArgumentParser:
     s.add_argument("runs", nargs="+", metavar="RUN_DIR",
                    help="folders of `rotor-rig run` (summary.json, and the streams or a signatures.json)")
     s.add_argument("--config", default=None, help="scenario YAML (default: the one each summary.json names)")
+    w = sub.add_parser("sweep", help="a sweep of runs (fault × size × speed × load × seed) as Ray tasks: one "
+                                     "labelled file per run and an index (docs/datasets.md)")
+    w.add_argument("sweep", metavar="SWEEP.yaml", help="the sweep file")
+    w.add_argument("--out", required=True, help="output folder (the same folder resumes a sweep)")
+    w.add_argument("--num-cpus", type=_mode_count, default=None,
+                   help="Ray CPUs on this machine (default: all; ignored with RAY_ADDRESS)")
+    w.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    import json as _json
+    from pathlib import Path
+
+    from .jobs.sweep_plan import load_sweep
+    from .stop_signal import StopSignal
+
+    plan = load_sweep(args.sweep)   # every run validated before anything starts
+    if args.num_cpus == 0:
+        raise _BadInput("--num-cpus 0: must be ≥ 1")
+    out = Path(args.out)
+    _writable_folder(out)
+    stop = StopSignal().install()
+    from .jobs.sweep import run_sweep
+
+    summary = run_sweep(plan, out, num_cpus=args.num_cpus, progress=not args.no_progress, stop=stop)
+    print(_json.dumps(summary))
+    if stop.requested:
+        print(f"rotor-rig: sweep stopped by signal {stop.signum}: {summary['planned'] - summary.get('cancelled', 0)}"
+              f" of {summary['planned']} runs in {out}; the same command resumes", file=sys.stderr)
+        return 0
+    return 1 if summary["failed"] else 0
 
 
 def _cmd_modes(args: argparse.Namespace) -> int:
@@ -192,6 +223,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_run(args)
         if args.command == "signatures":
             return _cmd_signatures(args)
+        if args.command == "sweep":
+            return _cmd_sweep(args)
     except ConfigError as exc:
         print(f"rotor-rig: config error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

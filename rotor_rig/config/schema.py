@@ -29,13 +29,16 @@ __all__ = [
     "FrictionConfig",
     "GravityConfig",
     "ImbalanceConfig",
+    "LoadConfig",
     "MaterialConfig",
     "OuterRingConfig",
+    "RaceWavinessConfig",
     "RigConfig",
     "RotorConfig",
     "ScenarioConfig",
     "ShaftConfig",
     "SimulationConfig",
+    "WavinessConfig",
 ]
 
 
@@ -150,6 +153,29 @@ class CageConfig:
 
 
 @dataclass(frozen=True)
+class RaceWavinessConfig:
+    """One race's radius profile r + Σ A_k cos(k φ + ψ_k) over its body angle φ (docs/model.md §3.10)."""
+    orders: tuple[int, ...] = num("-", ge=1, le=200, doc="lobes per turn k (distinct); [] = a round race")
+    amplitudes: tuple[float, ...] = num("m", ge=0, le=1e-4, doc="A_k, one per order")
+    phases_deg: tuple[float, ...] = num("deg", ge=-360, le=360, doc="ψ_k, one per order")
+
+    def check(self, path: str) -> None:
+        if len(set(self.orders)) != len(self.orders):
+            raise ConfigError(f"{path}.orders", list(self.orders), "orders must be distinct")
+        for key in ("amplitudes", "phases_deg"):
+            if len(getattr(self, key)) != len(self.orders):
+                raise ConfigError(f"{path}.{key}", list(getattr(self, key)),
+                                  f"needs one value per order ({len(self.orders)} orders)")
+
+
+@dataclass(frozen=True)
+class WavinessConfig:
+    """Race waviness, the distributed imperfection of a healthy bearing (docs/model.md §3.10)."""
+    inner: RaceWavinessConfig
+    outer: RaceWavinessConfig
+
+
+@dataclass(frozen=True)
 class BearingConfig:
     designation: str = num(doc="catalogue type, informative")
     outer_diameter: float = num("m", gt=0)
@@ -164,8 +190,14 @@ class BearingConfig:
         doc="dynamic: every ball a planar rigid body (the paper); quasi_static: massless balls on a "
             "kinematic cage, one Hertz contact pair in series per ball (the fast preset)")
     cage: CageConfig
+    waviness: WavinessConfig
 
     def check(self, path: str) -> None:
+        for race in ("inner", "outer"):
+            amps = getattr(self.waviness, race).amplitudes
+            if sum(amps) >= 0.5 * self.ball_radius:
+                raise ConfigError(f"{path}.waviness.{race}.amplitudes", list(amps),
+                                  f"must add up to < half the ball radius ({0.5 * self.ball_radius:.6g} m)")
         gap = (self.outer_race_contact_diameter - self.inner_race_contact_diameter) / 2
         if gap <= 0:
             raise ConfigError(f"{path}.outer_race_contact_diameter", self.outer_race_contact_diameter,
@@ -250,7 +282,9 @@ class DamageConfig:
     location: Literal["inner_race", "outer_race", "ball"] = num()
     depth: float = num("m", gt=0)
     width: float = num("m", gt=0)
-    phase_deg: float = num("deg", ge=-360, le=360, doc="body angle θ_D")
+    phase_deg: float = num("deg", ge=-360, le=360,
+                           doc="inner race, ball: body angle θ_D; outer race: angle from the load-zone centre "
+                               "(the direction of the bearing's static load, docs/model.md §3.5)")
     formulation: Literal["pit_geometry", "velocity_source"] = num(
         doc="pit_geometry: the pit's depth in the contact geometry, its normal force turned with the "
             "pit's slope (conservative); velocity_source: the paper's §3.5 / Fig. 5 modulated flow source, a "
@@ -266,6 +300,21 @@ class DamageConfig:
     def bearing_index(self) -> int:
         """0-based position of the damaged bearing in the system's bearing list."""
         return self.bearing - 1
+
+@dataclass(frozen=True)
+class LoadConfig:
+    """Operating load (docs/model.md §2.5): a static radial force on the shaft and a brake."""
+    radial_force: float = num("N", ge=0, le=1e5, doc="magnitude of the static radial load")
+    direction_deg: float = num("deg", ge=-360, le=360, doc="its direction in the X-Y plane, from +X toward +Y")
+    position: float = num("m", ge=0, doc="axial position z of the load on the shaft")
+    brake_torque: float = num("N m", ge=0, le=1e4, doc="load torque T_b opposing the spin, T_b tanh(θ̇/1 rad/s)")
+
+    @property
+    def force(self) -> tuple[float, float]:
+        """(F_X, F_Y) of the radial load (N)."""
+        a = math.radians(self.direction_deg)
+        return (self.radial_force * math.cos(a), self.radial_force * math.sin(a))
+
 
 @dataclass(frozen=True)
 class OuterRingConfig:
@@ -309,6 +358,12 @@ class SimulationConfig:
     accelerometer_noise: float = num("m/s^2", ge=0, le=1000,
                                      doc="RMS white noise added to each accelerometer channel (the sensor's floor)")
     noise_seed: int = num("-", ge=0, le=2**31 - 1, doc="seed of the sensor noise (runs stay deterministic)")
+    accelerometer_resonance: float = num("Hz", ge=0, le=1e6,
+                                         doc="mounted resonance f_n of each accelerometer (0: an ideal sensor), "
+                                             "docs/engine.md §4")
+    accelerometer_resonance_damping: float = num("-", gt=0, lt=1, doc="its damping ratio ζ")
+    tachometer_pulse_deg: float = num("deg", gt=0, lt=360,
+                                      doc="once-per-revolution tachometer: the high pulse's angular width")
 
     @property
     def step(self) -> float:
@@ -335,6 +390,7 @@ class RigConfig:
     contact: ContactConfig
     damage: DamageConfig
     outer_ring: OuterRingConfig
+    load: LoadConfig
     scenario: ScenarioConfig
     simulation: SimulationConfig
 
@@ -374,6 +430,13 @@ class RigConfig:
         if brg.ball_model == "quasi_static" and self.damage.formulation == "velocity_source":
             raise ConfigError(f"{pre}damage.formulation", self.damage.formulation,
                               "needs bearing.ball_model dynamic (the source acts on each ball's own contact)")
+        if not 0.0 <= self.load.position <= self.rotor.shaft.length:
+            raise ConfigError(f"{pre}load.position", self.load.position,
+                              f"must lie on the shaft, 0 ≤ z ≤ {self.rotor.shaft.length} m")
+        f_step = 1.0 / self.simulation.step
+        if self.simulation.accelerometer_resonance >= 0.4 * f_step:
+            raise ConfigError(f"{pre}simulation.accelerometer_resonance", self.simulation.accelerometer_resonance,
+                              f"must be < 0.4 × the step rate ({0.4 * f_step:.6g} Hz; raise simulation.oversampling)")
         if not self.simulation.sensor_angles_deg:
             raise ConfigError(f"{pre}simulation.sensor_angles_deg", [], "needs at least one angle")
         if len(set(ring.orders)) != len(ring.orders):

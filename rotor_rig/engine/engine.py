@@ -25,8 +25,8 @@ from ..model.rotor import Drive
 from .fast import fast_steps, system_step_arrays
 from .recording import StepRecords, record_step
 from .rosenbrock import DriveInputs, ring_solve, rosenbrock_state, rosenbrock_steps, system_model
-from .sensors import Decimator, SampleBlock
-from .streams import stream_layout
+from .sensors import Decimator, SampleBlock, SensorResonance, tachometer_pulses
+from .streams import SPEED_ANGLE, stream_layout
 
 __all__ = ["Chunk", "Engine", "EngineSnapshot", "NumericalFailure"]
 
@@ -54,6 +54,8 @@ class EngineSnapshot:
     energy_offset: float
     rng_state: dict
     decimators: list = field(default_factory=list)
+    resonance: Array | None = None
+    load: Array | None = None
 
 
 @dataclass(frozen=True)
@@ -73,15 +75,24 @@ class Engine:
     the shaft, cage centre, largest race slip, the train's contact sums; the outer rings' modal coordinates).
     """
 
-    def __init__(self, cfg: RigConfig, start: str | None = None) -> None:
+    def __init__(self, cfg: RigConfig, start: str | None = None, speed: float = 0.0) -> None:
+        """``start``: ``paper`` | ``static_equilibrium`` (default ``scenario.start``); ``speed``
+        (rad/s): that start rolling at this shaft speed (:meth:`RotorBearingSystem.rolling`)."""
         self.cfg = cfg
         self.damage_config = cfg   # the config whose damage section is in force
+        self.load_config = cfg     # the config whose load section is in force
         sim = cfg.simulation
         self.system = RotorBearingSystem(cfg, drive=Drive(), sensor_angles=sim.sensor_angles_deg)
         self.h = sim.step
         self.rate_internal = sim.accelerometer_rate * sim.oversampling
         start = start or cfg.scenario.start
-        self._y0 = self.system.static_start() if start == "static_equilibrium" else self.system.paper_start()
+        if start == "static_equilibrium":   # of the undamaged rig: a pit edge has no smooth equilibrium
+            self.system.set_damage(False)
+            self._y0 = self.system.static_start()
+        else:
+            self._y0 = self.system.paper_start()
+        if speed != 0.0:
+            self._y0 = self.system.rolling(self._y0, float(speed))
         rotor = self.system.rotor
         self._probes = np.ascontiguousarray(np.vstack([rotor.section_shape(cfg.rotor.discs[0].position),
                                                        rotor.bearing_shapes]))
@@ -110,7 +121,12 @@ class Engine:
                       Decimator(sim.accelerometer_rate, sim.speed_decimation, len(speed_names), window="bartlett")],
             "internals": [Decimator(self.rate_internal, k, len(int_names)),
                           Decimator(sim.accelerometer_rate, sim.internals_decimation, len(int_names))],
+            # the rotor angle at the accelerometer rate (interval-averaged: exact for a steady spin)
+            "tachometer": [Decimator(self.rate_internal, k, 1, window="bartlett")],
         }
+        self._resonance = SensorResonance(self.rate_internal, sim.accelerometer_resonance,
+                                          sim.accelerometer_resonance_damping, len(acc_names))
+        self._tach_width = math.radians(sim.tachometer_pulse_deg)
         self.reset()
 
     # -- state ---------------------------------------------------------------------------
@@ -127,11 +143,14 @@ class Engine:
             m2 = 2 * self.system.ring_forces.shape[1]
             self._istate = (np.zeros((nb_, Z, 3, 3)), np.zeros((nb_, m2, m2)), np.zeros((nb_, m2), dtype=np.int64))
         self.system.drive = Drive()
+        self.load_config = self.cfg
+        self.system.rotor.set_load(self.cfg.load.force, self.cfg.load.brake_torque)
         self.system.set_damage(self.cfg.damage.enabled)
         self._e0 = self.system.energy(0.0, self.y)
         self._e_offset = 0.0   # energy put in by switching the spall (the potential jumps)
         self._rng = np.random.default_rng(self.cfg.simulation.noise_seed)   # accelerometer noise
         first = self._record_now()
+        self._resonance.reset(first["accelerometer"])
         for name, chain in self._dec.items():
             v = first[name]
             for d in chain:
@@ -146,7 +165,8 @@ class Engine:
         return EngineSnapshot(self.y.copy(), self.step, self._ring_forces_prev().copy(),
                               _copied(self._istate), self.system.drive,
                               self.system.damaged.copy(), self._e_offset, copy.deepcopy(self._rng.bit_generator.state),
-                              [[d.state() for d in chain] for chain in self._dec.values()])
+                              [[d.state() for d in chain] for chain in self._dec.values()],
+                              self._resonance.state(), self.system.rotor.params.load.copy())
 
     def restore(self, snap: EngineSnapshot) -> None:
         self.y = snap.y.copy()
@@ -160,6 +180,10 @@ class Engine:
         for chain, states in zip(self._dec.values(), snap.decimators, strict=True):
             for d, st in zip(chain, states, strict=True):
                 d.set_state(st)   # set_state copies
+        if snap.resonance is not None:
+            self._resonance.set_state(snap.resonance)
+        if snap.load is not None:
+            self.system.rotor.params.load[:] = snap.load
 
     # -- inputs --------------------------------------------------------------------------
     def set_motor_torque(self, torque: float) -> None:
@@ -174,6 +198,19 @@ class Engine:
         w_now = float(self.y[self.system.rotor.layout.omega])
         self.system.drive = Drive(mode="speed", speed_start=w_now, speed_end=float(w_end), ramp_time=float(ramp_time),
                                   ramp_start=self.t)
+
+    def set_load(self, radial_force: float | None = None, direction_deg: float | None = None,
+                 brake_torque: float | None = None) -> RigConfig:
+        """Operating load from now on (``load.*`` keys: the static radial force in N, its direction
+        in deg, the brake torque in N m; the axial position stays as configured), validated like
+        the config file (ConfigError naming the key, nothing changed). Returns the load config
+        now in force. The radial load's work is external (W_in), so no energy offset."""
+        changes = {k: v for k, v in (("radial_force", radial_force), ("direction_deg", direction_deg),
+                                     ("brake_torque", brake_torque)) if v is not None}
+        new = with_changes(self.load_config, **{f"load.{k}": v for k, v in changes.items()})
+        self.system.rotor.set_load(new.load.force, new.load.brake_torque)
+        self.load_config = new
+        return new
 
     def set_damage(self, on: bool) -> None:
         """Switch the spall on/off (the bearing and geometry in force, see set_damage_geometry)."""
@@ -266,8 +303,9 @@ class Engine:
                                    "rolled back to the start of the chunk")
         self.step += n
         blocks = {}
+        rec_acc = self._resonance.apply(rec_acc)
         for name, rec in (("accelerometer", rec_acc), ("displacement", rec_disp), ("speed", rec_speed),
-                          ("internals", rec_int)):
+                          ("internals", rec_int), ("tachometer", rec_speed[:, SPEED_ANGLE:SPEED_ANGLE + 1])):
             data = rec
             first = 0
             for dec in self._dec[name]:
@@ -278,6 +316,8 @@ class Engine:
                 # the sensor's own noise floor, white at the output rate, drawn sample by sample
                 # in order (so chunking changes nothing)
                 data = data + self.cfg.simulation.accelerometer_noise * self._rng.standard_normal(data.shape)
+            if name == "tachometer":
+                data = tachometer_pulses(data, self._tach_width)
             blocks[name] = SampleBlock(first / rate, rate, names, units, data, first)
         return Chunk(self.t, blocks)
 
@@ -290,4 +330,6 @@ class Engine:
                              for name in ("accelerometer", "displacement", "speed", "internals")))
         record_step(0, self.y, sysm.rotor.params, sysm._shapes, sysm._bparams, sysm._rparams, sysm.ring_offsets,
                     sysm._offsets, self._probes, sysm.contacts, sysm.bearing_out, sysm.sensors, sysm.drive.torque, rows)
-        return dict(zip(("accelerometer", "displacement", "speed", "internals"), (r[0] for r in rows), strict=True))
+        first = dict(zip(("accelerometer", "displacement", "speed", "internals"), (r[0] for r in rows), strict=True))
+        first["tachometer"] = first["speed"][SPEED_ANGLE:SPEED_ANGLE + 1]
+        return first

@@ -20,9 +20,9 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 from numpy.typing import NDArray
-from scipy.signal import firwin, kaiserord
+from scipy.signal import firwin, kaiserord, lfilter
 
-__all__ = ["Decimator", "SampleBlock"]
+__all__ = ["Decimator", "SampleBlock", "SensorResonance", "tachometer_pulses"]
 
 Array = NDArray[np.float64]
 
@@ -111,3 +111,54 @@ class Decimator:
         if out.shape[0] == 0:
             first_out = max(self._next_out, 0)
         return first_out, out
+
+
+class SensorResonance:
+    """A mounted accelerometer's own dynamics: the base-excited second-order response
+    H(s) = ω_n² / (s² + 2ζω_n s + ω_n²) (unit gain at DC, 1/(2ζ) at f_n), applied to every
+    channel at the integrator's rate before the anti-aliasing (docs/engine.md §4).
+
+    Discretised by the bilinear transform prewarped at f_n (the peak sits exactly at f_n);
+    the filter state is carried between chunks (chunk-exact), ``state``/``set_state`` for the
+    engine's snapshots. ``frequency`` 0 is the ideal sensor (identity).
+    """
+
+    def __init__(self, rate: float, frequency: float, damping: float, channels: int) -> None:
+        self.frequency, self.damping, self.channels = float(frequency), float(damping), int(channels)
+        if self.frequency > 0.0:
+            w = 2.0 * math.pi * self.frequency
+            k = w / math.tan(w / (2.0 * rate))
+            zw = 2 * damping * w * k
+            a = np.array([k * k + zw + w * w, 2 * (w * w - k * k), k * k - zw + w * w])
+            self.b = w * w * np.array([1.0, 2.0, 1.0]) / a[0]
+            self.a = a / a[0]
+        self.reset()
+
+    def reset(self, first: Array | None = None) -> None:
+        """At rest on ``first`` (the sensor's steady output for a constant input)."""
+        self._z = np.zeros((2, self.channels))
+        if self.frequency > 0.0 and first is not None:
+            # the steady state of the transposed direct form for a constant input x (unit DC gain)
+            x = np.asarray(first, dtype=float)
+            self._z[1] = (self.b[2] - self.a[2]) * x
+            self._z[0] = (self.b[1] - self.a[1]) * x + self._z[1]
+
+    def state(self) -> Array:
+        return self._z.copy()
+
+    def set_state(self, z: Array) -> None:
+        self._z = z.copy()
+
+    def apply(self, x: Array) -> Array:
+        """The sensed signal of input rows ``x`` (n, channels)."""
+        if self.frequency <= 0.0 or x.shape[0] == 0:
+            return x
+        y, self._z = lfilter(self.b, self.a, x, axis=0, zi=self._z)
+        return y
+
+
+def tachometer_pulses(angle: Array, pulse_width: float, high: float = 5.0) -> Array:
+    """A once-per-revolution tachometer's output (V) for rotor angles ``angle`` (rad): ``high``
+    while the key mark (body angle 0) is under the pick-up, i.e. θ mod 2π < ``pulse_width`` (rad),
+    else 0 — an optical or magnetic key-phasor as a data-acquisition card samples it."""
+    return np.where(np.mod(angle, 2.0 * math.pi) < pulse_width, high, 0.0)

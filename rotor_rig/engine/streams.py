@@ -11,11 +11,13 @@ here and one write in the recording kernel, at the column named here.
 from __future__ import annotations
 
 __all__ = ["ACCELEROMETER_PER_SENSOR", "DISPLACEMENT_PROBES", "INTERNALS_PER_BEARING", "SPEED_FIXED",
-           "SPEED_PER_BEARING", "stream_layout"]
+           "SPEED_PER_BEARING", "TACHOMETER", "stream_layout"]
 
 # (name, unit); per-bearing names carry {b}, per-sensor names {angle}
 ACCELEROMETER_PER_SENSOR = (("bearing{b}_{angle}deg_radial", "m/s^2"), ("bearing{b}_{angle}deg_tangential", "m/s^2"))
 DISPLACEMENT_PROBES = ("disc", "inner_ring{b}")   # x, y of each, m: the disc, then each inner ring
+# the once-per-revolution key-phasor, at the accelerometer rate (docs/engine.md §4)
+TACHOMETER = (("tachometer", "V"),)
 SPEED_FIXED = (("rotor_angle", "rad"), ("rotor_speed", "rad/s"), ("motor_torque", "N m"))
 SPEED_PER_BEARING = (("cage{b}_angle", "rad"), ("cage{b}_speed", "rad/s"))
 # the train's torque and traction balance (docs/model.md §3.3, §3.4): on the cage, the guidance's
@@ -61,7 +63,7 @@ ACC_N_PER_SENSOR = len(ACCELEROMETER_PER_SENSOR)
 def stream_layout(n_bearings: int, sensor_angles_deg: tuple[float, ...],
                   ring_coordinates: list[tuple[str, ...]]) -> dict[str, tuple[tuple[str, ...], tuple[str, ...]]]:
     """(names, units) of every stream: ``accelerometer``, ``displacement``, ``speed``,
-    ``internals``; ``ring_coordinates``: the coordinate names of each bearing's outer ring.
+    ``internals``, ``tachometer``; ``ring_coordinates``: the coordinate names of each bearing's outer ring.
 
     Examples
     --------
@@ -79,4 +81,4 @@ def stream_layout(n_bearings: int, sensor_angles_deg: tuple[float, ...],
         internals += [(f"ring{b}_{c}", "m") for c in coords]
     return {name: (tuple(c[0] for c in chans), tuple(c[1] for c in chans))
             for name, chans in (("accelerometer", acc), ("displacement", disp), ("speed", speed),
-                                ("internals", internals))}
+                                ("internals", internals), ("tachometer", TACHOMETER))}

@@ -12,6 +12,8 @@ balance E(t) − E(0) = W_in − W_diss is integrated at the solver's accuracy.
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 from numpy.typing import NDArray
@@ -34,6 +36,8 @@ from .rotor import (
 __all__ = ["BearingRig", "Drive", "RotorBearingSystem", "assembly_rhs", "assembly_work_size", "bearing_rig_rhs"]
 
 Array = NDArray[np.float64]
+
+BRAKE_SPEED = 1.0   # rad/s: below it the brake's torque fades out linearly, so it never drives the spin
 
 
 # --------------------------------------------------------------------------- rotor + bearings
@@ -60,9 +64,17 @@ def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: t
     QX[:] = 0.0
     QY[:] = 0.0
     rwork = work[2 * n:]
-    tq = torque
+    # operating load (docs/model.md §2.5): the static radial force's work is external (W_in),
+    # the brake's T_b tanh(θ̇/ω_b) is dissipated
+    brake = rp.load[2] * math.tanh(om / BRAKE_SPEED)
+    tq = torque - brake
     p_in = 0.0
-    diss = 0.0
+    diss = brake * om
+    if rp.load[0] != 0.0 or rp.load[1] != 0.0:
+        for i in range(n):
+            QX[i] = rp.load[0] * rp.load_shape[i]
+            QY[i] = rp.load[1] * rp.load_shape[i]
+            p_in += QX[i] * vX[i] + QY[i] * vY[i]
     for i in range(n):   # shaft modal damping (loops: BLAS calls cost more at this size)
         cx = 0.0
         cy = 0.0
@@ -188,6 +200,16 @@ class RotorBearingSystem:
         y[self.rotor.layout.omega] = omega
         for b in self.bearings:
             b.paper_start(y)
+        return y
+
+    def rolling(self, y: Array, omega: float) -> Array:
+        """A copy of start state ``y`` with the rotor spinning at ``omega`` rad/s and every
+        bearing rolling without slip (docs/model.md §3.8): a run at constant speed starts on
+        its operating point instead of spinning up."""
+        y = y.copy()
+        y[self.rotor.layout.omega] = omega
+        for b in self.bearings:
+            b.set_rolling(y, omega)
         return y
 
     def static_start(self, tol: float = 1e-10) -> Array:

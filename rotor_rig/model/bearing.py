@@ -29,7 +29,7 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from ..config import RigConfig
+from ..config import RaceWavinessConfig, RigConfig
 from .contact import (
     CONTACT_INNER,
     CONTACT_OUTER,
@@ -44,6 +44,8 @@ from .contact import (
     outer_race_contact,
     pocket_contact_cs,
 )
+from .static_load import load_zone_angle
+from .waviness import waviness_table
 
 __all__ = ["Bearing", "BearingLayout", "ball_contacts", "bearing_dynamics"]
 
@@ -205,6 +207,10 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
 
 # --------------------------------------------------------------------------- object layer
 
+def _race(w: RaceWavinessConfig) -> tuple[tuple[int, ...], tuple[float, ...], tuple[float, ...]]:
+    return w.orders, w.amplitudes, w.phases_deg
+
+
 class Bearing:
     """One deep-groove ball bearing built from a scenario: owns its parameters and layout.
 
@@ -229,7 +235,7 @@ class Bearing:
             c_p=b.cage.pocket_clearance, k_g=b.cage.guidance_stiffness, c_g=b.cage.guidance_damping,
             c_r=b.cage.rotational_damping, gx=g[0], gy=g[1],
             dmg_location=DAMAGE_CODES[dmg.location] if self.has_damage_site else DAMAGE_NONE,
-            dmg_depth=dmg.depth, dmg_width=dmg.width, dmg_phase=math.radians(dmg.phase_deg),
+            dmg_depth=dmg.depth, dmg_width=dmg.width, dmg_phase=self.damage_angle(cfg, index),
             dmg_source=dmg.formulation == "velocity_source",
             ring_speed=cfg.outer_ring.angular_velocity,
             pocket_angle=2 * np.pi * np.arange(Z) / Z,
@@ -239,9 +245,20 @@ class Bearing:
             k_s=k_series,
             c_s=0.5 * c.damping,
             qs_split=(k_series / c.stiffness_inner) ** (2.0 / 3.0),
-            cage_ratio=b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius))
+            cage_ratio=b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius),
+            wav_inner=waviness_table(*_race(b.waviness.inner)), wav_outer=waviness_table(*_race(b.waviness.outer)))
         self.quasi_static = self.params.quasi_static
         self.layout = BearingLayout(Z, offset, dynamic=not self.quasi_static)
+
+    @staticmethod
+    def damage_angle(cfg: RigConfig, index: int) -> float:
+        """θ_D (rad) of the kernels: ``damage.phase_deg`` as the body angle on the inner ring or
+        the ball; for the outer race the fixed angle, ``phase_deg`` from the load-zone centre of
+        bearing ``index`` (docs/model.md §3.5)."""
+        phase = math.radians(cfg.damage.phase_deg)
+        if cfg.damage.location == "outer_race":
+            return load_zone_angle(cfg, index) + phase
+        return phase
 
     @property
     def pitch_radius(self) -> float:
@@ -262,6 +279,23 @@ class Bearing:
         y[L.cage] = (inner_ring[0], inner_ring[1], 0.0)
         y[L.vx] = y[L.vy] = y[L.phid] = 0.0
         y[L.cage_vel] = 0.0
+
+    def set_rolling(self, y: Array, omega: float) -> None:
+        """In place: balls and cage rolling without slip at shaft speed ``omega`` (rad/s) about
+        their present positions (outer ring still): cage θ̇_c = ξω, each ball's centre on its
+        orbit at ξω, its spin φ̇ = (ξωρ − r_i ω)/r_b, so both race slips are zero on the pitch
+        circle (docs/model.md §3.8). Nothing to set for the quasi-static bearing."""
+        if self.quasi_static:
+            return
+        L, p = self.layout, self.params
+        wc = p.cage_ratio * omega
+        cx, cy = y[L.cage][0], y[L.cage][1]
+        bx, by = y[L.x], y[L.y]
+        rho = np.hypot(bx, by)
+        y[L.vx] = -wc * by
+        y[L.vy] = wc * bx
+        y[L.phid] = (wc * rho - p.r_i * omega) / p.r_b
+        y[L.cage_vel] = (-wc * cy, wc * cx, wc)
 
     def state_scale(self, out: Array) -> None:
         """Typical magnitudes of this bearing's states (for finite-difference Jacobians), in place."""

@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .ring import ring_deformation_at, ring_load_at
+from .waviness import waviness_at
 
 __all__ = [
     "CONTACT_COLS",
@@ -130,6 +131,8 @@ class BearingParams(NamedTuple):
     c_s: float          # contact damping of the pair in series, c/2 (N s/m)
     cage_ratio: float   # kinematic cage speed / shaft speed, r_i/(r_i + r_o)
     qs_split: float     # δ_i/δ of the series pair, (κ_s/κ_i)^(2/3)
+    wav_inner: Array    # (2, k+1) inner-race waviness table (:mod:`~rotor_rig.model.waviness`), body angle α − θ
+    wav_outer: Array    # (2, k+1) outer-race waviness table, the ring's material angle
 
 
 
@@ -291,9 +294,16 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     dmg_ball = 0.0   # −∂δ/∂φ_ball per unit N
     dmg_ring = 0.0   # −∂δ/∂θ per unit N
     v_source = 0.0   # the velocity source's v_D on δ̇ (m/s)
+    alphad = ut / rho
+    if p.wav_inner.shape[1] > 1:   # race radius r_i + W(α − θ) (docs/model.md §3.10)
+        ct, st = math.cos(th), math.sin(th)
+        W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, p.wav_inner)
+        delta += W
+        ddelta += dW * (alphad - om)
+        g_t -= dW / rho
+        dmg_ring += dW
     if damaged and (p.dmg_location == DAMAGE_INNER or p.dmg_location == DAMAGE_BALL):
         alpha = math.atan2(ny, nx)
-        alphad = ut / rho
         if p.dmg_location == DAMAGE_INNER and p.dmg_source:   # the paper's flow source on δ̇
             x = p.r_i * wrap_angle(alpha - th - p.dmg_phase)
             D, dD = source_depth(x, p.dmg_depth, p.dmg_width)
@@ -305,14 +315,14 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
             D, dD = pit_depth(x, p.r_b, p.dmg_depth, p.dmg_width)
             delta -= D
             ddelta -= dD * p.r_i * (alphad - om)
-            g_t = dD * p.r_i / rho
-            dmg_ring = -dD * p.r_i
+            g_t += dD * p.r_i / rho
+            dmg_ring -= dD * p.r_i
         else:                                 # defect on the ball, touching at −n
             x = p.r_b * wrap_angle(alpha + math.pi - bphi - p.dmg_phase)
             D, dD = pit_depth(x, p.r_i, p.dmg_depth, p.dmg_width)
             delta -= D
             ddelta -= dD * p.r_b * (alphad - bw)
-            g_t = dD * p.r_b / rho
+            g_t += dD * p.r_b / rho
             dmg_ball = -dD * p.r_b
     N = normal_force(delta, ddelta, p.k_i, p.c_n, p.damp_in_contact)
     s = ut - p.r_b * bw - p.r_i * om
@@ -349,6 +359,10 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     c_th = nx * ring_cos + ny * ring_sin
     s_th = ny * ring_cos - nx * ring_sin
     uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, ring_order, ring_coef, ring_q, ring_qd)
+    if p.wav_outer.shape[1] > 1:   # race radius r_o + W(θ_c), fixed in the ring (docs/model.md §3.10)
+        W, dW = waviness_at(c_th, s_th, p.wav_outer)
+        uR += W
+        duR += dW
     delta = p.d0_o + rho + p.r_b - p.r_o - uR
     ddelta = (bvx * nx + bvy * ny) - uRd - duR * (alphad - p.ring_speed)
     g_t = duR / rho   # the moving-load term (paper MTF2)

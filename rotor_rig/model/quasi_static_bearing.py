@@ -22,6 +22,7 @@ from .contact import (
     wrap_angle,
 )
 from .ring import ring_deformation_at, ring_load_at, ring_radial_shapes
+from .waviness import waviness_at
 
 __all__ = ["quasi_static_bearing", "quasi_static_ring_jacobian"]
 
@@ -71,6 +72,8 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
     sz = math.sin(2.0 * math.pi / p.Z)
     cr = math.cos(ring_angle)
     sr = math.sin(ring_angle)
+    wavy_inner = p.wav_inner.shape[1] > 1
+    ct, st = (math.cos(th), math.sin(th)) if wavy_inner else (1.0, 0.0)
     for j in range(p.Z):
         psi = psi_c + p.pocket_angle[j]
         if j > 0:
@@ -80,9 +83,18 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
         c_r = c * cr + s * sr    # cos, sin of θ_r = ψ − Ωt
         s_r = s * cr - c * sr
         uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, ring_order, ring_coef, ring_q, ring_qd)
+        if p.wav_outer.shape[1] > 1:   # outer race radius r_o + W(θ_r) (docs/model.md §3.10)
+            W, dW = waviness_at(c_r, s_r, p.wav_outer)
+            uR += W
+            duR += dW
         delta = d0 + e_n - uR
         d_psi = e_t - duR            # ∂δ/∂ψ
         d_th = 0.0                   # ∂δ/∂θ at fixed ψ
+        if wavy_inner:               # inner race radius r_i + W(ψ − θ), turning with the shaft
+            W, dW = waviness_at(c * ct + s * st, s * ct - c * st, p.wav_inner)
+            delta += W
+            d_psi += dW
+            d_th -= dW
         if damaged and p.dmg_location == DAMAGE_INNER:     # pit turning with the shaft
             D, dD = pit_depth(p.r_i * wrap_angle(psi - th - p.dmg_phase), p.r_b, p.dmg_depth, p.dmg_width)
             delta -= D

@@ -1,0 +1,190 @@
+"""Run files and the sweep's index (docs/datasets.md §2–3).
+
+One file per run, HDF5 (h5py) or MATLAB ``.mat`` (SciPy): the accelerometer channels, the
+tachometer, speeds and angles, displacements, each with its sample rate, channel names and
+units; the metadata as root attributes (HDF5) or the ``metadata`` struct (.mat): labels,
+bearing geometry, the defect frequencies per shaft hertz, the run id (a hash of its config),
+the software version and the resolved config itself. Optional resampling of the
+accelerometer and tachometer to 12, 25.6 or 48 kHz (polyphase, the tachometer re-sampled as
+the acquisition card would: the level at each new instant). The index (Parquet and CSV) is
+one row per run, read back from the files.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from fractions import Fraction
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from ..analysis.bearing_frequencies import defect_orders, waviness_orders
+from ..config import config_to_dict
+from .sweep_plan import RunSpec
+
+__all__ = ["INDEX_COLUMNS", "index_row", "read_metadata", "read_run", "write_index", "write_run"]
+
+INDEX_COLUMNS = ("run_id", "file", "label", "fault", "fault_width", "fault_depth", "fault_angle_deg", "bearing",
+                 "speed_rpm", "speed_end_rpm", "radial_load", "load_direction_deg", "brake_torque", "seed",
+                 "duration", "sample_rate", "profile")
+
+
+def software_version() -> str:
+    try:
+        return version("rotor_rig")
+    except PackageNotFoundError:   # pragma: no cover - an uninstalled source tree
+        return "unknown"
+
+
+def _resample(streams: dict, rate: float) -> dict:
+    from scipy.signal import resample_poly
+
+    out = dict(streams)
+    acc = streams["accelerometer"]
+    ratio = Fraction(rate / float(acc["rate"])).limit_denominator(1000)
+    data = resample_poly(acc["data"], ratio.numerator, ratio.denominator, axis=0)
+    out["accelerometer"] = {**acc, "data": data, "rate": np.array(rate), "t": np.arange(data.shape[0]) / rate}
+    tach = streams["tachometer"]
+    n = data.shape[0]
+    idx = np.minimum(np.floor(np.arange(n) / rate * float(tach["rate"]) + 1e-9).astype(int), tach["data"].shape[0] - 1)
+    out["tachometer"] = {**tach, "data": tach["data"][idx], "rate": np.array(rate), "t": np.arange(n) / rate}
+    return out
+
+
+def metadata(spec: RunSpec, rate: float) -> dict[str, Any]:
+    cfg, lab = spec.cfg, spec.labels
+    b = cfg.bearing
+    healthy = lab["fault"] == "healthy"
+    meta: dict[str, Any] = {
+        "run_id": spec.run_id, "config_hash": spec.run_id, "software": "rotor_rig",
+        "software_version": software_version(),
+        "label": lab["fault"], "fault": lab["fault"], "bearing": int(lab["bearing"]),
+        "fault_width": 0.0 if healthy else float(lab["fault_width"]),
+        "fault_depth": 0.0 if healthy else float(lab["fault_depth"]),
+        "fault_angle_deg": float("nan") if healthy else float(lab["fault_angle_deg"]),
+        "fault_angle_reference": {"inner_race": "body angle on the inner ring", "ball": "body angle on the ball",
+                                  "outer_race": "from the load-zone centre", "healthy": ""}[lab["fault"]],
+        "speed_rpm": float(lab["speed_rpm"]),
+        "speed_end_rpm": float(lab["speed_end_rpm"] if spec.profile == "ramp" else lab["speed_rpm"]),
+        "profile": spec.profile, "radial_load": float(lab["radial_load"]),
+        "load_direction_deg": float(lab["load_direction_deg"]), "load_position": cfg.load.position,
+        "brake_torque": float(lab["brake_torque"]), "seed": int(lab["seed"]),
+        "duration": spec.duration, "settle": spec.settle, "sample_rate": float(rate),
+        "ball_count": b.ball_count, "ball_diameter": b.ball_diameter, "pitch_diameter": b.pitch_diameter,
+        "contact_angle_deg": 0.0, "bearing_designation": b.designation,
+        "accelerometer_resonance": cfg.simulation.accelerometer_resonance,
+        "waviness_inner_orders": list(b.waviness.inner.orders), "waviness_outer_orders": list(b.waviness.outer.orders),
+        "waviness_inner_lines": waviness_orders(b, cfg.outer_ring.orders),
+    }
+    meta.update({f"{k}_per_shaft_hz": v for k, v in defect_orders(b).items()})
+    meta["config_yaml"] = yaml.safe_dump(json.loads(json.dumps(config_to_dict(cfg), default=list)), sort_keys=False)
+    return meta
+
+
+def write_run(path: Path, spec: RunSpec, streams: dict) -> dict[str, Any]:
+    """Write one run file at ``path`` (format from ``spec.export``); returns its metadata."""
+    if spec.export.sample_rate != "native":
+        streams = _resample(streams, float(spec.export.sample_rate))
+    meta = metadata(spec, float(streams["accelerometer"]["rate"]))
+    if spec.export.format == "hdf5":
+        import h5py
+
+        with h5py.File(path, "w") as f:
+            for k, v in meta.items():
+                f.attrs[k] = np.array(v) if isinstance(v, list) else v
+            for name, s in streams.items():
+                data = s["data"][:, 0] if name == "tachometer" else s["data"]
+                ds = f.create_dataset(name, data=data)
+                ds.attrs["sample_rate"] = float(s["rate"])
+                ds.attrs["t0"] = float(s["t"][0]) if s["t"].size else 0.0
+                ds.attrs["channels"] = [str(n) for n in s["names"]]
+                ds.attrs["units"] = [str(u) for u in s["units"]]
+    else:
+        from scipy.io import savemat
+
+        doc: dict[str, Any] = {"metadata": {k: ("" if v is None else v) for k, v in meta.items()}}
+        for name, s in streams.items():
+            doc[name] = s["data"][:, 0] if name == "tachometer" else s["data"]
+            doc[f"{name}_channels"] = np.array([str(n) for n in s["names"]], dtype=object)
+            doc[f"{name}_units"] = np.array([str(u) for u in s["units"]], dtype=object)
+            doc[f"{name}_sample_rate"] = float(s["rate"])
+        with open(path, "wb") as fh:
+            savemat(fh, doc, do_compression=True)
+    return meta
+
+
+def read_metadata(path: Path) -> dict[str, Any]:
+    """The metadata of a run file (either format)."""
+    if path.suffix == ".h5":
+        import h5py
+
+        with h5py.File(path, "r") as f:
+            return {k: (v.tolist() if isinstance(v, np.ndarray) else v.item() if isinstance(v, np.generic) else v)
+                    for k, v in f.attrs.items()}
+    from scipy.io import loadmat
+
+    m = loadmat(path, squeeze_me=True, simplify_cells=True)["metadata"]
+    return {k: (v.item() if isinstance(v, np.generic) else v) for k, v in m.items()}
+
+
+def read_run(path: Path) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+    """(metadata, {stream: {data, rate, channels, units}}) of a run file."""
+    meta = read_metadata(path)
+    streams: dict[str, dict[str, Any]] = {}
+    if path.suffix == ".h5":
+        import h5py
+
+        with h5py.File(path, "r") as f:
+            for name in ("accelerometer", "tachometer", "speed", "displacement"):
+                ds = f[name]
+                streams[name] = {"data": ds[()], "rate": float(ds.attrs["sample_rate"]),
+                                 "channels": [str(c) for c in ds.attrs["channels"]],
+                                 "units": [str(u) for u in ds.attrs["units"]]}
+    else:
+        from scipy.io import loadmat
+
+        m = loadmat(path, squeeze_me=True, simplify_cells=True)
+        for name in ("accelerometer", "tachometer", "speed", "displacement"):
+            ch = m[f"{name}_channels"]
+            streams[name] = {"data": m[name], "rate": float(m[f"{name}_sample_rate"]),
+                             "channels": [str(c) for c in np.atleast_1d(ch)],
+                             "units": [str(u) for u in np.atleast_1d(m[f"{name}_units"])]}
+    return meta, streams
+
+
+def index_row(meta: dict[str, Any], path: Path) -> dict[str, Any]:
+    row = {k: meta.get(k) for k in INDEX_COLUMNS}
+    row["file"] = path.name
+    return row
+
+
+def write_index(rows: list[dict[str, Any]], out: Path) -> tuple[Path, Path]:
+    """``index.parquet`` and ``index.csv`` in ``out`` (rows sorted by file name), each written
+    whole under a temporary name and renamed."""
+    import csv
+    import os
+
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    rows = sorted(rows, key=lambda r: r["file"])
+    cols = {c: [r.get(c) for r in rows] for c in INDEX_COLUMNS}
+    for c, v in cols.items():   # NaN/None in a numeric column stay null
+        cols[c] = [None if isinstance(x, float) and math.isnan(x) else x for x in v]
+    table = pa.table(cols)
+    pq_path, csv_path = out / "index.parquet", out / "index.csv"
+    tmp = out / ".index.parquet.tmp"
+    pq.write_table(table, tmp)
+    os.replace(tmp, pq_path)
+    tmp = out / ".index.csv.tmp"
+    with open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(INDEX_COLUMNS))
+        w.writeheader()
+        for r in rows:
+            w.writerow({c: ("" if r.get(c) is None else r.get(c)) for c in INDEX_COLUMNS})
+    os.replace(tmp, csv_path)
+    return pq_path, csv_path

@@ -1,0 +1,75 @@
+"""One run of a sweep: the engine at the run's operating point, its streams, its file
+(docs/datasets.md §2).
+
+The run starts on its operating point — the static equilibrium under gravity and the radial
+load, rolling without slip at the profile's first speed — runs ``settle`` seconds unrecorded
+(the start's free vibration decays), then records ``duration`` seconds. The spin follows the
+profile (prescribed: constant, or a smoothstep ramp from ``speed_rpm`` to ``speed_end_rpm``
+over the recording). The file is written under a hidden temporary name and renamed when
+complete, so a file with the run's name is always a whole run.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+from .dataset_export import write_run
+from .runup_job import concat_blocks
+from .sweep_plan import RunSpec
+
+__all__ = ["PARTIAL_SUFFIX", "execute_run", "simulate_run"]
+
+PARTIAL_SUFFIX = ".partial"
+CHUNK = 0.05   # s of simulated time per engine call
+
+
+def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
+    """The run's recorded streams ({stream: {t, data, names, units, rate}}, t from the start
+    of the recording)."""
+    from ..engine.engine import Engine
+    from ..model.rotor import Drive
+
+    e = Engine(spec.cfg, start="static_equilibrium", speed=spec.speed_start)
+    e.system.drive = Drive.constant_speed(spec.speed_start)
+    h = e.h
+
+    def advance(duration: float) -> list:
+        n_total = round(duration / h)
+        per = max(1, round(CHUNK / h))
+        chunks, done = [], 0
+        while done < n_total:
+            n = min(per, n_total - done)
+            chunks.append(e.advance(n * h))
+            done += n
+        return chunks
+
+    advance(spec.settle)
+    t_rec = e.t
+    if spec.profile == "ramp":
+        e.set_speed_profile(spec.speed_end, spec.duration)
+    chunks = advance(spec.duration)
+    streams = {}
+    for name in ("accelerometer", "tachometer", "speed", "displacement"):
+        s = concat_blocks(chunks, name)
+        keep = s["t"] >= t_rec - 1e-12
+        streams[name] = {**s, "t": s["t"][keep] - t_rec, "data": s["data"][keep]}
+    return streams
+
+
+def execute_run(spec: RunSpec, out: str | Path) -> dict[str, Any]:
+    """Run ``spec`` into ``out`` unless its file is there already; returns its index row."""
+    from .dataset_export import index_row, read_metadata
+
+    final = Path(out) / spec.file_name
+    if final.exists():
+        return index_row(read_metadata(final), final)
+    streams = simulate_run(spec)
+    tmp = final.with_name(f".{final.name}.{os.getpid()}{PARTIAL_SUFFIX}")
+    try:
+        meta = write_run(tmp, spec, streams)
+        os.replace(tmp, final)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return index_row(meta, final)

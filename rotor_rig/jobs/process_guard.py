@@ -1,0 +1,89 @@
+"""A watchdog that takes a sweep's Ray processes down with its driver, however the driver dies
+(docs/datasets.md §1).
+
+Ray's local instance shares the driver's fate for its core processes, but the per-node agents
+(dashboard and runtime-env agents) outlive a driver killed with SIGKILL. The guard is a small
+process in its own session: every ``PERIOD`` seconds it records the driver's process tree
+(pid and start time, from ``/proc``); when the driver is gone it kills every recorded process
+still alive (the same pid *and* start time, so never a reused pid) and removes the partial
+run files left in the output folder.
+
+    python -m rotor_rig.jobs.process_guard DRIVER_PID OUT_DIR
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+__all__ = ["PERIOD", "start_guard"]
+
+PERIOD = 0.25   # s
+
+
+def _stat(pid: int) -> tuple[int, int] | None:
+    """(parent pid, start time in clock ticks) of ``pid``, or None if it is gone."""
+    try:
+        text = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    fields = text[text.rindex(")") + 2:].split()
+    return int(fields[1]), int(fields[19])
+
+
+def _tree(root: int) -> dict[int, int]:
+    """{pid: start time} of every descendant of ``root``."""
+    children: dict[int, list[int]] = {}
+    starts: dict[int, int] = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            st = _stat(int(entry))
+            if st is not None:
+                children.setdefault(st[0], []).append(int(entry))
+                starts[int(entry)] = st[1]
+    out, stack = {}, [root]
+    while stack:
+        for c in children.get(stack.pop(), []):
+            if c not in out:
+                out[c] = starts[c]
+                stack.append(c)
+    return out
+
+
+def guard(driver: int, out: Path) -> None:
+    start = _stat(driver)
+    if start is None:
+        return
+    seen: dict[int, int] = {}
+    while True:
+        st = _stat(driver)
+        if st is None or st[1] != start[1]:
+            break
+        seen.update(_tree(driver))
+        time.sleep(PERIOD)
+    seen.pop(os.getpid(), None)   # the guard is the driver's child too
+    for pid, t in seen.items():
+        st = _stat(pid)
+        if st is not None and st[1] == t:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except OSError:
+                pass
+    for p in out.glob(".*.partial"):
+        p.unlink(missing_ok=True)
+
+
+def start_guard(out: Path) -> subprocess.Popen:
+    """Start the guard of this process (the driver) and the output folder ``out``."""
+    return subprocess.Popen([sys.executable, "-m", "rotor_rig.jobs.process_guard", str(os.getpid()), str(out)],
+                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+
+
+if __name__ == "__main__":
+    signal.signal(signal.SIGINT, signal.SIG_IGN)   # a terminal's ^C is for the driver
+    guard(int(sys.argv[1]), Path(sys.argv[2]))

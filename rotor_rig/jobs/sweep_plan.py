@@ -1,0 +1,234 @@
+"""Sweep files: read, validate and expand a ``SWEEP.yaml`` into runs (docs/datasets.md §1).
+
+A sweep names a base scenario, the recorded duration, a grid (the Cartesian product of its
+axes) and/or a list of runs. Every run is the base config with its axis values applied
+through the config's own keys (so each one is validated exactly as a scenario file is), and
+its id is a hash of everything that decides its output: the resolved config, the timing, the
+speed profile and the export options. Nothing runs before every run of the plan has been
+built: a bad sweep is rejected with the key named (:class:`~rotor_rig.config.ConfigError`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..config import ConfigError, RigConfig, config_to_dict, read_yaml, with_changes
+from ..units import RPM
+
+__all__ = ["AXES", "FAULTS", "ExportOptions", "RunSpec", "SweepPlan", "load_sweep", "plan_sweep"]
+
+FAULTS = ("healthy", "inner_race", "outer_race", "ball")
+FAULT_CODES = {"healthy": "H", "inner_race": "IR", "outer_race": "OR", "ball": "B"}
+SAMPLE_RATES = ("native", 12000, 25600, 48000)
+PROFILES = ("constant", "ramp")
+TOP_KEYS = ("base", "settle", "duration", "profile", "grid", "runs", "set", "export")
+EXPORT_KEYS = ("format", "sample_rate")
+
+# axis: (unit, allowed range or choices, the config key(s) it sets)
+AXES: dict[str, tuple[str, Any]] = {
+    "fault": ("-", FAULTS),
+    "fault_width": ("m", (1e-6, 5e-3)),
+    "fault_depth": ("m", (1e-6, 2e-3)),
+    "fault_angle_deg": ("deg", (-360.0, 360.0)),
+    "speed_rpm": ("rpm", (1.0, 30000.0)),
+    "speed_end_rpm": ("rpm", (0.0, 30000.0)),
+    "radial_load": ("N", (0.0, 1e5)),
+    "load_direction_deg": ("deg", (-360.0, 360.0)),
+    "brake_torque": ("N m", (0.0, 1e4)),
+    "seed": ("-", (0, 2**31 - 1)),
+}
+
+
+@dataclass(frozen=True)
+class ExportOptions:
+    format: str = "hdf5"                 # hdf5 | mat
+    sample_rate: str | int = "native"    # native | 12000 | 25600 | 48000 (Hz)
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a sweep: its labels (the axis values), its config, its id and file name."""
+    labels: dict[str, Any]
+    cfg: RigConfig
+    settle: float
+    duration: float
+    profile: str
+    export: ExportOptions
+    run_id: str
+
+    @property
+    def file_name(self) -> str:
+        """Condition-coded name (Paderborn style): fault and size, speed, radial load, brake,
+        seed, then the run id; e.g. ``IR-w1000-d100_N1800_F0100_M0.0_S1_3f2a9c1b7e20.h5``."""
+        lab = self.labels
+        code = FAULT_CODES[lab["fault"]]
+        if lab["fault"] != "healthy":
+            code += f"-w{round(lab['fault_width'] * 1e6)}-d{round(lab['fault_depth'] * 1e6)}"
+        ext = "h5" if self.export.format == "hdf5" else "mat"
+        return (f"{code}_N{round(lab['speed_rpm'])}_F{round(lab['radial_load']):04d}_M{lab['brake_torque']:.1f}"
+                f"_S{lab['seed']}_{self.run_id}.{ext}")
+
+    @property
+    def speed_start(self) -> float:
+        return self.labels["speed_rpm"] * RPM
+
+    @property
+    def speed_end(self) -> float:
+        return (self.labels["speed_end_rpm"] if self.profile == "ramp" else self.labels["speed_rpm"]) * RPM
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    source: Path
+    runs: tuple[RunSpec, ...]
+
+
+def _number(path: str, value: Any, lo: float, hi: float, unit: str, integer: bool = False) -> float | int:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or (integer and not isinstance(value, int)):
+        raise ConfigError(path, value, f"must be {'an integer' if integer else 'a number'} ({unit})")
+    if not (math.isfinite(value) and lo <= value <= hi):
+        raise ConfigError(path, value, f"must be ≥ {lo} and ≤ {hi} ({unit})")
+    return value
+
+
+def _axis_value(path: str, axis: str, value: Any) -> Any:
+    unit, allowed = AXES[axis]
+    if axis == "fault":
+        if value not in FAULTS:
+            raise ConfigError(path, value, "must be one of " + ", ".join(FAULTS))
+        return value
+    return _number(path, value, allowed[0], allowed[1], unit, integer=axis == "seed")
+
+
+def _defaults(base: RigConfig) -> dict[str, Any]:
+    """The axis values a run takes from the base config when the sweep does not set them."""
+    d, ld = base.damage, base.load
+    return {"fault": d.location if d.enabled else "healthy", "fault_width": d.width, "fault_depth": d.depth,
+            "fault_angle_deg": d.phase_deg, "speed_rpm": base.scenario.target_speed_rpm, "speed_end_rpm": None,
+            "radial_load": ld.radial_force, "load_direction_deg": ld.direction_deg, "brake_torque": ld.brake_torque,
+            "seed": base.simulation.noise_seed}
+
+
+def _config_changes(lab: dict[str, Any], settle: float, duration: float) -> dict[str, Any]:
+    changes: dict[str, Any] = {"damage.enabled": lab["fault"] != "healthy", "damage.width": lab["fault_width"],
+                               "damage.depth": lab["fault_depth"], "damage.phase_deg": lab["fault_angle_deg"],
+                               "load.radial_force": lab["radial_load"], "load.direction_deg": lab["load_direction_deg"],
+                               "load.brake_torque": lab["brake_torque"], "simulation.noise_seed": lab["seed"],
+                               "scenario.target_speed_rpm": lab["speed_rpm"], "scenario.duration": settle + duration}
+    if lab["fault"] != "healthy":
+        changes["damage.location"] = lab["fault"]
+    return changes
+
+
+def _run_id(cfg: RigConfig, settle: float, duration: float, profile: str, lab: dict[str, Any],
+            export: ExportOptions) -> str:
+    doc = {"config": config_to_dict(cfg), "settle": settle, "duration": duration, "profile": profile,
+           "speed_end_rpm": lab["speed_end_rpm"], "export": [export.format, export.sample_rate]}
+    return hashlib.sha256(json.dumps(doc, sort_keys=True, default=list).encode()).hexdigest()[:12]
+
+
+def load_sweep(path: str | Path) -> SweepPlan:
+    """Read and expand a sweep file; ConfigError (key named) on anything wrong."""
+    p = Path(path)
+    data = read_yaml(p)
+    return plan_sweep(data, p.parent, p)
+
+
+def plan_sweep(data: Any, folder: Path, source: Path | None = None) -> SweepPlan:
+    """Expand a parsed sweep document (paths relative to ``folder``) into its runs."""
+    from ..config import load_config
+
+    if not isinstance(data, dict):
+        raise ConfigError("<top level>", data, f"must be a mapping with keys {', '.join(TOP_KEYS)}")
+    for key in data:
+        if key not in TOP_KEYS:
+            raise ConfigError(str(key), data[key], f"unknown key; allowed keys: {', '.join(TOP_KEYS)}")
+    for key in ("base", "duration"):
+        if key not in data:
+            raise ConfigError(key, "<missing>", "required key is missing")
+    if not isinstance(data["base"], str):
+        raise ConfigError("base", data["base"], "must be the path of a scenario file")
+    base_path = (folder / data["base"]).resolve()
+    try:
+        base = load_config(base_path)
+    except ConfigError as exc:
+        raise ConfigError(f"base: {exc.path}", exc.value, exc.allowed) from None
+    edits = data.get("set", {}) or {}
+    if not isinstance(edits, dict):
+        raise ConfigError("set", edits, "must be a mapping of dotted config keys to values")
+    if edits:
+        try:
+            base = with_changes(base, **edits)
+        except ConfigError as exc:
+            raise ConfigError(f"set.{exc.path}", exc.value, exc.allowed) from None
+    duration = float(_number("duration", data["duration"], 1e-3, 3600.0, "s"))
+    settle = float(_number("settle", data.get("settle", 0.0), 0.0, 60.0, "s"))
+    profile = data.get("profile", "constant")
+    if profile not in PROFILES:
+        raise ConfigError("profile", profile, "must be one of " + ", ".join(PROFILES))
+    exp = data.get("export", {}) or {}
+    if not isinstance(exp, dict):
+        raise ConfigError("export", exp, f"must be a mapping with keys {', '.join(EXPORT_KEYS)}")
+    for key in exp:
+        if key not in EXPORT_KEYS:
+            raise ConfigError(f"export.{key}", exp[key], f"unknown key; allowed keys: {', '.join(EXPORT_KEYS)}")
+    export = ExportOptions(exp.get("format", "hdf5"), exp.get("sample_rate", "native"))
+    if export.format not in ("hdf5", "mat"):
+        raise ConfigError("export.format", export.format, "must be one of hdf5, mat")
+    if export.sample_rate not in SAMPLE_RATES:
+        raise ConfigError("export.sample_rate", export.sample_rate, "must be one of native, 12000, 25600, 48000")
+    if export.sample_rate != "native" and export.sample_rate > base.simulation.accelerometer_rate:
+        raise ConfigError("export.sample_rate", export.sample_rate,
+                          f"must not exceed simulation.accelerometer_rate ({base.simulation.accelerometer_rate:g} Hz)")
+
+    points: list[tuple[str, dict[str, Any]]] = []
+    grid = data.get("grid")
+    if grid is not None:
+        if not isinstance(grid, dict) or not grid:
+            raise ConfigError("grid", grid, "must be a non-empty mapping of axes to lists; axes: " + ", ".join(AXES))
+        for axis, values in grid.items():
+            if axis not in AXES:
+                raise ConfigError(f"grid.{axis}", values, "unknown axis; allowed axes: " + ", ".join(AXES))
+            if not isinstance(values, list) or not values:
+                raise ConfigError(f"grid.{axis}", values, "must be a non-empty list")
+        axes = list(grid)
+        for combo in itertools.product(*(grid[a] for a in axes)):
+            points.append(("grid", dict(zip(axes, combo, strict=True))))
+    runs = data.get("runs")
+    if runs is not None:
+        if not isinstance(runs, list) or not runs:
+            raise ConfigError("runs", runs, "must be a non-empty list of mappings of axes to values")
+        for i, run in enumerate(runs):
+            if not isinstance(run, dict):
+                raise ConfigError(f"runs[{i}]", run, "must be a mapping of axes to values")
+            for axis in run:
+                if axis not in AXES:
+                    raise ConfigError(f"runs[{i}].{axis}", run[axis], "unknown axis; allowed axes: " + ", ".join(AXES))
+            points.append((f"runs[{i}]", dict(run)))
+    if not points:
+        raise ConfigError("grid", None, "the sweep has no runs: give a grid and/or a list of runs")
+
+    specs: dict[str, RunSpec] = {}
+    for where, point in points:
+        lab = _defaults(base)
+        for axis, value in point.items():
+            path = f"grid.{axis}" if where == "grid" else f"{where}.{axis}"
+            lab[axis] = _axis_value(path, axis, value)
+        if profile == "ramp" and lab["speed_end_rpm"] is None:
+            raise ConfigError("grid.speed_end_rpm", None, "profile ramp needs speed_end_rpm (an axis or in runs)")
+        try:
+            cfg = with_changes(base, **_config_changes(lab, settle, duration))
+        except ConfigError as exc:
+            raise ConfigError(f"{where}: {exc.path}", exc.value, exc.allowed) from None
+        if lab["fault"] == "ball" and cfg.bearing.ball_model != "dynamic":
+            raise ConfigError(f"{where}.fault", "ball", "a ball defect needs bearing.ball_model dynamic in the base")
+        lab["bearing"] = cfg.damage.bearing
+        rid = _run_id(cfg, settle, duration, profile, lab, export)
+        specs.setdefault(rid, RunSpec(lab, cfg, settle, duration, profile, export, rid))
+    return SweepPlan(source or folder, tuple(specs.values()))
