@@ -1,9 +1,10 @@
 """One run of a sweep: the engine at the run's operating point, its streams, its file
 (docs/datasets.md §2).
 
-The run starts on its operating point — the static equilibrium under gravity and the radial
-load, rolling without slip at the profile's first speed — runs ``settle`` seconds unrecorded
-(the start's free vibration decays), then records ``duration`` seconds. The spin follows the
+The run starts on its operating point — the static equilibrium under gravity, rolling without
+slip at the profile's first speed — takes the static radial load on in steps over the first
+half of ``settle`` and runs the rest of it unrecorded (the start's free vibration decays),
+then records ``duration`` seconds. The spin follows the
 profile (prescribed: constant, or a smoothstep ramp from ``speed_rpm`` to ``speed_end_rpm``
 over the recording). The file is written under a hidden temporary name and renamed when
 complete, so a file with the run's name is always a whole run.
@@ -23,6 +24,7 @@ __all__ = ["PARTIAL_SUFFIX", "execute_run", "simulate_run"]
 
 PARTIAL_SUFFIX = ".partial"
 CHUNK = 0.05   # s of simulated time per engine call
+LOAD_STEPS = 20
 
 
 def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
@@ -32,6 +34,8 @@ def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
     from ..model.rotor import Drive
 
     e = Engine(spec.cfg, start="static_equilibrium", speed=spec.speed_start)
+    if spec.cfg.load.radial_force > 0.0 and spec.settle > 0.0:
+        e.set_load(radial_force=0.0)
     e.system.drive = Drive.constant_speed(spec.speed_start)
     h = e.h
 
@@ -45,7 +49,17 @@ def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
             done += n
         return chunks
 
-    advance(spec.settle)
+    # the radial load is taken on in LOAD_STEPS equal steps over the first half of the settle
+    # time (the static start is without it): a quasi-static loading, no free vibration to speak of
+    force = spec.cfg.load.radial_force
+    if force > 0.0 and spec.settle > 0.0:
+        per_step = 0.5 * spec.settle / LOAD_STEPS
+        for k in range(1, LOAD_STEPS + 1):
+            e.set_load(radial_force=force * k / LOAD_STEPS)
+            advance(per_step)
+        advance(spec.settle - e.t)
+    else:
+        advance(spec.settle)
     t_rec = e.t
     if spec.profile == "ramp":
         e.set_speed_profile(spec.speed_end, spec.duration)

@@ -41,7 +41,7 @@ def warm_kernels(plan: SweepPlan) -> None:
         if kind in seen:
             continue
         seen.add(kind)
-        e = Engine(c)
+        e = Engine(c, start="paper")   # compiling needs no equilibrium
         e.advance(e.h * c.simulation.oversampling)
 
 

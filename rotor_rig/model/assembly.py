@@ -213,7 +213,8 @@ class RotorBearingSystem:
         return y
 
     def static_start(self, tol: float = 1e-10) -> Array:
-        """Static equilibrium under gravity and preload, at rest (docs/model.md §3.8).
+        """Static equilibrium under gravity and preload, at rest (docs/model.md §3.8); the static
+        radial load (``load.*``) is left out of the solve and acts from t = 0.
 
         Solved for the rotor coordinates, every ball's radial position (on its nominal
         pocket angle) and each cage centre, with SciPy's hybrid Newton on the model's own
@@ -264,9 +265,17 @@ class RotorBearingSystem:
                 out.append(p.m_c * dy[cv.start:cv.start + 2])
             return np.concatenate(out)
 
-        sol = root(residual, np.zeros(2 * n + nb_ * (Z + 2)), method="hybr", tol=tol)
-        if not sol.success or np.abs(residual(sol.x)).max() > 1e-6:
-            raise RuntimeError(f"static equilibrium not found: {sol.message}")
+        # without the static radial load: a load that unloads part of a ball set leaves those
+        # balls free in their clearance (no unique equilibrium); a run takes the load on
+        # gradually from this state (docs/datasets.md §2)
+        load = self.rotor.params.load.copy()
+        self.rotor.params.load[:2] = 0.0
+        try:
+            sol = root(residual, np.zeros(2 * n + nb_ * (Z + 2)), method="hybr", tol=tol)
+            if not sol.success or np.abs(residual(sol.x)).max() > 1e-6:
+                raise RuntimeError(f"static equilibrium not found: {sol.message}")
+        finally:
+            self.rotor.params.load[:] = load
         return unpack(sol.x)
 
     def rhs(self, t: float, y: Array) -> Array:

@@ -34,6 +34,7 @@ from .contact import (
     CONTACT_INNER,
     CONTACT_OUTER,
     CONTACT_POCKET_PLUS,
+    DAMAGE_BALL,
     DAMAGE_CODES,
     DAMAGE_NONE,
     OUT_DELTA,
@@ -123,6 +124,7 @@ def ball_contacts(p: BearingParams, j: int, bx: float, by: float, bphi: float, b
     order: force and torque on the ball (incl. gravity), force on the inner ring, torque on
     the rotor, force and torque on the cage, dissipated power, ring-drive power. ``out``
     (4, CONTACT_COLS) receives each contact's row (δ, N, F_t, s, its linearisation)."""
+    damaged = damaged and (j == 0 or p.dmg_location != DAMAGE_BALL)   # a ball defect is on ball 1 only (§3.5)
     fx, fy, tq_b, tq_r, diss = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, damaged,
                                                   out[CONTACT_INNER])
     f_irx = -fx

@@ -1,0 +1,109 @@
+"""An independent check of a sweep's files: a plain envelope-spectrum classifier.
+
+Reads every run of a sweep's index with h5py (nothing from rotor_rig but the file layout),
+and for each run
+
+1. measures the shaft speed from the tachometer (rising edges of the key-phasor pulse),
+2. band-passes the damaged bearing's radial accelerometer around the sensor's resonance and
+   takes the envelope (Hilbert) and its amplitude spectrum (m/s², Hann-corrected),
+3. reads the envelope amplitude at each defect line — BPFO, BPFI and 2·BSF (a ball defect
+   strikes both races once per ball turn), from the file's per-shaft-hertz metadata and the
+   measured speed, the largest bin within ±1.5 % of the line — and names the fault with the
+   largest line above ``THRESHOLD`` (an absolute envelope severity, as condition-monitoring
+   practice sets alarm levels in gE), else healthy,
+4. for the healthy runs, checks the inner-race waviness lines the metadata predicts in the
+   plain spectrum.
+
+    python examples/envelope_classifier.py DATA_DIR
+
+Prints one line per run and a summary; exit 1 if any run is misclassified, its speed off by
+more than 0.1 %, or a healthy run lacks a waviness line or shows a fault line.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pandas as pd
+from scipy.signal import butter, hilbert, sosfiltfilt
+
+THRESHOLD = 1.0           # m/s², envelope amplitude of a defect line (≈ 0.1 gE)
+LINE_WIDTH = 0.015        # ± relative search window around a line
+BAND = (8000.0, 24000.0)  # Hz, the demodulation band (the mounted resonance is at 25 kHz)
+WAVINESS_SNR = 5.0        # waviness line over the plain spectrum's local floor
+
+
+def tach_speed(pulse: np.ndarray, rate: float) -> float:
+    """Shaft speed (Hz) from the key-phasor: revolutions between the first and last rising edge."""
+    high = pulse > 0.5 * pulse.max()
+    edges = np.flatnonzero(~high[:-1] & high[1:]) + 1
+    return (edges.size - 1) / ((edges[-1] - edges[0]) / rate)
+
+
+def line_amplitude(freq: np.ndarray, spec: np.ndarray, f: float) -> float:
+    sel = (freq > f * (1 - LINE_WIDTH)) & (freq < f * (1 + LINE_WIDTH))
+    return float(spec[sel].max()) if sel.any() else 0.0
+
+
+def envelope_spectrum(x: np.ndarray, rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """Amplitude spectrum (m/s²) of the envelope of ``x`` band-passed to ``BAND``."""
+    sos = butter(4, BAND, btype="bandpass", fs=rate, output="sos")
+    env = np.abs(hilbert(sosfiltfilt(sos, x)))
+    env -= env.mean()
+    w = np.hanning(env.size)
+    return np.fft.rfftfreq(env.size, 1 / rate), 2.0 * np.abs(np.fft.rfft(env * w)) / w.sum()
+
+
+def classify(path: Path) -> dict:
+    with h5py.File(path, "r") as f:
+        meta = dict(f.attrs)
+        acc = f["accelerometer"]
+        rate = float(acc.attrs["sample_rate"])
+        channels = [str(c) for c in acc.attrs["channels"]]
+        x = acc[:, channels.index(f"bearing{int(meta['bearing'])}_0deg_radial")]
+        tach = f["tachometer"]
+        fs = tach_speed(tach[()], float(tach.attrs["sample_rate"]))
+    freq, spec = envelope_spectrum(x, rate)
+    lines = {"outer_race": meta["BPFO_per_shaft_hz"], "inner_race": meta["BPFI_per_shaft_hz"],
+             "ball": 2 * meta["BSF_per_shaft_hz"]}
+    amps = {k: line_amplitude(freq, spec, v * fs) for k, v in lines.items()}
+    best = max(amps, key=amps.get)
+    guess = best if amps[best] > THRESHOLD else "healthy"
+    row = {"file": path.name, "label": meta["label"], "guess": guess,
+           **{f"line_{k}": round(v, 3) for k, v in amps.items()}, "speed_error": fs * 60.0 / meta["speed_rpm"] - 1.0}
+    if meta["label"] == "healthy":   # the waviness lines in the plain spectrum
+        xs = x - x.mean()
+        plain = np.abs(np.fft.rfft(xs * np.hanning(xs.size)))
+        pf = np.fft.rfftfreq(xs.size, 1 / rate)
+        snrs = []
+        for order in np.atleast_1d(meta["waviness_inner_lines"]):
+            f0 = order * fs
+            near = (pf > f0 * 0.8) & (pf < f0 * 1.2) & ~((pf > f0 * 0.99) & (pf < f0 * 1.01))
+            snrs.append(line_amplitude(pf, plain, f0) / float(np.median(plain[near])))
+        row["waviness_snr"] = [round(s, 1) for s in snrs]
+    return row
+
+
+def main(folder: str) -> int:
+    index = pd.read_parquet(Path(folder) / "index.parquet")
+    rows = [classify(Path(folder) / name) for name in index["file"]]
+    bad = 0
+    for r in rows:
+        ok = r["guess"] == r["label"] and abs(r["speed_error"]) < 1e-3
+        if r["label"] == "healthy":
+            ok &= min(r["waviness_snr"]) > WAVINESS_SNR
+        bad += not ok
+        print(f"{'ok ' if ok else 'BAD'} {r['file']:<48} label {r['label']:<10} guess {r['guess']:<10} "
+              f"envelope lines (m/s²) BPFO {r['line_outer_race']:>8} BPFI {r['line_inner_race']:>8} "
+              f"2BSF {r['line_ball']:>8} "
+              f"speed {r['speed_error'] * 100:+.4f} %" + (f" waviness {r['waviness_snr']}" if "waviness_snr" in r
+                                                          else ""))
+    print(f"{len(rows) - bad} of {len(rows)} runs right (fault type, speed to 0.1 %, healthy waviness lines)")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1]))
