@@ -152,7 +152,8 @@ def test_outer_contact_with_ring_deformation_is_gradient_of_its_potential(cfg, l
     the ring's generalized forces = −∂V/∂q."""
     b = Bearing(with_damage(cfg, enabled=True, location={0: "outer_race", DAMAGE_OUTER: "outer_race",
                                                           DAMAGE_BALL: "ball"}[location],
-                            phase_deg=38.0), 0)
+                            # the outer race's angle counts from the load-zone centre (−90° here)
+                            phase_deg=38.0 + (90.0 if location == DAMAGE_OUTER else 0.0)), 0)
     p = b.params
     order = np.array([0, 2, 2, 2, 2, 3, 3], dtype=np.int64)
     kind = np.array([0, 0, 1, 2, 3, 0, 1])

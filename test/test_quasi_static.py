@@ -48,7 +48,8 @@ def radau(system, y0, t_end, t_eval=None, rtol=1e-8):
 def test_kernel_forces_are_the_gradient_of_its_potential(fast_cfg, location):
     """At rest (no damping) the force on the inner ring, the torque on the rotor (through
     the kinematic cage) and the ring loads equal −∂V/∂(e, θ, q), V = Σ (2/5) κ_s δ_j^2.5."""
-    cfg = with_damage(fast_cfg, enabled=True, location=location, phase_deg=0.0)
+    # the outer race's angle counts from the load-zone centre (−90°, gravity only): 90° puts it at 0°
+    cfg = with_damage(fast_cfg, enabled=True, location=location, phase_deg=0.0 if location == "inner_race" else 90.0)
     p = Bearing(cfg, 0).params
     ring = OuterRing(cfg).params
     m = ring.order.size

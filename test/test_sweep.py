@@ -1,0 +1,172 @@
+"""``rotor-rig sweep``: sweep files validated before anything runs, run ids and file names,
+the run files (HDF5, .mat, resampled) and the index, and the sweep across processes — Ray
+tasks, a second command skipping every finished run, SIGINT/SIGTERM ending it cleanly with
+no partial file and no process left (docs/datasets.md)."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from helpers import REPO
+
+from rotor_rig.jobs.dataset_export import read_run
+from rotor_rig.jobs.dataset_run import execute_run
+from rotor_rig.jobs.sweep_plan import load_sweep, plan_sweep
+
+FAST = str(REPO / "config" / "fast.yaml")
+TINY = {"base": FAST, "settle": 0.02, "duration": 0.05,
+        "grid": {"fault": ["healthy", "inner_race"], "speed_rpm": [1800], "radial_load": [0.0, 30.0]}}
+
+
+def write(tmp_path: Path, doc: dict, name: str = "sweep.yaml") -> Path:
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(doc))
+    return p
+
+
+def sweep_cmd(sweep: Path, out: Path, *extra: str) -> list[str]:
+    return [sys.executable, "-m", "rotor_rig", "sweep", str(sweep), "--out", str(out), "--no-progress", *extra]
+
+
+def ray_processes() -> list[str]:
+    found = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                cmd = Path(f"/proc/{entry}/cmdline").read_bytes()
+                state = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()[0]
+            except OSError:
+                continue
+            if state != "Z" and (cmd.startswith(b"ray::") or b"site-packages/ray/" in cmd
+                                 or b"rotor_rig.jobs.process_guard" in cmd):
+                found.append(cmd.decode(errors="replace")[:80])
+    return found
+
+
+@pytest.mark.parametrize("edit, words", [
+    ({"colour": 1}, "colour = 1: unknown key"),
+    ({"grid": {}}, "grid = {}: must be a non-empty mapping"),
+    ({"grid": {"fault": []}}, "grid.fault = []: must be a non-empty list"),
+    ({"grid": {"speed_rpm": [-5]}}, "grid.speed_rpm = -5: must be ≥ 1.0"),
+    ({"grid": {"fault": ["rust"]}}, "grid.fault = 'rust': must be one of healthy"),
+    ({"grid": {"fault": ["ball"]}}, "grid.fault = 'ball': a ball defect needs bearing.ball_model dynamic"),
+    ({"grid": {"wind": [1]}}, "grid.wind = [1]: unknown axis"),
+    ({"grid": {"fault_width": [0.02]}}, "grid.fault_width = 0.02: must be ≥ 1e-06 and ≤ 0.005"),
+    ({"grid": {"radial_load": [1e6]}}, "grid.radial_load = 1000000.0: must be ≥ 0.0 and ≤ 100000.0"),
+    ({"set": {"contact.preload": -1}}, "set.contact.preload = -1: must be ≥ 0"),
+    ({"export": {"sample_rate": 44100}}, "export.sample_rate = 44100: must be one of native"),
+    ({"duration": 0}, "duration = 0: must be ≥ 0.001"),
+])
+def test_bad_sweep_files_are_rejected_before_anything_runs(tmp_path, edit, words):
+    doc = {**TINY, **edit}
+    out = tmp_path / "out"
+    proc = subprocess.run(sweep_cmd(write(tmp_path, doc), out), capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert words in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+    assert not out.exists()
+
+
+def test_an_unwritable_out_is_rejected(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    proc = subprocess.run(sweep_cmd(write(tmp_path, TINY), blocker / "sub"), capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 2 and "--out" in proc.stderr and "cannot write there" in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_run_ids_are_the_config_and_names_carry_the_condition(tmp_path):
+    """Same file → same ids; a changed value → a new id; a grid listing a point twice runs it once."""
+    a = load_sweep(write(tmp_path, TINY))
+    b = load_sweep(write(tmp_path, TINY, "again.yaml"))
+    assert [r.run_id for r in a.runs] == [r.run_id for r in b.runs] and len(a.runs) == 4
+    c = plan_sweep({**TINY, "grid": {**TINY["grid"], "seed": [7]}}, tmp_path)
+    assert not {r.run_id for r in a.runs} & {r.run_id for r in c.runs}
+    d = plan_sweep({**TINY, "runs": [{"fault": "healthy", "speed_rpm": 1800, "radial_load": 0.0}]}, tmp_path)
+    assert len(d.runs) == 4
+    names = sorted(r.file_name for r in a.runs)
+    assert names[0].startswith("H_N1800_F0000_M0.0_S1_") and names[-1].startswith("IR-w3000-d250_N1800_F0030_")
+
+
+def test_run_files_hold_the_streams_and_metadata(tmp_path):
+    """HDF5 and .mat carry the same data; resampled to 12 kHz the accelerometer has 12 000
+    samples per second; the metadata name the fault, the condition and the defect orders."""
+    doc = {**TINY, "grid": {"fault": ["inner_race"], "speed_rpm": [1800], "radial_load": [30.0]}}
+    spec = load_sweep(write(tmp_path, doc)).runs[0]
+    row = execute_run(spec, tmp_path)
+    meta, streams = read_run(tmp_path / row["file"])
+    assert row["label"] == meta["fault"] == "inner_race" and meta["run_id"] == spec.run_id
+    assert meta["BPFI_per_shaft_hz"] == pytest.approx(4.9412, abs=1e-4) and meta["radial_load"] == 30.0
+    acc = streams["accelerometer"]
+    assert acc["rate"] == 25600.0 and acc["data"].shape == (round(0.05 * 25600), 8)
+    assert streams["tachometer"]["data"].shape == (acc["data"].shape[0],)
+    assert np.isfinite(acc["data"]).all() and set(np.unique(streams["tachometer"]["data"])) <= {0.0, 5.0}
+    with h5py.File(tmp_path / row["file"]) as f:
+        assert str(f["accelerometer"].attrs["channels"][0]) == "bearing1_0deg_radial"
+        assert "damage:" in f.attrs["config_yaml"]
+    mat = plan_sweep({**doc, "export": {"format": "mat", "sample_rate": 12000}}, tmp_path).runs[0]
+    row_m = execute_run(mat, tmp_path)
+    meta_m, streams_m = read_run(tmp_path / row_m["file"])
+    assert row_m["file"].endswith(".mat") and meta_m["fault"] == "inner_race"
+    assert streams_m["accelerometer"]["rate"] == 12000.0
+    assert streams_m["accelerometer"]["data"].shape == (round(0.05 * 12000), 8)
+    # the same run (same id) again: nothing is written
+    before = (tmp_path / row["file"]).stat().st_mtime_ns
+    execute_run(spec, tmp_path)
+    assert (tmp_path / row["file"]).stat().st_mtime_ns == before
+
+
+@pytest.mark.timeout(600)
+def test_sweep_runs_on_ray_and_a_second_command_skips_every_finished_run(tmp_path):
+    sweep, out = write(tmp_path, TINY), tmp_path / "out"
+    proc = subprocess.run(sweep_cmd(sweep, out, "--num-cpus", "2"), capture_output=True, text=True, timeout=500)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    summary = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert summary["done"] == 4 and summary["complete"] and not summary["failed"]
+    index = pd.read_parquet(out / "index.parquet")
+    assert len(index) == 4 and index["run_id"].nunique() == 4
+    assert sorted(index["label"]) == ["healthy", "healthy", "inner_race", "inner_race"]
+    csv = pd.read_csv(out / "index.csv")
+    assert list(csv["file"]) == list(index["file"])
+    times = {p.name: p.stat().st_mtime_ns for p in out.glob("*.h5")}
+    again = subprocess.run(sweep_cmd(sweep, out), capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert json.loads(again.stdout.strip().splitlines()[-1])["skipped"] == 4
+    assert {p.name: p.stat().st_mtime_ns for p in out.glob("*.h5")} == times
+    assert not ray_processes()
+
+
+@pytest.mark.timeout(600)
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_stopped_sweep_exits_0_and_leaves_no_partial_file_and_no_process(tmp_path, sig):
+    doc = {**TINY, "duration": 2.0}
+    sweep, out = write(tmp_path, doc), tmp_path / "out"
+    proc = subprocess.Popen(sweep_cmd(sweep, out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 200
+    while time.monotonic() < deadline and not any(b"ray::_task" in Path(f"/proc/{e}/cmdline").read_bytes()
+                                                  for e in os.listdir("/proc") if e.isdigit()
+                                                  and Path(f"/proc/{e}/cmdline").exists()):
+        time.sleep(0.2)
+    time.sleep(1.0)
+    proc.send_signal(sig)
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 0, stderr[-3000:]
+    assert "Traceback" not in stderr and "the same command resumes" in stderr
+    assert not list(out.glob(".*partial"))
+    time.sleep(1.0)
+    assert not ray_processes()
+    for p in out.glob("*.h5"):   # whatever finished is whole
+        with h5py.File(p) as f:
+            assert f["accelerometer"].shape[0] == round(2.0 * 25600)
