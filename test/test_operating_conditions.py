@@ -6,7 +6,6 @@ from the load zone, the rolling start, the accelerometer's resonance and the tac
 
 from __future__ import annotations
 
-import dataclasses as dc
 import math
 
 import numpy as np
@@ -24,6 +23,7 @@ from rotor_rig.model.contact import (
     CONTACT_INNER,
     CONTACT_OUTER,
     OUT_DELTA,
+    OUT_NORMAL,
     OUT_SLIP,
     inner_race_contact,
     outer_race_contact,
@@ -33,6 +33,13 @@ from rotor_rig.units import RPM
 
 FAST = REPO / "config" / "fast.yaml"
 DATASET = REPO / "config" / "dataset.yaml"
+
+
+def radau(system, y0, t_end, t_eval):
+    """The stiff reference (Radau, rtol 1e-8, atol scaled to the states)."""
+    sc = system.state_scale()
+    return integrate_reference(system.rhs, y0, t_end, t_eval=t_eval, method="Radau", rtol=1e-8, atol=1e-8 * sc,
+                               scale=sc)
 
 
 def wavy(cfg, inner=((5, 0.3e-6, 20.0), (7, 0.2e-6, -60.0)), outer=((3, 0.4e-6, 10.0), (6, 0.2e-6, 75.0))):
@@ -63,13 +70,13 @@ def dataset_cfg():
     return load_config(DATASET)
 
 
-def test_waviness_contacts_are_the_gradient_of_their_potential(fast_cfg):
+def test_waviness_contacts_are_the_gradient_of_their_potential(dataset_cfg):
     """Ball–inner race (profile turning with the shaft) and ball–outer race (profile fixed in
     the ring): the kernels' forces and torques equal −∂V/∂(ball, ring centre, θ), V = (2/5) κ δ^2.5,
     and δ carries the profile — W(α − θ) on the inner race, −W(α) on the outer."""
-    cfg = wavy(dc.replace(fast_cfg, bearing=dc.replace(fast_cfg.bearing, ball_model="dynamic")))
+    cfg = wavy(dataset_cfg)
     p = Bearing(cfg, 0).params
-    flat = Bearing(load_config(FAST), 0).params
+    flat = Bearing(wavy(dataset_cfg, inner=(), outer=()), 0).params
     a = math.radians(40.0)
     r_p = Bearing(cfg, 0).pitch_radius
     out = np.zeros(CONTACT_COLS)
@@ -91,7 +98,9 @@ def test_waviness_contacts_are_the_gradient_of_their_potential(fast_cfg):
     inner(x0)
     g = _grad(V_inner, x0, np.array([1e-9, 1e-9, 1e-9, 1e-9, 1e-7]))
     np.testing.assert_allclose([fx, fy, -fx, -fy, tq_rotor], -g, rtol=2e-5, atol=1e-6)
-    assert abs(tq_rotor) > 1e-3   # the profile's slope turns the force: a torque on the rotor
+    # the profile's slope turns the force: a torque on the rotor (none on a round race), itself −∂V/∂θ
+    assert tq_rotor == pytest.approx(-g[4], rel=1e-4) and abs(tq_rotor) > 1e-6
+    assert inner(x0, flat)[3] == 0.0
 
     order = np.zeros(0, dtype=np.int64)
     coef = np.zeros((0, 4))
@@ -108,8 +117,13 @@ def test_waviness_contacts_are_the_gradient_of_their_potential(fast_cfg):
     fx, fy, _, _, _ = outer(y0)
     g = _grad(V_outer, y0, np.array([1e-9, 1e-9]))
     np.testing.assert_allclose([fx, fy], -g, rtol=2e-5, atol=1e-6)
-    radial = fx * math.cos(a) + fy * math.sin(a)
-    assert abs(fx * -math.sin(a) + fy * math.cos(a)) > 1e-3 * abs(radial)   # tangential share
+    # the tangential share is N W′(α)/ρ, the profile's slope (the ring is at its material angle 0)
+    fx, fy, _, _, _ = outer(y0)
+    rho = math.hypot(*y0)
+    alpha = math.atan2(y0[1], y0[0])
+    dw = -sum(k * A * math.sin(k * alpha + math.radians(ph)) for k, A, ph in ((3, 0.4e-6, 10.0), (6, 0.2e-6, 75.0)))
+    tangential = -fx * math.sin(alpha) + fy * math.cos(alpha)
+    assert tangential == pytest.approx(out[OUT_NORMAL] * dw / rho, rel=1e-9) and abs(tangential) > 1e-5
 
 
 def test_power_balance_quasi_static_with_waviness_load_brake_and_spall(fast_cfg):
@@ -123,7 +137,7 @@ def test_power_balance_quasi_static_with_waviness_load_brake_and_spall(fast_cfg)
     system = RotorBearingSystem(cfg, drive=Drive(torque=0.3))
     y0 = system.paper_start(omega=1500 * RPM)
     t_eval = np.linspace(0.0, 0.03, 7)
-    res = integrate_reference(system, y0, 0.03, t_eval=t_eval, rtol=1e-8)
+    res = radau(system, y0, 0.03, t_eval)
     worst = power_balance_error(system, y0, res)
     y = res.y[:, -1]
     w_in, w_d = system.work_in(y), system.work_dissipated(y)
@@ -142,7 +156,7 @@ def test_power_balance_dynamic_balls_with_waviness_load_brake_and_ball_defect(da
     system = RotorBearingSystem(cfg, drive=Drive(torque=0.5))
     y0 = system.rolling(system.paper_start(), 1800 * RPM)
     t_eval = np.linspace(0.0, 0.004, 5)
-    res = integrate_reference(system, y0, 0.004, t_eval=t_eval, rtol=1e-8)
+    res = radau(system, y0, 0.004, t_eval)
     worst = power_balance_error(system, y0, res)
     print(f"\n4 ms dynamic balls: balance error {worst:.2e}")
     assert worst < 1e-6
@@ -209,7 +223,7 @@ def test_accelerometer_resonance_peaks_at_its_frequency_and_is_chunk_exact():
 
 def test_tachometer_gives_the_speed(fast_cfg):
     """Fast preset held at 1500 rpm for 0.25 s: the once-per-revolution pulse's rising edges give
-    the shaft speed to 1e-4, and its width is tachometer_pulse_deg of a turn."""
+    the shaft speed to 0.1 %, and its width is tachometer_pulse_deg of a turn."""
     w = 1500 * RPM
     e = Engine(fast_cfg, speed=w)
     e.system.drive = Drive.constant_speed(w)
@@ -219,5 +233,8 @@ def test_tachometer_gives_the_speed(fast_cfg):
     high = v > 2.5
     edges = np.flatnonzero(~high[:-1] & high[1:]) + 1
     speed = (edges.size - 1) / ((edges[-1] - edges[0]) / tach.rate) * 2 * np.pi
-    assert speed == pytest.approx(w, rel=1e-4)
-    assert high.mean() == pytest.approx(fast_cfg.simulation.tachometer_pulse_deg / 360.0, rel=0.05)
+    assert speed == pytest.approx(w, rel=1e-3)   # edges on the 25.6 kHz grid over 6 turns: ≤ 3e-4
+    falls = np.flatnonzero(high[:-1] & ~high[1:]) + 1
+    widths = falls[falls > edges[0]][:edges.size - 1] - edges[:-1][:falls[falls > edges[0]].size]
+    want = fast_cfg.simulation.tachometer_pulse_deg / 360.0 * tach.rate / (w / (2 * np.pi))
+    assert np.abs(widths - want).max() <= 1.0   # samples

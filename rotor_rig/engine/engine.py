@@ -157,6 +157,13 @@ class Engine:
                 d.reset(v)
 
     @property
+    def output_delay(self) -> float:
+        """Longest delay (s) from a state to its sample in any stream (the anti-aliasing
+        filters' group delay): advance this much past an instant to have every stream's
+        samples up to it."""
+        return max(sum(d.delay_out / d.rate_out for d in chain) for chain in self._dec.values())
+
+    @property
     def t(self) -> float:
         """Simulated time (s)."""
         return self.step * self.h

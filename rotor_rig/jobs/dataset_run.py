@@ -25,6 +25,7 @@ __all__ = ["PARTIAL_SUFFIX", "execute_run", "simulate_run"]
 PARTIAL_SUFFIX = ".partial"
 CHUNK = 0.05   # s of simulated time per engine call
 LOAD_STEPS = 20
+CHUNK_MARGIN = 1e-3   # s
 
 
 def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
@@ -63,11 +64,12 @@ def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
     t_rec = e.t
     if spec.profile == "ramp":
         e.set_speed_profile(spec.speed_end, spec.duration)
-    chunks = advance(spec.duration)
+    # past the recording by the filters' delay, so that every stream has its samples to its end
+    chunks = advance(spec.duration + e.output_delay + 2 * CHUNK_MARGIN)
     streams = {}
     for name in ("accelerometer", "tachometer", "speed", "displacement"):
         s = concat_blocks(chunks, name)
-        keep = s["t"] >= t_rec - 1e-12
+        keep = (s["t"] >= t_rec - 1e-9) & (s["t"] < t_rec + spec.duration - 1e-9)
         streams[name] = {**s, "t": s["t"][keep] - t_rec, "data": s["data"][keep]}
     return streams
 

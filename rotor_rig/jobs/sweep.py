@@ -85,6 +85,7 @@ def run_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None, progress:
         guard = start_guard(out)   # takes Ray's processes down if this driver is killed
         ray.init(address=address or None, num_cpus=None if address else num_cpus, include_dashboard=False,
                  log_to_driver=False, configure_logging=True, logging_level="ERROR")
+        stop.install()   # Ray's core worker installs its own SIGTERM handler (it exits 1): ours again
         remote = ray.remote(num_cpus=1, max_retries=MAX_RETRIES, retry_exceptions=False)(_task)
         pending = {remote.remote(s, str(out)): s for s in todo}
         bar = tqdm(total=len(plan.runs), initial=skipped, unit="run", desc="sweep", disable=not progress,

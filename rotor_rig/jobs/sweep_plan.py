@@ -222,12 +222,13 @@ def plan_sweep(data: Any, folder: Path, source: Path | None = None) -> SweepPlan
             lab[axis] = _axis_value(path, axis, value)
         if profile == "ramp" and lab["speed_end_rpm"] is None:
             raise ConfigError("grid.speed_end_rpm", None, "profile ramp needs speed_end_rpm (an axis or in runs)")
+        if lab["fault"] == "ball" and base.bearing.ball_model != "dynamic":
+            raise ConfigError(f"{where}.fault" if where != "grid" else "grid.fault", "ball",
+                              "a ball defect needs bearing.ball_model dynamic in the base")
         try:
             cfg = with_changes(base, **_config_changes(lab, settle, duration))
         except ConfigError as exc:
             raise ConfigError(f"{where}: {exc.path}", exc.value, exc.allowed) from None
-        if lab["fault"] == "ball" and cfg.bearing.ball_model != "dynamic":
-            raise ConfigError(f"{where}.fault", "ball", "a ball defect needs bearing.ball_model dynamic in the base")
         lab["bearing"] = cfg.damage.bearing
         rid = _run_id(cfg, settle, duration, profile, lab, export)
         specs.setdefault(rid, RunSpec(lab, cfg, settle, duration, profile, export, rid))
