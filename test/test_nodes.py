@@ -479,3 +479,48 @@ def test_control_surface_off_is_a_read_only_rig():
         assert not names & {"/rotor_rig/set_damage", "/rotor_rig/reset", "/rotor_rig/pause"}
         assert sim.count_subscribers("/rotor_rig/motor_torque") == 0
         assert sim.count_subscribers("/rotor_rig/joint_commands") == 0
+
+
+def test_tachometer_topic_and_load_input_reach_the_engine():
+    """The sim publishes the key-phasor as a block at the accelerometer rate (V, 0 or 5), and
+    a WrenchStamped on ``load`` sets the static radial load and the brake; a load with an axial
+    force is rejected and the last good one kept."""
+    from geometry_msgs.msg import WrenchStamped
+
+    with Harness() as h:
+        tach = []
+        h.probe.create_subscription(PointCloud2, "/rotor_rig/tachometer", tach.append, 500)
+        pub = h.probe.create_publisher(WrenchStamped, "/rotor_rig/load", 10)
+        sim = sim_node(h)
+        spin_up(sim, 1500.0)
+        h.spin_until(lambda: len(tach) >= 5, 60, "tachometer blocks")
+        msg = WrenchStamped()
+        msg.wrench.force.x, msg.wrench.force.y, msg.wrench.torque.z = 30.0, -40.0, 0.25
+        h.spin_until(lambda: pub.get_subscription_count() > 0, 10, "load subscription")
+        pub.publish(msg)
+        h.spin_until(lambda: sim.engine.load_config.load.radial_force == pytest.approx(50.0), 30, "load taken")
+        assert sim.engine.load_config.load.direction_deg == pytest.approx(math.degrees(math.atan2(-40, 30)))
+        np.testing.assert_allclose(sim.engine.system.rotor.params.load, [30.0, -40.0, 0.25], atol=1e-12)
+        bad = WrenchStamped()
+        bad.wrench.force.z = 5.0
+        pub.publish(bad)
+        h.spin_for(0.5)
+        np.testing.assert_allclose(sim.engine.system.rotor.params.load, [30.0, -40.0, 0.25], atol=1e-12)
+        drain(h)
+        assert block_channels(tach[0]) == [("tachometer", "V")]
+        assert block_rate(tach[0]) == pytest.approx(sim.cfg.simulation.accelerometer_rate)
+        values = np.concatenate([block_array(m)["tachometer[V]"] for m in tach])
+        assert set(np.unique(values)) == {0.0, 5.0}
+
+
+def test_speed_controller_ramp_profile():
+    """profile ramp: the reference goes linearly from ramp_from at ramp_start to the setpoint
+    over ramp_time, then holds; an unknown profile is rejected."""
+    with Harness() as h:
+        ctl = h.add(SpeedController(context=h.ctx, parameter_overrides=[
+            Parameter("profile", value="ramp"), Parameter("ramp_from", value=100.0), Parameter("setpoint", value=300.0),
+            Parameter("ramp_start", value=1.0), Parameter("ramp_time", value=2.0)]))
+        assert [ctl.reference(t) for t in (0.0, 1.0, 2.0, 3.0, 9.0)] == pytest.approx([100, 100, 200, 300, 300])
+        ctl.set_parameters([Parameter("setpoint", value=50.0)])   # a coast-down
+        assert ctl.reference(2.0) == pytest.approx(75.0)
+        assert not ctl.set_parameters([Parameter("profile", value="sine")])[0].successful

@@ -26,8 +26,8 @@ __all__ = ["GLOBAL_TOPICS", "NAMESPACE", "QOS_PROFILES", "RIG_TOPICS", "float_pa
 NAMESPACE = "rotor_rig"
 """The suite's one namespace: every node's default, the prefix of its relative topic names."""
 
-RIG_TOPICS = {"accelerometer": PointCloud2, "displacement": PointCloud2, "internals": PointCloud2,
-              "features": JointState, "joint_states": JointState}
+RIG_TOPICS = {"accelerometer": PointCloud2, "tachometer": PointCloud2, "displacement": PointCloud2,
+              "internals": PointCloud2, "features": JointState, "joint_states": JointState}
 """What the sim publishes under its namespace (relative name → message class)."""
 GLOBAL_TOPICS = {"/clock": Clock, "/diagnostics": DiagnosticArray}
 """What the sim publishes under global names."""

@@ -7,6 +7,8 @@ namespace, default ``/rotor_rig``):
 - ``accelerometer`` (sensor_msgs/PointCloud2 block, m/s²): radial outer-ring acceleration
   of each bearing at each ``simulation.sensor_angles_deg`` (and the circumferential one with
   ``tangential_accelerometers``), ``simulation.accelerometer_rate``, one block per chunk;
+- ``tachometer`` (PointCloud2 block, V): the once-per-revolution key-phasor (5 V while the key
+  mark passes, ``simulation.tachometer_pulse_deg`` of a turn) at the accelerometer rate;
 - ``displacement`` (PointCloud2 block, m): disc centre and both inner rings, x and y;
 - ``joint_states`` (sensor_msgs/JointState, one per speed sample): ``rotor`` (angle, speed,
   motor torque as effort), ``cage_1``, ``cage_2`` (angle, speed);
@@ -17,7 +19,9 @@ namespace, default ``/rotor_rig``):
 - ``/clock`` (rosgraph_msgs/Clock) at the end of every chunk;
 - ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) every ``diagnostics_period`` wall s.
 
-Input: ``motor_torque`` (std_msgs/Float64, N m). Services: ``set_damage`` (std_srvs/SetBool),
+Inputs: ``motor_torque`` (std_msgs/Float64, N m); ``load`` (geometry_msgs/WrenchStamped):
+``force.x``, ``force.y`` the static radial load on the shaft (N, at ``load.position``),
+``torque.z`` the brake's torque (N m, opposing the spin). Services: ``set_damage`` (std_srvs/SetBool),
 ``reset`` (std_srvs/Trigger), ``pause`` (std_srvs/SetBool: true pauses, false resumes).
 Block layout: :mod:`rotor_rig.nodes.blocks`. Parameters: README.
 """
@@ -33,6 +37,7 @@ from collections.abc import Sequence
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -111,6 +116,7 @@ class SimNode(Node):
 
         blocks_qos = qos_parameters(self, "blocks", 200)              # ≈ 2 s of blocks
         self.pub_acc = self.create_publisher(PointCloud2, "accelerometer", blocks_qos)
+        self.pub_tach = self.create_publisher(PointCloud2, "tachometer", blocks_qos)
         self.pub_disp = self.create_publisher(PointCloud2, "displacement", blocks_qos)
         self.pub_int = (self.create_publisher(PointCloud2, "internals", blocks_qos)
                         if self.get_parameter("publish_internals").value else None)
@@ -122,6 +128,7 @@ class SimNode(Node):
             self.create_subscription(Float64, "motor_torque", self._on_torque, QoSProfile(depth=50))
             # ros2_control's topic-based hardware interface: effort commands as JointState
             self.create_subscription(JointState, "joint_commands", self._on_joint_command, QoSProfile(depth=50))
+            self.create_subscription(WrenchStamped, "load", self._on_load, QoSProfile(depth=10))
             # a deep request queue: a burst of calls is answered, not dropped (the default keeps 10)
             self.create_service(SetBool, "set_damage", self._on_set_damage, qos_profile=SERVICE_QOS)
             self.create_service(Trigger, "reset", self._on_reset, qos_profile=SERVICE_QOS)
@@ -216,6 +223,25 @@ class SimNode(Node):
                                       throttle_duration_sec=1.0)
             return
         self._command(msg.effort[i], "joint_commands")
+
+    def _on_load(self, msg: WrenchStamped) -> None:
+        """The static radial load (force.x, force.y in N) and the brake (torque.z, N m), from the
+        next chunk on; validated like the config's ``load.*`` (a bad one is rejected, logged)."""
+        f, tq = msg.wrench.force, msg.wrench.torque
+        magnitude = math.hypot(f.x, f.y)
+        direction = math.degrees(math.atan2(f.y, f.x)) if magnitude > 0 else self.engine.load_config.load.direction_deg
+        try:
+            if f.z != 0.0 or tq.x != 0.0 or tq.y != 0.0:
+                raise ConfigError("load", [f.z, tq.x, tq.y], "force.z, torque.x and torque.y must be 0 "
+                                                             "(a radial load and a brake only)")
+            if not all(map(math.isfinite, (f.x, f.y, tq.z))):
+                raise ConfigError("load", [f.x, f.y, tq.z], "must be finite")
+            self.engine.set_load(radial_force=magnitude, direction_deg=direction, brake_torque=tq.z)
+        except ConfigError as exc:
+            self._rejected += 1
+            self.get_logger().warning(f"load rejected: {exc}", throttle_duration_sec=1.0)
+            return
+        self.get_logger().info(f"load: {magnitude:g} N at {direction:g} deg, brake {tq.z:g} N m")
 
     def _command(self, value: float, source: str) -> None:
         limit = self.cfg.scenario.max_motor_torque
@@ -431,6 +457,10 @@ class SimNode(Node):
             feat.name = self._feature_names
             feat.position = block_features(block).ravel().tolist()
             self.pub_feat.publish(feat)
+        tach = chunk.blocks["tachometer"]
+        if tach.data.shape[0]:
+            self.pub_tach.publish(block_message(f"{NAMESPACE}/tachometer", tach.t0, tach.rate, tach.first_index,
+                                                tach.names, tach.units, tach.data))
         disp = chunk.blocks["displacement"]
         if disp.data.shape[0]:
             self.pub_disp.publish(block_message(f"{NAMESPACE}/displacement", disp.t0, disp.rate, disp.first_index,
@@ -455,6 +485,7 @@ class SimNode(Node):
             self._last_joint = msg
         self.pub_clock.publish(Clock(clock=stamp(chunk.t_end)))
         self.published += 1 + sp.data.shape[0] + 2 * int(acc.data.shape[0] > 0) + int(disp.data.shape[0] > 0) + int(
+            tach.data.shape[0] > 0) + int(
             self.pub_int is not None and internals.data.shape[0] > 0)
         for listener in self.chunk_listeners:
             listener(chunk)

@@ -11,7 +11,10 @@ re-sent last joint state at once). The law::
 
 with conditional integration as anti-windup (the integral is frozen while the output is
 saturated and the error would drive it further). Setpoint: the ``setpoint`` parameter
-(rad/s) or the ``speed_setpoint`` topic (std_msgs/Float64, rad/s). ``gains: paper`` uses the
+(rad/s) or the ``speed_setpoint`` topic (std_msgs/Float64, rad/s), followed as ``profile``
+says: ``constant`` (the setpoint at once — with the paper gains the torque-limited run-up of
+paper §5) or ``ramp`` (linear in simulated time from ``ramp_from`` rad/s at ``ramp_start`` s to
+the setpoint over ``ramp_time`` s: a run-up or a coast-down, then held). ``gains: paper`` uses the
 paper-like proportional set (kp = 0.1 N m s/rad, ki = 0, limit 5 N m: the spin-up is
 torque-limited to ≈ 0.9 s, then proportional, settling ≈ drag/kp below the setpoint — the
 paper's 3585 rpm at 3600 rpm rated); ``gains: custom`` uses ``kp``, ``ki``, ``torque_limit``.
@@ -33,9 +36,10 @@ from ..units import RPM
 from .blocks import to_seconds
 from .common import NAMESPACE, float_param, run_node
 
-__all__ = ["PAPER_GAINS", "SpeedController", "main"]
+__all__ = ["PAPER_GAINS", "PROFILES", "SpeedController", "main"]
 
 PAPER_GAINS = {"kp": 0.1, "ki": 0.0, "torque_limit": 5.0}
+PROFILES = ("constant", "ramp")
 MAX_SPEED = 60000 * RPM   # rad/s (60 000 rpm: the config's limit)
 
 
@@ -55,6 +59,11 @@ class SpeedController(Node):
         self.declare_parameter("torque_limit", PAPER_GAINS["torque_limit"],
                                float_param("|torque| limit (N m)", 0.0, 1e3))
         self.declare_parameter("rate", 100.0, float_param("control rate in simulated time (Hz)", 1.0, 10000.0))
+        self.declare_parameter("profile", "constant", ParameterDescriptor(
+            description="constant: the setpoint at once; ramp: linear from ramp_from at ramp_start over ramp_time"))
+        self.declare_parameter("ramp_from", 0.0, float_param("ramp's first speed (rad/s)", 0.0, MAX_SPEED))
+        self.declare_parameter("ramp_start", 0.0, float_param("ramp's start, simulated time (s)", 0.0, 1e6))
+        self.declare_parameter("ramp_time", 10.0, float_param("ramp's duration (s)", 1e-3, 1e6))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.pub = self.create_publisher(Float64, "motor_torque", QoSProfile(depth=50))
         self.create_subscription(JointState, "joint_states", self._on_joint_states, QoSProfile(depth=500))
@@ -69,6 +78,9 @@ class SpeedController(Node):
         for p in params:
             if p.name == "gains" and p.value not in ("paper", "custom"):
                 return SetParametersResult(successful=False, reason=f"gains = {p.value!r}: must be paper or custom")
+            if p.name == "profile" and p.value not in PROFILES:
+                return SetParametersResult(successful=False,
+                                           reason=f"profile = {p.value!r}: must be one of {', '.join(PROFILES)}")
         return SetParametersResult(successful=True)
 
     def gains(self) -> tuple[float, float, float]:
@@ -76,6 +88,16 @@ class SpeedController(Node):
             return PAPER_GAINS["kp"], PAPER_GAINS["ki"], PAPER_GAINS["torque_limit"]
         return (float(self.get_parameter("kp").value), float(self.get_parameter("ki").value),
                 float(self.get_parameter("torque_limit").value))
+
+    def reference(self, t: float) -> float:
+        """The speed reference (rad/s) at simulated time ``t`` (s) under ``profile``."""
+        target = float(self.get_parameter("setpoint").value)
+        if self.get_parameter("profile").value != "ramp":
+            return target
+        w0 = float(self.get_parameter("ramp_from").value)
+        t0 = float(self.get_parameter("ramp_start").value)
+        x = min(max((t - t0) / float(self.get_parameter("ramp_time").value), 0.0), 1.0)
+        return w0 + (target - w0) * x
 
     def _on_setpoint(self, msg: Float64) -> None:
         v = msg.data
@@ -101,7 +123,7 @@ class SpeedController(Node):
         # one command per control instant k/rate, from the first sample at or after it
         self._next_k = math.floor(t * rate + 1e-9) + 1
         kp, ki, limit = self.gains()
-        e = float(self.get_parameter("setpoint").value) - w
+        e = self.reference(t) - w
         u = kp * e + ki * self._integral
         sat = max(-limit, min(limit, u))
         if ki > 0.0 and (sat == u or (u > limit and e < 0) or (u < -limit and e > 0)):
