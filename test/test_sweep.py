@@ -49,7 +49,7 @@ def ray_processes() -> list[str]:
             except OSError:
                 continue
             if state != "Z" and (cmd.startswith(b"ray::") or b"site-packages/ray/" in cmd
-                                 or b"rotor_rig.jobs.process_guard" in cmd):
+                                 or b"process_guard" in cmd):
                 found.append(cmd.decode(errors="replace")[:80])
     return found
 
@@ -170,3 +170,18 @@ def test_a_stopped_sweep_exits_0_and_leaves_no_partial_file_and_no_process(tmp_p
     for p in out.glob("*.h5"):   # whatever finished is whole
         with h5py.File(p) as f:
             assert f["accelerometer"].shape[0] == round(2.0 * 25600)
+
+
+def test_a_ramp_run_records_the_speed_profile(tmp_path):
+    """profile ramp: the recording starts at speed_rpm and ends at speed_end_rpm (a smoothstep
+    over the recorded duration), the label says so."""
+    doc = {**TINY, "profile": "ramp", "duration": 0.1,
+           "grid": {"fault": ["healthy"], "speed_rpm": [1200], "speed_end_rpm": [1800]}}
+    spec = plan_sweep(doc, tmp_path).runs[0]
+    meta, streams = read_run(tmp_path / execute_run(spec, tmp_path)["file"])
+    sp = streams["speed"]
+    rpm = sp["data"][:, sp["channels"].index("rotor_speed")] * 60 / (2 * np.pi)
+    assert rpm[0] == pytest.approx(1200, rel=2e-3) and rpm[-1] == pytest.approx(1800, rel=2e-3)
+    assert np.all(np.diff(rpm) >= -1e-6) and meta["profile"] == "ramp" and meta["speed_end_rpm"] == 1800
+    with pytest.raises(Exception, match="speed_end_rpm"):
+        plan_sweep({**doc, "grid": {"fault": ["healthy"], "speed_rpm": [1200]}}, tmp_path)

@@ -30,7 +30,7 @@ __all__ = ["INDEX_COLUMNS", "index_row", "read_metadata", "read_run", "write_ind
 
 INDEX_COLUMNS = ("run_id", "file", "label", "fault", "fault_width", "fault_depth", "fault_angle_deg", "bearing",
                  "speed_rpm", "speed_end_rpm", "radial_load", "load_direction_deg", "brake_torque", "seed",
-                 "duration", "sample_rate", "profile")
+                 "duration", "sample_rate", "profile", "compute_s")
 
 
 def software_version() -> str:
@@ -86,10 +86,14 @@ def metadata(spec: RunSpec, rate: float) -> dict[str, Any]:
 
 
 def write_run(path: Path, spec: RunSpec, streams: dict) -> dict[str, Any]:
-    """Write one run file at ``path`` (format from ``spec.export``); returns its metadata."""
+    """Write one run file at ``path`` (format from ``spec.export``); returns its metadata.
+    ``streams`` may carry ``compute_s``, the simulation's wall time, for the metadata."""
+    streams = dict(streams)
+    compute = float(streams.pop("compute_s", float("nan")))
     if spec.export.sample_rate != "native":
         streams = _resample(streams, float(spec.export.sample_rate))
     meta = metadata(spec, float(streams["accelerometer"]["rate"]))
+    meta["compute_s"] = compute
     if spec.export.format == "hdf5":
         import h5py
 

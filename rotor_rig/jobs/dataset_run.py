@@ -13,6 +13,7 @@ complete, so a file with the run's name is always a whole run.
 from __future__ import annotations
 
 import os
+import time
 from pathlib import Path
 from typing import Any
 
@@ -81,7 +82,9 @@ def execute_run(spec: RunSpec, out: str | Path) -> dict[str, Any]:
     final = Path(out) / spec.file_name
     if final.exists():
         return index_row(read_metadata(final), final)
+    t0 = time.perf_counter()
     streams = simulate_run(spec)
+    streams["compute_s"] = time.perf_counter() - t0
     tmp = final.with_name(f".{final.name}.{os.getpid()}{PARTIAL_SUFFIX}")
     try:
         meta = write_run(tmp, spec, streams)

@@ -8,7 +8,7 @@ process in its own session: every ``PERIOD`` seconds it records the driver's pro
 still alive (the same pid *and* start time, so never a reused pid) and removes the partial
 run files left in the output folder.
 
-    python -m rotor_rig.jobs.process_guard DRIVER_PID OUT_DIR
+    python rotor_rig/jobs/process_guard.py DRIVER_PID OUT_DIR
 """
 
 from __future__ import annotations
@@ -79,7 +79,8 @@ def guard(driver: int, out: Path) -> None:
 
 def start_guard(out: Path) -> subprocess.Popen:
     """Start the guard of this process (the driver) and the output folder ``out``."""
-    return subprocess.Popen([sys.executable, "-m", "rotor_rig.jobs.process_guard", str(os.getpid()), str(out)],
+    # the file itself, not the module: the guard needs the standard library only (no numba import)
+    return subprocess.Popen([sys.executable, "-I", __file__, str(os.getpid()), str(out)],
                             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
 

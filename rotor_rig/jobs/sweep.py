@@ -82,6 +82,8 @@ def run_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None, progress:
         warm_kernels(SweepPlan(plan.source, tuple(todo)))
     address = os.environ.get("RAY_ADDRESS")
     if todo and not stop.requested:
+        if not address:   # a local instance: the workers at normal priority (Ray nices them to 15)
+            os.environ.setdefault("RAY_worker_niceness", "0")
         guard = start_guard(out)   # takes Ray's processes down if this driver is killed
         ray.init(address=address or None, num_cpus=None if address else num_cpus, include_dashboard=False,
                  log_to_driver=False, configure_logging=True, logging_level="ERROR")
