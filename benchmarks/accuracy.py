@@ -57,7 +57,8 @@ def main() -> None:
     changes = dict(kv.split("=", 1) for kv in args.set)
     cfg = with_changes(cfg, **{k: _value(v) for k, v in changes.items()})
     cfg = dc.replace(cfg, damage=dc.replace(cfg.damage, enabled=True),
-                     simulation=dc.replace(cfg.simulation, accelerometer_noise=0.0))   # compare the model only
+                     simulation=dc.replace(cfg.simulation, accelerometer_noise=0.0,
+                                           accelerometer_resonance=0.0))   # compare the model only, not the sensor
     sim = cfg.simulation
     print(f"{args.config} {' '.join(args.set)}: integrator {sim.integrator}, h = {sim.step * 1e6:.3f} µs")
     for case in (("steady", "transient") if args.case == "both" else (args.case,)):

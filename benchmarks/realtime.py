@@ -2,7 +2,7 @@
 
 (a) paper preset at 3600 rpm with the spall on, accelerometers at 51.2 kHz, ≥ 1 s
     simulated, median of 3 runs, one core;
-(b) the same for the fast preset;
+(b) the same for the fast preset (and the dataset preset, the sweeps' base);
 (d) wall time per simulated second for Z = 4, 8, 16 balls and for 2, 4, 8 ring orders;
 plus a profile of one step (right-hand side vs the rest of the step).
 
@@ -84,7 +84,7 @@ def profile(cfg: RigConfig) -> tuple[float, float]:
     return per_step, per_rhs
 
 
-def variants(paper: RigConfig, fast: RigConfig) -> list[tuple[str, RigConfig]]:
+def variants(paper: RigConfig, fast: RigConfig, dataset: RigConfig) -> list[tuple[str, RigConfig]]:
     ros2 = {"simulation.integrator": "rosenbrock_w2"}
     live = {**ros2, "outer_ring.variant": "inextensional", "outer_ring.orders": [2, 3, 4],
             "outer_ring.breathing_mode": False, "simulation.accelerometer_rate": 25600.0,
@@ -96,22 +96,27 @@ def variants(paper: RigConfig, fast: RigConfig) -> list[tuple[str, RigConfig]]:
     for over in (20, 15, 5):
         if not (paper.simulation.integrator == "rosenbrock_w2" and paper.simulation.oversampling == over):
             out.append(("paper model, ROS2", with_changes(paper, **ros2, **{"simulation.oversampling": over})))
-    return [*out, ("reduced ring, ROS2", with_changes(paper, **live)), ("fast preset", fast)]
+    return [*out, ("reduced ring, ROS2", with_changes(paper, **live)), ("dataset preset", dataset),
+            ("fast preset", fast)]
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per run")
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--only", nargs="*", default=None, help="variant names to run (default: all)")
     ap.add_argument("--scaling", action="store_true", help="also the cost against balls and ring orders")
     ap.add_argument("--scaling-seconds", type=float, default=0.05, help="simulated seconds per scaling point")
     args = ap.parse_args()
     paper = load_config(ROOT / "config" / "paper.yaml")
     fast = load_config(ROOT / "config" / "fast.yaml")
+    dataset = load_config(ROOT / "config" / "dataset.yaml")
     print(f"one core (NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']}); 3600 rpm, spall on; "
           f"{args.seconds:g} s simulated per run, median of {args.repeats}")
     print(f"{'variant':28s} {'h (µs)':>7s} {'acc. rate':>9s} {'RTF':>7s}  {'runs':24s} {'µs/step':>8s} {'µs/RHS':>7s}")
-    for name, cfg in variants(paper, fast):
+    for name, cfg in variants(paper, fast, dataset):
+        if args.only and name not in args.only:
+            continue
         med, runs = rtf(cfg, args.seconds, args.repeats)
         step, rhs = profile(cfg)
         sim = cfg.simulation

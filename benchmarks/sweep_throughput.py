@@ -19,7 +19,7 @@ shutdown) and a per-run part. Ray's overhead = 1 − (runs/h/core through Ray) /
 of the plain processes on the same number of cores); the literal comparison with the one
 plain process is given too.
 
-    python benchmarks/sweep_throughput.py [--duration 1.5] [--rounds 2] [--json FILE]
+    python benchmarks/sweep_throughput.py [--duration 1.5] [--rounds 2] [--sweep SWEEP.yaml] [--json FILE]
 """
 
 from __future__ import annotations
@@ -69,6 +69,7 @@ def main() -> int:
     ap.add_argument("--duration", type=float, default=1.5)
     ap.add_argument("--settle", type=float, default=0.3)
     ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--sweep", default=None, help="a sweep file to time instead (e.g. sweeps/catalogue.yaml)")
     ap.add_argument("--json", default=None)
     ap.add_argument("--plain-worker", nargs=4, metavar=("SWEEP", "OUT", "PART", "PARTS"), help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -81,7 +82,13 @@ def main() -> int:
     rows = {}
     try:
         sweep = base / "sweep.yaml"
-        sweep.write_text(yaml.safe_dump(plan_doc(args.config, args.duration, args.settle)))
+        if args.sweep:
+            shutil.copy(args.sweep, sweep)
+            doc = yaml.safe_load(sweep.read_text())
+            doc["base"] = str((Path(args.sweep).resolve().parent / doc["base"]).resolve())
+            sweep.write_text(yaml.safe_dump(doc))
+        else:
+            sweep.write_text(yaml.safe_dump(plan_doc(args.config, args.duration, args.settle)))
         from rotor_rig.jobs.sweep import warm_kernels
         from rotor_rig.jobs.sweep_plan import load_sweep
 
@@ -114,7 +121,9 @@ def main() -> int:
     finally:
         shutil.rmtree(base, ignore_errors=True)
     per = {k: v["runs_per_hour_per_core"] for k, v in rows.items()}
-    report = {"runs": n, "duration_s": args.duration, "settle_s": args.settle, "config": Path(args.config).name,
+    report = {"command": "python benchmarks/sweep_throughput.py " + " ".join(sys.argv[1:]), "runs": n,
+              "duration_s": plan.runs[0].duration, "settle_s": plan.runs[0].settle,
+              "config": args.sweep or Path(args.config).name,
               "machine_cores": cores, "results": rows,
               "ray_overhead_1_core": round(1 - per["ray_1"] / per["plain"], 4),
               f"ray_overhead_{cores}_cores": round(1 - per[f"ray_{cores}"] / per[f"plain_{cores}"], 4),
