@@ -70,6 +70,9 @@ def main() -> int:
     ap.add_argument("--settle", type=float, default=0.3)
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--sweep", default=None, help="a sweep file to time instead (e.g. sweeps/catalogue.yaml)")
+    ap.add_argument("--concurrent", action="store_true",
+                    help="run the plain process and the one-CPU Ray sweep at the same time, one core each: both "
+                         "see the same machine speed (this machine drifts by ±15 %% over minutes)")
     ap.add_argument("--json", default=None)
     ap.add_argument("--plain-worker", nargs=4, metavar=("SWEEP", "OUT", "PART", "PARTS"), help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -104,6 +107,32 @@ def main() -> int:
                     f"ray_{cores}": (cores, [[*cli, str(base / f"ray_{cores}"), "--num-cpus", str(cores)]])}
         from rotor_rig.jobs.dataset_export import read_metadata
 
+        if args.concurrent:   # plain and ray_1 side by side, one core each
+            variants = {"plain": variants["plain"], "ray_1": variants["ray_1"]}
+            for name in variants:
+                shutil.rmtree(base / name, ignore_errors=True)
+                (base / name).mkdir()
+            t0 = time.monotonic()
+            procs = {k: subprocess.Popen(v[1][0], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                     for k, v in variants.items()}
+            ends: dict[str, float] = {}
+            while len(ends) < len(procs):
+                for name, p in procs.items():
+                    if name not in ends and p.poll() is not None:
+                        ends[name] = time.monotonic() - t0
+                time.sleep(0.05)
+            for name, p in procs.items():
+                _, err = p.communicate()
+                if p.returncode != 0:
+                    raise RuntimeError(err[-2000:])
+                wall = ends[name]
+                metas = [read_metadata(f) for f in (base / name).glob("*.h5")]
+                assert len(metas) == n, (name, len(metas))
+                compute = sum(m["compute_s"] for m in metas)
+                rows[name] = {"cores": 1, "wall_s": round(wall, 2), "runs_per_hour_per_core": round(n / wall * 3600, 1),
+                              "compute_s": round(compute, 2), "outside_runs_core_s": round(wall - compute, 2),
+                              "round": "concurrent"}
+            args.rounds = 0
         for r in range(args.rounds):
             for name, (c, cmds) in variants.items():
                 folder = base / name
@@ -121,6 +150,16 @@ def main() -> int:
     finally:
         shutil.rmtree(base, ignore_errors=True)
     per = {k: v["runs_per_hour_per_core"] for k, v in rows.items()}
+    if args.concurrent:
+        report = {"command": "python benchmarks/sweep_throughput.py " + " ".join(sys.argv[1:]), "runs": n,
+                  "duration_s": plan.runs[0].duration, "settle_s": plan.runs[0].settle, "machine_cores": cores,
+                  "results": rows, "ray_overhead_1_core": round(1 - per["ray_1"] / per["plain"], 4),
+                  "ray_per_run_compute_vs_plain": round(rows["ray_1"]["compute_s"] / rows["plain"]["compute_s"] - 1, 4)}
+        text = json.dumps(report, indent=1)
+        print(text)
+        if args.json:
+            Path(args.json).write_text(text + "\n")
+        return 0
     report = {"command": "python benchmarks/sweep_throughput.py " + " ".join(sys.argv[1:]), "runs": n,
               "duration_s": plan.runs[0].duration, "settle_s": plan.runs[0].settle,
               "config": args.sweep or Path(args.config).name,

@@ -105,12 +105,12 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     from .jobs.sweep_plan import load_sweep
     from .stop_signal import StopSignal
 
+    stop = StopSignal().install()   # from here a stop request ends the sweep cleanly
     plan = load_sweep(args.sweep)   # every run validated before anything starts
     if args.num_cpus == 0:
         raise _BadInput("--num-cpus 0: must be ≥ 1")
     out = Path(args.out)
     _writable_folder(out)
-    stop = StopSignal().install()
     from .jobs.sweep import run_sweep
 
     summary = run_sweep(plan, out, num_cpus=args.num_cpus, progress=not args.no_progress, stop=stop)
