@@ -8,13 +8,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import signal
 import sys
-import threading
 from collections.abc import Sequence
 from typing import NoReturn
 
 from .config import ConfigError, default_config_path, load_config
+from .stop_signal import ignore_stop_signals
 
 __all__ = ["main"]
 
@@ -220,12 +219,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return _main(argv)
     finally:
-        # the work is done: a SIGINT/SIGTERM from now on must not kill the exit — the
-        # interpreter's finalization resets Python-level handlers to the default (terminate),
-        # not an ignore
-        if threading.current_thread() is threading.main_thread():
-            for sig in (signal.SIGINT, signal.SIGTERM):
-                signal.signal(sig, signal.SIG_IGN)
+        ignore_stop_signals()   # the work is done: a late stop request must not kill the exit
 
 
 def _main(argv: Sequence[str] | None = None) -> int:

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import signal
+import threading
 
-__all__ = ["StopSignal"]
+__all__ = ["StopSignal", "ignore_stop_signals"]
 
 
 class StopSignal:
@@ -29,3 +30,13 @@ class StopSignal:
     @property
     def requested(self) -> bool:
         return self.signum is not None
+
+
+def ignore_stop_signals() -> None:
+    """Once a process's work is done: SIGINT and SIGTERM are ignored from now on. The
+    interpreter's finalization resets Python-level handlers to the default action
+    (terminate), so a stop request arriving while the process exits would otherwise kill it
+    (exit −2 or −15) after a clean finish; an ignored signal is left alone."""
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, signal.SIG_IGN)

@@ -16,12 +16,13 @@ import json
 import math
 import multiprocessing as mp
 import os
+import signal
 import time
 from pathlib import Path
 
 import numpy as np
 
-from ..stop_signal import StopSignal
+from ..stop_signal import StopSignal, ignore_stop_signals
 from ..units import RPM
 
 __all__ = ["CASES", "concat_blocks", "run_case", "run_cases", "run_job"]
@@ -138,11 +139,17 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
         ctx.try_shutdown()
 
 
+STOPPED_BY_SIGNAL = (-signal.SIGINT, -signal.SIGTERM)   # exit codes of a process ended by a stop signal
+
+
 def _worker(args: tuple) -> None:
     """A case in a worker process: its own SIGINT/SIGTERM flag, exit code 0 whether it
     finished or was stopped (1 on an error)."""
     config_file, case, duration, out, domain_id, quiet = args
-    run_case(config_file, case, duration, out, domain_id=domain_id, quiet=quiet, stop=StopSignal().install())
+    try:
+        run_case(config_file, case, duration, out, domain_id=domain_id, quiet=quiet, stop=StopSignal().install())
+    finally:
+        ignore_stop_signals()   # finished: a stop request during the exit must not kill it (exit −2)
 
 
 def run_cases(config_file: str, cases: list[str], duration: float, out: str | Path, jobs: int = 2,
@@ -173,7 +180,8 @@ def run_cases(config_file: str, cases: list[str], duration: float, out: str | Pa
                 proc.join(timeout=0.1)
                 if proc.exitcode is not None:
                     running.remove(proc)
-                    if proc.exitcode != 0:
+                    # a worker the stop request itself ended is interrupted, not failed
+                    if proc.exitcode != 0 and not (stop.requested and proc.exitcode in STOPPED_BY_SIGNAL):
                         failed.append(proc.exitcode)
     finally:
         for proc in running:          # interrupted: stop the rest, wait for their files

@@ -18,7 +18,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
 
 from ..config import ConfigError
-from ..stop_signal import StopSignal
+from ..stop_signal import StopSignal, ignore_stop_signals
 
 __all__ = ["GLOBAL_TOPICS", "NAMESPACE", "QOS_PROFILES", "RIG_TOPICS", "float_param", "int_param", "qos_parameters",
            "run_node"]
@@ -100,4 +100,5 @@ def run_node(make: Callable[[], Node], name: str, args: list[str] | None = None)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+        ignore_stop_signals()   # torn down: a stop request during the exit must not kill it
     return 0
