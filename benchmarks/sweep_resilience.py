@@ -26,28 +26,18 @@ from pathlib import Path
 
 import pandas as pd
 
+from rotor_rig.jobs.process_guard import ray_processes
 from rotor_rig.jobs.sweep_plan import load_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _ray_processes() -> list[int]:
-    out = []
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                cmd = Path(f"/proc/{entry}/cmdline").read_bytes()
-                state = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()[0]
-            except OSError:
-                continue
-            if cmd.startswith(b"ray::") or (b"/ray/" in cmd and state != "Z"):
-                if state != "Z":
-                    out.append(int(entry))
-    return out
+    return list(ray_processes())
 
 
 def _workers() -> list[int]:
-    return [p for p in _ray_processes() if Path(f"/proc/{p}/cmdline").read_bytes().startswith(b"ray::_task")]
+    return [p for p, cmd in ray_processes().items() if cmd.startswith(b"ray::_task")]
 
 
 def _runs(out: Path) -> dict[str, float]:

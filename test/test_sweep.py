@@ -22,6 +22,7 @@ from helpers import REPO
 
 from rotor_rig.jobs.dataset_export import read_run
 from rotor_rig.jobs.dataset_run import execute_run
+from rotor_rig.jobs.process_guard import ray_processes as guarded
 from rotor_rig.jobs.sweep_plan import load_sweep, plan_sweep
 
 FAST = str(REPO / "config" / "fast.yaml")
@@ -40,18 +41,7 @@ def sweep_cmd(sweep: Path, out: Path, *extra: str) -> list[str]:
 
 
 def ray_processes() -> list[str]:
-    found = []
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                cmd = Path(f"/proc/{entry}/cmdline").read_bytes()
-                state = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()[0]
-            except OSError:
-                continue
-            if state != "Z" and (cmd.startswith(b"ray::") or b"site-packages/ray/" in cmd
-                                 or b"process_guard" in cmd):
-                found.append(cmd.decode(errors="replace")[:80])
-    return found
+    return [cmd.decode(errors="replace")[:80] for cmd in guarded(extra=(b"process_guard",)).values()]
 
 
 @pytest.mark.parametrize("edit, words", [

@@ -20,7 +20,7 @@ import sys
 import time
 from pathlib import Path
 
-__all__ = ["PERIOD", "start_guard"]
+__all__ = ["PERIOD", "ray_processes", "start_guard"]
 
 PERIOD = 0.25   # s
 
@@ -52,6 +52,23 @@ def _tree(root: int) -> dict[int, int]:
                 out[c] = starts[c]
                 stack.append(c)
     return out
+
+
+def ray_processes(extra: tuple[bytes, ...] = ()) -> dict[int, bytes]:
+    """{pid: command line} of the live (not zombie) processes of Ray on this machine — titled
+    ``ray::…`` or run from the ray package — and of any whose command line holds one of ``extra``."""
+    found = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            cmd = Path(f"/proc/{entry}/cmdline").read_bytes()
+            state = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            continue
+        if state != "Z" and (cmd.startswith(b"ray::") or b"site-packages/ray/" in cmd or any(x in cmd for x in extra)):
+            found[int(entry)] = cmd
+    return found
 
 
 def guard(driver: int, out: Path) -> None:
