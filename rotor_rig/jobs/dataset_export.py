@@ -85,15 +85,13 @@ def metadata(spec: RunSpec, rate: float) -> dict[str, Any]:
     return meta
 
 
-def write_run(path: Path, spec: RunSpec, streams: dict) -> dict[str, Any]:
+def write_run(path: Path, spec: RunSpec, streams: dict, compute_s: float = float("nan")) -> dict[str, Any]:
     """Write one run file at ``path`` (format from ``spec.export``); returns its metadata.
-    ``streams`` may carry ``compute_s``, the simulation's wall time, for the metadata."""
-    streams = dict(streams)
-    compute = float(streams.pop("compute_s", float("nan")))
+    ``compute_s``: the simulation's wall time (s), for the metadata."""
     if spec.export.sample_rate != "native":
         streams = _resample(streams, float(spec.export.sample_rate))
     meta = metadata(spec, float(streams["accelerometer"]["rate"]))
-    meta["compute_s"] = compute
+    meta["compute_s"] = float(compute_s)
     if spec.export.format == "hdf5":
         import h5py
 

@@ -33,12 +33,13 @@ def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
     """The run's recorded streams ({stream: {t, data, names, units, rate}}, t from the start
     of the recording)."""
     from ..engine.engine import Engine
-    from ..model.rotor import Drive
 
     e = Engine(spec.cfg, start="static_equilibrium", speed=spec.speed_start)
-    if spec.cfg.load.radial_force > 0.0 and spec.settle > 0.0:
+    e.set_speed_profile(spec.speed_start, 0.0)   # held at the speed it starts rolling at
+    force = spec.cfg.load.radial_force
+    stepped = force > 0.0 and spec.settle > 0.0
+    if stepped:
         e.set_load(radial_force=0.0)
-    e.system.drive = Drive.constant_speed(spec.speed_start)
     h = e.h
 
     def advance(duration: float) -> list:
@@ -53,8 +54,7 @@ def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
 
     # the radial load is taken on in LOAD_STEPS equal steps over the first half of the settle
     # time (the static start is without it): a quasi-static loading, no free vibration to speak of
-    force = spec.cfg.load.radial_force
-    if force > 0.0 and spec.settle > 0.0:
+    if stepped:
         per_step = 0.5 * spec.settle / LOAD_STEPS
         for k in range(1, LOAD_STEPS + 1):
             e.set_load(radial_force=force * k / LOAD_STEPS)
@@ -84,10 +84,10 @@ def execute_run(spec: RunSpec, out: str | Path) -> dict[str, Any]:
         return index_row(read_metadata(final), final)
     t0 = time.perf_counter()
     streams = simulate_run(spec)
-    streams["compute_s"] = time.perf_counter() - t0
+    compute = time.perf_counter() - t0
     tmp = final.with_name(f".{final.name}.{os.getpid()}{PARTIAL_SUFFIX}")
     try:
-        meta = write_run(tmp, spec, streams)
+        meta = write_run(tmp, spec, streams, compute_s=compute)
         os.replace(tmp, final)
     finally:
         tmp.unlink(missing_ok=True)

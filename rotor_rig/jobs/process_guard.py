@@ -25,14 +25,20 @@ __all__ = ["PERIOD", "ray_processes", "start_guard"]
 PERIOD = 0.25   # s
 
 
-def _stat(pid: int) -> tuple[int, int] | None:
-    """(parent pid, start time in clock ticks) of ``pid``, or None if it is gone."""
+def _fields(pid: int) -> list[str] | None:
+    """The fields of ``/proc/PID/stat`` after the command name (state, parent pid, …), or None
+    if the process is gone."""
     try:
         text = Path(f"/proc/{pid}/stat").read_text()
     except OSError:
         return None
-    fields = text[text.rindex(")") + 2:].split()
-    return int(fields[1]), int(fields[19])
+    return text[text.rindex(")") + 2:].split()
+
+
+def _stat(pid: int) -> tuple[int, int] | None:
+    """(parent pid, start time in clock ticks) of ``pid``, or None if it is gone."""
+    fields = _fields(pid)
+    return None if fields is None else (int(fields[1]), int(fields[19]))
 
 
 def _tree(root: int) -> dict[int, int]:
@@ -61,12 +67,13 @@ def ray_processes(extra: tuple[bytes, ...] = ()) -> dict[int, bytes]:
     for entry in os.listdir("/proc"):
         if not entry.isdigit():
             continue
+        fields = _fields(int(entry))
         try:
             cmd = Path(f"/proc/{entry}/cmdline").read_bytes()
-            state = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()[0]
         except OSError:
             continue
-        if state != "Z" and (cmd.startswith(b"ray::") or b"site-packages/ray/" in cmd or any(x in cmd for x in extra)):
+        ray = cmd.startswith(b"ray::") or b"site-packages/ray/" in cmd
+        if fields is not None and fields[0] != "Z" and (ray or any(x in cmd for x in extra)):
             found[int(entry)] = cmd
     return found
 

@@ -6,9 +6,10 @@ once into the on-disk cache, so no worker compiles. A task whose worker dies is 
 Ray (``max_retries``); each run is idempotent — its file name carries the run id (a hash of
 its config), it is written under a hidden temporary name and renamed when complete, and a
 run whose file exists is skipped — so the same command resumes a sweep whose driver was
-killed. The index (``index.parquet``, ``index.csv``) is rewritten from the run files after
-every completed run. SIGINT/SIGTERM: the running tasks are cancelled, their partial files
-removed, Ray shut down, exit 0.
+killed. The index (``index.parquet``, ``index.csv``) is rewritten after every completed run
+(the finished runs' rows kept in memory) and once more from the files at the end.
+SIGINT/SIGTERM: the running tasks are cancelled, their partial files removed, Ray shut down,
+exit 0.
 """
 
 from __future__ import annotations
@@ -58,7 +59,7 @@ def _rows_from_files(plan: SweepPlan, out: Path) -> list[dict[str, Any]]:
 
 
 def _task(spec: RunSpec, out: str) -> dict[str, Any]:
-    """The Ray task: one run (ignores SIGINT like a worker should: the driver cancels)."""
+    """The Ray task: one run; returns its index row (a stop is the driver's: it cancels)."""
     return execute_run(spec, out)
 
 
@@ -76,6 +77,7 @@ def run_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None, progress:
     _remove_partials(out)   # of a driver or worker killed before
     todo = [s for s in plan.runs if not (out / s.file_name).exists()]
     skipped = len(plan.runs) - len(todo)
+    rows = {r["file"]: r for r in _rows_from_files(plan, out)}   # the index so far, kept in memory
     t0 = time.monotonic()
     summary: dict[str, Any] = {"planned": len(plan.runs), "skipped": skipped, "done": 0, "failed": []}
     if todo:
@@ -98,11 +100,12 @@ def run_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None, progress:
                 for ref in ready:
                     spec = pending.pop(ref)
                     try:
-                        ray.get(ref)
+                        row = ray.get(ref)
+                        rows[row["file"]] = row
                         summary["done"] += 1
                     except Exception as exc:   # a run that failed every retry: reported, the sweep goes on
                         summary["failed"].append({"run_id": spec.run_id, "error": str(exc).splitlines()[-1]})
-                    write_index(_rows_from_files(plan, out), out)
+                    write_index(list(rows.values()), out)
                     bar.update(1)
         finally:
             bar.close()
@@ -114,8 +117,8 @@ def run_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None, progress:
             guard.terminate()
             guard.wait()
         summary["cancelled"] = len(pending)
-    rows = _rows_from_files(plan, out)
-    summary["index"] = [str(p) for p in write_index(rows, out)]
-    summary["complete"] = len(rows) == len(plan.runs)
+    final = _rows_from_files(plan, out)   # from the files once more: what is on disk is the index
+    summary["index"] = [str(p) for p in write_index(final, out)]
+    summary["complete"] = len(final) == len(plan.runs)
     summary["wall_s"] = round(time.monotonic() - t0, 2)
     return summary
