@@ -1,0 +1,101 @@
+"""Record the kernels' outputs on fixed states (docs/engine.md §6): the lean kernels must give
+the same numbers to round-off. Run once with the kernels whose outputs are the reference
+(recorded with the kernels before the lean rewrite); writes ``kernel_reference.npz`` beside
+this file.
+
+    .venv/bin/python test/data/make_kernel_reference.py
+
+Cases (dynamic balls, one pit inside a loaded contact each, rig spun up to 3600 rpm for 30 ms):
+inner-race pit, inner-race velocity source, outer-race pit, ball defect — on the dataset model
+(waviness, inextensional ring) — and the inner-race pit on the paper model (rotating ring with
+the breathing mode). Per case: the state, and f(t, y) with its contact table, bearing outputs,
+sensor values and ring forces; then the state after 40 ROS2 steps.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from rotor_rig.config import load_config, with_changes
+from rotor_rig.engine.engine import Engine
+from rotor_rig.model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_NORMAL
+from rotor_rig.units import RPM
+
+ROOT = Path(__file__).resolve().parents[2]
+CASES = {
+    "dataset_inner": ("dataset.yaml", {"damage.location": "inner_race"}),
+    "dataset_source": ("dataset.yaml", {"damage.location": "inner_race", "damage.formulation": "velocity_source"}),
+    "dataset_outer": ("dataset.yaml", {"damage.location": "outer_race"}),
+    "dataset_ball": ("dataset.yaml", {"damage.location": "ball"}),
+    "paper_inner": ("paper.yaml", {}),
+}
+
+
+def pit_under_loaded_ball(e: Engine, location: str) -> None:
+    """Turn the rotor (inner race), the ball set (outer race) or ball 1 (ball defect) so that
+    the defect's centre is 0.3 half-widths from the most loaded contact's point (the pit's
+    slope inside the contact)."""
+    sysm = e.system
+    b = sysm.bearings[e.cfg.damage.bearing - 1]
+    L, p = b.layout, b.params
+    y = e.y
+    contacts, _ = sysm.outputs(e.t, y)
+    k = CONTACT_INNER if location in ("inner_race", "ball") else CONTACT_OUTER
+    j = 0 if location == "ball" else int(np.argmax(contacts[b.index, :, k, OUT_NORMAL]))
+    alpha = math.atan2(y[L.y][j] - 0.0, y[L.x][j])
+    half = 0.5 * p.dmg_width
+    if location == "inner_race":
+        r = sysm.rotor.layout
+        y[r.theta] = alpha - p.dmg_phase - 0.3 * half / p.r_i
+    elif location == "outer_race":
+        turn = p.dmg_phase + 0.3 * half / p.r_o - alpha
+        c, s = math.cos(turn), math.sin(turn)
+        x, yy = y[L.x].copy(), y[L.y].copy()
+        vx, vy = y[L.vx].copy(), y[L.vy].copy()
+        y[L.x], y[L.y] = c * x - s * yy, s * x + c * yy
+        y[L.vx], y[L.vy] = c * vx - s * vy, s * vx + c * vy
+        cage = L.cage.start
+        y[cage + 2] += turn
+    else:   # ball defect facing the inner race at −n
+        y[L.phi.start] = alpha + math.pi - p.dmg_phase - 0.3 * half / p.r_b
+
+
+def main() -> None:
+    out: dict[str, np.ndarray] = {}
+    for name, (file, changes) in CASES.items():
+        cfg = with_changes(load_config(ROOT / "config" / file), **changes)
+        e = Engine(cfg)
+        e.set_speed_profile(3600 * RPM, 0.02)
+        e.advance(e.h * round(0.03 / e.h))
+        e.set_damage(True)
+        pit_under_loaded_ball(e, cfg.damage.location)
+        sysm = e.system
+        t = e.t
+        dy = sysm.rhs(t, e.y)
+        healthy = sysm.contacts.copy()
+        out[f"{name}/t"] = np.array([t])
+        out[f"{name}/y"] = e.y.copy()
+        out[f"{name}/drive"] = np.array([float(sysm.drive.prescribed), sysm.drive.torque, sysm.drive.speed_start,
+                                         sysm.drive.speed_end, sysm.drive.ramp_start, sysm.drive.ramp_time])
+        out[f"{name}/dy"] = dy
+        out[f"{name}/contacts"] = sysm.contacts.copy()
+        out[f"{name}/bearing_out"] = sysm.bearing_out.copy()
+        out[f"{name}/sensors"] = sysm.sensors.copy()
+        out[f"{name}/ring_forces"] = sysm.ring_forces.copy()
+        sysm.set_damage(False)
+        sysm.rhs(t, e.y)
+        healthy = sysm.contacts.copy()
+        sysm.set_damage(True)
+        changed = np.abs(healthy - out[f"{name}/contacts"]).max()
+        assert changed > 0.0, f"{name}: the defect is in no contact"
+        e.advance(40 * e.h)
+        out[f"{name}/y_after"] = e.y.copy()
+        print(f"{name}: t = {t:.6f} s, defect changes the contact table by {changed:.3e}")
+    np.savez_compressed(Path(__file__).with_name("kernel_reference.npz"), **out)
+
+
+if __name__ == "__main__":
+    main()
