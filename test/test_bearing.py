@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 from helpers import PAPER_YAML, power_balance_error
+from kernel_calls import inner_contact, outer_contact, pocket
 from scipy.optimize import brentq, minimize_scalar
 
 from rotor_rig.config import load_config
@@ -31,11 +32,8 @@ from rotor_rig.model.contact import (
     OUT_SLIP,
     OUT_SOURCE,
     SOURCE_RAMP,
-    inner_race_contact,
     kragelsky,
-    outer_race_contact,
     pit_depth,
-    pocket_contact,
     source_depth,
 )
 from rotor_rig.model.ring import ring_deformation
@@ -127,7 +125,7 @@ def test_inner_contact_force_is_gradient_of_its_potential(cfg, location):
     out = np.zeros(CONTACT_COLS)
 
     def contact(x):
-        return inner_race_contact(p, x[0], x[1], 0, 0, x[5], 0, x[2], x[3], 0, 0, x[4], 0, damaged, out)
+        return inner_contact(b, x[0], x[1], 0, 0, x[5], 0, x[2], x[3], 0, 0, x[4], 0, damaged, out)
 
     x0 = np.r_[ring + b.pitch_radius * np.array([math.cos(a), math.sin(a)]), ring, th, bphi]
     contact(x0)
@@ -165,7 +163,7 @@ def test_outer_contact_with_ring_deformation_is_gradient_of_its_potential(cfg, l
     out = np.zeros(CONTACT_COLS)
 
     def contact(x, Q):
-        return outer_race_contact(p, x[0], x[1], 0, 0, x[2], 0, damaged, order, coef, 1.0, 0.0, x[3:],
+        return outer_contact(b, x[0], x[1], 0, 0, x[2], 0, damaged, order, coef, 1.0, 0.0, x[3:],
                                   np.zeros(q.size), Q, out)
 
     x0 = np.concatenate([b.pitch_radius * np.array([math.cos(a), math.sin(a)]), [bphi], q])
@@ -189,20 +187,21 @@ def test_outer_contact_with_ring_deformation_is_gradient_of_its_potential(cfg, l
 
 def test_pocket_contact_is_gradient_of_its_potential(cfg):
     p = Bearing(cfg, 0).params
+    pocket_angle = Bearing(cfg, 0).pocket_angle
     # cage rotated and shifted, ball pushed against the + wall
     cx, cy, cth = 3e-6, -2e-6, 0.05
-    psi = cth + p.pocket_angle[1]
+    psi = cth + pocket_angle[1]
     r_p = Bearing(cfg, 0).pitch_radius
     bx = cx + r_p * math.cos(psi) - (0.5 * p.c_p + 3e-6) * math.sin(psi)
     by = cy + r_p * math.sin(psi) + (0.5 * p.c_p + 3e-6) * math.cos(psi)
     out = np.zeros(CONTACT_COLS)
 
     def V(x):
-        pocket_contact(p, 1.0, x[0], x[1], 0, 0, 0, x[2], x[3], 0, 0, x[4] + p.pocket_angle[1], 0, out)
+        pocket(p, 1.0, x[0], x[1], 0, 0, 0, x[2], x[3], 0, 0, x[4] + pocket_angle[1], 0, out)
         return _hertz(p.k_c, out[OUT_DELTA])
 
     x0 = np.array([bx, by, cx, cy, cth])
-    fx, fy, _, tq_cage, _, _ = pocket_contact(p, 1.0, bx, by, 0, 0, 0, cx, cy, 0, 0, psi, 0, out)
+    fx, fy, _, tq_cage, _, _ = pocket(p, 1.0, bx, by, 0, 0, 0, cx, cy, 0, 0, psi, 0, out)
     assert out[OUT_DELTA] == pytest.approx(3e-6, rel=1e-6)
     g = _grad(V, x0, np.array([1e-9, 1e-9, 1e-9, 1e-9, 1e-8]))
     np.testing.assert_allclose([fx, fy, -fx, -fy, tq_cage], -g, rtol=2e-5, atol=1e-6)
@@ -224,7 +223,7 @@ def series_spring_solution(bearing: Bearing, load: float) -> tuple[float, np.nda
     """Independent quasi-static model: each ball two Hertz springs in series along its radial
     line, inner ring displaced by e along the load; Σ N_j cos ψ_j = F (brentq)."""
     p = bearing.params
-    cos_psi = np.cos(p.pocket_angle + math.pi / 2)  # load along −Y
+    cos_psi = np.cos(bearing.pocket_angle + math.pi / 2)  # load along −Y
     compliance = p.k_i ** (-2 / 3) + p.k_o ** (-2 / 3)
 
     def loads(e):
@@ -441,8 +440,8 @@ def test_velocity_source_contact_is_radial_and_puts_in_n_times_v(cfg):
     bx, by = r * math.cos(a), r * math.sin(a)
     bw = -om * p.r_i / p.r_b             # rolling spin: no slip against the turning ring
     out, ref = np.zeros(CONTACT_COLS), np.zeros(CONTACT_COLS)
-    fx, fy, _, tq_rotor, _ = inner_race_contact(p, bx, by, 0, 0, 0, bw, 0, 0, 0, 0, th, om, True, out)
-    inner_race_contact(healthy.params, bx, by, 0, 0, 0, bw, 0, 0, 0, 0, th, om, False, ref)
+    fx, fy, _, tq_rotor, _ = inner_contact(b, bx, by, 0, 0, 0, bw, 0, 0, 0, 0, th, om, True, out)
+    inner_contact(healthy, bx, by, 0, 0, 0, bw, 0, 0, 0, 0, th, om, False, ref)
     x = p.r_i * (a - th - p.dmg_phase)
     D, dD = source_depth(x, p.dmg_depth, p.dmg_width)
     assert D > 0.3 * p.dmg_depth

@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pytest
 from helpers import REPO, power_balance_error
+from kernel_calls import inner_contact, outer_contact
 
 from rotor_rig.config import load_config, with_changes
 from rotor_rig.engine.engine import Engine
@@ -25,8 +26,6 @@ from rotor_rig.model.contact import (
     OUT_DELTA,
     OUT_NORMAL,
     OUT_SLIP,
-    inner_race_contact,
-    outer_race_contact,
 )
 from rotor_rig.model.static_load import load_zone_angle, static_bearing_loads
 from rotor_rig.units import RPM
@@ -75,14 +74,15 @@ def test_waviness_contacts_are_the_gradient_of_their_potential(dataset_cfg):
     the ring): the kernels' forces and torques equal −∂V/∂(ball, ring centre, θ), V = (2/5) κ δ^2.5,
     and δ carries the profile — W(α − θ) on the inner race, −W(α) on the outer."""
     cfg = wavy(dataset_cfg)
-    p = Bearing(cfg, 0).params
-    flat = Bearing(wavy(dataset_cfg, inner=(), outer=()), 0).params
+    bearing = Bearing(cfg, 0)
+    p = bearing.params
+    flat = Bearing(wavy(dataset_cfg, inner=(), outer=()), 0)
     a = math.radians(40.0)
     r_p = Bearing(cfg, 0).pitch_radius
     out = np.zeros(CONTACT_COLS)
 
-    def inner(x, params=p):
-        return inner_race_contact(params, x[0], x[1], 0, 0, 0.0, 0, x[2], x[3], 0, 0, x[4], 0, False, out)
+    def inner(x, b=bearing):
+        return inner_contact(b, x[0], x[1], 0, 0, 0.0, 0, x[2], x[3], 0, 0, x[4], 0, False, out)
 
     def V_inner(x):
         inner(x)
@@ -107,7 +107,7 @@ def test_waviness_contacts_are_the_gradient_of_their_potential(dataset_cfg):
     none = np.zeros(0)
 
     def outer(x):
-        return outer_race_contact(p, x[0], x[1], 0, 0, 0.0, 0, False, order, coef, 1.0, 0.0, none, none, none, out)
+        return outer_contact(bearing, x[0], x[1], 0, 0, 0.0, 0, False, order, coef, 1.0, 0.0, none, none, none, out)
 
     def V_outer(x):
         outer(x)

@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pytest
 from helpers import PAPER_YAML, REPO, fast_and_reference, power_balance_error
+from kernel_calls import quasi_static_call
 
 from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine
@@ -18,7 +19,6 @@ from rotor_rig.engine.reference import integrate_reference
 from rotor_rig.model.assembly import Drive, RotorBearingSystem
 from rotor_rig.model.bearing import Bearing
 from rotor_rig.model.contact import CONTACT_INNER, OUT_DELTA
-from rotor_rig.model.quasi_static_bearing import quasi_static_bearing
 from rotor_rig.model.ring import OuterRing
 from rotor_rig.units import RPM
 
@@ -50,9 +50,10 @@ def test_kernel_forces_are_the_gradient_of_its_potential(fast_cfg, location):
     the kinematic cage) and the ring loads equal −∂V/∂(e, θ, q), V = Σ (2/5) κ_s δ_j^2.5."""
     # the outer race's angle counts from the load-zone centre (−90°, gravity only): 90° puts it at 0°
     cfg = with_damage(fast_cfg, enabled=True, location=location, phase_deg=0.0 if location == "inner_race" else 90.0)
-    p = Bearing(cfg, 0).params
-    ring = OuterRing(cfg).params
-    m = ring.order.size
+    bearing = Bearing(cfg, 0)
+    p = bearing.params
+    outer_ring = OuterRing(cfg)
+    m = outer_ring.size
     rng = np.random.default_rng(3)
     q = 2e-6 * rng.standard_normal(m)
     zero = np.zeros(m)
@@ -63,8 +64,7 @@ def test_kernel_forces_are_the_gradient_of_its_potential(fast_cfg, location):
 
     def call(x):
         Q = np.zeros(m)
-        out = quasi_static_bearing(p, x[0], x[1], 0.0, 0.0, x[2], 0.0, True, ring.order, ring.coef, 0.0,
-                                   x[3:], zero, Q, contacts)
+        out = quasi_static_call(bearing, outer_ring, x[0], x[1], 0.0, 0.0, x[2], 0.0, True, x[3:], zero, Q, contacts)
         delta = np.maximum(contacts[:, CONTACT_INNER, OUT_DELTA] / p.qs_split, 0.0)
         return out, Q, 0.4 * p.k_s * float(np.sum(delta**2.5))
 

@@ -9,14 +9,15 @@ import math
 import numpy as np
 import pytest
 from helpers import PAPER_YAML, power_balance_error
+from kernel_calls import outer_contact, ring_qdd, ring_values
 from scipy.integrate import solve_ivp
 
 from rotor_rig.config import load_config
 from rotor_rig.engine.reference import integrate_reference, scaled_fd_jacobian
 from rotor_rig.model.assembly import Drive, RotorBearingSystem
 from rotor_rig.model.bearing import Bearing
-from rotor_rig.model.contact import CONTACT_COLS, OUT_NORMAL, outer_race_contact
-from rotor_rig.model.ring import OuterRing, ring_accelerations, ring_deformation, ring_load, ring_point_values
+from rotor_rig.model.contact import CONTACT_COLS, OUT_NORMAL
+from rotor_rig.model.ring import OuterRing, ring_deformation, ring_load
 from rotor_rig.units import RPM
 
 
@@ -104,7 +105,7 @@ def test_two_opposite_loads_shorten_the_diameter(cfg, variant, orders, tolerance
     for theta in (0.0, math.pi):
         ring_load(theta, p.order, p.coef, -P, 0.0, Q)
     q = np.linalg.solve(ring.K, Q)
-    shortening = -(ring_point_values(p, 0.0, q)[0] + ring_point_values(p, math.pi, q)[0])
+    shortening = -(ring_values(p, 0.0, q)[0] + ring_values(p, math.pi, q)[0])
     I = ring.w * ring.h**3 / 12
     exact = (math.pi / 4 - 2 / math.pi) * P * ring.a**3 / (ring.E * I)
     print(f"\n{variant} orders {orders}: Δd = {shortening * 1e6:.4f} µm, thin-ring formula {exact * 1e6:.4f} µm "
@@ -134,22 +135,22 @@ def moving_load_run(cfg, with_coupling: bool):
         q, qd = s[:m], s[m:2 * m]
         x, y, vx, vy, phi, spin = ball(t)
         Q = np.zeros(m)
-        fx, fy, tq, diss, _ = outer_race_contact(p, x, y, vx, vy, phi, spin, False, rp.order, rp.coef, 1.0, 0.0, q, qd,
-                                                 Q, out)
+        fx, fy, tq, diss, _ = outer_contact(bearing, x, y, vx, vy, phi, spin, False, rp.order, rp.coef, 1.0, 0.0, q,
+                                            qd, Q, out)
         if not with_coupling:   # drop the moving-load (MTF2) force on the ball, as if it were not there
             r = math.hypot(x, y)
             _, dur, _, _ = ring_deformation(math.atan2(y, x), rp.order, rp.coef, q, qd)
             fx -= out[OUT_NORMAL] * dur / r * (-y / r)
             fy -= out[OUT_NORMAL] * dur / r * (x / r)
         qdd = np.zeros(m)
-        diss += ring_accelerations(rp, q, qd, Q, qdd, np.empty(m))
+        diss += ring_qdd(ring, q, qd, Q, qdd)
         driver = -(fx * vx + fy * vy + tq * spin)   # power the prescribed motion puts in
         return np.concatenate([qd, qdd, [driver, diss]])
 
     def energy(t, s):
         q, qd = s[:m], s[m:2 * m]
         x, y, vx, vy, phi, spin = ball(t)
-        outer_race_contact(p, x, y, vx, vy, phi, spin, False, rp.order, rp.coef, 1.0, 0.0, q, qd, np.zeros(m), out)
+        outer_contact(bearing, x, y, vx, vy, phi, spin, False, rp.order, rp.coef, 1.0, 0.0, q, qd, np.zeros(m), out)
         return ring.energy(q, qd) + 0.4 * p.k_o * max(out[0], 0.0) ** 2.5
 
     s0 = np.zeros(2 * m + 2)

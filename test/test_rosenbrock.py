@@ -7,6 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from helpers import REPO, fast_and_reference
+from kernel_calls import inner_contact
+from kernel_calls import pocket as pocket_wall
 
 from rotor_rig.config import ConfigError, config_from_dict, load_config, read_yaml, with_changes
 from rotor_rig.engine.engine import Engine, NumericalFailure
@@ -24,10 +26,8 @@ from rotor_rig.model.contact import (
     OUT_STIFFNESS,
     OUT_T,
     OUT_T_CAGE,
-    inner_race_contact,
     kragelsky,
     kragelsky_slope,
-    pocket_contact,
 )
 from rotor_rig.units import RPM
 
@@ -153,7 +153,8 @@ def test_the_linearisation_columns_are_the_contact_derivatives():
     μ and max(μ′, 0)N: against finite differences of the kernels themselves — the inner race
     over the spall, a loaded pocket."""
     cfg = load_config(PAPER)
-    p = Bearing(cfg, 0, gravity=False).params
+    bearing = Bearing(cfg, 0, gravity=False)
+    p = bearing.params
     r = 0.5 * (p.r_i + p.r_o)
     out = np.zeros(CONTACT_COLS)
     probe = np.zeros(CONTACT_COLS)
@@ -162,7 +163,7 @@ def test_the_linearisation_columns_are_the_contact_derivatives():
     ball = np.array([r * np.cos(a), r * np.sin(a), 0.0, -2.0 * np.sin(a), 2.0 * np.cos(a), -600.0])
 
     def inner(u):
-        inner_race_contact(p, u[0], u[1], u[3], u[4], u[2], u[5], 0.0, 0.0, 0.0, 0.0, 0.0, 377.0, True, probe)
+        inner_contact(bearing, u[0], u[1], u[3], u[4], u[2], u[5], 0.0, 0.0, 0.0, 0.0, 0.0, 377.0, True, probe)
         return probe.copy()
 
     row = inner(ball)
@@ -192,7 +193,7 @@ def test_the_linearisation_columns_are_the_contact_derivatives():
                       0.1, 0.2, -300.0, 1e-3, 2e-3, 140.0])   # ball x, y, φ, cage x, y, θ; ball v, w; cage v, ω
 
     def pocket(u):
-        pocket_contact(p, 1.0, u[0], u[1], u[6], u[7], u[8], u[3], u[4], u[9], u[10], psi + u[5], u[11], out)
+        pocket_wall(p, 1.0, u[0], u[1], u[6], u[7], u[8], u[3], u[4], u[9], u[10], psi + u[5], u[11], out)
         return out.copy()
 
     row = pocket(state)

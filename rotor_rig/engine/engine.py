@@ -1,12 +1,13 @@
 """The simulation engine: owns the state of the assembled rig and advances it in chunks.
 
-``Engine.advance(duration)`` runs the fast integrator (:mod:`rotor_rig.engine.fast`) for a
-whole number of steps and returns the sensor samples produced in that chunk, already
-anti-aliased and decimated (:mod:`rotor_rig.engine.sensors`). Inputs (motor torque, a
-prescribed speed profile, the spall switch) may change between chunks. Runs are
-deterministic: the same config and inputs give bit-identical outputs, whatever the
-chunking. A numerical failure (non-finite state) raises :class:`NumericalFailure` and
-leaves the engine exactly as it was before the chunk.
+``Engine.advance(duration)`` runs the configured integrator (its stepper,
+:mod:`rotor_rig.engine.steppers`) for a whole number of steps and returns the sensor
+samples produced in that chunk, already anti-aliased and decimated
+(:mod:`rotor_rig.engine.sensors`). Inputs (motor torque, a prescribed speed profile, the
+spall switch) may change between chunks. Runs are deterministic: the same config and
+inputs give bit-identical outputs, whatever the chunking. A numerical failure (non-finite
+state) raises :class:`NumericalFailure` and leaves the engine exactly as it was before the
+chunk.
 """
 
 from __future__ import annotations
@@ -22,21 +23,14 @@ from ..config import ConfigError, RigConfig, with_changes
 from ..model.assembly import RotorBearingSystem
 from ..model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_SLIP
 from ..model.rotor import Drive
-from .fast import fast_steps, system_step_arrays
 from .recording import StepRecords, record_step
-from .rosenbrock import DriveInputs, ring_solve, rosenbrock_state, rosenbrock_steps, system_model
 from .sensors import Decimator, SampleBlock, SensorResonance, tachometer_pulses
+from .steppers import stepper_for
 from .streams import SPEED_ANGLE, stream_layout
 
 __all__ = ["Chunk", "Engine", "EngineSnapshot", "NumericalFailure"]
 
 Array = NDArray[np.float64]
-
-
-def _copied(arrays: tuple) -> tuple:
-    """A copy of a tuple (or NamedTuple) of arrays."""
-    copies = [a.copy() for a in arrays]
-    return type(arrays)(*copies) if hasattr(arrays, "_fields") else tuple(copies)
 
 
 class NumericalFailure(RuntimeError):
@@ -47,8 +41,7 @@ class NumericalFailure(RuntimeError):
 class EngineSnapshot:
     y: Array
     step: int
-    ring_forces_prev: Array
-    integrator_state: tuple   # the step's stored matrices (first order: balls, rings, pivots; ROS2: RosenbrockState)
+    integrator_state: tuple   # what the stepper carries between chunks (:meth:`Stepper.state`)
     drive: Drive
     damaged: Array
     energy_offset: float
@@ -66,7 +59,7 @@ class Chunk:
 
 
 class Engine:
-    """Assembled rig (rotor + 2 bearings + outer rings) on the fast integrator.
+    """Assembled rig (rotor + 2 bearings + outer rings) on the configured integrator (``stepper``).
 
     Streams: ``accelerometer`` (each bearing, each sensor angle, radial and circumferential,
     m/s², ``simulation.accelerometer_rate``), ``displacement`` (disc and both inner rings, x
@@ -96,16 +89,11 @@ class Engine:
         rotor = self.system.rotor
         self._probes = np.ascontiguousarray(np.vstack([rotor.section_shape(cfg.rotor.discs[0].position),
                                                        rotor.bearing_shapes]))
-        self.second_order = sim.integrator == "rosenbrock_w2"
-        if self.second_order and any(b.quasi_static for b in self.system.bearings):
+        if sim.integrator == "rosenbrock_w2" and any(b.quasi_static for b in self.system.bearings):
             # a config changed past its validation (dataclasses.replace): the same rule
             raise ConfigError("simulation.integrator", sim.integrator,
                               "needs bearing.ball_model dynamic (quasi-static bearings use linearly_implicit_euler)")
-        if self.second_order:
-            self._model = system_model(self.system, self._probes)
-            self._ring_solve = ring_solve(self.system.rings)
-        else:   # the first-order step's exact ring propagators (the ROS2 step needs none)
-            self._phi, self._gamma, self._gamma1 = system_step_arrays(self.system, self.h)
+        self.stepper = stepper_for(sim.integrator, self.system, self.h, sim.jacobian_every)
         self.streams = stream_layout(len(self.system.bearings), sim.sensor_angles_deg,
                                      [ring.coordinate_names for ring in self.system.rings])
         acc_names = self.streams["accelerometer"][0]
@@ -134,14 +122,7 @@ class Engine:
         """Back to the initial state (t = 0), inputs cleared, the spall as configured."""
         self.y = self._y0.copy()
         self.step = 0
-        self._ring_forces_last: Array | None = None   # the last step's ring forces
-        nb_ = len(self.system.bearings)
-        Z = self.cfg.bearing.ball_count
-        if self.second_order:
-            self._istate: tuple = rosenbrock_state(nb_, Z, self._ring_solve)
-        else:   # each ball's I − hJ, each ring's LU factors and pivots
-            m2 = 2 * self.system.ring_forces.shape[1]
-            self._istate = (np.zeros((nb_, Z, 3, 3)), np.zeros((nb_, m2, m2)), np.zeros((nb_, m2), dtype=np.int64))
+        self.stepper.reset()
         self.system.drive = Drive()
         self.load_config = self.cfg
         self.system.rotor.set_load(self.cfg.load.force, self.cfg.load.brake_torque)
@@ -169,8 +150,7 @@ class Engine:
         return self.step * self.h
 
     def snapshot(self) -> EngineSnapshot:
-        return EngineSnapshot(self.y.copy(), self.step, self._ring_forces_prev().copy(),
-                              _copied(self._istate), self.system.drive,
+        return EngineSnapshot(self.y.copy(), self.step, self.stepper.state(), self.system.drive,
                               self.system.damaged.copy(), self._e_offset, copy.deepcopy(self._rng.bit_generator.state),
                               [[d.state() for d in chain] for chain in self._dec.values()],
                               self._resonance.state(), self.system.rotor.params.load.copy())
@@ -178,8 +158,7 @@ class Engine:
     def restore(self, snap: EngineSnapshot) -> None:
         self.y = snap.y.copy()
         self.step = snap.step
-        self._ring_forces_last = snap.ring_forces_prev.copy()
-        self._istate = _copied(snap.integrator_state)
+        self.stepper.set_state(snap.integrator_state)
         self.system.drive = snap.drive
         self.system.damaged[:] = snap.damaged
         self._e_offset = snap.energy_offset
@@ -266,13 +245,6 @@ class Engine:
         return bool(self.system.damaged.any())
 
     # -- running -------------------------------------------------------------------------
-    def _ring_forces_prev(self) -> Array:
-        """Ring forces of the previous step (the start state's own, before the first step)."""
-        if self._ring_forces_last is None:
-            self.system.rhs(self.t, self.y)
-            self._ring_forces_last = self.system.ring_forces.copy()
-        return self._ring_forces_last
-
     def steps_for(self, duration: float) -> int:
         n = round(duration / self.h)
         if n < 0 or abs(n * self.h - duration) > 1e-9 * max(duration, self.h):
@@ -284,26 +256,13 @@ class Engine:
         n = self.steps_for(duration)
         snap = self.snapshot()
         sysm = self.system
-        d = sysm.drive
         nacc = len(self.streams["accelerometer"][0])
         rec_acc = np.empty((n, nacc))
         rec_disp = np.empty((n, 2 * self._probes.shape[0]))
         rec_speed = np.empty((n, len(self.streams["speed"][0])))
         rec_int = np.empty((n, len(self.streams["internals"][0])))
-        if self.second_order:
-            inputs = DriveInputs(sysm.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start,
-                                 d.ramp_time)
-            ok = rosenbrock_steps(n, self.h, self.t, self.y, self._model, inputs, self._istate, self._ring_solve,
-                                  StepRecords(rec_acc, rec_disp, rec_speed, rec_int), self.step,
-                                  self.cfg.simulation.jacobian_every)
-        else:
-            ok = fast_steps(n, self.h, self.t, self.y, sysm.rotor.params, sysm._shapes, sysm._bparams, sysm._offsets,
-                            sysm._rparams, sysm.ring_offsets, self._phi, self._gamma, self._gamma1,
-                            self._ring_forces_prev(), sysm.damaged, d.prescribed,
-                            d.torque, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time, sysm.sensor_angles,
-                            self._probes, StepRecords(rec_acc, rec_disp, rec_speed, rec_int), self.step,
-                            self.cfg.simulation.jacobian_every,
-                            *self._istate)
+        ok = self.stepper.run(n, self.t, self.y, sysm.kernel_model(self._probes), sysm.kernel_drive(),
+                              StepRecords(rec_acc, rec_disp, rec_speed, rec_int), self.step)
         if not ok or not np.all(np.isfinite(rec_acc)):
             self.restore(snap)
             raise NumericalFailure(f"non-finite state within [{self.t:.6f}, {self.t + duration:.6f}] s; "
@@ -335,8 +294,7 @@ class Engine:
         sysm.rhs(self.t, self.y)
         rows = StepRecords(*(np.empty((1, len(self.streams[name][0])))
                              for name in ("accelerometer", "displacement", "speed", "internals")))
-        record_step(0, self.y, sysm.rotor.params, sysm._shapes, sysm._bparams, sysm._rparams, sysm.ring_offsets,
-                    sysm._offsets, self._probes, sysm.contacts, sysm.bearing_out, sysm.sensors, sysm.drive.torque, rows)
+        record_step(0, self.y, sysm.kernel_model(self._probes), sysm.buffers, sysm.drive.torque, rows)
         first = dict(zip(("accelerometer", "displacement", "speed", "internals"), (r[0] for r in rows), strict=True))
         first["tachometer"] = first["speed"][SPEED_ANGLE:SPEED_ANGLE + 1]
         return first

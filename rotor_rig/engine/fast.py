@@ -37,21 +37,25 @@ re-contacts last ≈ 20 µs).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import expm
 
-from ..model.assembly import RotorBearingSystem, assembly_rhs, assembly_work_size
-from ..model.bearing import ball_contacts
+from ..model.assembly import RotorBearingSystem, assembly_rhs
+from ..model.bearing import bearing_dynamics
 from ..model.contact import CONTACT_COLS
 from ..model.quasi_static_bearing import quasi_static_ring_jacobian
 from ..model.ring import OuterRing
-from ..model.rotor import section_kinematics, smooth_speed_profile
+from ..model.rotor import smooth_speed_profile
+from ..model.system_model import DriveInputs, RhsOutputs, SystemModel
 from .recording import StepRecords, record_step
+from .small_solvers import lu_factor, lu_solve, solve3
+from .step_acceleration import record_step_acceleration
 
-__all__ = ["fast_steps", "lu_factor", "lu_solve", "ring_step_matrices", "system_step_arrays"]
+__all__ = ["RingSteps", "fast_steps", "ring_step_matrices", "ring_steps"]
 
 Array = NDArray[np.float64]
 
@@ -111,240 +115,192 @@ def ring_step_matrices(ring: OuterRing, h: float, quasi_static_above_hz: float |
     return np.ascontiguousarray(phi), np.ascontiguousarray(gam0), np.ascontiguousarray(gam1)
 
 
-@nb.njit(cache=True)
-def _solve3(A: Array, b0: float, b1: float, b2: float) -> tuple[float, float, float]:
-    """3×3 solve by Cramer's rule, no allocation."""
-    c00 = A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1]
-    c01 = A[1, 2] * A[2, 0] - A[1, 0] * A[2, 2]
-    c02 = A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]
-    det = A[0, 0] * c00 + A[0, 1] * c01 + A[0, 2] * c02
-    x0 = (b0 * c00 + A[0, 1] * (A[1, 2] * b2 - b1 * A[2, 2]) + A[0, 2] * (b1 * A[2, 1] - A[1, 1] * b2)) / det
-    x1 = (A[0, 0] * (b1 * A[2, 2] - A[1, 2] * b2) + b0 * c01 + A[0, 2] * (A[1, 0] * b2 - b1 * A[2, 0])) / det
-    x2 = (A[0, 0] * (A[1, 1] * b2 - b1 * A[2, 1]) + A[0, 1] * (b1 * A[2, 0] - A[1, 0] * b2) + b0 * c02) / det
-    return x0, x1, x2
+class EulerWork(NamedTuple):
+    """Scratch of the first-order step (allocated once per chunk by :func:`euler_work`)."""
+    out: RhsOutputs     # f(t_n, y_n) and its outputs (no sensor values: the step records its own)
+    probe: RhsOutputs   # the balls' Jacobian probes (discarded but for the probed ball's rates)
+    acc: Array          # the step's Δẏ/h (its ring-rate entries: the accelerometer sample)
+    z: Array            # a ring's new [q; q̇]
+    jz: Array           # (m_max, 2 m_max) a quasi-static ring's ∂Q/∂(q, q̇)
+    shape: Array        # m_max radial shapes
 
 
 @nb.njit(cache=True)
-def lu_factor(A: Array, piv: NDArray[np.int64]) -> None:
-    """In-place LU with partial pivoting of a small dense matrix (no LAPACK call overhead)."""
-    n = A.shape[0]
-    for k in range(n):
-        pk = k
-        big = abs(A[k, k])
-        for i in range(k + 1, n):
-            if abs(A[i, k]) > big:
-                big = abs(A[i, k])
-                pk = i
-        piv[k] = pk
-        if pk != k:
-            for j in range(n):
-                A[k, j], A[pk, j] = A[pk, j], A[k, j]
-        inv = 1.0 / A[k, k]
-        for i in range(k + 1, n):
-            A[i, k] *= inv
-            f = A[i, k]
-            for j in range(k + 1, n):
-                A[i, j] -= f * A[k, j]
+def euler_work(y: Array, model: SystemModel) -> EulerWork:
+    n_b = len(model.bearings)
+    Z = model.bearings[0].Z
+    m_max = model.ring_order.shape[1]
+    n = model.rotor.K.shape[0]
+    outs = [RhsOutputs(np.zeros_like(y), np.zeros((n_b, Z, 4, CONTACT_COLS)), np.zeros((n_b, 4)),
+                       np.zeros((n_b, 0, 2)), np.zeros((n_b, m_max)), np.zeros(8 * n + 2 * m_max)) for _ in range(2)]
+    return EulerWork(outs[0], outs[1], np.zeros_like(y), np.zeros(2 * m_max), np.zeros((m_max, 2 * m_max)),
+                     np.zeros(m_max))
 
 
 @nb.njit(cache=True)
-def lu_solve(LU: Array, piv: NDArray[np.int64], b: Array) -> None:
-    """Solve with the factors of :func:`lu_factor`, in place in ``b``."""
-    n = LU.shape[0]
-    for k in range(n):
-        pk = piv[k]
-        if pk != k:
-            b[k], b[pk] = b[pk], b[k]
-    for i in range(n):
-        acc = b[i]
-        for j in range(i):
-            acc -= LU[i, j] * b[j]
-        b[i] = acc
-    for i in range(n - 1, -1, -1):
-        acc = b[i]
-        for j in range(i + 1, n):
-            acc -= LU[i, j] * b[j]
-        b[i] = acc / LU[i, i]
-
-
-@nb.njit(cache=True)
-def fast_steps(nsteps: int, h: float, t0: float, y: Array, rp, shapes: Array, bearings: tuple,
-               offsets: NDArray[np.int64], rings: tuple, ring_offsets: NDArray[np.int64], ring_phi: tuple,
-               ring_gamma: tuple, ring_gamma1: tuple, ring_forces_prev: Array, damaged: NDArray[np.bool_],
-               prescribed: bool, torque: float, speed_start: float, speed_end: float, ramp_start: float,
-               ramp_time: float, sensor_angles: Array, probe_shapes: Array, records: StepRecords, step0: int,
-               jac_every: int, ball_mats: Array, ring_mats: Array,
-               ring_piv: NDArray[np.int64]) -> bool:
+def fast_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, d: DriveInputs, rs: RingSteps,
+               ring_forces_prev: Array, ball_mats: Array, ring_mats: Array, ring_piv: NDArray[np.int64],
+               rec: StepRecords, step0: int, jac_every: int) -> bool:
     """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
 
-    ``ring_forces_prev`` (n_b, m_max) holds the previous step's ring forces (for the slope ΔQ)
-    and is updated. ``ball_mats`` (n_b, Z, 3, 3) holds each ball's I − hJ; it is rebuilt when
-    the global step index (``step0`` + step) is a multiple of ``jac_every`` and reused in
-    between (a stale J changes neither the fixed points nor the chunking invariance).
-    ``ring_mats`` (n_b, 2m, 2m) and ``ring_piv`` (n_b, 2m) hold the LU factors of each ring's
-    implicit matrix (quasi-static bearings), rebuilt on the same schedule.
-    Records every step's start values into ``records`` (:func:`~rotor_rig.engine.recording.record_step`;
-    ``probe_shapes``: rows Y(s) of the displacement probes). Returns False (and stops) on a
-    non-finite state.
+    ``rs``: each ring's step matrices (:func:`ring_steps`). ``ring_forces_prev`` (n_b, m_max)
+    holds the previous step's ring forces (for the slope ΔQ) and is updated. ``ball_mats``
+    (n_b, Z, 3, 3) holds each ball's I − hJ; it is rebuilt when the global step index
+    (``step0`` + step) is a multiple of ``jac_every`` and reused in between (a stale J changes
+    neither the fixed points nor the chunking invariance). ``ring_mats`` (n_b, 2m, 2m) and
+    ``ring_piv`` (n_b, 2m) hold the LU factors of each ring's implicit matrix (quasi-static
+    bearings), rebuilt on the same schedule. Records every step into ``rec``
+    (:func:`~rotor_rig.engine.recording.record_step`, the accelerometer row from the ring's
+    Δq̇/h: :func:`~rotor_rig.engine.step_acceleration.record_step_acceleration`). Returns
+    False (and stops) on a non-finite state.
     """
-    n_b = len(bearings)
-    n = rp.K.shape[0]
-    Z = bearings[0].Z
-    ns = sensor_angles.size
-    m_max = 1
-    for b in range(n_b):
-        m_max = max(m_max, rings[b].order.size)
-    dy = np.empty_like(y)
-    contacts = np.empty((n_b, Z, 4, CONTACT_COLS))
-    bearing_out = np.empty((n_b, 4))
-    sensors = np.empty((n_b, ns, 2))
-    ring_forces = np.zeros((n_b, m_max))
-    scratch_out = np.empty((4, CONTACT_COLS))
-    scratch_Q = np.zeros(m_max)   # ring forces of the Jacobian probes (discarded)
-    a0 = np.empty(3)
-    work = np.empty(assembly_work_size(n, m_max))
-    zbuf = np.empty(2 * m_max)
-    jbuf = np.empty((m_max, 2 * m_max))
-    shape_buf = np.empty(m_max)
+    n_b = len(model.bearings)
+    n = model.rotor.K.shape[0]
+    w = euler_work(y, model)
+    out = w.out
+    dy = out.dy
+    probe = w.probe
+    acc = w.acc
+    zb = w.z
     t = t0
     last = y.size
+    vo = 2 * n + 1
     for step in range(nsteps):
-        assembly_rhs(t, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, prescribed, torque,
-                     speed_start, speed_end, ramp_start, ramp_time, sensor_angles, dy, contacts, bearing_out, sensors,
-                     ring_forces, work)
-        record_step(step, y, rp, shapes, bearings, rings, ring_offsets, offsets, probe_shapes, contacts, bearing_out,
-                    sensors, torque, records)
+        assembly_rhs(t, y, model, d, out)
+        record_step(step, y, model, out, d.torque, rec)
+        jac_step = (step0 + step) % jac_every == 0
         # -- balls: linearly implicit in their own velocities (before anything moves)
-        qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
-        vX, vY, om = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1], y[4 * n + 1]
+        th, om = y[2 * n], y[4 * n + 1]
         for b in range(n_b):
-            p = bearings[b]
-            o = offsets[b]
+            p = model.bearings[b]
+            o = model.offsets[b]
+            Z = p.Z
             npos = 3 * Z + 3
-            rx, ry, rvx, rvy = section_kinematics(shapes[b], qX, qY, vX, vY)
-            rg = rings[b]
-            m = rg.order.size
-            ro = ring_offsets[b]
-            rq = y[ro:ro + m]
-            rqd = y[ro + m:ro + 2 * m]
-            dummy_Q = scratch_Q[:m]
-            Z_dyn = 0 if p.quasi_static else Z   # the quasi-static bearing has no states
-            c0 = o + 3 * Z
-            cx = cy = cth = cvx = cvy = cw = 0.0
-            if Z_dyn > 0:
-                cx, cy, cth = y[c0], y[c0 + 1], y[c0 + 2]
-                cvx, cvy, cw = y[c0 + npos], y[c0 + npos + 1], y[c0 + npos + 2]
-            c_cage, s_cage, c_ring, s_ring = 1.0, 0.0, 1.0, 0.0
-            if Z_dyn > 0 and (step0 + step) % jac_every == 0:   # for the Jacobian probes below
-                c_cage, s_cage = math.cos(cth), math.sin(cth)
-                c_ring, s_ring = math.cos(p.ring_speed * t), math.sin(p.ring_speed * t)
-            for j in range(Z_dyn):
-                ix = o + j
-                iy = o + Z + j
-                ip = o + 2 * Z + j
-                vx0, vy0, w0b = y[ix + npos], y[iy + npos], y[ip + npos]
-                a0[0] = dy[ix + npos]
-                a0[1] = dy[iy + npos]
-                a0[2] = dy[ip + npos]
-                Jm = ball_mats[b, j]
-                if (step0 + step) % jac_every == 0:
-                    for kk in range(3):
-                        vx, vy, wb = vx0, vy0, w0b
-                        if kk == 0:
-                            e = 1e-7 * max(abs(vx0), 1e-2)
-                            vx += e
-                        elif kk == 1:
-                            e = 1e-7 * max(abs(vy0), 1e-2)
-                            vy += e
-                        else:
-                            e = 1e-7 * max(abs(w0b), 1.0)
-                            wb += e
-                        fbx, fby, tqb, _, _, _, _, _, _, _, _ = ball_contacts(
-                            p, j, y[ix], y[iy], y[ip], vx, vy, wb, cx, cy, c_cage, s_cage, cvx, cvy, cw, rx, ry,
-                            rvx, rvy, th, om, damaged[b], rg.order, rg.coef, c_ring, s_ring, rq, rqd, dummy_Q,
-                            scratch_out)
-                        Jm[0, kk] = -h * (fbx / p.m_b - a0[0]) / e
-                        Jm[1, kk] = -h * (fby / p.m_b - a0[1]) / e
-                        Jm[2, kk] = -h * (tqb / p.I_b - a0[2]) / e
-                    for kk in range(3):
-                        Jm[kk, kk] += 1.0
-                d0, d1, d2 = _solve3(Jm, a0[0] * h, a0[1] * h, a0[2] * h)
-                y[ix + npos] += d0
-                y[iy + npos] += d1
-                y[ip + npos] += d2
-                y[ix] += h * y[ix + npos]
-                y[iy] += h * y[iy + npos]
-                y[ip] += h * y[ip + npos]
-            for kk in range(3 if Z_dyn > 0 else 0):   # cage: symplectic Euler
-                y[c0 + npos + kk] += h * dy[c0 + npos + kk]
-                y[c0 + kk] += h * y[c0 + npos + kk]
+            m = model.ring_size[b]
+            ro = model.ring_offsets[b]
+            if not p.quasi_static:
+                rx = ry = rvx = rvy = 0.0
+                for i in range(n):
+                    sh = model.shapes[b, i]
+                    rx += sh * y[i]
+                    ry += sh * y[n + i]
+                    rvx += sh * y[vo + i]
+                    rvy += sh * y[vo + n + i]
+                for j in range(Z):
+                    iv = o + npos + j   # ẋ_j; ẏ_j at iv + Z, φ̇_j at iv + 2Z
+                    a0 = dy[iv]
+                    a1 = dy[iv + Z]
+                    a2 = dy[iv + 2 * Z]
+                    if jac_step:   # J = ∂a_j/∂(ẋ_j, ẏ_j, φ̇_j) of ball j's own contacts, by differences
+                        for kk in range(3):
+                            ik = iv + kk * Z
+                            v0 = y[ik]
+                            e = 1e-7 * max(abs(v0), 1e-2 if kk < 2 else 1.0)
+                            y[ik] = v0 + e
+                            bearing_dynamics(model, b, t, y, rx, ry, rvx, rvy, th, om, d.damaged[b], j, j + 1,
+                                             probe.dy, probe.contacts, probe.ring_forces, probe.work)
+                            y[ik] = v0
+                            ball_mats[b, j, 0, kk] = -h * (probe.dy[iv] - a0) / e
+                            ball_mats[b, j, 1, kk] = -h * (probe.dy[iv + Z] - a1) / e
+                            ball_mats[b, j, 2, kk] = -h * (probe.dy[iv + 2 * Z] - a2) / e
+                        for kk in range(3):
+                            ball_mats[b, j, kk, kk] += 1.0
+                    d0, d1, d2 = solve3(ball_mats[b, j], a0 * h, a1 * h, a2 * h)
+                    y[iv] += d0
+                    y[iv + Z] += d1
+                    y[iv + 2 * Z] += d2
+                    y[o + j] += h * y[iv]
+                    y[o + Z + j] += h * y[iv + Z]
+                    y[o + 2 * Z + j] += h * y[iv + 2 * Z]
+                c0 = o + 3 * Z
+                for kk in range(3):   # cage: symplectic Euler
+                    y[c0 + npos + kk] += h * dy[c0 + npos + kk]
+                    y[c0 + kk] += h * y[c0 + npos + kk]
             if m > 0:   # ring: exact over the step, forces linear in time ([q; q̇] is contiguous)
-                Qn = ring_forces[b, :m]
-                z = y[ro:ro + 2 * m]
-                Phi = ring_phi[b]
-                G0 = ring_gamma[b]
-                G1 = ring_gamma1[b]
-                dz = zbuf[:2 * m]
+                m2 = 2 * m
+                Qn = out.ring_forces
                 if p.quasi_static:
                     # the ball springs act on the ring directly: Q_{n+1} ≈ Q_n + J_z Δz taken
                     # implicitly, (I − Γ1 J_z) Δz = (Φ − I) z + Γ0 Q_n (module docstring, 4b)
-                    Mi = ring_mats[b, :2 * m, :2 * m]
-                    pv = ring_piv[b, :2 * m]
-                    if (step0 + step) % jac_every == 0:
-                        Jz = jbuf[:m, :2 * m]
-                        quasi_static_ring_jacobian(p, th, rg.order, rg.coef, p.ring_speed * t, contacts[b],
-                                                   Jz, shape_buf[:m])
-                        for i in range(2 * m):
-                            for jj in range(2 * m):
-                                acc = 1.0 if i == jj else 0.0
+                    if jac_step:
+                        Jz = w.jz
+                        quasi_static_ring_jacobian(model, b, t, th, out.contacts, Jz, w.shape[:m])
+                        for i in range(m2):
+                            for jj in range(m2):
+                                a = 1.0 if i == jj else 0.0
                                 for kk in range(m):
-                                    acc -= G1[i, kk] * Jz[kk, jj]
-                                Mi[i, jj] = acc
-                        lu_factor(Mi, pv)
-                    for i in range(2 * m):
-                        acc = -z[i]
-                        for jj in range(2 * m):
-                            acc += Phi[i, jj] * z[jj]
+                                    a -= rs.gamma1[b, i, kk] * Jz[kk, jj]
+                                ring_mats[b, i, jj] = a
+                        lu_factor(ring_mats[b], ring_piv[b], m2)
+                    for i in range(m2):
+                        a = -y[ro + i]
+                        for jj in range(m2):
+                            a += rs.phi[b, i, jj] * y[ro + jj]
                         for jj in range(m):
-                            acc += G0[i, jj] * Qn[jj]
-                        dz[i] = acc
-                    lu_solve(Mi, pv, dz)
-                    for i in range(2 * m):
-                        z[i] += dz[i]
+                            a += rs.gamma0[b, i, jj] * Qn[b, jj]
+                        zb[i] = a
+                    lu_solve(ring_mats[b], ring_piv[b], zb, m2)
+                    for i in range(m2):
+                        zb[i] += y[ro + i]
                 else:       # slope of the last step (extrapolated first-order hold)
-                    for i in range(2 * m):
-                        acc = 0.0
-                        for jj in range(2 * m):
-                            acc += Phi[i, jj] * z[jj]
+                    for i in range(m2):
+                        a = 0.0
+                        for jj in range(m2):
+                            a += rs.phi[b, i, jj] * y[ro + jj]
                         for jj in range(m):
-                            acc += G0[i, jj] * Qn[jj] + G1[i, jj] * (Qn[jj] - ring_forces_prev[b, jj])
-                        dz[i] = acc
-                    z[:] = dz
-                ring_forces_prev[b, :m] = Qn
+                            a += rs.gamma0[b, i, jj] * Qn[b, jj] + rs.gamma1[b, i, jj] * (Qn[b, jj]
+                                                                                        - ring_forces_prev[b, jj])
+                        zb[i] = a
+                for i in range(m):
+                    acc[ro + m + i] = (zb[m + i] - y[ro + m + i]) / h
+                for i in range(m2):
+                    y[ro + i] = zb[i]
+                for jj in range(m):
+                    ring_forces_prev[b, jj] = Qn[b, jj]
+        record_step_acceleration(step, t, acc, model, rec)
         # -- rotor: symplectic Euler (spin prescribed or free)
         for i in range(2 * n):
-            y[2 * n + 1 + i] += h * dy[2 * n + 1 + i]
-        if prescribed:
-            w_new, _ = smooth_speed_profile(t0 + (step + 1) * h, speed_start, speed_end, ramp_start, ramp_time)
+            y[vo + i] += h * dy[vo + i]
+        if d.prescribed:
+            w_new, _ = smooth_speed_profile(t0 + (step + 1) * h, d.speed_start, d.speed_end, d.ramp_start,
+                                            d.ramp_time)
             y[4 * n + 1] = w_new
         else:
             y[4 * n + 1] += h * dy[4 * n + 1]
         for i in range(2 * n + 1):
-            y[i] += h * y[2 * n + 1 + i]
+            y[i] += h * y[vo + i]
         y[last - 2] += h * dy[last - 2]
         y[last - 1] += h * dy[last - 1]
         t = t0 + (step + 1) * h
-        if not np.all(np.isfinite(y)):
-            return False
+        for i in range(last):
+            if not math.isfinite(y[i]):
+                return False
     return True
 
 
-def system_step_arrays(system: RotorBearingSystem, h: float) -> tuple[tuple, tuple, tuple]:
-    """(Φ, Γ0, Γ1) tuples for every ring of ``system`` (see :func:`ring_step_matrices`).
+class RingSteps(NamedTuple):
+    """Each ring's step matrices (:func:`ring_step_matrices`) stacked by bearing and zero-padded
+    to (n_b, 2 m_max, 2 m_max) and (n_b, 2 m_max, m_max)."""
+    phi: Array
+    gamma0: Array
+    gamma1: Array
+
+
+def ring_steps(system: RotorBearingSystem, h: float) -> RingSteps:
+    """:class:`RingSteps` of every ring of ``system``.
 
     With quasi-static bearings every ring mode below the step's Nyquist frequency 0.5/h is
     integrated exactly (the implicit ball springs keep them stable); with dynamic balls
     those above 0.2/h follow quasi-statically."""
     cut = 0.5 / h if system.quasi_static else None
-    mats = [ring_step_matrices(r, h, cut) for r in system.rings]
-    return tuple(m[0] for m in mats), tuple(m[1] for m in mats), tuple(m[2] for m in mats)
+    m_max = max([r.size for r in system.rings] + [1])
+    nb_ = len(system.rings)
+    out = RingSteps(np.zeros((nb_, 2 * m_max, 2 * m_max)), np.zeros((nb_, 2 * m_max, m_max)),
+                    np.zeros((nb_, 2 * m_max, m_max)))
+    for b, r in enumerate(system.rings):
+        m = r.size
+        phi, g0, g1 = ring_step_matrices(r, h, cut)
+        out.phi[b, :2 * m, :2 * m] = phi
+        out.gamma0[b, :2 * m, :m] = g0
+        out.gamma1[b, :2 * m, :m] = g1
+    return out

@@ -24,7 +24,7 @@ from ..model.contact import (
     OUT_SOURCE,
     OUT_T_CAGE,
 )
-from ..model.rotor import section_kinematics
+from ..model.system_model import RhsOutputs, SystemModel
 from .streams import (
     ACC_N_PER_SENSOR,
     ACC_RADIAL,
@@ -65,27 +65,27 @@ class StepRecords(NamedTuple):
 
 
 @nb.njit(cache=True)
-def record_step(step: int, y: Array, rp, shapes: Array, bearings: tuple, rings: tuple,
-                ring_offsets: NDArray[np.int64], offsets: NDArray[np.int64], probe_shapes: Array, contacts: Array,
-                bearing_out: Array, sensors: Array, torque: float, rec: StepRecords) -> None:
-    """Row ``step`` of every stream from state ``y`` and the outputs of f(t, y): ``contacts``
-    (n_b, Z, 4, CONTACT_COLS), ``bearing_out`` (n_b, 4), ``sensors`` (n_b, n_s, 2). A quasi-static bearing
-    records its kinematic cage (θ_c = ξθ) and the inner ring's centre as the cage's."""
-    n = rp.K.shape[0]
-    n_b = len(bearings)
-    ns = sensors.shape[1]
+def record_step(step: int, y: Array, model: SystemModel, out: RhsOutputs, torque: float, rec: StepRecords) -> None:
+    """Row ``step`` of every stream from state ``y`` and the outputs ``out`` of f(t, y) (the
+    accelerometer row from ``out.sensors`` when the right-hand side computed them). A
+    quasi-static bearing records its kinematic cage (θ_c = ξθ) and the inner ring's centre as
+    the cage's."""
+    n = model.rotor.K.shape[0]
+    n_b = len(model.bearings)
+    ns = out.sensors.shape[1]
+    contacts = out.contacts
     k = 0
     for b in range(n_b):
         for s in range(ns):
-            rec.acc[step, k + ACC_RADIAL] = sensors[b, s, 0]
-            rec.acc[step, k + ACC_TANGENTIAL] = sensors[b, s, 1]
+            rec.acc[step, k + ACC_RADIAL] = out.sensors[b, s, 0]
+            rec.acc[step, k + ACC_TANGENTIAL] = out.sensors[b, s, 1]
             k += ACC_N_PER_SENSOR
-    for pi in range(probe_shapes.shape[0]):
+    for pi in range(model.probe_shapes.shape[0]):
         px = 0.0
         py = 0.0
         for i in range(n):
-            px += probe_shapes[pi, i] * y[i]
-            py += probe_shapes[pi, i] * y[n + i]
+            px += model.probe_shapes[pi, i] * y[i]
+            py += model.probe_shapes[pi, i] * y[n + i]
         rec.disp[step, 2 * pi] = px
         rec.disp[step, 2 * pi + 1] = py
     th = y[2 * n]
@@ -95,52 +95,53 @@ def record_step(step: int, y: Array, rp, shapes: Array, bearings: tuple, rings: 
     rec.speed[step, SPEED_TORQUE] = torque
     ring_int = INT_N_PER_BEARING * n_b
     for b in range(n_b):
-        p = bearings[b]
+        p = model.bearings[b]
         sp = SPEED_N_FIXED + SPEED_N_PER_BEARING * b
         ib = INT_N_PER_BEARING * b
+        pocket = traction = sliding = source = 0.0
         if p.quasi_static:
-            rx, ry, _, _ = section_kinematics(shapes[b], y[0:n], y[n:2 * n], y[0:n], y[n:2 * n])
+            cx = cy = 0.0   # the inner ring's centre
+            for i in range(n):
+                cx += model.shapes[b, i] * y[i]
+                cy += model.shapes[b, i] * y[n + i]
             rec.speed[step, sp + SPEED_CAGE_ANGLE] = p.cage_ratio * th
             rec.speed[step, sp + SPEED_CAGE_SPEED] = p.cage_ratio * om
-            cx, cy = rx, ry
             guide = p.c_r * (1.0 - p.cage_ratio) * om
-            pocket = traction = sliding = source = 0.0
         else:
-            c0 = offsets[b] + 3 * p.Z
+            c0 = model.offsets[b] + 3 * p.Z
             npos = 3 * p.Z + 3
             cx, cy = y[c0], y[c0 + 1]
             rec.speed[step, sp + SPEED_CAGE_ANGLE] = y[c0 + 2]
             rec.speed[step, sp + SPEED_CAGE_SPEED] = y[c0 + npos + 2]
             guide = p.c_r * (om - y[c0 + npos + 2])
-            pocket = traction = sliding = source = 0.0
             for j in range(p.Z):
                 for k in range(2):
-                    row = contacts[b, j, CONTACT_POCKET_PLUS + k]
-                    pocket += row[OUT_NORMAL] * row[OUT_G_CAGE + 2] + row[OUT_FRICTION] * row[OUT_T_CAGE + 2]
+                    c = CONTACT_POCKET_PLUS + k
+                    pocket += (contacts[b, j, c, OUT_NORMAL] * contacts[b, j, c, OUT_G_CAGE + 2]
+                               + contacts[b, j, c, OUT_FRICTION] * contacts[b, j, c, OUT_T_CAGE + 2])
                 for k in (CONTACT_INNER, CONTACT_OUTER):
                     if contacts[b, j, k, OUT_NORMAL] > 0.0 and contacts[b, j, k, OUT_MU_SLOPE] == 0.0:
                         sliding += 1.0
                 traction += abs(contacts[b, j, CONTACT_INNER, OUT_FRICTION])
                 source += contacts[b, j, CONTACT_INNER, OUT_SOURCE]
         load = 0.0
+        smax = 0.0
         for j in range(p.Z):
             load += max(contacts[b, j, CONTACT_INNER, OUT_NORMAL], 0.0)
+            smax = max(smax, abs(contacts[b, j, CONTACT_INNER, OUT_SLIP]), abs(contacts[b, j, CONTACT_OUTER, OUT_SLIP]))
         rec.internals[step, ib + INT_GUIDANCE_TORQUE] = guide
         rec.internals[step, ib + INT_POCKET_TORQUE] = pocket
         rec.internals[step, ib + INT_INNER_LOAD] = load
         rec.internals[step, ib + INT_INNER_TRACTION] = traction
         rec.internals[step, ib + INT_SLIDING] = sliding
         rec.internals[step, ib + INT_DAMAGE_POWER] = source
-        rec.internals[step, ib + INT_FORCE_X] = bearing_out[b, 0]
-        rec.internals[step, ib + INT_FORCE_Y] = bearing_out[b, 1]
+        rec.internals[step, ib + INT_FORCE_X] = out.bearing_out[b, 0]
+        rec.internals[step, ib + INT_FORCE_Y] = out.bearing_out[b, 1]
         rec.internals[step, ib + INT_CAGE_X] = cx
         rec.internals[step, ib + INT_CAGE_Y] = cy
-        smax = 0.0
-        for j in range(p.Z):
-            smax = max(smax, abs(contacts[b, j, CONTACT_INNER, OUT_SLIP]), abs(contacts[b, j, CONTACT_OUTER, OUT_SLIP]))
         rec.internals[step, ib + INT_MAX_SLIP] = smax
-        m = rings[b].order.size
-        ro = ring_offsets[b]
+        m = model.ring_size[b]
+        ro = model.ring_offsets[b]
         for kk in range(m):
             rec.internals[step, ring_int + kk] = y[ro + kk]
         ring_int += m

@@ -20,20 +20,14 @@ from numpy.typing import NDArray
 
 from ..config import RigConfig
 from .bearing import Bearing, bearing_dynamics
-from .contact import CONTACT_COLS, BearingParams
+from .contact import CONTACT_COLS
 from .quasi_static_bearing import quasi_static_bearing
-from .ring import OuterRing, ring_accelerations, ring_point_values
-from .rotor import (
-    Drive,
-    Rotor,
-    RotorParams,
-    add_section_force,
-    rotor_state_derivative,
-    section_kinematics,
-    smooth_speed_profile,
-)
+from .ring import OuterRing, ring_accelerations, ring_blocks, ring_point_values
+from .rotor import Drive, Rotor, RotorParams, rotor_state_derivative, smooth_speed_profile
+from .system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
+from .waviness import stacked_tables
 
-__all__ = ["BearingRig", "Drive", "RotorBearingSystem", "assembly_rhs", "assembly_work_size", "bearing_rig_rhs"]
+__all__ = ["BearingRig", "Drive", "RotorBearingSystem", "assembly_rhs", "bearing_rig_rhs", "kernel_model"]
 
 Array = NDArray[np.float64]
 
@@ -43,88 +37,112 @@ BRAKE_SPEED = 1.0   # rad/s: below it the brake's torque fades out linearly, so 
 # --------------------------------------------------------------------------- rotor + bearings
 
 @nb.njit(cache=True)
-def assembly_rhs(t: float, y: Array, rp: RotorParams, shapes: Array, bearings: tuple, offsets: NDArray[np.int64],
-                 rings: tuple, ring_offsets: NDArray[np.int64], damaged: NDArray[np.bool_], prescribed: bool,
-                 torque: float, speed_start: float, speed_end: float, ramp_start: float,
-                 ramp_time: float, sensor_angles: Array, dy: Array, contacts: Array, bearing_out: Array,
-                 sensors: Array, ring_forces: Array, work: Array) -> None:
-    """dy/dt of [rotor, bearings, outer rings (q, q̇ each), W_in, W_diss].
+def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out: RhsOutputs) -> None:
+    """dy/dt of [rotor, bearings, outer rings (q, q̇ each), W_in, W_diss] into ``out.dy``.
 
-    Per-step outputs: ``contacts`` (n_b, Z, 4, 4: δ, N, F_t, s of every contact),
-    ``bearing_out`` (n_b, 4: F_x, F_y on the shaft, torque on the rotor, dissipated
-    power), ``sensors`` (n_b, n_sensors, 2: outer-ring radial and circumferential
-    acceleration at each sensor angle, m/s²), ``ring_forces`` (n_b, m_max: generalized
-    forces on each ring's coordinates). ``work``: scratch of ≥ 8n + m_max floats
-    (:func:`assembly_work_size`); the kernel allocates nothing.
+    Also written (:class:`~rotor_rig.model.system_model.RhsOutputs`): the contact table, per
+    bearing the force on the shaft, the torque on the rotor and the dissipated power, the
+    outer-ring accelerations at the sensor angles (m/s²; none when ``out.sensors`` has no
+    sensor column) and the generalized forces on the rings' coordinates. Allocates nothing.
     """
+    rp = model.rotor
+    dy = out.dy
+    work = out.work
     n = rp.K.shape[0]
-    qX, qY, th = y[0:n], y[n:2 * n], y[2 * n]
-    vX, vY, om = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1], y[4 * n + 1]
+    th, om = y[2 * n], y[4 * n + 1]
     QX, QY = work[0:n], work[n:2 * n]
-    QX[:] = 0.0
-    QY[:] = 0.0
-    rwork = work[2 * n:]
+    rwork = work[2 * n:8 * n]
+    shapes = work[8 * n:]
+    for i in range(n):
+        QX[i] = 0.0
+        QY[i] = 0.0
     # operating load (docs/model.md §2.5): the static radial force's work is external (W_in),
     # the brake's T_b tanh(θ̇/ω_b) is dissipated
     brake = rp.load[2] * math.tanh(om / BRAKE_SPEED)
-    tq = torque - brake
+    tq = drive.torque - brake
     p_in = 0.0
     diss = brake * om
+    vo = 2 * n + 1   # the rotor's rates
     if rp.load[0] != 0.0 or rp.load[1] != 0.0:
         for i in range(n):
             QX[i] = rp.load[0] * rp.load_shape[i]
             QY[i] = rp.load[1] * rp.load_shape[i]
-            p_in += QX[i] * vX[i] + QY[i] * vY[i]
+            p_in += QX[i] * y[vo + i] + QY[i] * y[vo + n + i]
     for i in range(n):   # shaft modal damping (loops: BLAS calls cost more at this size)
         cx = 0.0
         cy = 0.0
         for j in range(n):
-            cx += rp.C[i, j] * vX[j]
-            cy += rp.C[i, j] * vY[j]
-        diss += vX[i] * cx + vY[i] * cy
-    for b in range(len(bearings)):
-        p = bearings[b]
-        rg = rings[b]
-        o = offsets[b]
-        size = 0 if p.quasi_static else 6 * p.Z + 6
-        m = rg.order.size
-        ro = ring_offsets[b]
-        q = y[ro:ro + m]
-        qd = y[ro + m:ro + 2 * m]
-        Q = ring_forces[b, :m]
-        Q[:] = 0.0
-        x, yy, vx, vy = section_kinematics(shapes[b], qX, qY, vX, vY)
+            cx += rp.C[i, j] * y[vo + j]
+            cy += rp.C[i, j] * y[vo + n + j]
+        diss += y[vo + i] * cx + y[vo + n + i] * cy
+    n_sensors = out.sensors.shape[1]
+    for b in range(len(model.bearings)):
+        p = model.bearings[b]
+        m = model.ring_size[b]
+        ro = model.ring_offsets[b]
+        for k in range(m):
+            out.ring_forces[b, k] = 0.0
+        x = yy = vx = vy = 0.0   # the bearing section's centre and velocity
+        for i in range(n):
+            sh = model.shapes[b, i]
+            x += sh * y[i]
+            yy += sh * y[n + i]
+            vx += sh * y[vo + i]
+            vy += sh * y[vo + n + i]
         if p.quasi_static:
-            fx, fy, tb, d, pr = quasi_static_bearing(p, x, yy, vx, vy, th, om, damaged[b], rg.order, rg.coef,
-                                                     p.ring_speed * t, q, qd, Q, contacts[b])
+            fx, fy, tb, d, pr = quasi_static_bearing(model, b, t, y, x, yy, vx, vy, th, om, drive.damaged[b],
+                                                     out.contacts, out.ring_forces, shapes)
         else:
-            fx, fy, tb, d, pr = bearing_dynamics(p, y[o:o + size], x, yy, vx, vy, th, om, damaged[b], rg.order,
-                                                 rg.coef, p.ring_speed * t, q, qd, Q, dy[o:o + size], contacts[b])
-        add_section_force(shapes[b], fx, fy, QX, QY)
+            Z = p.Z
+            fx, fy, tb, d, pr = bearing_dynamics(model, b, t, y, x, yy, vx, vy, th, om, drive.damaged[b], 0, Z, dy,
+                                                 out.contacts, out.ring_forces, shapes)
+        for i in range(n):   # Q += Y(s_b)ᵀ F (the paper's TF m(z), docs/model.md §2.3)
+            QX[i] += model.shapes[b, i] * fx
+            QY[i] += model.shapes[b, i] * fy
         tq += tb
         p_in += pr
-        qdd = dy[ro + m:ro + 2 * m]
-        diss += d + ring_accelerations(rg, q, qd, Q, qdd, rwork)
-        dy[ro:ro + m] = qd
-        for k in range(sensor_angles.size):
-            a_r, a_t = ring_point_values(rg, sensor_angles[k] - p.ring_speed * t, qdd)
-            sensors[b, k, 0] = a_r
-            sensors[b, k, 1] = a_t
-        bearing_out[b, 0] = fx
-        bearing_out[b, 1] = fy
-        bearing_out[b, 2] = tb
-        bearing_out[b, 3] = d
-    extra = rotor_state_derivative(rp, t, y, QX, QY, tq, prescribed, speed_start, speed_end, ramp_start, ramp_time,
-                                   dy, rwork)
+        diss += d + ring_accelerations(model.ring_blocks, b, m, y, ro, out.ring_forces, dy)
+        for k in range(n_sensors):
+            a_r, a_t = ring_point_values(model.ring_order, model.ring_coef, b, m,
+                                         model.sensor_angles[k] - p.ring_speed * t, dy, ro + m)
+            out.sensors[b, k, 0] = a_r
+            out.sensors[b, k, 1] = a_t
+        out.bearing_out[b, 0] = fx
+        out.bearing_out[b, 1] = fy
+        out.bearing_out[b, 2] = tb
+        out.bearing_out[b, 3] = d
+    extra = rotor_state_derivative(rp, t, y, QX, QY, tq, drive.prescribed, drive.speed_start, drive.speed_end,
+                                   drive.ramp_start, drive.ramp_time, dy, rwork)
     last = y.size
-    dy[last - 2] = (torque + extra) * om + p_in
+    dy[last - 2] = (drive.torque + extra) * om + p_in
     dy[last - 1] = diss
 
 
-@nb.njit(cache=True)
-def assembly_work_size(n: int, m_max: int) -> int:
-    """Scratch floats :func:`assembly_rhs` needs for n rotor modes per plane and m_max ring coordinates."""
-    return 8 * n + m_max
+def kernel_model(rotor: RotorParams | None, shapes: Array, bearings: list[Bearing], rings: list[OuterRing | None],
+                 ring_offsets: NDArray[np.int64], sensor_angles: Array, probe_shapes: Array) -> SystemModel:
+    """The :class:`~rotor_rig.model.system_model.SystemModel` of these parts (``rotor`` None
+    for a rig without one: the bearing's test stand)."""
+    nb_ = len(bearings)
+    Z = bearings[0].params.Z
+    m_max = max([r.size for r in rings if r is not None] + [1])
+    order = np.zeros((nb_, m_max), dtype=np.int64)
+    coef = np.zeros((nb_, m_max, 4))
+    for b, r in enumerate(rings):
+        if r is not None:
+            order[b, :r.size] = r.params.order
+            coef[b, :r.size] = r.params.coef
+    pockets = np.zeros((nb_, Z, 2))
+    for b, br in enumerate(bearings):
+        pockets[b, :, 0] = np.cos(br.pocket_angle)
+        pockets[b, :, 1] = np.sin(br.pocket_angle)
+    return SystemModel(rotor, np.ascontiguousarray(shapes, dtype=float), tuple(br.params for br in bearings),
+                       np.array([br.layout.offset for br in bearings], dtype=np.int64), pockets,
+                       stacked_tables([br.wav_inner for br in bearings]),
+                       stacked_tables([br.wav_outer for br in bearings]),
+                       np.asarray(ring_offsets, dtype=np.int64),
+                       np.array([0 if r is None else r.size for r in rings], dtype=np.int64),
+                       order, coef, ring_blocks(rings), np.ascontiguousarray(sensor_angles, dtype=float),
+                       np.ascontiguousarray(probe_shapes, dtype=float))
 
 
 class RotorBearingSystem:
@@ -157,18 +175,40 @@ class RotorBearingSystem:
             off += 2 * r.size
         self.size = off + 2
         self.sensor_angles = np.radians(np.asarray(sensor_angles, dtype=float))
-        self._rparams = tuple(r.params for r in self.rings)
         self.drive = drive or Drive()
         self.damaged = np.array([b.has_damage_site and cfg.damage.enabled for b in self.bearings], dtype=np.bool_)
-        self._shapes = np.ascontiguousarray(self.rotor.bearing_shapes)
-        self._bparams = tuple(b.params for b in self.bearings)
-        self._offsets = np.array([b.layout.offset for b in self.bearings], dtype=np.int64)
-        Z = cfg.bearing.ball_count
-        self.contacts = np.zeros((len(self.bearings), Z, 4, CONTACT_COLS))
-        self.bearing_out = np.zeros((len(self.bearings), 4))
-        self.sensors = np.zeros((len(self.bearings), self.sensor_angles.size, 2))
-        self.ring_forces = np.zeros((len(self.rings), max([r.size for r in self.rings] + [1])))
-        self.work = np.empty(assembly_work_size(self.rotor.layout.n, self.ring_forces.shape[1]))
+        self._model: SystemModel | None = None
+        self.buffers = self.rhs_buffers()
+        # the outputs of the last :meth:`rhs` (views of ``buffers``)
+        self.contacts = self.buffers.contacts
+        self.bearing_out = self.buffers.bearing_out
+        self.sensors = self.buffers.sensors
+        self.ring_forces = self.buffers.ring_forces
+
+    def kernel_model(self, probe_shapes: Array | None = None) -> SystemModel:
+        """The constants the kernels read (:class:`~rotor_rig.model.system_model.SystemModel`),
+        with the displacement probes at the sections whose shape rows are ``probe_shapes``
+        (n_p, n) (default: the bearing sections). Rebuilt after :meth:`set_damage_site`."""
+        if self._model is None:
+            self._model = kernel_model(self.rotor.params, self.rotor.bearing_shapes, self.bearings, self.rings,
+                                       self.ring_offsets, self.sensor_angles, self.rotor.bearing_shapes)
+        if probe_shapes is None:
+            return self._model
+        return self._model._replace(probe_shapes=np.ascontiguousarray(probe_shapes, dtype=float))
+
+    def kernel_drive(self) -> DriveInputs:
+        """The inputs in force (:class:`~rotor_rig.model.system_model.DriveInputs`): the spall
+        switch and :attr:`drive`."""
+        d = self.drive
+        return DriveInputs(self.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start,
+                           d.ramp_time)
+
+    def rhs_buffers(self, sensors: bool = True) -> RhsOutputs:
+        """Fresh output buffers for :func:`assembly_rhs` (``sensors`` False: no accelerometer
+        values in the right-hand side, for a step that takes them from its own increment)."""
+        return rhs_outputs(self.size, len(self.bearings), self.cfg.bearing.ball_count,
+                           self.sensor_angles.size if sensors else 0, self.rotor.layout.n,
+                           max([r.size for r in self.rings] + [1]), CONTACT_COLS)
 
     @property
     def quasi_static(self) -> bool:
@@ -191,7 +231,7 @@ class RotorBearingSystem:
         on = bool(self.damaged.any())
         self.bearings = [Bearing(cfg, i, gravity=self._gravity, offset=b.layout.offset)
                          for i, b in enumerate(self.bearings)]
-        self._bparams = tuple(b.params for b in self.bearings)
+        self._model = None
         self.set_damage(on)
 
     def paper_start(self, omega: float = 0.0) -> Array:
@@ -235,7 +275,7 @@ class RotorBearingSystem:
         rad = []  # (bearing, unit radial vectors) of the balls
         for b in self.bearings:
             if not b.quasi_static:   # a quasi-static bearing has no states of its own
-                ang = b.params.pocket_angle
+                ang = b.pocket_angle
                 rad.append((b, np.cos(ang), np.sin(ang)))
         Z = self.cfg.bearing.ball_count
         nb_ = len(rad)
@@ -279,14 +319,9 @@ class RotorBearingSystem:
         return unpack(sol.x)
 
     def rhs(self, t: float, y: Array) -> Array:
-        dy = np.empty_like(y)
-        d = self.drive
-        assembly_rhs(t, y, self.rotor.params, self._shapes, self._bparams, self._offsets, self._rparams,
-                     self.ring_offsets, self.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start,
-                     d.ramp_time,
-                     self.sensor_angles, dy, self.contacts, self.bearing_out, self.sensors, self.ring_forces,
-                     self.work)
-        return dy
+        """dy/dt at (t, y) (a new array); the outputs stay in :attr:`buffers`."""
+        assembly_rhs(t, y, self.kernel_model(), self.kernel_drive(), self.buffers)
+        return self.buffers.dy.copy()
 
     def outputs(self, t: float, y: Array) -> tuple[Array, Array]:
         """(contacts (n_b, Z, 4, CONTACT_COLS), bearing_out (n_b, 4)) at state y: copies."""
@@ -312,7 +347,7 @@ class RotorBearingSystem:
 
     def inner_ring_centres(self, y: Array) -> list[tuple[float, float]]:
         L = self.rotor.layout
-        return [(float(s @ y[L.qX]), float(s @ y[L.qY])) for s in self._shapes]
+        return [(float(s @ y[L.qX]), float(s @ y[L.qY])) for s in self.rotor.bearing_shapes]
 
     def energy(self, t: float, y: Array) -> float:
         """Rotor T + U + gravity, balls and cage kinetic, Hertz potentials, guidance springs,
@@ -336,19 +371,17 @@ class RotorBearingSystem:
 # --------------------------------------------------------------------------- single bearing rig
 
 @nb.njit(cache=True)
-def bearing_rig_rhs(t: float, y: Array, p: BearingParams, m_ir: float, c_ir: float, fx_ext: float, fy_ext: float,
+def bearing_rig_rhs(t: float, y: Array, model: SystemModel, m_ir: float, c_ir: float, fx_ext: float, fy_ext: float,
                     gx: float, gy: float, speed_start: float, speed_end: float, ramp_start: float,
-                    ramp_time: float, damaged: bool, dy: Array, contacts: Array) -> None:
-    """dy/dt of [bearing, inner ring x, y, θ, ẋ, ẏ, θ̇, W_in, W_diss]: a rigid inner-ring body
-    (mass m_ir, damper c_ir to ground, external force, gravity) with a prescribed spin."""
-    size = 6 * p.Z + 6
-    o = size
+                    ramp_time: float, damaged: bool, out: RhsOutputs) -> None:
+    """dy/dt of [bearing, inner ring x, y, θ, ẋ, ẏ, θ̇, W_in, W_diss] into ``out.dy``: a rigid
+    inner-ring body (mass m_ir, damper c_ir to ground, external force, gravity) with a
+    prescribed spin; ``model``: the one bearing on a rigid outer ring."""
+    dy = out.dy
+    o = 6 * model.bearings[0].Z + 6
     rx, ry, th, rvx, rvy, om = y[o], y[o + 1], y[o + 2], y[o + 3], y[o + 4], y[o + 5]
-    no_order = np.zeros(0, dtype=np.int64)   # rigid outer ring
-    no_coef = np.zeros((0, 4))
-    no_q = np.zeros(0)
-    fx, fy, tb, d, p_src = bearing_dynamics(p, y[0:size], rx, ry, rvx, rvy, th, om, damaged, no_order, no_coef,
-                                            0.0, no_q, no_q, no_q, dy[0:size], contacts)
+    fx, fy, tb, d, p_src = bearing_dynamics(model, 0, t, y, rx, ry, rvx, rvy, th, om, damaged, 0,
+                                            model.bearings[0].Z, dy, out.contacts, out.ring_forces, out.work)
     _, alpha = smooth_speed_profile(t, speed_start, speed_end, ramp_start, ramp_time)
     dy[o] = rvx
     dy[o + 1] = rvy
@@ -386,7 +419,10 @@ class BearingRig:
         self.ir = self.bearing.layout.size
         self.size = self.ir + 8
         Z = cfg.bearing.ball_count
-        self.contacts = np.zeros((Z, 4, CONTACT_COLS))
+        self.model = kernel_model(None, np.zeros((1, 0)), [self.bearing], [None], np.zeros(1, dtype=np.int64),
+                                  np.zeros(0), np.zeros((0, 0)))
+        self.buffers = rhs_outputs(self.size, 1, Z, 0, 0, 1, CONTACT_COLS)
+        self.contacts = self.buffers.contacts[0]   # (Z, 4, CONTACT_COLS) of the last rhs
 
     def paper_start(self) -> Array:
         y = np.zeros(self.size)
@@ -395,13 +431,11 @@ class BearingRig:
         return y
 
     def rhs(self, t: float, y: Array) -> Array:
-        dy = np.empty_like(y)
         d = self.drive
-        bearing_rig_rhs(t, y, self.bearing.params, self.m_ir, self.c_ir, self.load[0], self.load[1],
+        bearing_rig_rhs(t, y, self.model, self.m_ir, self.c_ir, self.load[0], self.load[1],
                         self.gravity[0], self.gravity[1], d.speed_start, d.speed_end, d.ramp_start, d.ramp_time,
-                        self.damaged,
-                        dy, self.contacts)
-        return dy
+                        self.damaged, self.buffers)
+        return self.buffers.dy.copy()
 
     def state_scale(self) -> Array:
         out = np.ones(self.size)

@@ -9,7 +9,7 @@ Planar, inertial frame, origin O at the outer-ring centre (fixed).  Bodies of Fi
   (:func:`~rotor_rig.model.ring.ring_deformation`), empty for a rigid ring.
 
 The contacts between them are the kernels of :mod:`rotor_rig.model.contact`;
-:func:`ball_contacts` sums those of one ball, :func:`bearing_dynamics` gives the state
+:func:`bearing_dynamics` sums them ball by ball into the state
 derivative of one bearing. :class:`Bearing` owns the parameters and the state layout of
 either ball model (the massless balls of ``bearing.ball_model: quasi_static`` have their
 kernel in :mod:`rotor_rig.model.quasi_static_bearing`).
@@ -32,11 +32,11 @@ from numpy.typing import NDArray
 from ..config import RaceWavinessConfig, RigConfig
 from .contact import (
     CONTACT_INNER,
-    CONTACT_OUTER,
-    CONTACT_POCKET_PLUS,
     DAMAGE_BALL,
     DAMAGE_CODES,
+    DAMAGE_INNER,
     DAMAGE_NONE,
+    DAMAGE_OUTER,
     OUT_DELTA,
     OUT_SOURCE,
     BearingParams,
@@ -45,10 +45,12 @@ from .contact import (
     outer_race_contact,
     pocket_contact_cs,
 )
+from .ring import ring_deformation_at, ring_load_at
 from .static_load import load_zone_angle
-from .waviness import waviness_table
+from .system_model import SystemModel
+from .waviness import waviness_at, waviness_table
 
-__all__ = ["Bearing", "BearingLayout", "ball_contacts", "bearing_dynamics"]
+__all__ = ["Bearing", "BearingLayout", "bearing_dynamics"]
 
 Array = NDArray[np.float64]
 
@@ -113,69 +115,34 @@ class BearingLayout:
 # --------------------------------------------------------------------------- one bearing
 
 @nb.njit(cache=True, inline="always")
-def ball_contacts(p: BearingParams, j: int, bx: float, by: float, bphi: float, bvx: float, bvy: float, bw: float,
-                  cx: float, cy: float, cage_cos: float, cage_sin: float, cvx: float, cvy: float, cw: float,
-                  rx: float, ry: float, rvx: float, rvy: float, th: float, om: float, damaged: bool,
-                  ring_order: NDArray[np.int64], ring_coef: Array, ring_cos: float, ring_sin: float, ring_q: Array,
-                  ring_qd: Array, ring_Q: Array, out: Array
-                  ) -> tuple[float, float, float, float, float, float, float, float, float, float, float]:
-    """All contacts of ball j (inner race, outer race, both pocket sides; the 0-junctions of
-    Fig. 4). The cage angle θ_c and the ring angle Ωt enter as (cos, sin). Returns, in this
-    order: force and torque on the ball (incl. gravity), force on the inner ring, torque on
-    the rotor, force and torque on the cage, dissipated power, ring-drive power. ``out``
-    (4, CONTACT_COLS) receives each contact's row (δ, N, F_t, s, its linearisation)."""
-    damaged = damaged and (j == 0 or p.dmg_location != DAMAGE_BALL)   # a ball defect is on ball 1 only (§3.5)
-    fx, fy, tq_b, tq_r, diss = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, damaged,
-                                                  out[CONTACT_INNER])
-    f_irx = -fx
-    f_iry = -fy
-    fbx = fx + p.m_b * p.gx
-    fby = fy + p.m_b * p.gy
-    tqb = tq_b
-    fx, fy, tq_b, d, p_ring = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, damaged, ring_order, ring_coef,
-                                                 ring_cos, ring_sin, ring_q, ring_qd, ring_Q, out[CONTACT_OUTER])
-    fbx += fx
-    fby += fy
-    tqb += tq_b
-    diss += d
-    erx = cage_cos * p.pocket_cos[j] - cage_sin * p.pocket_sin[j]   # e_r(ψ), ψ = θ_c + 2πj/Z
-    ery = cage_sin * p.pocket_cos[j] + cage_cos * p.pocket_sin[j]
-    fcx = 0.0
-    fcy = 0.0
-    tq_c = 0.0
-    for k in range(2):
-        side = 1.0 if k == 0 else -1.0
-        fx, fy, tq_b, tq_cage, d, _ = pocket_contact_cs(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, erx, ery,
-                                                        cw, out[CONTACT_POCKET_PLUS + k])
-        fbx += fx
-        fby += fy
-        tqb += tq_b
-        fcx -= fx
-        fcy -= fy
-        tq_c += tq_cage
-        diss += d
-    return fbx, fby, tqb, f_irx, f_iry, tq_r, fcx, fcy, tq_c, diss, p_ring
+def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, ry: float, rvx: float, rvy: float,
+                     th: float, om: float, damaged: bool, j_first: int, j_last: int, dy: Array, contacts: Array,
+                     ring_forces: Array, shapes: Array) -> tuple[float, float, float, float, float]:
+    """Time derivative of bearing ``b``'s states (layout in the module docstring, at
+    ``model.offsets[b]`` in the system state ``y``) into the same places of ``dy``, for the
+    balls ``j_first ≤ j < j_last`` and the cage (all balls: ``0, Z``).
 
+    Inner ring: centre (rx, ry), velocity (rvx, rvy), spin angle th and speed om; the outer
+    ring's coordinates are ring b's in ``y`` (``model.ring_*``). Every contact of those balls
+    writes its row of ``contacts`` (n_b, Z, 4, CONTACT_COLS); the outer contacts add their
+    reactions to ``ring_forces[b]``; ``shapes``: ≥ 2 m_max floats of scratch. Returns the
+    force on the inner ring (F_x, F_y), the torque on the rotor, the power dissipated in the
+    bearing and the power put in: the ring drive's, and the damage velocity source's
+    (docs/model.md §3.5).
 
-@nb.njit(cache=True)
-def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: float, rvy: float, th: float,
-                     om: float, damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
-                     ring_q: Array, ring_qd: Array, ring_Q: Array, dy: Array, contacts: Array
-                     ) -> tuple[float, float, float, float, float]:
-    """Time derivative of one bearing's state ``y`` (layout in the module docstring) into ``dy``.
-
-    Inner ring: centre (rx, ry), velocity (rvx, rvy), spin angle th and speed om.
-    ``contacts`` (Z, 4, CONTACT_COLS) receives every contact's row; ``ring_Q`` the generalized
-    forces on the outer-ring coordinates (table ``ring_order``/``ring_coef``, empty for a
-    rigid ring).  Returns the force on the inner ring (F_x, F_y), the torque on the rotor,
-    the power dissipated in the bearing and the power put in: the ring drive's, and the damage
-    velocity source's (docs/model.md §3.5).
+    The per-ball code reads every table by index and calls only scalar helpers, so no
+    reference counting happens inside the ball loop (docs/engine.md §5). A pit (race or ball)
+    is tested against a contact by a dot product with the pit centre's direction before the
+    contact's own angle is computed.
     """
+    p = model.bearings[b]
+    o = model.offsets[b]
     Z = p.Z
     npos = 3 * Z + 3
-    cx, cy, cth = y[3 * Z], y[3 * Z + 1], y[3 * Z + 2]
-    cvx, cvy, cw = y[npos + 3 * Z], y[npos + 3 * Z + 1], y[npos + 3 * Z + 2]
-    dy[0:npos] = y[npos:2 * npos]
+    cx, cy, cth = y[o + 3 * Z], y[o + 3 * Z + 1], y[o + 3 * Z + 2]
+    cvx, cvy, cw = y[o + npos + 3 * Z], y[o + npos + 3 * Z + 1], y[o + npos + 3 * Z + 2]
+    for i in range(npos):
+        dy[o + i] = y[o + npos + i]
     fcx, fcy, tq_c, diss = cage_guidance(p, cx, cy, cvx, cvy, cw, rx, ry, rvx, rvy, om)
     f_irx = -fcx
     f_iry = -fcy
@@ -184,26 +151,84 @@ def bearing_dynamics(p: BearingParams, y: Array, rx: float, ry: float, rvx: floa
     fcx += p.m_c * p.gx
     fcy += p.m_c * p.gy
     c_cage, s_cage = math.cos(cth), math.sin(cth)
+    ring_angle = p.ring_speed * t
     c_ring, s_ring = (1.0, 0.0) if ring_angle == 0.0 else (math.cos(ring_angle), math.sin(ring_angle))
-    for j in range(Z):
-        fbx, fby, tqb, fx, fy, tr, cfx, cfy, ctq, d, pr = ball_contacts(
-            p, j, y[j], y[Z + j], y[2 * Z + j], y[npos + j], y[npos + Z + j], y[npos + 2 * Z + j], cx, cy, c_cage,
-            s_cage, cvx, cvy, cw, rx, ry, rvx, rvy, th, om, damaged, ring_order, ring_coef, c_ring, s_ring, ring_q,
-            ring_qd, ring_Q, contacts[j])
-        f_irx += fx
-        f_iry += fy
-        tq_rotor += tr
-        fcx += cfx
-        fcy += cfy
-        tq_c += ctq
+    ct, st = (math.cos(th), math.sin(th)) if p.wavy_inner else (1.0, 0.0)
+    m = model.ring_size[b]
+    ro = model.ring_offsets[b]
+    # the pit's centre direction and the cosine of its half-angle (with a margin): a contact
+    # whose normal is farther from it cannot touch the pit
+    loc = p.dmg_location if damaged else DAMAGE_NONE
+    pit_c, pit_s, pit_cos = 1.0, 0.0, -2.0
+    if loc == DAMAGE_INNER or loc == DAMAGE_OUTER:
+        r_race = p.r_i if loc == DAMAGE_INNER else p.r_o
+        centre = p.dmg_phase + (th if loc == DAMAGE_INNER else 0.0)
+        pit_c, pit_s = math.cos(centre), math.sin(centre)
+        half = 0.5 * p.dmg_width / r_race * 1.01 + 1e-6
+        pit_cos = math.cos(half) if half < math.pi else -2.0
+    for j in range(j_first, j_last):
+        bx, by, bphi = y[o + j], y[o + Z + j], y[o + 2 * Z + j]
+        bvx, bvy, bw = y[o + npos + j], y[o + npos + Z + j], y[o + npos + 2 * Z + j]
+        # -- inner race
+        W, dW, nx, ny = 0.0, 0.0, 1.0, 0.0
+        dx = bx - rx
+        dyr = by - ry
+        if p.wavy_inner or loc == DAMAGE_INNER:
+            rho = math.sqrt(dx * dx + dyr * dyr)
+            nx = dx / rho
+            ny = dyr / rho
+            if p.wavy_inner:   # W(α − θ) of the profile turning with the shaft
+                W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, model.wav_inner, b)
+        near = (loc == DAMAGE_BALL and j == 0) or (loc == DAMAGE_INNER and nx * pit_c + ny * pit_s > pit_cos)
+        fx, fy, tqb, tq_r, d = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, near, W,
+                                                  dW, contacts, b, j)
+        f_irx -= fx
+        f_iry -= fy
+        tq_rotor += tq_r
         diss += d
-        p_ring += pr + contacts[j, CONTACT_INNER, OUT_SOURCE]
-        dy[npos + j] = fbx / p.m_b
-        dy[npos + Z + j] = fby / p.m_b
-        dy[npos + 2 * Z + j] = tqb / p.I_b
-    dy[npos + 3 * Z] = fcx / p.m_c
-    dy[npos + 3 * Z + 1] = fcy / p.m_c
-    dy[npos + 3 * Z + 2] = tq_c / p.I_c
+        fbx = fx + p.m_b * p.gx
+        fby = fy + p.m_b * p.gy
+        # -- outer race: the ring's deformation and the race's waviness at the contact's
+        # material angle θ_c = α − Ωt, the ring's shapes there kept for its load
+        rho = math.sqrt(bx * bx + by * by)
+        nx = bx / rho
+        ny = by / rho
+        c_th = nx * c_ring + ny * s_ring
+        s_th = ny * c_ring - nx * s_ring
+        uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, model.ring_order, model.ring_coef, b, m, y, ro, shapes)
+        if p.wavy_outer:
+            W, dW = waviness_at(c_th, s_th, model.wav_outer, b)
+            uR += W
+            duR += dW
+        near = (loc == DAMAGE_BALL and j == 0) or (loc == DAMAGE_OUTER and nx * pit_c + ny * pit_s > pit_cos)
+        fx, fy, tq_b, d, pr, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, near, uR, duR, uRd, uthd,
+                                                        contacts, b, j)
+        ring_load_at(shapes, m, N, -Ft, ring_forces, b)
+        fbx += fx
+        fby += fy
+        tqb += tq_b
+        diss += d
+        p_ring += pr + contacts[b, j, CONTACT_INNER, OUT_SOURCE]
+        # -- the two pocket walls, e_r(ψ) with ψ = θ_c + 2πj/Z
+        erx = c_cage * model.pockets[b, j, 0] - s_cage * model.pockets[b, j, 1]
+        ery = s_cage * model.pockets[b, j, 0] + c_cage * model.pockets[b, j, 1]
+        for k in range(2):
+            side = 1.0 if k == 0 else -1.0
+            fx, fy, tq_b, tq_cage, d, _ = pocket_contact_cs(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, erx, ery,
+                                                            cw, contacts, b, j)
+            fbx += fx
+            fby += fy
+            tqb += tq_b
+            fcx -= fx
+            fcy -= fy
+            tq_c += tq_cage
+            diss += d
+        dy[o + npos + j] = fbx / p.m_b
+        dy[o + npos + Z + j] = fby / p.m_b
+        dy[o + npos + 2 * Z + j] = tqb / p.I_b
+    dy[o + npos + 3 * Z] = fcx / p.m_c
+    dy[o + npos + 3 * Z + 1] = fcy / p.m_c
+    dy[o + npos + 3 * Z + 2] = tq_c / p.I_c
     return f_irx, f_iry, tq_rotor, diss, p_ring
 
 
@@ -240,15 +265,15 @@ class Bearing:
             dmg_depth=dmg.depth, dmg_width=dmg.width, dmg_phase=self.damage_angle(cfg, index),
             dmg_source=dmg.formulation == "velocity_source",
             ring_speed=cfg.outer_ring.angular_velocity,
-            pocket_angle=2 * np.pi * np.arange(Z) / Z,
-            pocket_cos=np.cos(2 * np.pi * np.arange(Z) / Z),
-            pocket_sin=np.sin(2 * np.pi * np.arange(Z) / Z),
             quasi_static=b.ball_model == "quasi_static",
             k_s=k_series,
             c_s=0.5 * c.damping,
             qs_split=(k_series / c.stiffness_inner) ** (2.0 / 3.0),
             cage_ratio=b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius),
-            wav_inner=waviness_table(*_race(b.waviness.inner)), wav_outer=waviness_table(*_race(b.waviness.outer)))
+            wavy_inner=bool(b.waviness.inner.orders), wavy_outer=bool(b.waviness.outer.orders))
+        self.pocket_angle = 2 * np.pi * np.arange(Z) / Z   # ψ_j − θ_c of each pocket (rad)
+        self.wav_inner = waviness_table(*_race(b.waviness.inner))   # the races' profiles (model/waviness.py)
+        self.wav_outer = waviness_table(*_race(b.waviness.outer))
         self.quasi_static = self.params.quasi_static
         self.layout = BearingLayout(Z, offset, dynamic=not self.quasi_static)
 
@@ -273,8 +298,8 @@ class Bearing:
         The quasi-static bearing has no states: nothing to set."""
         if self.quasi_static:
             return
-        L, p = self.layout, self.params
-        ang = p.pocket_angle
+        L = self.layout
+        ang = self.pocket_angle
         y[L.x] = inner_ring[0] + self.pitch_radius * np.cos(ang)
         y[L.y] = inner_ring[1] + self.pitch_radius * np.sin(ang)
         y[L.phi] = 0.0

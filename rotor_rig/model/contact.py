@@ -29,9 +29,6 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from .ring import ring_deformation_at, ring_load_at
-from .waviness import waviness_at
-
 __all__ = [
     "CONTACT_COLS",
     "CONTACT_INNER",
@@ -91,7 +88,9 @@ CONTACT_COLS = 21
 
 
 class BearingParams(NamedTuple):
-    """Everything the bearing kernels read; SI units."""
+    """The bearing's scalar parameters, SI units. Scalars only, so that a tuple of them indexed
+    by bearing costs the kernels nothing (docs/engine.md §5); the bearing's tables (pocket
+    angles, waviness profiles) are rows of :class:`~rotor_rig.model.system_model.SystemModel`."""
     Z: int
     m_b: float          # ball mass (kg)
     I_b: float          # ball moment of inertia (kg m²)
@@ -123,16 +122,13 @@ class BearingParams(NamedTuple):
     dmg_phase: float    # θ_D (rad): body angle on the inner ring / ball, fixed angle for the outer race
     dmg_source: bool    # the paper's velocity source on δ̇ (inner race) instead of the pit geometry
     ring_speed: float   # Ω of the outer ring (rad/s)
-    pocket_angle: Array  # (Z,) 2πj/Z
-    pocket_cos: Array    # (Z,) cos 2πj/Z
-    pocket_sin: Array    # (Z,) sin 2πj/Z
     quasi_static: bool  # massless balls on a kinematic cage (:func:`quasi_static_bearing`)
     k_s: float          # κ of the inner and outer contact in series (N/m^1.5)
     c_s: float          # contact damping of the pair in series, c/2 (N s/m)
     cage_ratio: float   # kinematic cage speed / shaft speed, r_i/(r_i + r_o)
     qs_split: float     # δ_i/δ of the series pair, (κ_s/κ_i)^(2/3)
-    wav_inner: Array    # (2, k+1) inner-race waviness table (:mod:`~rotor_rig.model.waviness`), body angle α − θ
-    wav_outer: Array    # (2, k+1) outer-race waviness table, the ring's material angle
+    wavy_inner: bool    # the inner race has a waviness profile (docs/model.md §3.10)
+    wavy_outer: bool    # the outer race has one
 
 
 
@@ -225,48 +221,53 @@ def source_depth(x: float, depth: float, width: float) -> tuple[float, float]:
 
 
 @nb.njit(cache=True, inline="always")
-def friction_and_record(p: BearingParams, kappa: float, delta: float, ddelta: float, N: float, s: float, out: Array
-                        ) -> tuple[float, float]:
+def friction_and_record(p: BearingParams, kappa: float, delta: float, ddelta: float, N: float, s: float,
+                        table: Array, b: int, j: int, c: int) -> tuple[float, float]:
     """What every contact does once its δ, δ̇, N and slip s are known: the Kragelsky friction
     F_t = −μ(s) max(N, 0) (N), the contact's dissipated power |F_t s| + c δ̇² where damping
-    applies (W), and its row of the contact table (δ, N, F_t, s and the linearisation
-    dN/dδ = 1.5κ√δ, c, μ, max(μ′, 0) N⁺; the caller writes the directions). Returns (F_t, dissipation)."""
+    applies (W), and its row ``table[b, j, c]`` of the contact table (δ, N, F_t, s and the
+    linearisation dN/dδ = 1.5κ√δ, c, μ, max(μ′, 0) N⁺; the caller writes the directions).
+    Returns (F_t, dissipation)."""
     damped = damping_applies(delta, p.damp_in_contact)
     if N > 0.0:
         mu = kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d)
         # the falling branch (μ′ < 0 beyond ≈ 10 mm/s) is a physical instability: left out of
         # the linearisation, so that W = I − γhJ keeps no pole near it (docs/engine.md §2.2)
-        out[OUT_MU_SLOPE] = max(kragelsky_slope(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d), 0.0) * N
+        table[b, j, c, OUT_MU_SLOPE] = max(kragelsky_slope(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d), 0.0) * N
     else:
         mu = 0.0
-        out[OUT_MU_SLOPE] = 0.0
+        table[b, j, c, OUT_MU_SLOPE] = 0.0
     Ft = -mu * N if N > 0.0 else 0.0
     diss = -Ft * s
     if damped:
         diss += p.c_n * ddelta * ddelta
-    out[OUT_DELTA] = delta
-    out[OUT_NORMAL] = N
-    out[OUT_FRICTION] = Ft
-    out[OUT_SLIP] = s
-    out[OUT_STIFFNESS] = 1.5 * kappa * math.sqrt(delta) if delta > 0.0 else 0.0
-    out[OUT_DAMPING] = p.c_n if damped else 0.0
-    out[OUT_MU] = mu
-    out[OUT_SOURCE] = 0.0
+    table[b, j, c, OUT_DELTA] = delta
+    table[b, j, c, OUT_NORMAL] = N
+    table[b, j, c, OUT_FRICTION] = Ft
+    table[b, j, c, OUT_SLIP] = s
+    table[b, j, c, OUT_STIFFNESS] = 1.5 * kappa * math.sqrt(delta) if delta > 0.0 else 0.0
+    table[b, j, c, OUT_DAMPING] = p.c_n if damped else 0.0
+    table[b, j, c, OUT_MU] = mu
+    table[b, j, c, OUT_SOURCE] = 0.0
     return Ft, diss
 
 
 @nb.njit(cache=True, inline="always")
-def _directions(out: Array, gx: float, gy: float, gw: float, tx: float, ty: float, tw: float) -> None:
-    """The ball's G and T of a contact row; the cage's zero (race contacts)."""
-    out[OUT_G] = gx
-    out[OUT_G + 1] = gy
-    out[OUT_G + 2] = gw
-    out[OUT_T] = tx
-    out[OUT_T + 1] = ty
-    out[OUT_T + 2] = tw
-    for k in range(3):
-        out[OUT_G_CAGE + k] = 0.0
-        out[OUT_T_CAGE + k] = 0.0
+def _directions(table: Array, b: int, j: int, c: int, gx: float, gy: float, gw: float, tx: float, ty: float,
+                tw: float) -> None:
+    """The ball's G and T of a race contact's row; the cage's zero."""
+    table[b, j, c, OUT_G] = gx
+    table[b, j, c, OUT_G + 1] = gy
+    table[b, j, c, OUT_G + 2] = gw
+    table[b, j, c, OUT_T] = tx
+    table[b, j, c, OUT_T + 1] = ty
+    table[b, j, c, OUT_T + 2] = tw
+    table[b, j, c, OUT_G_CAGE] = 0.0
+    table[b, j, c, OUT_G_CAGE + 1] = 0.0
+    table[b, j, c, OUT_G_CAGE + 2] = 0.0
+    table[b, j, c, OUT_T_CAGE] = 0.0
+    table[b, j, c, OUT_T_CAGE + 1] = 0.0
+    table[b, j, c, OUT_T_CAGE + 2] = 0.0
 
 
 # --------------------------------------------------------------------------- contacts
@@ -274,10 +275,14 @@ def _directions(out: Array, gx: float, gy: float, gw: float, tx: float, ty: floa
 @nb.njit(cache=True, inline="always")
 def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
                        rx: float, ry: float, rvx: float, rvy: float, th: float, om: float, damaged: bool,
-                       out: Array) -> tuple[float, float, float, float, float]:
+                       W: float, dW: float, table: Array, b: int, j: int
+                       ) -> tuple[float, float, float, float, float]:
     """Ball–inner race. Ball (centre, velocity, spin angle/speed), inner ring (centre, velocity,
-    spin angle/speed). Returns (F_x, F_y on the ball, torque on the ball, torque on the
-    rotor, dissipated power); the inner ring gets −F. Writes δ, N, F_t, s into ``out``."""
+    spin angle/speed); ``W``, ``dW``: the race's waviness W(α − θ) and dW/dφ at the contact
+    (m, m/rad; :func:`~rotor_rig.model.waviness.waviness_at`, 0 for a round race); ``damaged``:
+    the defect (spall or ball defect) may touch this contact. Returns (F_x, F_y on the ball,
+    torque on the ball, torque on the rotor, dissipated power); the inner ring gets −F. Writes
+    the contact's row ``table[b, j, CONTACT_INNER]``."""
     dx = bx - rx
     dy = by - ry
     rho = math.sqrt(dx * dx + dy * dy)
@@ -295,9 +300,7 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     dmg_ring = 0.0   # −∂δ/∂θ per unit N
     v_source = 0.0   # the velocity source's v_D on δ̇ (m/s)
     alphad = ut / rho
-    if p.wav_inner.shape[1] > 1:   # race radius r_i + W(α − θ) (docs/model.md §3.10)
-        ct, st = math.cos(th), math.sin(th)
-        W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, p.wav_inner)
+    if p.wavy_inner:   # race radius r_i + W(α − θ) (docs/model.md §3.10)
         delta += W
         ddelta += dW * (alphad - om)
         g_t -= dW / rho
@@ -326,9 +329,9 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
             dmg_ball = -dD * p.r_b
     N = normal_force(delta, ddelta, p.k_i, p.c_n, p.damp_in_contact)
     s = ut - p.r_b * bw - p.r_i * om
-    Ft, diss = friction_and_record(p, p.k_i, delta, ddelta, N, s, out)
-    out[OUT_SOURCE] = N * v_source
-    _directions(out, nx + g_t * tx, ny + g_t * ty, dmg_ball, tx, ty, -p.r_b)
+    Ft, diss = friction_and_record(p, p.k_i, delta, ddelta, N, s, table, b, j, CONTACT_INNER)
+    table[b, j, CONTACT_INNER, OUT_SOURCE] = N * v_source
+    _directions(table, b, j, CONTACT_INNER, nx + g_t * tx, ny + g_t * ty, dmg_ball, tx, ty, -p.r_b)
     ft_total = N * g_t + Ft
     fx = N * nx + ft_total * tx
     fy = N * ny + ft_total * ty
@@ -337,16 +340,18 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
 
 @nb.njit(cache=True, inline="always")
 def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
-                       damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_cos: float,
-                       ring_sin: float, ring_q: Array, ring_qd: Array, ring_Q: Array, out: Array
-                       ) -> tuple[float, float, float, float, float]:
-    """Ball–outer race (ring centre fixed at O, ring turned by the angle Ωt whose cosine and
-    sine are ``ring_cos``, ``ring_sin``).
+                       damaged: bool, uR: float, duR: float, uRd: float, uthd: float, table: Array, b: int, j: int
+                       ) -> tuple[float, float, float, float, float, float, float]:
+    """Ball–outer race (ring centre fixed at O, ring turned by Ωt).
 
-    The ring deformation is evaluated at the material angle θ_c = α − Ωt (docs/model.md §3.2, §4.2).
-    Returns (F_x, F_y, torque on the ball, dissipated power, ring-drive power); adds the
-    reaction (radial N outward, tangential −F_t) to ``ring_Q``.  The ring-drive power
-    Ω (N ∂u_R/∂θ + F_t r_o) is what keeps a loaded ring turning at Ω (0 for Ω = 0).
+    ``uR``, ``duR``, ``uRd``, ``uthd``: the race's radial displacement, ∂u_R/∂θ, ∂u_R/∂t and
+    ∂u_θ/∂t at the contact's material angle θ_c = α − Ωt — the ring's deformation
+    (:func:`~rotor_rig.model.ring.ring_deformation`) plus the race's waviness (docs/model.md
+    §3.2, §3.10, §4.2); ``damaged``: the defect may touch this contact. Returns (F_x, F_y,
+    torque on the ball, dissipated power, ring-drive power, N, F_t); the ring's reaction is
+    N outward and −F_t along +θ (the caller loads the ring coordinates). The ring-drive power
+    Ω (N ∂u_R/∂θ + F_t r_o) is what keeps a loaded ring turning at Ω (0 for Ω = 0). Writes
+    the contact's row ``table[b, j, CONTACT_OUTER]``.
     """
     rho = math.sqrt(bx * bx + by * by)
     nx = bx / rho
@@ -355,14 +360,6 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     ty = nx
     vt = bvx * tx + bvy * ty
     alphad = vt / rho
-    # material angle θ_c = α − Ωt of the contact, as (cos, sin) by angle subtraction
-    c_th = nx * ring_cos + ny * ring_sin
-    s_th = ny * ring_cos - nx * ring_sin
-    uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, ring_order, ring_coef, ring_q, ring_qd)
-    if p.wav_outer.shape[1] > 1:   # race radius r_o + W(θ_c), fixed in the ring (docs/model.md §3.10)
-        W, dW = waviness_at(c_th, s_th, p.wav_outer)
-        uR += W
-        duR += dW
     delta = p.d0_o + rho + p.r_b - p.r_o - uR
     ddelta = (bvx * nx + bvy * ny) - uRd - duR * (alphad - p.ring_speed)
     g_t = duR / rho   # the moving-load term (paper MTF2)
@@ -382,33 +379,32 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
         dmg_ball = -dD * p.r_b
     N = normal_force(delta, ddelta, p.k_o, p.c_n, p.damp_in_contact)
     s = vt + p.r_b * bw - uthd - p.ring_speed * p.r_o
-    Ft, diss = friction_and_record(p, p.k_o, delta, ddelta, N, s, out)
-    _directions(out, -nx + g_t * tx, -ny + g_t * ty, dmg_ball, tx, ty, p.r_b)
+    Ft, diss = friction_and_record(p, p.k_o, delta, ddelta, N, s, table, b, j, CONTACT_OUTER)
+    _directions(table, b, j, CONTACT_OUTER, -nx + g_t * tx, -ny + g_t * ty, dmg_ball, tx, ty, p.r_b)
     ft_total = N * g_t + Ft
     fx = -N * nx + ft_total * tx
     fy = -N * ny + ft_total * ty
-    if ring_Q.size > 0:
-        ring_load_at(c_th, s_th, ring_order, ring_coef, N, -Ft, ring_Q)
-    return fx, fy, p.r_b * Ft + N * dmg_ball, diss, p.ring_speed * (N * duR + Ft * p.r_o)
+    return fx, fy, p.r_b * Ft + N * dmg_ball, diss, p.ring_speed * (N * duR + Ft * p.r_o), N, Ft
 
 
 @nb.njit(cache=True, inline="always")
 def pocket_contact(p: BearingParams, side: float, bx: float, by: float, bvx: float, bvy: float, bw: float,
-                   cx: float, cy: float, cvx: float, cvy: float, psi: float, cw: float, out: Array
+                   cx: float, cy: float, cvx: float, cvy: float, psi: float, cw: float, table: Array, b: int, j: int
                    ) -> tuple[float, float, float, float, float, float]:
     """Ball–cage pocket side ``side`` = +1 or −1 (flat wall at e = ±c_p/2 along e_t(ψ)).
 
     Returns (F_x, F_y, torque on the ball, torque on the cage about P_c, dissipated power,
     e); the cage gets −F at the contact point P_j ± r_b e_t (variable arms, paper eqs 18–19).
+    Writes the contact's row ``table[b, j, CONTACT_POCKET_PLUS or CONTACT_POCKET_MINUS]``.
     """
     return pocket_contact_cs(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, math.cos(psi), math.sin(psi), cw,
-                             out)
+                             table, b, j)
 
 
 @nb.njit(cache=True, inline="always")
 def pocket_contact_cs(p: BearingParams, side: float, bx: float, by: float, bvx: float, bvy: float, bw: float,
-                      cx: float, cy: float, cvx: float, cvy: float, erx: float, ery: float, cw: float, out: Array
-                      ) -> tuple[float, float, float, float, float, float]:
+                      cx: float, cy: float, cvx: float, cvy: float, erx: float, ery: float, cw: float, table: Array,
+                      b: int, j: int) -> tuple[float, float, float, float, float, float]:
     """:func:`pocket_contact` with the pocket direction e_r(ψ) = (cos ψ, sin ψ) given."""
     etx = -ery
     ety = erx
@@ -427,19 +423,20 @@ def pocket_contact_cs(p: BearingParams, side: float, bx: float, by: float, bvx: 
     v_ball = bvx * erx + bvy * ery - side * p.r_b * bw
     v_cage = cvx * erx + cvy * ery - cw * arm_t
     s = v_ball - v_cage
-    Ff, diss = friction_and_record(p, p.k_c, delta, ddelta, N, s, out)
-    out[OUT_G] = -side * etx
-    out[OUT_G + 1] = -side * ety
-    out[OUT_G + 2] = 0.0
-    out[OUT_T] = erx
-    out[OUT_T + 1] = ery
-    out[OUT_T + 2] = -side * p.r_b
-    out[OUT_G_CAGE] = side * etx
-    out[OUT_G_CAGE + 1] = side * ety
-    out[OUT_G_CAGE + 2] = side * a
-    out[OUT_T_CAGE] = -erx
-    out[OUT_T_CAGE + 1] = -ery
-    out[OUT_T_CAGE + 2] = arm_t
+    c = CONTACT_POCKET_PLUS if side > 0.0 else CONTACT_POCKET_MINUS
+    Ff, diss = friction_and_record(p, p.k_c, delta, ddelta, N, s, table, b, j, c)
+    table[b, j, c, OUT_G] = -side * etx
+    table[b, j, c, OUT_G + 1] = -side * ety
+    table[b, j, c, OUT_G + 2] = 0.0
+    table[b, j, c, OUT_T] = erx
+    table[b, j, c, OUT_T + 1] = ery
+    table[b, j, c, OUT_T + 2] = -side * p.r_b
+    table[b, j, c, OUT_G_CAGE] = side * etx
+    table[b, j, c, OUT_G_CAGE + 1] = side * ety
+    table[b, j, c, OUT_G_CAGE + 2] = side * a
+    table[b, j, c, OUT_T_CAGE] = -erx
+    table[b, j, c, OUT_T_CAGE + 1] = -ery
+    table[b, j, c, OUT_T_CAGE + 2] = arm_t
     fx = -N * side * etx + Ff * erx
     fy = -N * side * ety + Ff * ery
     tq_ball = -side * p.r_b * Ff

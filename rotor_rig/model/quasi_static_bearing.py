@@ -17,11 +17,11 @@ from .contact import (
     DAMAGE_OUTER,
     OUT_DELTA,
     OUT_NORMAL,
-    BearingParams,
     pit_depth,
     wrap_angle,
 )
 from .ring import ring_deformation_at, ring_load_at, ring_radial_shapes
+from .system_model import SystemModel
 from .waviness import waviness_at
 
 __all__ = ["quasi_static_bearing", "quasi_static_ring_jacobian"]
@@ -30,12 +30,11 @@ Array = NDArray[np.float64]
 
 
 
-@nb.njit(cache=True)
-def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy: float, th: float, om: float,
-                         damaged: bool, ring_order: NDArray[np.int64], ring_coef: Array, ring_angle: float,
-                         ring_q: Array, ring_qd: Array, ring_Q: Array, contacts: Array
-                         ) -> tuple[float, float, float, float, float]:
-    """The bearing with massless balls on a kinematic cage (``bearing.ball_model: quasi_static``).
+@nb.njit(cache=True, inline="always")
+def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: float, ry: float, rvx: float,
+                         rvy: float, th: float, om: float, damaged: bool, contacts: Array, ring_forces: Array,
+                         shapes: Array) -> tuple[float, float, float, float, float]:
+    """Bearing ``b`` with massless balls on a kinematic cage (``bearing.ball_model: quasi_static``).
 
     The cage angle is tied to the shaft's, θ_c = ξ θ with the cage ratio ξ = r_i/(r_i + r_o) (rolling
     without slip, outer ring still), ball j sits at ψ_j = θ_c + 2πj/Z, and its two race
@@ -54,10 +53,17 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
     and cage inertia (≈ 1e-6 of the rotor's spin inertia) and weight are left out; so are
     the slip and friction of the dynamic model (its steady slip is ~0.1 % of rolling).
 
-    Returns the force (F_x, F_y) on the inner ring, the torque on the rotor, the dissipated
-    power and the ring-drive power Ω N ∂u_R/∂θ; adds the ring loads to ``ring_Q``; writes
-    δ_i, N (inner) and δ_o, N (outer) per ball into ``contacts`` (F_t = s = 0, pockets 0).
+    Inner ring: centre (rx, ry), velocity (rvx, rvy), spin angle th and speed om; the outer
+    ring's coordinates are ring b's in the system state ``y``. Returns the force (F_x, F_y) on
+    the inner ring, the torque on the rotor, the dissipated power and the ring-drive power
+    Ω N ∂u_R/∂θ; adds the ring loads to ``ring_forces[b]``; writes δ_i, N (inner) and δ_o, N
+    (outer) per ball into ``contacts[b]`` (F_t = s = 0, pockets 0); ``shapes``: ≥ 2 m_max
+    floats of scratch.
     """
+    p = model.bearings[b]
+    m = model.ring_size[b]
+    ro = model.ring_offsets[b]
+    ring_angle = p.ring_speed * t
     xi = p.cage_ratio
     psi_c = xi * th
     fx = 0.0
@@ -72,26 +78,25 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
     sz = math.sin(2.0 * math.pi / p.Z)
     cr = math.cos(ring_angle)
     sr = math.sin(ring_angle)
-    wavy_inner = p.wav_inner.shape[1] > 1
-    ct, st = (math.cos(th), math.sin(th)) if wavy_inner else (1.0, 0.0)
+    ct, st = (math.cos(th), math.sin(th)) if p.wavy_inner else (1.0, 0.0)
     for j in range(p.Z):
-        psi = psi_c + p.pocket_angle[j]
+        psi = psi_c + 2.0 * math.pi * j / p.Z
         if j > 0:
             c, s = c * cz - s * sz, s * cz + c * sz
         e_n = rx * c + ry * s
         e_t = -rx * s + ry * c
         c_r = c * cr + s * sr    # cos, sin of θ_r = ψ − Ωt
         s_r = s * cr - c * sr
-        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, ring_order, ring_coef, ring_q, ring_qd)
-        if p.wav_outer.shape[1] > 1:   # outer race radius r_o + W(θ_r) (docs/model.md §3.10)
-            W, dW = waviness_at(c_r, s_r, p.wav_outer)
+        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, model.ring_order, model.ring_coef, b, m, y, ro, shapes)
+        if p.wavy_outer:   # outer race radius r_o + W(θ_r) (docs/model.md §3.10)
+            W, dW = waviness_at(c_r, s_r, model.wav_outer, b)
             uR += W
             duR += dW
         delta = d0 + e_n - uR
         d_psi = e_t - duR            # ∂δ/∂ψ
         d_th = 0.0                   # ∂δ/∂θ at fixed ψ
-        if wavy_inner:               # inner race radius r_i + W(ψ − θ), turning with the shaft
-            W, dW = waviness_at(c * ct + s * st, s * ct - c * st, p.wav_inner)
+        if p.wavy_inner:             # inner race radius r_i + W(ψ − θ), turning with the shaft
+            W, dW = waviness_at(c * ct + s * st, s * ct - c * st, model.wav_inner, b)
             delta += W
             d_psi += dW
             d_th -= dW
@@ -106,52 +111,53 @@ def quasi_static_bearing(p: BearingParams, rx: float, ry: float, rvx: float, rvy
             d_psi -= dD * p.r_o
         dd_th = xi * d_psi + d_th   # dδ/dθ along the kinematic cage
         ddelta = rvx * c + rvy * s - uRd + dd_th * om + duR * p.ring_speed
-        out = contacts[j]
         for k in range(4):
             for q in range(4):
-                out[k, q] = 0.0
+                contacts[b, j, k, q] = 0.0
         N = 0.0
         if delta > 0.0:
             n_el = p.k_s * delta * math.sqrt(delta)
             N = max(n_el + p.c_s * ddelta, 0.0)
             diss += (N - n_el) * ddelta
             d_i = delta * p.qs_split     # κ_i δ_i^1.5 = κ_o δ_o^1.5 = κ_s δ^1.5
-            out[CONTACT_INNER, OUT_DELTA] = d_i
-            out[CONTACT_OUTER, OUT_DELTA] = delta - d_i
+            contacts[b, j, CONTACT_INNER, OUT_DELTA] = d_i
+            contacts[b, j, CONTACT_OUTER, OUT_DELTA] = delta - d_i
         else:
-            out[CONTACT_INNER, OUT_DELTA] = 0.5 * delta
-            out[CONTACT_OUTER, OUT_DELTA] = 0.5 * delta
-        out[CONTACT_INNER, OUT_NORMAL] = N
-        out[CONTACT_OUTER, OUT_NORMAL] = N
+            contacts[b, j, CONTACT_INNER, OUT_DELTA] = 0.5 * delta
+            contacts[b, j, CONTACT_OUTER, OUT_DELTA] = 0.5 * delta
+        contacts[b, j, CONTACT_INNER, OUT_NORMAL] = N
+        contacts[b, j, CONTACT_OUTER, OUT_NORMAL] = N
         if N > 0.0:
             fx -= N * c
             fy -= N * s
             tq -= N * dd_th
             p_ring += N * duR * p.ring_speed
-            if ring_Q.size > 0:
-                ring_load_at(c_r, s_r, ring_order, ring_coef, N, 0.0, ring_Q)
+            ring_load_at(shapes, m, N, 0.0, ring_forces, b)
     return fx, fy, tq, diss, p_ring
 
 
 @nb.njit(cache=True)
-def quasi_static_ring_jacobian(p: BearingParams, th: float, ring_order: NDArray[np.int64], ring_coef: Array,
-                               ring_angle: float, contacts: Array, Jz: Array, shape: Array) -> None:
+def quasi_static_ring_jacobian(model: SystemModel, b: int, t: float, th: float, contacts: Array, Jz: Array,
+                               shape: Array) -> None:
     """∂Q/∂(q, q̇) of the ring loads of :func:`quasi_static_bearing` (the ball springs and
     dampers on the ring), from that call's contact table: ``Jz`` (m, 2m) =
     −Σ_j [k_j φ_j φ_jᵀ, c_s φ_j φ_jᵀ] over the balls in contact, k_j = 1.5 κ_s δ_j^0.5,
-    φ_j the radial shapes at the ball. ``shape``: m floats of scratch."""
+    φ_j the radial shapes at the ball; ``contacts``: the system's table. ``shape``: m floats
+    of scratch (m: ring b's coordinates)."""
+    p = model.bearings[b]
     m = shape.size
+    ring_angle = p.ring_speed * t
     for i in range(m):
         for k in range(2 * m):
             Jz[i, k] = 0.0
     psi_c = p.cage_ratio * th
     for j in range(p.Z):
-        if contacts[j, CONTACT_INNER, OUT_NORMAL] <= 0.0:
+        if contacts[b, j, CONTACT_INNER, OUT_NORMAL] <= 0.0:
             continue
-        delta = contacts[j, CONTACT_INNER, OUT_DELTA] / p.qs_split
+        delta = contacts[b, j, CONTACT_INNER, OUT_DELTA] / p.qs_split
         kn = 1.5 * p.k_s * math.sqrt(max(delta, 0.0))
-        theta_r = psi_c + p.pocket_angle[j] - ring_angle
-        ring_radial_shapes(math.cos(theta_r), math.sin(theta_r), ring_order, ring_coef, shape)
+        theta_r = psi_c + 2.0 * math.pi * j / p.Z - ring_angle
+        ring_radial_shapes(math.cos(theta_r), math.sin(theta_r), model.ring_order, model.ring_coef, b, m, shape)
         for i in range(m):
             for k in range(m):
                 ff = shape[i] * shape[k]

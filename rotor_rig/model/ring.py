@@ -35,7 +35,9 @@ from numpy.typing import NDArray
 
 from ..config import RigConfig
 
-__all__ = ["OuterRing", "RingParams", "order_matrices", "ring_accelerations", "ring_harmonic", "ring_point_values"]
+__all__ = ["OuterRing", "RingBlocks", "RingParams", "order_matrices", "ring_accelerations", "ring_blocks",
+           "ring_deformation", "ring_deformation_at", "ring_harmonic", "ring_load", "ring_load_at", "ring_point_values",
+           "ring_radial_shapes"]
 
 Array = NDArray[np.float64]
 
@@ -62,26 +64,45 @@ def ring_harmonic(n: int, n_cur: int, c: float, s: float, c1: float, s1: float) 
 
 
 @nb.njit(cache=True, inline="always")
-def ring_deformation_at(c1: float, s1: float, order: NDArray[np.int64], coef: Array, q: Array,
-                        qd: Array) -> tuple[float, float, float, float]:
-    """:func:`ring_deformation` with cos θ, sin θ given (callers that have them already)."""
+def ring_deformation_at(c1: float, s1: float, orders: NDArray[np.int64], coefs: Array, b: int, m: int, y: Array,
+                        ro: int, shapes: Array) -> tuple[float, float, float, float]:
+    """Deformation of ring ``b`` at the ring angle θ given as (cos θ, sin θ) = (c1, s1), from its
+    coordinates q = y[ro:ro + m], q̇ = y[ro + m:ro + 2m] and its rows of the stacked coordinate
+    tables (``orders`` (n_b, m_max), ``coefs`` (n_b, m_max, 4)); stores each coordinate's radial
+    and circumferential shape at θ in ``shapes[2k]``, ``shapes[2k + 1]`` (for :func:`ring_load_at`).
+    Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ."""
     uR = 0.0
     duR = 0.0
     uRd = 0.0
     uthd = 0.0
     n_cur, c, s = 0, 1.0, 0.0
-    for k in range(q.size):
-        n = order[k]
+    for k in range(m):
+        n = orders[b, k]
         n_cur, c, s = ring_harmonic(n, n_cur, c, s, c1, s1)
-        rad = coef[k, 0] * c + coef[k, 1] * s
-        uR += rad * q[k]
-        duR += n * (coef[k, 1] * c - coef[k, 0] * s) * q[k]
-        uRd += rad * qd[k]
-        uthd += (coef[k, 2] * c + coef[k, 3] * s) * qd[k]
+        c0 = coefs[b, k, 0]
+        c1k = coefs[b, k, 1]
+        rad = c0 * c + c1k * s
+        tan = coefs[b, k, 2] * c + coefs[b, k, 3] * s
+        q = y[ro + k]
+        qd = y[ro + m + k]
+        uR += rad * q
+        duR += n * (c1k * c - c0 * s) * q
+        uRd += rad * qd
+        uthd += tan * qd
+        shapes[2 * k] = rad
+        shapes[2 * k + 1] = tan
     return uR, duR, uRd, uthd
 
 
 @nb.njit(cache=True, inline="always")
+def ring_load_at(shapes: Array, m: int, f_radial: float, f_tangential: float, Q: Array, b: int) -> None:
+    """Q[b, k] += shape_k·(F_R, F_θ) of a point load at the angle whose shapes
+    :func:`ring_deformation_at` stored in ``shapes``; Q·q̇ = F·u̇ (docs/model.md §4.2)."""
+    for k in range(m):
+        Q[b, k] += shapes[2 * k] * f_radial + shapes[2 * k + 1] * f_tangential
+
+
+@nb.njit(cache=True)
 def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Array, qd: Array
                      ) -> tuple[float, float, float, float]:
     """Outer-ring deformation at ring angle θ from its modal coordinates (docs/model.md §4.2).
@@ -91,75 +112,122 @@ def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Arr
     serves the full, inextensional and stationary variants; an empty table is the rigid
     ring.  Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ.
     """
-    return ring_deformation_at(math.cos(theta), math.sin(theta), order, coef, q, qd)
+    m = q.size
+    y = np.empty(2 * m)
+    y[:m] = q
+    y[m:] = qd
+    return ring_deformation_at(math.cos(theta), math.sin(theta), order.reshape((1, m)),
+                               np.ascontiguousarray(coef).reshape((1, m, 4)), 0, m, y, 0, np.empty(2 * m))
 
 
-@nb.njit(cache=True, inline="always")
-def ring_load_at(c1: float, s1: float, order: NDArray[np.int64], coef: Array, f_radial: float,
-                 f_tangential: float, Q: Array) -> None:
-    """:func:`ring_load` with cos θ, sin θ given."""
-    n_cur, c, s = 0, 1.0, 0.0
-    for k in range(Q.size):
-        n_cur, c, s = ring_harmonic(order[k], n_cur, c, s, c1, s1)
-        Q[k] += (coef[k, 0] * c + coef[k, 1] * s) * f_radial + (coef[k, 2] * c + coef[k, 3] * s) * f_tangential
-
-
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def ring_load(theta: float, order: NDArray[np.int64], coef: Array, f_radial: float, f_tangential: float,
               Q: Array) -> None:
     """Generalized forces Q_k += shape_k(θ)·(F_R, F_θ) of a point load at ring angle θ
     (F_R outward, F_θ along +θ); Q·q̇ = F·u̇ (docs/model.md §4.2)."""
-    ring_load_at(math.cos(theta), math.sin(theta), order, coef, f_radial, f_tangential, Q)
+    m = Q.size
+    shapes = np.empty(2 * m)
+    ring_deformation_at(math.cos(theta), math.sin(theta), order.reshape((1, m)),
+                        np.ascontiguousarray(coef).reshape((1, m, 4)), 0, m, np.zeros(2 * m), 0, shapes)
+    Qb = Q.reshape((1, m))
+    ring_load_at(shapes, m, f_radial, f_tangential, Qb, 0)
 
 
 @nb.njit(cache=True, inline="always")
-def ring_radial_shapes(c1: float, s1: float, order: NDArray[np.int64], coef: Array,
+def ring_radial_shapes(c1: float, s1: float, orders: NDArray[np.int64], coefs: Array, b: int, m: int,
                        out: Array) -> None:
-    """Radial shape of every coordinate at ring angle θ: out_k = ∂u_R(θ)/∂q_k."""
+    """Radial shape of every coordinate of ring ``b`` at ring angle θ: out_k = ∂u_R(θ)/∂q_k."""
     n_cur, c, s = 0, 1.0, 0.0
-    for k in range(out.size):
-        n_cur, c, s = ring_harmonic(order[k], n_cur, c, s, c1, s1)
-        out[k] = coef[k, 0] * c + coef[k, 1] * s
+    for k in range(m):
+        n_cur, c, s = ring_harmonic(orders[b, k], n_cur, c, s, c1, s1)
+        out[k] = coefs[b, k, 0] * c + coefs[b, k, 1] * s
 
 
-@nb.njit(cache=True)
-def ring_accelerations(p: RingParams, q: Array, qd: Array, Q: Array, qdd: Array, work: Array) -> float:
-    """q̈ = M⁻¹ (Q − D q̇ − K q); returns the dissipated power q̇ᵀ D q̇ (the skew part adds 0).
-    ``work``: ≥ m floats of scratch."""
-    m = q.size
-    if m == 0:
-        return 0.0
-    r = work[0:m]
+class RingBlocks(NamedTuple):
+    """The rings' matrices grouped by Fourier order (they are block-diagonal by order), for all
+    rings at once: block g of ring b acts on the coordinates ``index[b, g, :size[b, g]]`` and
+    their rates (docs/engine.md §2.2)."""
+    count: NDArray[np.int64]    # (n_b,) blocks per ring
+    size: NDArray[np.int64]     # (n_b, g_max) coordinates per block
+    index: NDArray[np.int64]    # (n_b, g_max, k_max) coordinate indices
+    m_inv: Array                # (n_b, g_max, k_max, k_max) M⁻¹ of the block (1/kg)
+    mk: Array                   # (n_b, g_max, k_max, k_max) M⁻¹K (1/s²)
+    md: Array                   # (n_b, g_max, k_max, k_max) M⁻¹D (1/s)
+    d: Array                    # (n_b, g_max, k_max, k_max) D = MĜ + C (N s/m)
+
+
+def ring_blocks(rings: list[OuterRing | None]) -> RingBlocks:
+    """:class:`RingBlocks` of ``rings`` (None: a rigid ring); raises ValueError if a ring's
+    matrices couple orders."""
+    groups = []
+    for r in rings:
+        order = np.zeros(0, dtype=np.int64) if r is None else r.params.order
+        groups.append([np.nonzero(order == n)[0] for n in dict.fromkeys(order.tolist())])
+    nb_ = len(rings)
+    g_max = max([len(g) for g in groups] + [1])
+    k_max = max([len(i) for g in groups for i in g] + [1])
+    count = np.zeros(nb_, dtype=np.int64)
+    size = np.zeros((nb_, g_max), dtype=np.int64)
+    index = np.zeros((nb_, g_max, k_max), dtype=np.int64)
+    blocks = np.zeros((4, nb_, g_max, k_max, k_max))
+    for b, (r, gs) in enumerate(zip(rings, groups, strict=True)):
+        count[b] = len(gs)
+        if not gs:
+            continue
+        Mi, D, K = r.params.M_inv, r.params.D, r.params.K
+        for g, idx in enumerate(gs):
+            k = idx.size
+            others = np.setdiff1d(np.arange(r.size), idx)
+            if np.any(K[np.ix_(idx, others)]) or np.any(D[np.ix_(idx, others)]) or np.any(Mi[np.ix_(idx, others)]):
+                raise ValueError("ring matrices couple different orders")
+            ix = np.ix_(idx, idx)
+            size[b, g] = k
+            index[b, g, :k] = idx
+            blocks[0, b, g, :k, :k] = Mi[ix]
+            blocks[1, b, g, :k, :k] = Mi[ix] @ K[ix]
+            blocks[2, b, g, :k, :k] = Mi[ix] @ D[ix]
+            blocks[3, b, g, :k, :k] = D[ix]
+    return RingBlocks(count, size, index, *(np.ascontiguousarray(blocks[i]) for i in range(4)))
+
+
+@nb.njit(cache=True, inline="always")
+def ring_accelerations(rb: RingBlocks, b: int, m: int, y: Array, ro: int, Q: Array, dy: Array) -> float:
+    """Ring b's q̈ = M⁻¹Q − M⁻¹K q − M⁻¹D q̇ order block by order block, with q = y[ro:ro + m],
+    q̇ = y[ro + m:ro + 2m], Q = Q[b, :m], into dy[ro + m:ro + 2m] (and q̇ into dy[ro:ro + m]);
+    returns the dissipated power q̇ᵀ D q̇ (the skew part adds 0)."""
     diss = 0.0
-    for i in range(m):   # loops, not BLAS: m ≤ a few dozen
-        acc = Q[i]
-        dq = 0.0
-        for j in range(m):
-            dq += p.D[i, j] * qd[j]
-            acc -= p.K[i, j] * q[j]
-        r[i] = acc - dq
-        diss += qd[i] * dq
-    for i in range(m):
-        acc = 0.0
-        for j in range(m):
-            acc += p.M_inv[i, j] * r[j]
-        qdd[i] = acc
+    for k in range(m):
+        dy[ro + k] = y[ro + m + k]
+    for g in range(rb.count[b]):
+        size = rb.size[b, g]
+        for i in range(size):
+            ii = rb.index[b, g, i]
+            acc = 0.0
+            dq = 0.0
+            for jj in range(size):
+                kk = rb.index[b, g, jj]
+                qd = y[ro + m + kk]
+                acc += rb.m_inv[b, g, i, jj] * Q[b, kk] - rb.mk[b, g, i, jj] * y[ro + kk] - rb.md[b, g, i, jj] * qd
+                dq += rb.d[b, g, i, jj] * qd
+            dy[ro + m + ii] = acc
+            diss += y[ro + m + ii] * dq
     return diss
 
 
 @nb.njit(cache=True, inline="always")
-def ring_point_values(p: RingParams, theta: float, v: Array) -> tuple[float, float]:
-    """Radial and circumferential values Σ shape_k(θ) v_k at ring angle θ (v = q, q̇ or q̈):
-    with v = q̈ this is the accelerometer signal at θ (m/s²)."""
+def ring_point_values(orders: NDArray[np.int64], coefs: Array, b: int, m: int, theta: float, v: Array,
+                      vo: int) -> tuple[float, float]:
+    """Radial and circumferential values Σ shape_k(θ) v[vo + k] of ring b at ring angle θ
+    (v = q, q̇ or q̈): with q̈ this is the accelerometer signal at θ (m/s²)."""
     a_r = 0.0
     a_t = 0.0
     c1 = math.cos(theta)
     s1 = math.sin(theta)
     n_cur, c, s = 0, 1.0, 0.0
-    for k in range(v.size):
-        n_cur, c, s = ring_harmonic(p.order[k], n_cur, c, s, c1, s1)
-        a_r += (p.coef[k, 0] * c + p.coef[k, 1] * s) * v[k]
-        a_t += (p.coef[k, 2] * c + p.coef[k, 3] * s) * v[k]
+    for k in range(m):
+        n_cur, c, s = ring_harmonic(orders[b, k], n_cur, c, s, c1, s1)
+        a_r += (coefs[b, k, 0] * c + coefs[b, k, 1] * s) * v[vo + k]
+        a_t += (coefs[b, k, 2] * c + coefs[b, k, 3] * s) * v[vo + k]
     return a_r, a_t
 
 

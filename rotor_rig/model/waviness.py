@@ -11,9 +11,9 @@ race's profile turns with the shaft (φ = α − θ), the outer race's is fixed 
 the spall's drop does — geometry, so the normal force acts along −∂δ/∂(coordinates) and the
 power balance has no source term.
 
-Kernel input: a table ``coef`` (2, k_max + 1), row 0 the cosine and row 1 the sine
-coefficient of each order (A cos ψ and −A sin ψ), column = order; an empty profile is a
-(2, 1) table of zeros.
+Kernel input: a table (2, k_max + 1), row 0 the cosine and row 1 the sine coefficient of
+each order (A cos ψ and −A sin ψ), column = order; an empty profile is a (2, 1) table of
+zeros. The kernels read the tables of all bearings stacked (:func:`stacked_tables`).
 """
 
 from __future__ import annotations
@@ -24,24 +24,25 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["no_waviness", "waviness_at", "waviness_table"]
+__all__ = ["no_waviness", "stacked_tables", "waviness_at", "waviness_table"]
 
 Array = NDArray[np.float64]
 
 
 @nb.njit(cache=True, inline="always")
-def waviness_at(c1: float, s1: float, coef: Array) -> tuple[float, float]:
-    """W(φ) (m) and dW/dφ (m/rad) at the body angle φ given as (cos φ, sin φ)."""
+def waviness_at(c1: float, s1: float, tables: Array, b: int) -> tuple[float, float]:
+    """W(φ) (m) and dW/dφ (m/rad) of race profile ``tables[b]`` (a stack of :func:`waviness_table`
+    tables padded with zero columns) at the body angle φ given as (cos φ, sin φ)."""
     w = 0.0
     dw = 0.0
     c, s = 1.0, 0.0
-    for k in range(1, coef.shape[1]):
+    for k in range(1, tables.shape[2]):
         c, s = c * c1 - s * s1, s * c1 + c * s1   # cos kφ, sin kφ by angle addition
-        a = coef[0, k]
-        b = coef[1, k]
-        if a != 0.0 or b != 0.0:
-            w += a * c + b * s
-            dw += k * (b * c - a * s)
+        a = tables[b, 0, k]
+        bk = tables[b, 1, k]
+        if a != 0.0 or bk != 0.0:
+            w += a * c + bk * s
+            dw += k * (bk * c - a * s)
     return w, dw
 
 
@@ -76,3 +77,13 @@ def waviness_table(orders: tuple[int, ...], amplitudes: tuple[float, ...], phase
 def no_waviness() -> Array:
     """The table of a perfectly round race."""
     return np.zeros((2, 1))
+
+
+def stacked_tables(tables: list[Array]) -> Array:
+    """The tables of several races as one (n, 2, k_max + 1) array, each padded with zero columns
+    (a zero column adds nothing to W)."""
+    width = max(t.shape[1] for t in tables)
+    out = np.zeros((len(tables), 2, width))
+    for i, t in enumerate(tables):
+        out[i, :, :t.shape[1]] = t
+    return out

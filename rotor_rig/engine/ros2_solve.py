@@ -1,0 +1,96 @@
+"""v ← W⁻¹ v with the factored blocks of :class:`~rotor_rig.engine.ros2_jacobians.RosenbrockState`
+(docs/engine.md §2.2): per bearing the balls' arrowhead through the cage's Schur complement,
+per ring each order block; the parts with J = 0 (rotor, accounting) are unchanged."""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+from ..model.system_model import SystemModel
+from .ros2_jacobians import GAMMA, RosenbrockState
+
+__all__ = ["SOLVE_WORK", "apply_w_inverse"]
+
+Array = NDArray[np.float64]
+
+SOLVE_WORK = 12   # floats of scratch per ball, plus 4 k_max for a ring block (:func:`apply_w_inverse`)
+
+
+@nb.njit(cache=True, inline="always")
+def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState, w: Array) -> None:
+    """v ← W⁻¹ v, in place, block by block (module docstring). ``w``: scratch of
+    ≥ 6 Z + 12 + 4 k_max floats."""
+    gh = GAMMA * h
+    aq, sinv, cq, cv, pj, csinv, ring_inv = (st.ball_aq, st.ball_sinv, st.ball_cq, st.ball_cv, st.ball_p,
+                                             st.cage_sinv, st.ring_inv)
+    rb = model.ring_blocks
+    for b in range(len(model.bearings)):
+        p = model.bearings[b]
+        if not p.quasi_static:
+            Z = p.Z
+            o = model.offsets[b]
+            npos = 3 * Z + 3
+            ci = o + 3 * Z
+            tb = 12          # t_j of ball j at w[tb + 6j:tb + 6j + 6]; the cage's r_c at w[0:6], u_c at w[6:12]
+            for k in range(3):
+                w[k] = v[ci + k]
+                w[3 + k] = v[ci + npos + k]
+            for j in range(Z):   # t_j = W_jj⁻¹ r_j (the 3×3 Schur form); r_c −= W_cj t_j
+                rq0 = v[o + j]
+                rq1 = v[o + Z + j]
+                rq2 = v[o + 2 * Z + j]
+                r0 = v[o + j + npos] + gh * (aq[b, j, 0, 0] * rq0 + aq[b, j, 0, 1] * rq1 + aq[b, j, 0, 2] * rq2)
+                r1 = v[o + Z + j + npos] + gh * (aq[b, j, 1, 0] * rq0 + aq[b, j, 1, 1] * rq1 + aq[b, j, 1, 2] * rq2)
+                r2 = v[o + 2 * Z + j + npos] + gh * (aq[b, j, 2, 0] * rq0 + aq[b, j, 2, 1] * rq1
+                                                     + aq[b, j, 2, 2] * rq2)
+                k0 = sinv[b, j, 0, 0] * r0 + sinv[b, j, 0, 1] * r1 + sinv[b, j, 0, 2] * r2
+                k1 = sinv[b, j, 1, 0] * r0 + sinv[b, j, 1, 1] * r1 + sinv[b, j, 1, 2] * r2
+                k2 = sinv[b, j, 2, 0] * r0 + sinv[b, j, 2, 1] * r1 + sinv[b, j, 2, 2] * r2
+                t0 = rq0 + gh * k0
+                t1 = rq1 + gh * k1
+                t2 = rq2 + gh * k2
+                o6 = tb + 6 * j
+                w[o6] = t0
+                w[o6 + 1] = t1
+                w[o6 + 2] = t2
+                w[o6 + 3] = k0
+                w[o6 + 4] = k1
+                w[o6 + 5] = k2
+                for rr in range(3):
+                    w[3 + rr] += gh * (cq[b, j, rr, 0] * t0 + cq[b, j, rr, 1] * t1 + cq[b, j, rr, 2] * t2
+                                       + cv[b, j, rr, 0] * k0 + cv[b, j, rr, 1] * k1 + cv[b, j, rr, 2] * k2)
+            for rr in range(6):
+                acc = 0.0
+                for cc in range(6):
+                    acc += csinv[b, rr, cc] * w[cc]
+                w[6 + rr] = acc
+            for k in range(3):
+                v[ci + k] = w[6 + k]
+                v[ci + npos + k] = w[9 + k]
+            for j in range(Z):   # u_j = t_j − P_j u_c
+                o6 = tb + 6 * j
+                for k in range(6):
+                    acc = w[o6 + k]
+                    for cc in range(6):
+                        acc -= pj[b, j, k, cc] * w[6 + cc]
+                    if k < 3:
+                        v[o + k * Z + j] = acc
+                    else:
+                        v[o + (k - 3) * Z + j + npos] = acc
+        m = model.ring_size[b]
+        ro = model.ring_offsets[b]
+        for g in range(rb.count[b]):
+            k = rb.size[b, g]
+            for i in range(k):
+                w[i] = v[ro + rb.index[b, g, i]]
+                w[k + i] = v[ro + m + rb.index[b, g, i]]
+            for i in range(2 * k):
+                acc = 0.0
+                for jj in range(2 * k):
+                    acc += ring_inv[b, g, i, jj] * w[jj]
+                w[2 * k + i] = acc
+            for i in range(k):
+                v[ro + rb.index[b, g, i]] = w[2 * k + i]
+                v[ro + m + rb.index[b, g, i]] = w[3 * k + i]

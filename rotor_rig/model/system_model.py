@@ -1,0 +1,83 @@
+"""What the kernels read and write, as a few typed groups (docs/engine.md §5).
+
+- :class:`SystemModel` — the assembled rig's constants: the rotor's parameters, each
+  bearing's scalar parameters and the bearings' tables stacked by bearing (pocket angles,
+  waviness profiles), the rings' coordinate tables and order blocks, the state layout and
+  the sensors' places. Built once by
+  :meth:`~rotor_rig.model.assembly.RotorBearingSystem.kernel_model`.
+- :class:`DriveInputs` — what may change between chunks: the spall switch and the drive.
+- :class:`RhsOutputs` — the right-hand side's outputs and scratch.
+
+Why groups of flat arrays: in numba an array held in a tuple indexed at run time, an array
+view, or an array handed to a helper costs an atomic reference-count pair; a table stacked by
+bearing and indexed ``[b, j]`` costs nothing (docs/engine.md §5). The bearings' own
+parameters are scalars (:class:`~rotor_rig.model.contact.BearingParams`), so the tuple of
+them is indexed freely.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .ring import RingBlocks
+from .rotor import RotorParams
+
+__all__ = ["DriveInputs", "RhsOutputs", "SystemModel", "rhs_outputs"]
+
+Array = NDArray[np.float64]
+
+
+class SystemModel(NamedTuple):
+    """The assembled rig's constants (SI units)."""
+    rotor: RotorParams
+    shapes: Array                   # (n_b, n) shape rows Y(s_b) of the bearing sections
+    bearings: tuple                 # BearingParams per bearing (scalars only)
+    offsets: NDArray[np.int64]      # (n_b,) state offset of each bearing
+    pockets: Array                  # (n_b, Z, 2) cos, sin of each pocket's angle 2πj/Z
+    wav_inner: Array                # (n_b, 2, k + 1) inner-race waviness tables (model/waviness.py), zero-padded
+    wav_outer: Array                # (n_b, 2, k + 1) outer-race waviness tables
+    ring_offsets: NDArray[np.int64]  # (n_b,) state offset of each ring's [q; q̇]
+    ring_size: NDArray[np.int64]    # (n_b,) coordinates of each ring (0: rigid)
+    ring_order: NDArray[np.int64]   # (n_b, m_max) Fourier order of each coordinate
+    ring_coef: Array                # (n_b, m_max, 4) shape coefficients (rc, rs, tc, ts)
+    ring_blocks: RingBlocks         # the ring matrices by order block
+    sensor_angles: Array            # (n_s,) accelerometer angles, rad (ring frame)
+    probe_shapes: Array             # (n_p, n) shape rows of the displacement probes
+
+
+class DriveInputs(NamedTuple):
+    """The inputs in force for a chunk (docs/engine.md §1): the spall switch per bearing, and
+    the drive — a motor torque (N m) or a prescribed spin speed profile (rad/s, s)."""
+    damaged: NDArray[np.bool_]
+    prescribed: bool
+    torque: float
+    speed_start: float
+    speed_end: float
+    ramp_start: float
+    ramp_time: float
+
+
+class RhsOutputs(NamedTuple):
+    """What :func:`~rotor_rig.model.assembly.assembly_rhs` writes: dy/dt, the contact table
+    (n_b, Z, 4, CONTACT_COLS), per bearing F_x, F_y on the shaft, torque on the rotor and
+    dissipated power (n_b, 4), the outer-ring accelerations at the sensors (n_b, n_s, 2; with
+    n_s = 0 none are computed), the generalized forces on each ring's coordinates (n_b, m_max),
+    and scratch."""
+    dy: Array
+    contacts: Array
+    bearing_out: Array
+    sensors: Array
+    ring_forces: Array
+    work: Array
+
+
+def rhs_outputs(n_state: int, n_bearings: int, Z: int, n_sensors: int, n_rotor: int, m_max: int,
+                contact_cols: int) -> RhsOutputs:
+    """Zeroed :class:`RhsOutputs` for a system of these sizes (``n_sensors`` 0: the caller
+    takes the accelerometer sample from the step instead, docs/engine.md §4)."""
+    return RhsOutputs(np.zeros(n_state), np.zeros((n_bearings, Z, 4, contact_cols)), np.zeros((n_bearings, 4)),
+                      np.zeros((n_bearings, n_sensors, 2)), np.zeros((n_bearings, max(m_max, 1))),
+                      np.zeros(8 * n_rotor + 2 * max(m_max, 1)))

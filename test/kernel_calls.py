@@ -1,0 +1,113 @@
+"""One contact or one bearing of the kernels called from Python with plain arguments, for the
+tests that probe a single contact (gradients of its potential, its linearisation columns):
+the kernels themselves take the race profiles and ring values their callers compute, and write
+into the system's contact table (docs/engine.md §5)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rotor_rig.model.assembly import kernel_model
+from rotor_rig.model.bearing import Bearing
+from rotor_rig.model.contact import (
+    CONTACT_COLS,
+    CONTACT_INNER,
+    CONTACT_OUTER,
+    CONTACT_POCKET_MINUS,
+    CONTACT_POCKET_PLUS,
+    inner_race_contact,
+    outer_race_contact,
+    pocket_contact,
+)
+from rotor_rig.model.quasi_static_bearing import quasi_static_bearing
+from rotor_rig.model.ring import OuterRing, RingParams, ring_accelerations, ring_blocks, ring_deformation_at
+from rotor_rig.model.ring import ring_point_values as _point_values
+from rotor_rig.model.waviness import waviness_at
+
+__all__ = ["inner_contact", "outer_contact", "pocket", "quasi_static_call", "ring_qdd", "ring_values"]
+
+
+def inner_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, damaged, out):
+    """The ball–inner race contact with the race's profile at the contact; its row into ``out``."""
+    p = bearing.params
+    W = dW = 0.0
+    if p.wavy_inner:
+        rho = math.hypot(bx - rx, by - ry)
+        nx, ny = (bx - rx) / rho, (by - ry) / rho
+        ct, st = math.cos(th), math.sin(th)
+        W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, bearing.wav_inner[None], 0)
+    table = np.zeros((1, 1, 4, CONTACT_COLS))
+    res = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, damaged, W, dW, table, 0, 0)
+    out[:] = table[0, 0, CONTACT_INNER]
+    return res
+
+
+def outer_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, damaged, order, coef, ring_cos, ring_sin, q, qd, Q,
+                  out):
+    """The ball–outer race contact on a ring with coordinates q, q̇ (table ``order``, ``coef``)
+    turned by the angle with cosine and sine ``ring_cos``, ``ring_sin``; adds the ring's
+    generalized forces to ``Q``; the row into ``out``."""
+    p = bearing.params
+    m = len(q)
+    rho = math.hypot(bx, by)
+    nx, ny = bx / rho, by / rho
+    c_th, s_th = nx * ring_cos + ny * ring_sin, ny * ring_cos - nx * ring_sin
+    shapes = np.zeros(2 * max(m, 1))
+    y = np.concatenate([np.asarray(q, float), np.asarray(qd, float)])
+    uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, np.asarray(order, np.int64).reshape(1, m),
+                                             np.ascontiguousarray(coef, float).reshape(1, m, 4), 0, m, y, 0, shapes)
+    if p.wavy_outer:
+        W, dW = waviness_at(c_th, s_th, bearing.wav_outer[None], 0)
+        uR += W
+        duR += dW
+    table = np.zeros((1, 1, 4, CONTACT_COLS))
+    fx, fy, tq, diss, p_ring, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, damaged, uR, duR, uRd, uthd,
+                                                         table, 0, 0)
+    for k in range(m):
+        Q[k] += shapes[2 * k] * N - shapes[2 * k + 1] * Ft
+    out[:] = table[0, 0, CONTACT_OUTER]
+    return fx, fy, tq, diss, p_ring
+
+
+def pocket(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, psi, cw, out):
+    """One pocket wall (``side`` ±1) of ball–cage; its row into ``out``."""
+    table = np.zeros((1, 1, 4, CONTACT_COLS))
+    res = pocket_contact(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, psi, cw, table, 0, 0)
+    out[:] = table[0, 0, CONTACT_POCKET_PLUS if side > 0 else CONTACT_POCKET_MINUS]
+    return res
+
+
+def quasi_static_call(bearing: Bearing, ring: OuterRing, rx, ry, rvx, rvy, th, om, damaged, q, qd, Q, contacts,
+                      t=0.0):
+    """The quasi-static bearing on ``ring`` with coordinates q, q̇ (inner ring at (rx, ry),
+    spin θ, θ̇); adds the ring loads to ``Q``; its contact table (Z, 4, ≥ 4) into ``contacts``."""
+    model = kernel_model(None, np.zeros((1, 0)), [bearing], [ring], np.zeros(1, dtype=np.int64), np.zeros(0),
+                         np.zeros((0, 0)))
+    m = ring.size
+    y = np.concatenate([np.asarray(q, float), np.asarray(qd, float)])
+    table = np.zeros((1, bearing.params.Z, 4, CONTACT_COLS))
+    forces = np.zeros((1, max(m, 1)))
+    res = quasi_static_bearing(model, 0, t, y, rx, ry, rvx, rvy, th, om, damaged, table, forces,
+                               np.zeros(2 * max(m, 1)))
+    Q += forces[0, :m]
+    contacts[:] = table[0, :, :, :contacts.shape[2]]
+    return res
+
+
+def ring_values(p: RingParams, theta: float, v) -> tuple[float, float]:
+    """Radial and circumferential Σ shape_k(θ) v_k of a ring with table ``p``."""
+    m = p.order.size
+    return _point_values(p.order.reshape(1, m), np.ascontiguousarray(p.coef).reshape(1, m, 4), 0, m, theta,
+                         np.asarray(v, float), 0)
+
+
+def ring_qdd(ring: OuterRing, q, qd, Q, qdd) -> float:
+    """q̈ of ``ring`` under generalized forces Q into ``qdd``; returns the dissipated power."""
+    m = ring.size
+    y = np.concatenate([np.asarray(q, float), np.asarray(qd, float)])
+    dy = np.zeros(2 * m)
+    diss = ring_accelerations(ring_blocks([ring]), 0, m, y, 0, np.asarray(Q, float).reshape(1, m), dy)
+    qdd[:] = dy[m:]
+    return diss

@@ -1,0 +1,76 @@
+"""The lean kernels compute what the kernels before them computed (docs/engine.md §5): on five
+recorded states with a defect inside a loaded contact — inner-race pit, velocity source,
+outer-race pit, ball defect on the dataset model (waviness, inextensional ring), inner-race
+pit on the paper model (rotating ring, breathing mode) — the right-hand side, its contact
+table, bearing outputs, sensor values and ring forces, and the state 40 ROS2 steps later,
+equal the recorded ones (test/data/kernel_reference.npz, written by
+test/data/make_kernel_reference.py) to round-off.
+
+Round-off here: the contact table to 1e-14 of its largest entry; dy to 1e-13 of its largest
+entry; the ring accelerations and the sensor values (M⁻¹(Q − Kq − Dq̇), whose terms cancel to
+1e-5 of their size at the extensional roots) to 1e-9; the state after 40 steps to 1e-12.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import pytest
+from helpers import REPO
+
+from rotor_rig.config import load_config, with_changes
+from rotor_rig.engine.engine import Engine
+from rotor_rig.model.rotor import Drive
+from rotor_rig.units import RPM
+
+sys.path.insert(0, str(REPO / "test" / "data"))
+from make_kernel_reference import CASES, pit_under_loaded_ball  # noqa: E402
+
+REFERENCE = np.load(REPO / "test" / "data" / "kernel_reference.npz")
+
+
+def _rel(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.abs(a - b).max() / max(np.abs(b).max(), 1e-300))
+
+
+@pytest.fixture(scope="module", params=list(CASES))
+def case(request):
+    file, changes = CASES[request.param]
+    return request.param, with_changes(load_config(REPO / "config" / file), **changes)
+
+
+def test_right_hand_side_equals_the_recorded_one(case):
+    name, cfg = case
+    e = Engine(cfg)
+    sysm = e.system
+    y = REFERENCE[f"{name}/y"].copy()
+    t = float(REFERENCE[f"{name}/t"][0])
+    dr = REFERENCE[f"{name}/drive"]
+    sysm.drive = Drive(mode="speed" if dr[0] else "torque", torque=dr[1], speed_start=dr[2], speed_end=dr[3],
+                       ramp_start=dr[4], ramp_time=dr[5])
+    sysm.set_damage(True)
+    dy = sysm.rhs(t, y)
+    ref_contacts = REFERENCE[f"{name}/contacts"]
+    healthy = sysm.contacts.copy()
+    assert _rel(sysm.contacts, ref_contacts) <= 1e-14
+    assert _rel(sysm.bearing_out, REFERENCE[f"{name}/bearing_out"]) <= 1e-13
+    assert _rel(sysm.ring_forces, REFERENCE[f"{name}/ring_forces"]) <= 1e-13
+    assert _rel(dy, REFERENCE[f"{name}/dy"]) <= 1e-13
+    assert _rel(sysm.sensors, REFERENCE[f"{name}/sensors"]) <= 1e-9
+    # the defect is inside a contact: without it the table is another
+    sysm.set_damage(False)
+    sysm.rhs(t, y)
+    assert np.abs(sysm.contacts - healthy).max() > 1e-3 * np.abs(healthy).max()
+
+
+def test_forty_steps_end_where_the_recorded_ones_did(case):
+    name, cfg = case
+    e = Engine(cfg)
+    e.set_speed_profile(3600 * RPM, 0.02)
+    e.advance(e.h * round(0.03 / e.h))
+    e.set_damage(True)
+    pit_under_loaded_ball(e, cfg.damage.location)
+    assert _rel(e.y, REFERENCE[f"{name}/y"]) <= 1e-12
+    e.advance(40 * e.h)
+    assert _rel(e.y, REFERENCE[f"{name}/y_after"]) <= 1e-12
