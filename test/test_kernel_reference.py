@@ -25,7 +25,7 @@ from rotor_rig.model.rotor import Drive
 from rotor_rig.units import RPM
 
 sys.path.insert(0, str(REPO / "test" / "data"))
-from make_kernel_reference import CASES, pit_under_loaded_ball  # noqa: E402
+from make_kernel_reference import CASES, pit_under_loaded_ball
 
 REFERENCE = np.load(REPO / "test" / "data" / "kernel_reference.npz")
 
