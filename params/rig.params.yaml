@@ -4,7 +4,7 @@
 # Copy it, edit, pass the copy. "/**/sim" matches the sim in any namespace.
 /**/sim:
   ros__parameters:
-    config_file: ""                 # scenario YAML; "" = the package's config/paper.yaml (read at start)
+    config_file: ""                 # scenario YAML; "" = the package's config/live.yaml (read at start)
     pacing: realtime                # realtime | max | lockstep
     chunk_duration: 0.01            # s simulated per chunk = block length = lockstep period (read-only)
     torque_timeout: 0.5             # s simulated without a command before the torque goes to 0

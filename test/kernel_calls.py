@@ -1,7 +1,7 @@
 """One contact or one bearing of the kernels called from Python with plain arguments, for the
 tests that probe a single contact (gradients of its potential, its linearisation columns):
 the kernels themselves take the race profiles and ring values their callers compute, and write
-into the system's contact table (docs/engine.md §5)."""
+into the system's contact table (docs/engine.md §8)."""
 
 from __future__ import annotations
 

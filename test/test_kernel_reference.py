@@ -1,4 +1,4 @@
-"""The lean kernels compute what the kernels before them computed (docs/engine.md §5): on five
+"""The lean kernels compute what the kernels before them computed (docs/engine.md §8): on five
 recorded states with a defect inside a loaded contact — inner-race pit, velocity source,
 outer-race pit, ball defect on the dataset model (waviness, inextensional ring), inner-race
 pit on the paper model (rotating ring, breathing mode) — the right-hand side, its contact

@@ -79,16 +79,18 @@ def load_config(path: str | Path) -> RigConfig:
     return config_from_dict(read_yaml(path))
 
 
-def default_config_path() -> Path:
-    """``config/paper.yaml``: from the source tree, else from the installed share folder."""
+def default_config_path(preset: str = "paper") -> Path:
+    """``config/<preset>.yaml`` (``paper``: Table 1, the jobs' default; ``live``: the sim
+    node's): from the source tree, else from the installed share folder."""
     here = Path(__file__).resolve().parent
-    candidates = [here.parents[1] / "config" / "paper.yaml"]
+    name = f"{preset}.yaml"
+    candidates = [here.parents[1] / "config" / name]
     try:
         from ament_index_python.packages import get_package_share_directory
-        candidates.append(Path(get_package_share_directory("rotor_rig")) / "config" / "paper.yaml")
+        candidates.append(Path(get_package_share_directory("rotor_rig")) / "config" / name)
     except Exception:
         pass
-    candidates.append(Path(sys.prefix) / "share" / "rotor_rig" / "config" / "paper.yaml")
+    candidates.append(Path(sys.prefix) / "share" / "rotor_rig" / "config" / name)
     for c in candidates:
         if c.is_file():
             return c

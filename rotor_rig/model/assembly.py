@@ -46,8 +46,13 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
     sensor column) and the generalized forces on the rings' coordinates. Allocates nothing.
     """
     rp = model.rotor
-    dy = out.dy
-    work = out.work
+    dy, work, contacts, ring_forces, sensors, bearing_out = (out.dy, out.work, out.contacts, out.ring_forces,
+                                                             out.sensors, out.bearing_out)
+    shapes_b, ring_offsets, ring_size, ring_order, ring_coef, ring_blocks, sensor_angles = (
+        model.shapes, model.ring_offsets, model.ring_size, model.ring_order, model.ring_coef, model.ring_blocks,
+        model.sensor_angles)
+    damaged = drive.damaged
+    load, load_shape, C = rp.load, rp.load_shape, rp.C
     n = rp.K.shape[0]
     th, om = y[2 * n], y[4 * n + 1]
     QX, QY = work[0:n], work[n:2 * n]
@@ -58,59 +63,57 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
         QY[i] = 0.0
     # operating load (docs/model.md §2.5): the static radial force's work is external (W_in),
     # the brake's T_b tanh(θ̇/ω_b) is dissipated
-    brake = rp.load[2] * math.tanh(om / BRAKE_SPEED)
+    brake = load[2] * math.tanh(om / BRAKE_SPEED)
     tq = drive.torque - brake
     p_in = 0.0
     diss = brake * om
     vo = 2 * n + 1   # the rotor's rates
-    if rp.load[0] != 0.0 or rp.load[1] != 0.0:
+    if load[0] != 0.0 or load[1] != 0.0:
         for i in range(n):
-            QX[i] = rp.load[0] * rp.load_shape[i]
-            QY[i] = rp.load[1] * rp.load_shape[i]
+            QX[i] = load[0] * load_shape[i]
+            QY[i] = load[1] * load_shape[i]
             p_in += QX[i] * y[vo + i] + QY[i] * y[vo + n + i]
     for i in range(n):   # shaft modal damping (loops: BLAS calls cost more at this size)
         cx = 0.0
         cy = 0.0
         for j in range(n):
-            cx += rp.C[i, j] * y[vo + j]
-            cy += rp.C[i, j] * y[vo + n + j]
+            cx += C[i, j] * y[vo + j]
+            cy += C[i, j] * y[vo + n + j]
         diss += y[vo + i] * cx + y[vo + n + i] * cy
-    n_sensors = out.sensors.shape[1]
+    n_sensors = sensors.shape[1]
     for b in range(len(model.bearings)):
         p = model.bearings[b]
-        m = model.ring_size[b]
-        ro = model.ring_offsets[b]
+        m = ring_size[b]
+        ro = ring_offsets[b]
         for k in range(m):
-            out.ring_forces[b, k] = 0.0
+            ring_forces[b, k] = 0.0
         x = yy = vx = vy = 0.0   # the bearing section's centre and velocity
         for i in range(n):
-            sh = model.shapes[b, i]
+            sh = shapes_b[b, i]
             x += sh * y[i]
             yy += sh * y[n + i]
             vx += sh * y[vo + i]
             vy += sh * y[vo + n + i]
         if p.quasi_static:
-            fx, fy, tb, d, pr = quasi_static_bearing(model, b, t, y, x, yy, vx, vy, th, om, drive.damaged[b],
-                                                     out.contacts, out.ring_forces, shapes)
+            fx, fy, tb, d, pr = quasi_static_bearing(model, b, t, y, x, yy, vx, vy, th, om, damaged[b], contacts,
+                                                     ring_forces, shapes)
         else:
-            Z = p.Z
-            fx, fy, tb, d, pr = bearing_dynamics(model, b, t, y, x, yy, vx, vy, th, om, drive.damaged[b], 0, Z, dy,
-                                                 out.contacts, out.ring_forces, shapes)
+            fx, fy, tb, d, pr = bearing_dynamics(model, b, t, y, x, yy, vx, vy, th, om, damaged[b], 0, p.Z, dy,
+                                                 contacts, ring_forces, shapes)
         for i in range(n):   # Q += Y(s_b)ᵀ F (the paper's TF m(z), docs/model.md §2.3)
-            QX[i] += model.shapes[b, i] * fx
-            QY[i] += model.shapes[b, i] * fy
+            QX[i] += shapes_b[b, i] * fx
+            QY[i] += shapes_b[b, i] * fy
         tq += tb
         p_in += pr
-        diss += d + ring_accelerations(model.ring_blocks, b, m, y, ro, out.ring_forces, dy)
+        diss += d + ring_accelerations(ring_blocks, b, m, y, ro, ring_forces, dy)
         for k in range(n_sensors):
-            a_r, a_t = ring_point_values(model.ring_order, model.ring_coef, b, m,
-                                         model.sensor_angles[k] - p.ring_speed * t, dy, ro + m)
-            out.sensors[b, k, 0] = a_r
-            out.sensors[b, k, 1] = a_t
-        out.bearing_out[b, 0] = fx
-        out.bearing_out[b, 1] = fy
-        out.bearing_out[b, 2] = tb
-        out.bearing_out[b, 3] = d
+            a_r, a_t = ring_point_values(ring_order, ring_coef, b, m, sensor_angles[k] - p.ring_speed * t, dy, ro + m)
+            sensors[b, k, 0] = a_r
+            sensors[b, k, 1] = a_t
+        bearing_out[b, 0] = fx
+        bearing_out[b, 1] = fy
+        bearing_out[b, 2] = tb
+        bearing_out[b, 3] = d
     extra = rotor_state_derivative(rp, t, y, QX, QY, tq, drive.prescribed, drive.speed_start, drive.speed_end,
                                    drive.ramp_start, drive.ramp_time, dy, rwork)
     last = y.size

@@ -131,12 +131,18 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     (docs/model.md §3.5).
 
     The per-ball code reads every table by index and calls only scalar helpers, so no
-    reference counting happens inside the ball loop (docs/engine.md §5). A pit (race or ball)
+    reference counting happens inside the ball loop (docs/engine.md §8). A pit (race or ball)
     is tested against a contact by a dot product with the pit centre's direction before the
     contact's own angle is computed.
     """
     p = model.bearings[b]
     o = model.offsets[b]
+    # the tables, taken out of the model once (an array read from a record inside the loop
+    # costs a reference-count pair per read)
+    pockets, wav_inner, wav_outer = model.pockets, model.wav_inner, model.wav_outer
+    ring_order, ring_coef = model.ring_order, model.ring_coef
+    m = model.ring_size[b]
+    ro = model.ring_offsets[b]
     Z = p.Z
     npos = 3 * Z + 3
     cx, cy, cth = y[o + 3 * Z], y[o + 3 * Z + 1], y[o + 3 * Z + 2]
@@ -154,8 +160,6 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     ring_angle = p.ring_speed * t
     c_ring, s_ring = (1.0, 0.0) if ring_angle == 0.0 else (math.cos(ring_angle), math.sin(ring_angle))
     ct, st = (math.cos(th), math.sin(th)) if p.wavy_inner else (1.0, 0.0)
-    m = model.ring_size[b]
-    ro = model.ring_offsets[b]
     # the pit's centre direction and the cosine of its half-angle (with a margin): a contact
     # whose normal is farther from it cannot touch the pit
     loc = p.dmg_location if damaged else DAMAGE_NONE
@@ -178,7 +182,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
             nx = dx / rho
             ny = dyr / rho
             if p.wavy_inner:   # W(α − θ) of the profile turning with the shaft
-                W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, model.wav_inner, b)
+                W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, wav_inner, b)
         near = (loc == DAMAGE_BALL and j == 0) or (loc == DAMAGE_INNER and nx * pit_c + ny * pit_s > pit_cos)
         fx, fy, tqb, tq_r, d = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, near, W,
                                                   dW, contacts, b, j)
@@ -195,9 +199,9 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         ny = by / rho
         c_th = nx * c_ring + ny * s_ring
         s_th = ny * c_ring - nx * s_ring
-        uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, model.ring_order, model.ring_coef, b, m, y, ro, shapes)
+        uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, ring_order, ring_coef, b, m, y, ro, shapes)
         if p.wavy_outer:
-            W, dW = waviness_at(c_th, s_th, model.wav_outer, b)
+            W, dW = waviness_at(c_th, s_th, wav_outer, b)
             uR += W
             duR += dW
         near = (loc == DAMAGE_BALL and j == 0) or (loc == DAMAGE_OUTER and nx * pit_c + ny * pit_s > pit_cos)
@@ -210,8 +214,8 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         diss += d
         p_ring += pr + contacts[b, j, CONTACT_INNER, OUT_SOURCE]
         # -- the two pocket walls, e_r(ψ) with ψ = θ_c + 2πj/Z
-        erx = c_cage * model.pockets[b, j, 0] - s_cage * model.pockets[b, j, 1]
-        ery = s_cage * model.pockets[b, j, 0] + c_cage * model.pockets[b, j, 1]
+        erx = c_cage * pockets[b, j, 0] - s_cage * pockets[b, j, 1]
+        ery = s_cage * pockets[b, j, 0] + c_cage * pockets[b, j, 1]
         for k in range(2):
             side = 1.0 if k == 0 else -1.0
             fx, fy, tq_b, tq_cage, d, _ = pocket_contact_cs(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, erx, ery,

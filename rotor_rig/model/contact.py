@@ -89,7 +89,7 @@ CONTACT_COLS = 21
 
 class BearingParams(NamedTuple):
     """The bearing's scalar parameters, SI units. Scalars only, so that a tuple of them indexed
-    by bearing costs the kernels nothing (docs/engine.md §5); the bearing's tables (pocket
+    by bearing costs the kernels nothing (docs/engine.md §8); the bearing's tables (pocket
     angles, waviness profiles) are rows of :class:`~rotor_rig.model.system_model.SystemModel`."""
     Z: int
     m_b: float          # ball mass (kg)

@@ -63,6 +63,7 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
     p = model.bearings[b]
     m = model.ring_size[b]
     ro = model.ring_offsets[b]
+    ring_order, ring_coef, wav_inner, wav_outer = model.ring_order, model.ring_coef, model.wav_inner, model.wav_outer
     ring_angle = p.ring_speed * t
     xi = p.cage_ratio
     psi_c = xi * th
@@ -87,16 +88,16 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
         e_t = -rx * s + ry * c
         c_r = c * cr + s * sr    # cos, sin of θ_r = ψ − Ωt
         s_r = s * cr - c * sr
-        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, model.ring_order, model.ring_coef, b, m, y, ro, shapes)
+        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, ring_order, ring_coef, b, m, y, ro, shapes)
         if p.wavy_outer:   # outer race radius r_o + W(θ_r) (docs/model.md §3.10)
-            W, dW = waviness_at(c_r, s_r, model.wav_outer, b)
+            W, dW = waviness_at(c_r, s_r, wav_outer, b)
             uR += W
             duR += dW
         delta = d0 + e_n - uR
         d_psi = e_t - duR            # ∂δ/∂ψ
         d_th = 0.0                   # ∂δ/∂θ at fixed ψ
         if p.wavy_inner:             # inner race radius r_i + W(ψ − θ), turning with the shaft
-            W, dW = waviness_at(c * ct + s * st, s * ct - c * st, model.wav_inner, b)
+            W, dW = waviness_at(c * ct + s * st, s * ct - c * st, wav_inner, b)
             delta += W
             d_psi += dW
             d_th -= dW

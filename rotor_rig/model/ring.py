@@ -196,19 +196,20 @@ def ring_accelerations(rb: RingBlocks, b: int, m: int, y: Array, ro: int, Q: Arr
     q̇ = y[ro + m:ro + 2m], Q = Q[b, :m], into dy[ro + m:ro + 2m] (and q̇ into dy[ro:ro + m]);
     returns the dissipated power q̇ᵀ D q̇ (the skew part adds 0)."""
     diss = 0.0
+    count, sizes, index, m_inv, mk, md, dmat = rb.count, rb.size, rb.index, rb.m_inv, rb.mk, rb.md, rb.d
     for k in range(m):
         dy[ro + k] = y[ro + m + k]
-    for g in range(rb.count[b]):
-        size = rb.size[b, g]
+    for g in range(count[b]):
+        size = sizes[b, g]
         for i in range(size):
-            ii = rb.index[b, g, i]
+            ii = index[b, g, i]
             acc = 0.0
             dq = 0.0
             for jj in range(size):
-                kk = rb.index[b, g, jj]
+                kk = index[b, g, jj]
                 qd = y[ro + m + kk]
-                acc += rb.m_inv[b, g, i, jj] * Q[b, kk] - rb.mk[b, g, i, jj] * y[ro + kk] - rb.md[b, g, i, jj] * qd
-                dq += rb.d[b, g, i, jj] * qd
+                acc += m_inv[b, g, i, jj] * Q[b, kk] - mk[b, g, i, jj] * y[ro + kk] - md[b, g, i, jj] * qd
+                dq += dmat[b, g, i, jj] * qd
             dy[ro + m + ii] = acc
             diss += y[ro + m + ii] * dq
     return diss

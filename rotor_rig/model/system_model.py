@@ -1,4 +1,4 @@
-"""What the kernels read and write, as a few typed groups (docs/engine.md §5).
+"""What the kernels read and write, as a few typed groups (docs/engine.md §8).
 
 - :class:`SystemModel` — the assembled rig's constants: the rotor's parameters, each
   bearing's scalar parameters and the bearings' tables stacked by bearing (pocket angles,
@@ -10,7 +10,7 @@
 
 Why groups of flat arrays: in numba an array held in a tuple indexed at run time, an array
 view, or an array handed to a helper costs an atomic reference-count pair; a table stacked by
-bearing and indexed ``[b, j]`` costs nothing (docs/engine.md §5). The bearings' own
+bearing and indexed ``[b, j]`` costs nothing (docs/engine.md §8). The bearings' own
 parameters are scalars (:class:`~rotor_rig.model.contact.BearingParams`), so the tuple of
 them is indexed freely.
 """

@@ -70,8 +70,9 @@ class SimNode(Node):
     def __init__(self, config_file: str | None = None, **kwargs) -> None:
         kwargs.setdefault("namespace", NAMESPACE)
         super().__init__("sim", **kwargs)
-        self.declare_parameter("config_file", str(config_file or default_config_path()), ParameterDescriptor(
-            description="scenario YAML (\"\": the package's config/paper.yaml); read at start", read_only=True))
+        self.declare_parameter("config_file", str(config_file or default_config_path("live")), ParameterDescriptor(
+            description="scenario YAML (\"\": the package's config/live.yaml, real time on one core); read at start",
+            read_only=True))
         self.declare_parameter("pacing", "realtime", ParameterDescriptor(
             description="realtime: never faster than wall time; max: as fast as possible (follow /clock); "
                         "lockstep: each chunk waits for a motor_torque command"))
@@ -93,7 +94,7 @@ class SimNode(Node):
             description="also publish 'internals': bearing forces, cage centres, slip, ring coordinates",
             read_only=True))
         # "" (a params file's default): the package's scenario
-        self.config_path = str(self.get_parameter("config_file").value or default_config_path())
+        self.config_path = str(self.get_parameter("config_file").value or default_config_path("live"))
         cfg = load_config(self.config_path)   # ConfigError propagates
         self.cfg = cfg
         d = cfg.damage

@@ -1,4 +1,4 @@
-"""Record the kernels' outputs on fixed states (docs/engine.md §6): the lean kernels must give
+"""Record the kernels' outputs on fixed states (docs/engine.md §8): the lean kernels must give
 the same numbers to round-off. Run once with the kernels whose outputs are the reference
 (recorded with the kernels before the lean rewrite); writes ``kernel_reference.npz`` beside
 this file.
