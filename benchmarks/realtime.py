@@ -24,9 +24,9 @@ re-runs itself, one variant and one repeat per subprocess, alternating the trees
 over rounds). The tree measured is ``ROTOR_RIG_ROOT`` (default: the one holding this script):
 its ``rotor_rig`` package and its ``config/`` folder.
 
-    .venv/bin/python benchmarks/realtime.py --floor ../shared/tools/rhs_floor.py [--seconds 1.0] [--repeats 3]
-    .venv/bin/python benchmarks/realtime.py --floor ../shared/tools/rhs_floor.py --only dataset fast --json out.json
-    .venv/bin/python benchmarks/realtime.py --floor ../shared/tools/rhs_floor.py --ab BASELINE_ROOT [--nrt]
+    .venv/bin/python benchmarks/realtime.py --floor FLOOR_SCRIPT [--seconds 1.0] [--repeats 3]
+    .venv/bin/python benchmarks/realtime.py --floor FLOOR_SCRIPT --only dataset fast --json out.json
+    .venv/bin/python benchmarks/realtime.py --floor FLOOR_SCRIPT --ab BASELINE_ROOT [--nrt]
     .venv/bin/python benchmarks/realtime.py --nrt --only paper     # also the reference-counting sites
     .venv/bin/python benchmarks/realtime.py --scaling              # also the cost against balls and orders
 """
@@ -720,7 +720,7 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per run")
     ap.add_argument("--repeats", type=int, default=3, help="runs per variant (with --ab: rounds)")
     ap.add_argument("--only", nargs="*", default=None, choices=VARIANTS, help="variants to run (default: all)")
-    ap.add_argument("--floor", metavar="PATH", help="the contact-floor script (e.g. ../shared/tools/rhs_floor.py)")
+    ap.add_argument("--floor", metavar="PATH", help="the contact-floor script (a jitted loop over 64 contacts that leaves its per-iteration seconds in its global dt)")
     ap.add_argument("--ab", metavar="BASELINE_ROOT", help="compare with the tree at BASELINE_ROOT, side by side")
     ap.add_argument("--nrt", action="store_true", help="also count reference-counting call sites (minutes)")
     ap.add_argument("--top", type=int, default=8, help="source lines shown per kernel with --nrt")

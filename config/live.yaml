@@ -2,7 +2,7 @@
 # with all of its bearing physics (every ball a body with its tangential and spin dynamics and
 # Kragelsky friction, the cage with its dynamics and pocket play, the inner-race spall), on the
 # inextensional outer ring with bending orders 2-4 (no breathing mode, no extensional roots:
-# docs/model.md §4.8), the second-order ROS2 step at h = 9.77 µs and accelerometers at 25.6 kHz,
+# docs/model.md §4.3), the second-order ROS2 step at h = 9.77 µs and accelerometers at 25.6 kHz,
 # so that one core runs it faster than real time (docs/engine.md §6). config/paper.yaml is the
 # paper's own model for the main job (rotor-rig run) and its reproduction.
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is

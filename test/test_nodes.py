@@ -524,3 +524,23 @@ def test_speed_controller_ramp_profile():
         ctl.set_parameters([Parameter("setpoint", value=50.0)])   # a coast-down
         assert ctl.reference(2.0) == pytest.approx(75.0)
         assert not ctl.set_parameters([Parameter("profile", value="sine")])[0].successful
+
+
+def test_the_sim_starts_the_live_preset_by_default():
+    """``ros2 run rotor_rig sim`` with no config_file runs config/live.yaml: every ball a body
+    with friction, the cage with pocket play, a flexible ring, the second-order step and
+    accelerometers at ≥ 25.6 kHz — and publishes them."""
+    from rotor_rig.config import load_config
+
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = h.add(SimNode(context=h.ctx, parameter_overrides=[
+            Parameter("pacing", value="max"), Parameter("discovery_wait", value=0.0)]))
+        assert sim.get_parameter("config_file").value == str(REPO / "config" / "live.yaml")
+        cfg = sim.cfg
+        assert cfg == load_config(REPO / "config" / "live.yaml")
+        assert cfg.bearing.ball_model == "dynamic" and cfg.simulation.integrator == "rosenbrock_w2"
+        assert cfg.outer_ring.model == "flexible" and cfg.bearing.cage.pocket_clearance > 0
+        assert cfg.contact.friction.b > 0 and cfg.simulation.accelerometer_rate >= 25600
+        h.spin_until(lambda: len(rec.msgs["acc"]) >= 3, 120, "three accelerometer blocks")
+        assert block_rate(rec.msgs["acc"][0]) == pytest.approx(cfg.simulation.accelerometer_rate)

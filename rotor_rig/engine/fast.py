@@ -138,6 +138,15 @@ def euler_work(y: Array, model: SystemModel) -> EulerWork:
 
 
 @nb.njit(cache=True)
+def _probe_ball(model: SystemModel, b: int, t: float, y: Array, rx: float, ry: float, rvx: float, rvy: float,
+                th: float, om: float, damaged: bool, j: int, probe: RhsOutputs) -> None:
+    """Ball j's accelerations alone into ``probe.dy`` (its Jacobian probes; a function of its
+    own, so that the step's code stays small to compile)."""
+    bearing_dynamics(model, b, t, y, rx, ry, rvx, rvy, th, om, damaged, j, j + 1, probe.dy, probe.contacts,
+                     probe.ring_forces, probe.work)
+
+
+@nb.njit(cache=True)
 def fast_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, d: DriveInputs, rs: RingSteps,
                ring_forces_prev: Array, ball_mats: Array, ring_mats: Array, ring_piv: NDArray[np.int64],
                rec: StepRecords, step0: int, jac_every: int) -> bool:
@@ -197,8 +206,7 @@ def fast_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, d
                             v0 = y[ik]
                             e = 1e-7 * max(abs(v0), 1e-2 if kk < 2 else 1.0)
                             y[ik] = v0 + e
-                            bearing_dynamics(model, b, t, y, rx, ry, rvx, rvy, th, om, d.damaged[b], j, j + 1,
-                                             probe.dy, probe.contacts, probe.ring_forces, probe.work)
+                            _probe_ball(model, b, t, y, rx, ry, rvx, rvy, th, om, d.damaged[b], j, probe)
                             y[ik] = v0
                             ball_mats[b, j, 0, kk] = -h * (probe.dy[iv] - a0) / e
                             ball_mats[b, j, 1, kk] = -h * (probe.dy[iv + Z] - a1) / e
