@@ -720,7 +720,8 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per run")
     ap.add_argument("--repeats", type=int, default=3, help="runs per variant (with --ab: rounds)")
     ap.add_argument("--only", nargs="*", default=None, choices=VARIANTS, help="variants to run (default: all)")
-    ap.add_argument("--floor", metavar="PATH", help="the contact-floor script (a jitted loop over 64 contacts that leaves its per-iteration seconds in its global dt)")
+    ap.add_argument("--floor", metavar="PATH", help="the contact-floor script (a jitted loop over 64 contacts; "
+                    "its global dt: seconds per iteration)")
     ap.add_argument("--ab", metavar="BASELINE_ROOT", help="compare with the tree at BASELINE_ROOT, side by side")
     ap.add_argument("--nrt", action="store_true", help="also count reference-counting call sites (minutes)")
     ap.add_argument("--top", type=int, default=8, help="source lines shown per kernel with --nrt")

@@ -4,9 +4,9 @@ owns whatever it carries between chunks (factored matrices, the last step's ring
 that :class:`~rotor_rig.engine.engine.Engine` calls one thing whatever the method.
 
 - :class:`RosenbrockW2` — ``simulation.integrator: rosenbrock_w2``, the second-order
-  Rosenbrock-W step (:mod:`~rotor_rig.engine.rosenbrock`), dynamic balls;
+  Rosenbrock-W step (:mod:`~rotor_rig.engine.rosenbrock_w2`), dynamic balls;
 - :class:`LinearlyImplicitEuler` — ``simulation.integrator: linearly_implicit_euler``, the
-  first-order step (:mod:`~rotor_rig.engine.fast`), either ball model.
+  first-order step (:mod:`~rotor_rig.engine.linearly_implicit_euler`), either ball model.
 """
 
 from __future__ import annotations
@@ -18,10 +18,10 @@ from numpy.typing import NDArray
 
 from ..model.assembly import RotorBearingSystem
 from ..model.system_model import DriveInputs, SystemModel
-from .fast import fast_steps, ring_steps
+from .linearly_implicit_euler import linearly_implicit_euler_steps, ring_steps
 from .recording import StepRecords
 from .ros2_jacobians import rosenbrock_state
-from .rosenbrock import rosenbrock_steps
+from .rosenbrock_w2 import rosenbrock_w2_steps
 
 __all__ = ["LinearlyImplicitEuler", "RosenbrockW2", "Stepper", "stepper_for"]
 
@@ -75,7 +75,7 @@ class RosenbrockW2:
 
     def run(self, nsteps: int, t0: float, y: Array, model: SystemModel, drive: DriveInputs, rec: StepRecords,
             step0: int) -> bool:
-        return rosenbrock_steps(nsteps, self.h, t0, y, model, drive, self._st, rec, step0, self.jac_every)
+        return rosenbrock_w2_steps(nsteps, self.h, t0, y, model, drive, self._st, rec, step0, self.jac_every)
 
 
 class LinearlyImplicitEuler:
@@ -112,8 +112,8 @@ class LinearlyImplicitEuler:
         if self._forces_prev is None:
             self._system.rhs(t0, y)
             self._forces_prev = self._system.ring_forces.copy()
-        return fast_steps(nsteps, self.h, t0, y, model, drive, self._rings, self._forces_prev, *self._mats, rec,
-                          step0, self.jac_every)
+        return linearly_implicit_euler_steps(nsteps, self.h, t0, y, model, drive, self._rings, self._forces_prev,
+                                             *self._mats, rec, step0, self.jac_every)
 
 
 def stepper_for(integrator: str, system: RotorBearingSystem, h: float, jac_every: int) -> Stepper:

@@ -45,7 +45,7 @@ from .ros2_jacobians import (
 from .ros2_solve import SOLVE_WORK, apply_w_inverse
 from .step_acceleration import record_step_acceleration
 
-__all__ = ["StepWork", "rosenbrock_steps", "step_work"]
+__all__ = ["StepWork", "rosenbrock_w2_steps", "step_work"]
 
 Array = NDArray[np.float64]
 
@@ -132,7 +132,7 @@ def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
 
 
 @nb.njit(cache=True)
-def rosenbrock_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
+def rosenbrock_w2_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
                      st: RosenbrockState, rec: StepRecords, step0: int, jac_every: int) -> bool:
     """Advance ``y`` in place by ``nsteps`` ROS2 steps of h from t0 (module docstring);
     records every step's start values into ``rec`` (:func:`~rotor_rig.engine.recording.record_step`,

@@ -1,4 +1,5 @@
-"""The fast fixed-step integrator for the assembled model (docs/model.md §6, docs/engine.md).
+"""The first-order fixed-step integrator (``simulation.integrator: linearly_implicit_euler``) for the
+assembled model (docs/model.md §6, docs/engine.md §3).
 
 One step of length h, everything inside one numba loop (no Python per step):
 
@@ -55,7 +56,7 @@ from .recording import StepRecords, record_step
 from .small_solvers import lu_factor, lu_solve, solve3
 from .step_acceleration import record_step_acceleration
 
-__all__ = ["RingSteps", "fast_steps", "ring_step_matrices", "ring_steps"]
+__all__ = ["RingSteps", "linearly_implicit_euler_steps", "ring_step_matrices", "ring_steps"]
 
 Array = NDArray[np.float64]
 
@@ -147,9 +148,9 @@ def _probe_ball(model: SystemModel, b: int, t: float, y: Array, rx: float, ry: f
 
 
 @nb.njit(cache=True)
-def fast_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, d: DriveInputs, rs: RingSteps,
-               ring_forces_prev: Array, ball_mats: Array, ring_mats: Array, ring_piv: NDArray[np.int64],
-               rec: StepRecords, step0: int, jac_every: int) -> bool:
+def linearly_implicit_euler_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, d: DriveInputs,
+                                  rs: RingSteps, ring_forces_prev: Array, ball_mats: Array, ring_mats: Array,
+                                  ring_piv: NDArray[np.int64], rec: StepRecords, step0: int, jac_every: int) -> bool:
     """Advance ``y`` in place by ``nsteps`` steps of h from time t0 (module docstring).
 
     ``rs``: each ring's step matrices (:func:`ring_steps`). ``ring_forces_prev`` (n_b, m_max)
