@@ -1,14 +1,16 @@
-"""The lean kernels compute what the kernels before them computed (docs/engine.md §8): on five
+"""The lean kernels compute what the kernels before them computed (docs/engine.md §8): on seven
 recorded states with a defect inside a loaded contact — inner-race pit, velocity source,
-outer-race pit, ball defect on the dataset model (waviness, inextensional ring), inner-race
-pit on the paper model (rotating ring, breathing mode) — the right-hand side, its contact
-table, bearing outputs, sensor values and ring forces, and the state 40 ROS2 steps later,
+outer-race pit, ball defect on the dataset model (waviness, inextensional ring, ROS2), the
+inner-race pit on the paper model (rotating ring, breathing mode) with ROS2 and with the
+first-order step, and on the fast preset (quasi-static bearing) — the right-hand side, its
+contact table, bearing outputs, sensor values and ring forces, and the state 40 steps later,
 equal the recorded ones (test/data/kernel_reference.npz, written by
 test/data/make_kernel_reference.py) to round-off.
 
 Round-off here: the contact table to 1e-14 of its largest entry; dy to 1e-13 of its largest
 entry; the ring accelerations and the sensor values (M⁻¹(Q − Kq − Dq̇), whose terms cancel to
-1e-5 of their size at the extensional roots) to 1e-9; the state after 40 steps to 1e-12.
+1e-5 of their size at the extensional roots) to 1e-9; the state after the spin-up and 40 steps
+to 1e-12 (1e-9 for the first-order step with dynamic balls: its finite-difference Jacobian).
 """
 
 from __future__ import annotations
@@ -71,6 +73,11 @@ def test_forty_steps_end_where_the_recorded_ones_did(case):
     e.advance(e.h * round(0.03 / e.h))
     e.set_damage(True)
     pit_under_loaded_ball(e, cfg.damage.location)
-    assert _rel(e.y, REFERENCE[f"{name}/y"]) <= 1e-12
+    # the first-order step with dynamic balls differentiates each ball's contacts by finite
+    # differences (a step of 1e-7 of the velocity): a round-off change in the state moves its
+    # Jacobian at 1e-9, and the spin-up and the 40 steps through the pit carry that
+    tol = 1e-9 if cfg.simulation.integrator == "linearly_implicit_euler" and cfg.bearing.ball_model == "dynamic" \
+        else 1e-12
+    assert _rel(e.y, REFERENCE[f"{name}/y"]) <= tol
     e.advance(40 * e.h)
-    assert _rel(e.y, REFERENCE[f"{name}/y_after"]) <= 1e-12
+    assert _rel(e.y, REFERENCE[f"{name}/y_after"]) <= tol

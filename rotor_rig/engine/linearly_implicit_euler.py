@@ -4,11 +4,11 @@ assembled model (docs/model.md §6, docs/engine.md §3).
 One step of length h, everything inside one numba loop (no Python per step):
 
 1. Evaluate the assembled right-hand side once (:func:`~rotor_rig.model.assembly.assembly_rhs`):
-   accelerations, contact outputs, ring forces, accelerometer values.
+   accelerations, contact outputs, ring forces (the accelerometer sample is the ring's Δq̇/h, step 4).
 2. **Balls — linearly implicit in their own velocities.** The stiff local terms are the
    friction (dμ/ds = 40 s/m: eigenvalues down to −2e7 1/s) and the contact damping, both
    acting on a ball's (ẋ, ẏ, φ̇). Per ball, J = ∂a/∂(ẋ, ẏ, φ̇) by finite differences of that
-   ball's own contacts (:func:`~rotor_rig.model.bearing.ball_contacts`), rebuilt every
+   ball's own contacts (:func:`~rotor_rig.model.bearing.bearing_dynamics` over that ball), rebuilt every
    ``jac_every`` steps, then (I − hJ) Δv = h a: L-stable for the friction modes, and a fixed
    point of the step is an exact zero of f — the steady slip and drag torque are the
    model's, not an artefact of the step (the RK4 trap of docs/model.md §6.1). Positions follow
@@ -51,7 +51,7 @@ from ..model.contact import CONTACT_COLS
 from ..model.quasi_static_bearing import quasi_static_ring_jacobian
 from ..model.ring import OuterRing
 from ..model.rotor import smooth_speed_profile
-from ..model.system_model import DriveInputs, RhsOutputs, SystemModel
+from ..model.system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
 from .recording import StepRecords, record_step
 from .small_solvers import lu_factor, lu_solve, solve3
 from .step_acceleration import record_step_acceleration
@@ -132,10 +132,9 @@ def euler_work(y: Array, model: SystemModel) -> EulerWork:
     Z = model.bearings[0].Z
     m_max = model.ring_order.shape[1]
     n = model.rotor.K.shape[0]
-    outs = [RhsOutputs(np.zeros_like(y), np.zeros((n_b, Z, 4, CONTACT_COLS)), np.zeros((n_b, 4)),
-                       np.zeros((n_b, 0, 2)), np.zeros((n_b, m_max)), np.zeros(8 * n + 2 * m_max)) for _ in range(2)]
-    return EulerWork(outs[0], outs[1], np.zeros_like(y), np.zeros(2 * m_max), np.zeros((m_max, 2 * m_max)),
-                     np.zeros(m_max))
+    return EulerWork(rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS),
+                     rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS), np.zeros_like(y), np.zeros(2 * m_max),
+                     np.zeros((m_max, 2 * m_max)), np.zeros(m_max))
 
 
 @nb.njit(cache=True)
@@ -191,7 +190,7 @@ def linearly_implicit_euler_steps(nsteps: int, h: float, t0: float, y: Array, mo
             if not p.quasi_static:
                 rx = ry = rvx = rvy = 0.0
                 for i in range(n):
-                    sh = model.shapes[b, i]
+                    sh = model.section_shapes[b, i]
                     rx += sh * y[i]
                     ry += sh * y[n + i]
                     rvx += sh * y[vo + i]

@@ -102,8 +102,8 @@ def record_step(step: int, y: Array, model: SystemModel, out: RhsOutputs, torque
         if p.quasi_static:
             cx = cy = 0.0   # the inner ring's centre
             for i in range(n):
-                cx += model.shapes[b, i] * y[i]
-                cy += model.shapes[b, i] * y[n + i]
+                cx += model.section_shapes[b, i] * y[i]
+                cy += model.section_shapes[b, i] * y[n + i]
             rec.speed[step, sp + SPEED_CAGE_ANGLE] = p.cage_ratio * th
             rec.speed[step, sp + SPEED_CAGE_SPEED] = p.cage_ratio * om
             guide = p.c_r * (1.0 - p.cage_ratio) * om

@@ -15,7 +15,8 @@ __all__ = ["SOLVE_WORK", "apply_w_inverse"]
 
 Array = NDArray[np.float64]
 
-SOLVE_WORK = 12   # floats of scratch per ball, plus 4 k_max for a ring block (:func:`apply_w_inverse`)
+# floats of scratch of :func:`apply_w_inverse` for the cage; plus 6 per ball and 4 k_max for a ring block
+SOLVE_WORK = 12
 
 
 @nb.njit(cache=True, inline="always")

@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 from ..model.assembly import assembly_rhs
 from ..model.contact import CONTACT_COLS
 from ..model.rotor import smooth_speed_profile
-from ..model.system_model import DriveInputs, RhsOutputs, SystemModel
+from ..model.system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
 from .recording import StepRecords, record_step
 from .ros2_jacobians import (
     JACOBIAN_WORK,
@@ -63,24 +63,17 @@ class StepWork(NamedTuple):
 
 
 @nb.njit(cache=True)
-def _rhs_outputs(y: Array, model: SystemModel) -> RhsOutputs:
-    n_b = len(model.bearings)
-    Z = model.bearings[0].Z
-    m_max = model.ring_order.shape[1]
-    n = model.rotor.K.shape[0]
-    return RhsOutputs(np.zeros_like(y), np.zeros((n_b, Z, 4, CONTACT_COLS)), np.zeros((n_b, 4)),
-                      np.zeros((n_b, 0, 2)), np.zeros((n_b, m_max)), np.zeros(8 * n + 2 * m_max))
-
-
-@nb.njit(cache=True)
 def step_work(y: Array, model: SystemModel) -> StepWork:
     rb = model.ring_blocks
     k_max = rb.index.shape[2]
     g_max = rb.index.shape[1]
     m_max = model.ring_order.shape[1]
     Z = model.bearings[0].Z
-    return StepWork(np.zeros_like(y), np.zeros_like(y), np.zeros_like(y), _rhs_outputs(y, model),
-                    _rhs_outputs(y, model), np.zeros(JACOBIAN_WORK),
+    n_b = len(model.bearings)
+    n = model.rotor.K.shape[0]
+    return StepWork(np.zeros_like(y), np.zeros_like(y), np.zeros_like(y),
+                    rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS),
+                    rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS), np.zeros(JACOBIAN_WORK),
                     np.zeros(2 * m_max + 2 * g_max * k_max * k_max + 8 * k_max * k_max),
                     np.zeros(SOLVE_WORK + 6 * Z + 4 * k_max))
 

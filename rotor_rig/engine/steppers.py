@@ -16,7 +16,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from ..model.assembly import RotorBearingSystem
+from ..model.assembly import RotorBearingSystem, assembly_rhs
 from ..model.system_model import DriveInputs, SystemModel
 from .linearly_implicit_euler import linearly_implicit_euler_steps, ring_steps
 from .recording import StepRecords
@@ -109,9 +109,10 @@ class LinearlyImplicitEuler:
 
     def run(self, nsteps: int, t0: float, y: Array, model: SystemModel, drive: DriveInputs, rec: StepRecords,
             step0: int) -> bool:
-        if self._forces_prev is None:
-            self._system.rhs(t0, y)
-            self._forces_prev = self._system.ring_forces.copy()
+        if self._forces_prev is None:   # the start state's own ring forces
+            out = self._system.rhs_buffers()
+            assembly_rhs(t0, y, model, drive, out)
+            self._forces_prev = out.ring_forces.copy()
         return linearly_implicit_euler_steps(nsteps, self.h, t0, y, model, drive, self._rings, self._forces_prev,
                                              *self._mats, rec, step0, self.jac_every)
 

@@ -3,11 +3,11 @@ single bearing on a rigid inner-ring body (the bearing's own test stand).
 
 Both are a flat state vector, a layout, and one numba right-hand side that wires the
 bodies and contacts together exactly as the bond graph does: the rotor's bearing sections
-give the inner-ring flows (:func:`~rotor_rig.model.rotor.section_kinematics`), the bearing
-kernels return the efforts, and :func:`~rotor_rig.model.rotor.add_section_force` maps them
-back to the modal coordinates.  Two accounting states close each state vector:
-W_in (work of the drive, of external loads and of the damage velocity source) and W_diss (all dissipation), so the power
-balance E(t) − E(0) = W_in − W_diss is integrated at the solver's accuracy.
+give the inner-ring flows (Y(s_b)·q̇), the bearing kernels return the efforts, and
+Y(s_b)ᵀF maps them back to the modal coordinates (the paper's TF m(z)). Two accounting
+states close each state vector: W_in (work of the drive, of external loads and of the damage
+velocity source) and W_diss (all dissipation), so the power balance E(t) − E(0) =
+W_in − W_diss is integrated at the solver's accuracy.
 """
 
 from __future__ import annotations
@@ -48,16 +48,16 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
     rp = model.rotor
     dy, work, contacts, ring_forces, sensors, bearing_out = (out.dy, out.work, out.contacts, out.ring_forces,
                                                              out.sensors, out.bearing_out)
-    shapes_b, ring_offsets, ring_size, ring_order, ring_coef, ring_blocks, sensor_angles = (
-        model.shapes, model.ring_offsets, model.ring_size, model.ring_order, model.ring_coef, model.ring_blocks,
-        model.sensor_angles)
+    section_shapes, ring_offsets, ring_size, ring_order, ring_coef, blocks, sensor_angles = (
+        model.section_shapes, model.ring_offsets, model.ring_size, model.ring_order, model.ring_coef,
+        model.ring_blocks, model.sensor_angles)
     damaged = drive.damaged
     load, load_shape, C = rp.load, rp.load_shape, rp.C
     n = rp.K.shape[0]
     th, om = y[2 * n], y[4 * n + 1]
     QX, QY = work[0:n], work[n:2 * n]
     rwork = work[2 * n:8 * n]
-    shapes = work[8 * n:]
+    ring_shapes = work[8 * n:]   # the ring's shapes at one contact angle
     for i in range(n):
         QX[i] = 0.0
         QY[i] = 0.0
@@ -89,23 +89,23 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
             ring_forces[b, k] = 0.0
         x = yy = vx = vy = 0.0   # the bearing section's centre and velocity
         for i in range(n):
-            sh = shapes_b[b, i]
+            sh = section_shapes[b, i]
             x += sh * y[i]
             yy += sh * y[n + i]
             vx += sh * y[vo + i]
             vy += sh * y[vo + n + i]
         if p.quasi_static:
             fx, fy, tb, d, pr = quasi_static_bearing(model, b, t, y, x, yy, vx, vy, th, om, damaged[b], contacts,
-                                                     ring_forces, shapes)
+                                                     ring_forces, ring_shapes)
         else:
             fx, fy, tb, d, pr = bearing_dynamics(model, b, t, y, x, yy, vx, vy, th, om, damaged[b], 0, p.Z, dy,
-                                                 contacts, ring_forces, shapes)
+                                                 contacts, ring_forces, ring_shapes)
         for i in range(n):   # Q += Y(s_b)ᵀ F (the paper's TF m(z), docs/model.md §2.3)
-            QX[i] += shapes_b[b, i] * fx
-            QY[i] += shapes_b[b, i] * fy
+            QX[i] += section_shapes[b, i] * fx
+            QY[i] += section_shapes[b, i] * fy
         tq += tb
         p_in += pr
-        diss += d + ring_accelerations(ring_blocks, b, m, y, ro, ring_forces, dy)
+        diss += d + ring_accelerations(blocks, b, m, y, ro, ring_forces, dy)
         for k in range(n_sensors):
             a_r, a_t = ring_point_values(ring_order, ring_coef, b, m, sensor_angles[k] - p.ring_speed * t, dy, ro + m)
             sensors[b, k, 0] = a_r
@@ -206,12 +206,11 @@ class RotorBearingSystem:
         return DriveInputs(self.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start,
                            d.ramp_time)
 
-    def rhs_buffers(self, sensors: bool = True) -> RhsOutputs:
-        """Fresh output buffers for :func:`assembly_rhs` (``sensors`` False: no accelerometer
-        values in the right-hand side, for a step that takes them from its own increment)."""
-        return rhs_outputs(self.size, len(self.bearings), self.cfg.bearing.ball_count,
-                           self.sensor_angles.size if sensors else 0, self.rotor.layout.n,
-                           max([r.size for r in self.rings] + [1]), CONTACT_COLS)
+    def rhs_buffers(self) -> RhsOutputs:
+        """Fresh output buffers for :func:`assembly_rhs`, with the accelerometer values at the
+        sensor angles (the steppers make their own, without: docs/engine.md §2.3)."""
+        return rhs_outputs(self.size, len(self.bearings), self.cfg.bearing.ball_count, self.sensor_angles.size,
+                           self.rotor.layout.n, max([r.size for r in self.rings] + [1]), CONTACT_COLS)
 
     @property
     def quasi_static(self) -> bool:

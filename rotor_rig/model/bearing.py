@@ -117,7 +117,7 @@ class BearingLayout:
 @nb.njit(cache=True, inline="always")
 def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, ry: float, rvx: float, rvy: float,
                      th: float, om: float, damaged: bool, j_first: int, j_last: int, dy: Array, contacts: Array,
-                     ring_forces: Array, shapes: Array) -> tuple[float, float, float, float, float]:
+                     ring_forces: Array, ring_shapes: Array) -> tuple[float, float, float, float, float]:
     """Time derivative of bearing ``b``'s states (layout in the module docstring, at
     ``model.offsets[b]`` in the system state ``y``) into the same places of ``dy``, for the
     balls ``j_first ≤ j < j_last`` and the cage (all balls: ``0, Z``).
@@ -125,15 +125,15 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     Inner ring: centre (rx, ry), velocity (rvx, rvy), spin angle th and speed om; the outer
     ring's coordinates are ring b's in ``y`` (``model.ring_*``). Every contact of those balls
     writes its row of ``contacts`` (n_b, Z, 4, CONTACT_COLS); the outer contacts add their
-    reactions to ``ring_forces[b]``; ``shapes``: ≥ 2 m_max floats of scratch. Returns the
+    reactions to ``ring_forces[b]``; ``ring_shapes``: ≥ 2 m_max floats of scratch. Returns the
     force on the inner ring (F_x, F_y), the torque on the rotor, the power dissipated in the
     bearing and the power put in: the ring drive's, and the damage velocity source's
     (docs/model.md §3.5).
 
     The per-ball code reads every table by index and calls only scalar helpers, so no
-    reference counting happens inside the ball loop (docs/engine.md §8). A pit (race or ball)
-    is tested against a contact by a dot product with the pit centre's direction before the
-    contact's own angle is computed.
+    reference counting happens inside the ball loop (docs/engine.md §8). A race pit is tested
+    against a contact by a dot product with the pit centre's direction before the contact's
+    own angle is computed; a ball defect is on ball 1 only (docs/model.md §3.5).
     """
     p = model.bearings[b]
     o = model.offsets[b]
@@ -199,7 +199,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         ny = by / rho
         c_th = nx * c_ring + ny * s_ring
         s_th = ny * c_ring - nx * s_ring
-        uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, ring_order, ring_coef, b, m, y, ro, shapes)
+        uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, ring_order, ring_coef, b, m, y, ro, ring_shapes)
         if p.wavy_outer:
             W, dW = waviness_at(c_th, s_th, wav_outer, b)
             uR += W
@@ -207,7 +207,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         near = (loc == DAMAGE_BALL and j == 0) or (loc == DAMAGE_OUTER and nx * pit_c + ny * pit_s > pit_cos)
         fx, fy, tq_b, d, pr, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, near, uR, duR, uRd, uthd,
                                                         contacts, b, j)
-        ring_load_at(shapes, m, N, -Ft, ring_forces, b)
+        ring_load_at(ring_shapes, m, N, -Ft, ring_forces, b)
         fbx += fx
         fby += fy
         tqb += tq_b

@@ -33,7 +33,7 @@ Array = NDArray[np.float64]
 @nb.njit(cache=True, inline="always")
 def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: float, ry: float, rvx: float,
                          rvy: float, th: float, om: float, damaged: bool, contacts: Array, ring_forces: Array,
-                         shapes: Array) -> tuple[float, float, float, float, float]:
+                         ring_shapes: Array) -> tuple[float, float, float, float, float]:
     """Bearing ``b`` with massless balls on a kinematic cage (``bearing.ball_model: quasi_static``).
 
     The cage angle is tied to the shaft's, θ_c = ξ θ with the cage ratio ξ = r_i/(r_i + r_o) (rolling
@@ -57,7 +57,7 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
     ring's coordinates are ring b's in the system state ``y``. Returns the force (F_x, F_y) on
     the inner ring, the torque on the rotor, the dissipated power and the ring-drive power
     Ω N ∂u_R/∂θ; adds the ring loads to ``ring_forces[b]``; writes δ_i, N (inner) and δ_o, N
-    (outer) per ball into ``contacts[b]`` (F_t = s = 0, pockets 0); ``shapes``: ≥ 2 m_max
+    (outer) per ball into ``contacts[b]`` (F_t = s = 0, pockets 0); ``ring_shapes``: ≥ 2 m_max
     floats of scratch.
     """
     p = model.bearings[b]
@@ -88,7 +88,7 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
         e_t = -rx * s + ry * c
         c_r = c * cr + s * sr    # cos, sin of θ_r = ψ − Ωt
         s_r = s * cr - c * sr
-        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, ring_order, ring_coef, b, m, y, ro, shapes)
+        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, ring_order, ring_coef, b, m, y, ro, ring_shapes)
         if p.wavy_outer:   # outer race radius r_o + W(θ_r) (docs/model.md §3.10)
             W, dW = waviness_at(c_r, s_r, wav_outer, b)
             uR += W
@@ -133,7 +133,7 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
             fy -= N * s
             tq -= N * dd_th
             p_ring += N * duR * p.ring_speed
-            ring_load_at(shapes, m, N, 0.0, ring_forces, b)
+            ring_load_at(ring_shapes, m, N, 0.0, ring_forces, b)
     return fx, fy, tq, diss, p_ring
 
 

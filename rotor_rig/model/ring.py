@@ -10,7 +10,7 @@ Multiplying by the coordinate's area a w ν (ν = π, or 2π for n = 0) gives th
 form used here, M q̈ + (M Ĝ + C) q̇ + K q = Q with Q = Y_n γ F, so that Q·q̇ = F·u̇.
 
 Variants (one component, one coordinate table each; the contact kernel sees only the
-table, see :func:`rotor_rig.model.contact.outer_race_contact`):
+deformation its caller evaluates with the table, :func:`ring_deformation_at`):
 
 - ``rotating`` — the general form above, ring spin Ω (Coriolis Ĝ, centrifugal terms).
 - ``inextensional`` (§4.8) — two coordinates per order under u_R = −∂u_θ/∂θ, i.e.

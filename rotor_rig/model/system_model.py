@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
@@ -33,7 +34,7 @@ Array = NDArray[np.float64]
 class SystemModel(NamedTuple):
     """The assembled rig's constants (SI units)."""
     rotor: RotorParams
-    shapes: Array                   # (n_b, n) shape rows Y(s_b) of the bearing sections
+    section_shapes: Array           # (n_b, n) shape rows Y(s_b) of the bearing sections
     bearings: tuple                 # BearingParams per bearing (scalars only)
     offsets: NDArray[np.int64]      # (n_b,) state offset of each bearing
     pockets: Array                  # (n_b, Z, 2) cos, sin of each pocket's angle 2πj/Z
@@ -74,10 +75,13 @@ class RhsOutputs(NamedTuple):
     work: Array
 
 
+@nb.njit(cache=True)
 def rhs_outputs(n_state: int, n_bearings: int, Z: int, n_sensors: int, n_rotor: int, m_max: int,
                 contact_cols: int) -> RhsOutputs:
     """Zeroed :class:`RhsOutputs` for a system of these sizes (``n_sensors`` 0: the caller
-    takes the accelerometer sample from the step instead, docs/engine.md §4)."""
+    takes the accelerometer sample from the step instead, docs/engine.md §2.3). The scratch:
+    the rotor's generalized forces and its accelerations' work (8 n), a ring's shapes at one
+    contact angle (2 m_max)."""
+    m = max(m_max, 1)
     return RhsOutputs(np.zeros(n_state), np.zeros((n_bearings, Z, 4, contact_cols)), np.zeros((n_bearings, 4)),
-                      np.zeros((n_bearings, n_sensors, 2)), np.zeros((n_bearings, max(m_max, 1))),
-                      np.zeros(8 * n_rotor + 2 * max(m_max, 1)))
+                      np.zeros((n_bearings, n_sensors, 2)), np.zeros((n_bearings, m)), np.zeros(8 * n_rotor + 2 * m))

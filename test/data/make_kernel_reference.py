@@ -5,11 +5,12 @@ this file.
 
     .venv/bin/python test/data/make_kernel_reference.py
 
-Cases (dynamic balls, one pit inside a loaded contact each, rig spun up to 3600 rpm for 30 ms):
-inner-race pit, inner-race velocity source, outer-race pit, ball defect — on the dataset model
-(waviness, inextensional ring) — and the inner-race pit on the paper model (rotating ring with
-the breathing mode). Per case: the state, and f(t, y) with its contact table, bearing outputs,
-sensor values and ring forces; then the state after 40 ROS2 steps.
+Cases (one pit inside a loaded contact each, rig spun up to 3600 rpm for 30 ms): inner-race pit,
+inner-race velocity source, outer-race pit, ball defect — on the dataset model (dynamic balls,
+waviness, inextensional ring, ROS2) — the inner-race pit on the paper model (rotating ring with
+the breathing mode) with ROS2 and with the first-order step, and on the fast preset
+(quasi-static bearing, first-order step). Per case: the state, and f(t, y) with its contact
+table, bearing outputs, sensor values and ring forces; then the state after 40 steps.
 """
 
 from __future__ import annotations
@@ -31,6 +32,10 @@ CASES = {
     "dataset_outer": ("dataset.yaml", {"damage.location": "outer_race"}),
     "dataset_ball": ("dataset.yaml", {"damage.location": "ball"}),
     "paper_inner": ("paper.yaml", {}),
+    # the first-order step: dynamic balls (the balls' finite-difference Jacobian), and the fast
+    # preset's quasi-static bearing
+    "paper_euler": ("paper.yaml", {"simulation.integrator": "linearly_implicit_euler", "simulation.oversampling": 20}),
+    "fast_inner": ("fast.yaml", {}),
 }
 
 
@@ -42,6 +47,19 @@ def pit_under_loaded_ball(e: Engine, location: str) -> None:
     b = sysm.bearings[e.cfg.damage.bearing - 1]
     L, p = b.layout, b.params
     y = e.y
+    if b.quasi_static:   # balls at ψ_j = ξθ + 2πj/Z: the θ that puts the pit under the lowest ball
+        r = sysm.rotor.layout
+        best = None
+        for j in range(p.Z):
+            for turn in range(-3, 4):
+                th = (p.dmg_phase + 0.3 * 0.5 * p.dmg_width / p.r_i - 2 * math.pi * j / p.Z + 2 * math.pi * turn) \
+                    / (p.cage_ratio - 1.0)
+                psi = p.cage_ratio * th + 2 * math.pi * j / p.Z
+                off = abs(math.remainder(psi + math.pi / 2, 2 * math.pi))
+                if best is None or off < best[0]:
+                    best = (off, th)
+        y[r.theta] = best[1]
+        return
     contacts, _ = sysm.outputs(e.t, y)
     k = CONTACT_INNER if location in ("inner_race", "ball") else CONTACT_OUTER
     j = 0 if location == "ball" else int(np.argmax(contacts[b.index, :, k, OUT_NORMAL]))
