@@ -50,7 +50,7 @@ from ..model.bearing import bearing_dynamics
 from ..model.contact import CONTACT_COLS
 from ..model.quasi_static_bearing import quasi_static_ring_jacobian
 from ..model.ring import OuterRing
-from ..model.rotor import smooth_speed_profile
+from ..model.rotor import section_kinematics, smooth_speed_profile
 from ..model.system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
 from .recording import StepRecords, record_step
 from .small_solvers import lu_factor, lu_solve, solve3
@@ -188,13 +188,7 @@ def linearly_implicit_euler_steps(nsteps: int, h: float, t0: float, y: Array, mo
             m = model.ring_size[b]
             ro = model.ring_offsets[b]
             if not p.quasi_static:
-                rx = ry = rvx = rvy = 0.0
-                for i in range(n):
-                    sh = model.section_shapes[b, i]
-                    rx += sh * y[i]
-                    ry += sh * y[n + i]
-                    rvx += sh * y[vo + i]
-                    rvy += sh * y[vo + n + i]
+                rx, ry, rvx, rvy = section_kinematics(model.section_shapes, b, y)
                 for j in range(Z):
                     iv = o + npos + j   # ẋ_j; ẏ_j at iv + Z, φ̇_j at iv + 2Z
                     a0 = dy[iv]

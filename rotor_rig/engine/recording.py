@@ -24,6 +24,7 @@ from ..model.contact import (
     OUT_SOURCE,
     OUT_T_CAGE,
 )
+from ..model.rotor import section_kinematics
 from ..model.system_model import RhsOutputs, SystemModel
 from .streams import (
     ACC_N_PER_SENSOR,
@@ -100,10 +101,7 @@ def record_step(step: int, y: Array, model: SystemModel, out: RhsOutputs, torque
         ib = INT_N_PER_BEARING * b
         pocket = traction = sliding = source = 0.0
         if p.quasi_static:
-            cx = cy = 0.0   # the inner ring's centre
-            for i in range(n):
-                cx += model.section_shapes[b, i] * y[i]
-                cy += model.section_shapes[b, i] * y[n + i]
+            cx, cy, _, _ = section_kinematics(model.section_shapes, b, y)   # the inner ring's centre
             rec.speed[step, sp + SPEED_CAGE_ANGLE] = p.cage_ratio * th
             rec.speed[step, sp + SPEED_CAGE_SPEED] = p.cage_ratio * om
             guide = p.c_r * (1.0 - p.cage_ratio) * om

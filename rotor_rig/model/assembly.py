@@ -23,7 +23,15 @@ from .bearing import Bearing, bearing_dynamics
 from .contact import CONTACT_COLS
 from .quasi_static_bearing import quasi_static_bearing
 from .ring import OuterRing, ring_accelerations, ring_blocks, ring_point_values
-from .rotor import Drive, Rotor, RotorParams, rotor_state_derivative, smooth_speed_profile
+from .rotor import (
+    Drive,
+    Rotor,
+    RotorParams,
+    add_section_force,
+    rotor_state_derivative,
+    section_kinematics,
+    smooth_speed_profile,
+)
 from .system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
 from .waviness import stacked_tables
 
@@ -87,22 +95,14 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
         ro = ring_offsets[b]
         for k in range(m):
             ring_forces[b, k] = 0.0
-        x = yy = vx = vy = 0.0   # the bearing section's centre and velocity
-        for i in range(n):
-            sh = section_shapes[b, i]
-            x += sh * y[i]
-            yy += sh * y[n + i]
-            vx += sh * y[vo + i]
-            vy += sh * y[vo + n + i]
+        x, yy, vx, vy = section_kinematics(section_shapes, b, y)   # the inner ring's centre and velocity
         if p.quasi_static:
             fx, fy, tb, d, pr = quasi_static_bearing(model, b, t, y, x, yy, vx, vy, th, om, damaged[b], contacts,
                                                      ring_forces, ring_shapes)
         else:
             fx, fy, tb, d, pr = bearing_dynamics(model, b, t, y, x, yy, vx, vy, th, om, damaged[b], 0, p.Z, dy,
                                                  contacts, ring_forces, ring_shapes)
-        for i in range(n):   # Q += Y(s_b)ᵀ F (the paper's TF m(z), docs/model.md §2.3)
-            QX[i] += section_shapes[b, i] * fx
-            QY[i] += section_shapes[b, i] * fy
+        add_section_force(section_shapes, b, fx, fy, QX, QY)
         tq += tb
         p_in += pr
         diss += d + ring_accelerations(blocks, b, m, y, ro, ring_forces, dy)

@@ -156,27 +156,32 @@ def smooth_speed_profile(t: float, speed_start: float, speed_end: float, ramp_st
 
 
 @nb.njit(cache=True, inline="always")
-def section_kinematics(y_b: Array, qX: Array, qY: Array, vX: Array, vY: Array
-                       ) -> tuple[float, float, float, float]:
-    """Centre (x, y) and velocity (ẋ, ẏ) of the shaft section with shape row y_b = Y(s_b)."""
+def section_kinematics(shapes: Array, b: int, y: Array) -> tuple[float, float, float, float]:
+    """Centre (x, y) and velocity (ẋ, ẏ) of the shaft section with shape row Y(s_b) =
+    ``shapes[b]``, from the rotor's states at the start of the system state ``y`` (read by
+    offset: no views, docs/engine.md §8)."""
+    n = shapes.shape[1]
+    vo = 2 * n + 1
     x = 0.0
-    y = 0.0
+    yy = 0.0
     vx = 0.0
     vy = 0.0
-    for i in range(y_b.size):
-        x += y_b[i] * qX[i]
-        y += y_b[i] * qY[i]
-        vx += y_b[i] * vX[i]
-        vy += y_b[i] * vY[i]
-    return x, y, vx, vy
+    for i in range(n):
+        sh = shapes[b, i]
+        x += sh * y[i]
+        yy += sh * y[n + i]
+        vx += sh * y[vo + i]
+        vy += sh * y[vo + n + i]
+    return x, yy, vx, vy
 
 
 @nb.njit(cache=True, inline="always")
-def add_section_force(y_b: Array, fx: float, fy: float, QX: Array, QY: Array) -> None:
-    """Q_X += Y(s_b)ᵀ F_X, Q_Y += Y(s_b)ᵀ F_Y: the paper's TF m(z) (docs/model.md §2.3)."""
-    for i in range(y_b.size):
-        QX[i] += y_b[i] * fx
-        QY[i] += y_b[i] * fy
+def add_section_force(shapes: Array, b: int, fx: float, fy: float, QX: Array, QY: Array) -> None:
+    """Q_X += Y(s_b)ᵀ F_X, Q_Y += Y(s_b)ᵀ F_Y with Y(s_b) = ``shapes[b]``: the paper's TF m(z)
+    (docs/model.md §2.3)."""
+    for i in range(shapes.shape[1]):
+        QX[i] += shapes[b, i] * fx
+        QY[i] += shapes[b, i] * fy
 
 
 @nb.njit(cache=True)

@@ -42,14 +42,13 @@ def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: 
     """dy/dt of [rotor states, W_in, W_diss]: W_in = ∫ drive torque·θ̇ dt,
     W_diss = ∫ (q̇ᵀCq̇ + Σ c|v_b|²) dt (J)."""
     n = p.K.shape[0]
-    qX, qY = y[0:n], y[n:2 * n]
     vX, vY = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1]
     QX = np.zeros(n)
     QY = np.zeros(n)
     diss = 0.0
     for b in range(shapes.shape[0]):
-        x, yy, vx, vy = section_kinematics(shapes[b], qX, qY, vX, vY)
-        add_section_force(shapes[b], -k * x - c * vx, -k * yy - c * vy, QX, QY)
+        x, yy, vx, vy = section_kinematics(shapes, b, y)
+        add_section_force(shapes, b, -k * x - c * vx, -k * yy - c * vy, QX, QY)
         diss += c * (vx * vx + vy * vy)
     extra = rotor_state_derivative(p, t, y, QX, QY, torque, prescribed, speed_start, speed_end, ramp_start,
                                    ramp_time, dy, np.empty(6 * n))
