@@ -29,7 +29,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from rotor_rig.config import load_config, with_changes
 from rotor_rig.engine.engine import Engine
 from rotor_rig.engine.reference import integrate_reference
-from rotor_rig.engine.sensors import Decimator
+from rotor_rig.engine.sensors import DecimationChain
 from rotor_rig.units import RPM
 
 
@@ -101,7 +101,7 @@ def compare_window(cfg, case: str, args: argparse.Namespace) -> None:
     wall_ref = time.perf_counter() - tic
     dense_acc = np.array([sysm.ring_accelerations_at_sensors(t0 + ref.t[i], ref.y[:, i]).reshape(-1)
                           for i in range(ref.t.size)])
-    dec = Decimator(1 / e.h, cfg.simulation.oversampling, dense_acc.shape[1])
+    dec = DecimationChain(1 / e.h, (cfg.simulation.oversampling,), dense_acc.shape[1])   # the engine's
     dec.reset(dense_acc[0])
     _, acc_ref = dec.push(dense_acc)
     ref_states = ref.y[:, ::n]

@@ -11,7 +11,7 @@ from helpers import REPO, fast_and_reference
 
 from rotor_rig.config import load_config, with_changes
 from rotor_rig.engine.engine import Engine, NumericalFailure
-from rotor_rig.engine.sensors import Decimator
+from rotor_rig.engine.sensors import DecimationChain, Decimator
 from rotor_rig.units import RPM
 
 FAST = REPO / "config" / "fast.yaml"
@@ -106,6 +106,43 @@ def test_decimator_passes_the_band_and_stops_above_nyquist(tone, passes):
         np.testing.assert_allclose(y[settled, 0], np.sin(2 * np.pi * tone * ty[settled]), atol=1e-3)
     else:
         assert np.abs(y[settled, 0]).max() < 1e-3   # ≥ 60 dB down: nothing folds into the band
+
+
+@pytest.mark.parametrize("factors", [(4, 25), (15, 5), (2,)])
+def test_decimation_chain_passes_the_band_stops_every_alias_and_ignores_chunking(factors):
+    """A stream's two-stage decimation (docs/engine.md §4): a tone at 0.3 f_out passes unchanged
+    and on time; tones above the output Nyquist and the one that the first stage would fold
+    straight into the band (at p·f_out − 0.3 f_out, p the sharp stage's factor) are stopped;
+    any chunking of the input gives the same samples bit for bit."""
+    fs = 102_400.0 * (factors[0] // 2 if factors[0] > 4 else 1)
+    chain = DecimationChain(fs, factors, 2)
+    fo = chain.rate_out
+    p = chain.stages[-1].factor
+    t = np.arange(0, 0.6, 1 / fs)
+    tones = [(0.3 * fo, True), (0.6 * fo, False), (1.1 * fo, False)]
+    if len(chain.stages) > 1:   # (a one-stage chain's input holds no such tone: it is 0.3 f_out's alias)
+        tones.append((p * fo - 0.3 * fo, False))
+    for tone, passes in tones:
+        x = np.column_stack([np.sin(2 * np.pi * tone * t), np.cos(2 * np.pi * tone * t)])
+        chain.reset(x[0])
+        first, y = chain.push(x)
+        ty = (first + np.arange(y.shape[0])) / fo
+        settled = ty > 0.1
+        if passes:
+            np.testing.assert_allclose(y[settled, 0], np.sin(2 * np.pi * tone * ty[settled]), atol=1e-3)
+        else:
+            assert np.abs(y[settled]).max() < 1e-3, f"{tone:.0f} Hz folds into the {fo:.0f} Hz stream"
+    rng = np.random.default_rng(3)
+    x = rng.standard_normal((30_000, 2))
+    chain.reset(x[0])
+    whole = chain.push(x)
+    chain.reset(x[0])
+    parts, i = [], 0
+    for n in (1, 6, 997, 12_000, 16_996):
+        parts.append(chain.push(x[i:i + n]))
+        i += n
+    assert parts[0][0] == whole[0] or parts[0][1].shape[0] == 0
+    np.testing.assert_array_equal(np.vstack([y for _, y in parts]), whole[1])
 
 
 def test_speed_stream_has_one_sample_latency(fast_cfg):

@@ -24,7 +24,7 @@ from ..model.assembly import RotorBearingSystem
 from ..model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_SLIP
 from ..model.rotor import Drive
 from .recording import StepRecords, record_step
-from .sensors import Decimator, SampleBlock, SensorResonance, tachometer_pulses
+from .sensors import DecimationChain, SampleBlock, SensorResonance, tachometer_pulses
 from .steppers import stepper_for
 from .streams import SPEED_ANGLE, stream_layout
 
@@ -102,15 +102,13 @@ class Engine:
         int_names = self.streams["internals"][0]
         k = sim.oversampling
         self._dec = {
-            "accelerometer": [Decimator(self.rate_internal, k, len(acc_names))],
-            "displacement": [Decimator(self.rate_internal, k, len(disp_names)),
-                             Decimator(sim.accelerometer_rate, sim.displacement_decimation, len(disp_names))],
-            "speed": [Decimator(self.rate_internal, k, len(speed_names), window="bartlett"),
-                      Decimator(sim.accelerometer_rate, sim.speed_decimation, len(speed_names), window="bartlett")],
-            "internals": [Decimator(self.rate_internal, k, len(int_names)),
-                          Decimator(sim.accelerometer_rate, sim.internals_decimation, len(int_names))],
+            "accelerometer": DecimationChain(self.rate_internal, (k,), len(acc_names)),
+            "displacement": DecimationChain(self.rate_internal, (k, sim.displacement_decimation), len(disp_names)),
+            "speed": DecimationChain(self.rate_internal, (k, sim.speed_decimation), len(speed_names),
+                                     window="bartlett"),
+            "internals": DecimationChain(self.rate_internal, (k, sim.internals_decimation), len(int_names)),
             # the rotor angle at the accelerometer rate (interval-averaged: exact for a steady spin)
-            "tachometer": [Decimator(self.rate_internal, k, 1, window="bartlett")],
+            "tachometer": DecimationChain(self.rate_internal, (k,), 1, window="bartlett"),
         }
         self._resonance = SensorResonance(self.rate_internal, sim.accelerometer_resonance,
                                           sim.accelerometer_resonance_damping, len(acc_names))
@@ -133,16 +131,14 @@ class Engine:
         first = self._record_now()
         self._resonance.reset(first["accelerometer"])
         for name, chain in self._dec.items():
-            v = first[name]
-            for d in chain:
-                d.reset(v)
+            chain.reset(first[name])
 
     @property
     def output_delay(self) -> float:
         """Longest delay (s) from a state to its sample in any stream (the anti-aliasing
         filters' group delay): advance this much past an instant to have every stream's
         samples up to it."""
-        return max(sum(d.delay_out / d.rate_out for d in chain) for chain in self._dec.values())
+        return max(chain.delay for chain in self._dec.values())
 
     @property
     def t(self) -> float:
@@ -152,7 +148,7 @@ class Engine:
     def snapshot(self) -> EngineSnapshot:
         return EngineSnapshot(self.y.copy(), self.step, self.stepper.state(), self.system.drive,
                               self.system.damaged.copy(), self._e_offset, copy.deepcopy(self._rng.bit_generator.state),
-                              [[d.state() for d in chain] for chain in self._dec.values()],
+                              [chain.state() for chain in self._dec.values()],
                               self._resonance.state(), self.system.rotor.params.load.copy())
 
     def restore(self, snap: EngineSnapshot) -> None:
@@ -163,9 +159,8 @@ class Engine:
         self.system.damaged[:] = snap.damaged
         self._e_offset = snap.energy_offset
         self._rng.bit_generator.state = copy.deepcopy(snap.rng_state)
-        for chain, states in zip(self._dec.values(), snap.decimators, strict=True):
-            for d, st in zip(chain, states, strict=True):
-                d.set_state(st)   # set_state copies
+        for chain, state in zip(self._dec.values(), snap.decimators, strict=True):
+            chain.set_state(state)
         if snap.resonance is not None:
             self._resonance.set_state(snap.resonance)
         if snap.load is not None:
@@ -272,11 +267,8 @@ class Engine:
         rec_acc = self._resonance.apply(rec_acc)
         for name, rec in (("accelerometer", rec_acc), ("displacement", rec_disp), ("speed", rec_speed),
                           ("internals", rec_int), ("tachometer", rec_speed[:, SPEED_ANGLE:SPEED_ANGLE + 1])):
-            data = rec
-            first = 0
-            for dec in self._dec[name]:
-                first, data = dec.push(data)
-            rate = self._dec[name][-1].rate_out
+            first, data = self._dec[name].push(rec)
+            rate = self._dec[name].rate_out
             names, units = self.streams[name]
             if name == "accelerometer" and self.cfg.simulation.accelerometer_noise > 0:
                 # the sensor's own noise floor, white at the output rate, drawn sample by sample

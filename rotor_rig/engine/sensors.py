@@ -1,15 +1,16 @@
-"""Anti-aliased sensor decimation (streaming, chunk-exact).
+"""Anti-aliased sensor decimation (streaming, chunk-exact), in compiled code.
 
 The integrator runs at f_in = accelerometer_rate × oversampling. Each output stream is a
-linear-phase FIR low-pass followed by decimation by an integer factor k. For the
-accelerometer and displacement streams a Kaiser design: passband to 0.4 f_out, stopband
-(−80 dB) from the output Nyquist 0.5 f_out, so nothing above it (the 50 kHz breathing mode,
-the ring's extensional roots) folds into the band. For the speed/angle stream, which a
-controller reads, a triangle over ± one output period (encoder-like interval averaging,
-one sample of delay instead of the sharp filter's tens of milliseconds). The filter
-history is carried between chunks, so feeding the samples in any chunking gives
-bit-identical output; the group delay is compensated in the time stamps (the output
-sample i is the signal at t = i/f_out).
+linear-phase FIR low-pass followed by decimation by an integer factor. For the
+accelerometer, displacement and internals streams a Kaiser design in two stages (multistage
+decimation): a wide-transition stage that stops only what would fold into the final band,
+then the sharp stage — passband to 0.4 f_out, stopband (−80 dB) from the output Nyquist
+0.5 f_out, so nothing above it (the 50 kHz breathing mode, the ring's extensional roots)
+folds into the band. For the speed/angle stream, which a controller reads, a triangle over
+± one output period (encoder-like interval averaging, one sample of delay instead of the
+sharp filter's tens of milliseconds). The filter history is carried between chunks, so
+feeding the samples in any chunking gives bit-identical output; the group delay is
+compensated in the time stamps (the output sample i is the signal at t = i/f_out).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.signal import firwin, kaiserord, lfilter
 
-__all__ = ["Decimator", "SampleBlock", "SensorResonance", "tachometer_pulses"]
+__all__ = ["DecimationChain", "Decimator", "SampleBlock", "SensorResonance", "fir_decimate", "tachometer_pulses"]
 
 Array = NDArray[np.float64]
 
@@ -39,22 +40,51 @@ class SampleBlock:
 
 
 @nb.njit(cache=True)
-def _fir_rows(x: Array, rows: NDArray[np.int64], taps: Array, out: Array) -> None:
-    """out[w] = Σ_l taps[l] · x[rows[w] − l] (the FIR evaluated at the output rows only)."""
-    for w in range(rows.size):
-        r = rows[w]
-        for lag in range(taps.size):
+def fir_decimate(history: Array, x: Array, taps: Array, first: int, factor: int) -> tuple[Array, Array]:
+    """One FIR decimation stage over a block, in compiled code.
+
+    ``history`` (L − 1, channels): the last L − 1 input rows before ``x`` (n, channels);
+    ``taps`` (L,); outputs at the rows ``first``, ``first + factor``, … of ``x``:
+    out[w] = Σ_l taps[l] · x[first + w·factor − l] (rows before ``x`` from ``history``).
+    Returns (out, the history for the next block). Neither input is modified.
+    """
+    n_taps = taps.size
+    n, channels = x.shape
+    n_out = (n - first + factor - 1) // factor if n > first else 0
+    out = np.zeros((n_out, channels))
+    for w in range(n_out):
+        r = first + w * factor
+        for lag in range(min(r + 1, n_taps)):        # rows of this block
             t = taps[lag]
-            xr = x[r - lag]
-            for c in range(out.shape[1]):
-                out[w, c] += t * xr[c]
+            for c in range(channels):
+                out[w, c] += t * x[r - lag, c]
+        for lag in range(r + 1, n_taps):             # rows of the history
+            t = taps[lag]
+            i = n_taps - 1 + r - lag
+            for c in range(channels):
+                out[w, c] += t * history[i, c]
+    keep = n_taps - 1
+    new_history = np.empty((keep, channels))
+    for i in range(keep):
+        j = n - keep + i                              # row of x, or of the history when < 0
+        for c in range(channels):
+            new_history[i, c] = x[j, c] if j >= 0 else history[keep + j, c]
+    return out, new_history
 
 
 class Decimator:
-    """Low-pass + decimate by ``factor`` for ``channels`` signals sampled at ``rate_in``."""
+    """Low-pass + decimate by ``factor`` for ``channels`` signals sampled at ``rate_in``.
+
+    ``window``: ``kaiser`` — linear phase, ≥ ``attenuation_db`` down from the output Nyquist
+    0.5 f_out, passband to 0.4 f_out; ``bartlett`` — a triangle over ± one output period
+    (interval averaging). ``band_rate`` (Hz, Kaiser only): when this stage feeds further
+    decimation down to ``band_rate``, only what would fold into that final band is stopped —
+    passband to 0.5 ``band_rate``, stopband from f_out − 0.5 ``band_rate`` (the later stage
+    removes the rest), a few taps instead of the sharp stage's hundreds.
+    """
 
     def __init__(self, rate_in: float, factor: int, channels: int, attenuation_db: float = 80.0,
-                 window: str = "kaiser") -> None:
+                 window: str = "kaiser", band_rate: float | None = None) -> None:
         self.rate_in, self.factor, self.channels = float(rate_in), int(factor), int(channels)
         self.rate_out = self.rate_in / self.factor
         if factor == 1:
@@ -65,11 +95,14 @@ class Decimator:
             taps = np.bartlett(2 * factor + 1)
             self.taps = taps / taps.sum()
         else:
-            width = 0.1 * self.rate_out / (0.5 * self.rate_in)   # transition 0.4 → 0.5 of f_out
-            numtaps, beta = kaiserord(attenuation_db, width)
+            if band_rate is None or band_rate >= self.rate_out:   # the sharp (last) stage
+                f_pass, f_stop = 0.4 * self.rate_out, 0.5 * self.rate_out
+            else:
+                f_pass, f_stop = 0.5 * band_rate, self.rate_out - 0.5 * band_rate
+            numtaps, beta = kaiserord(attenuation_db, (f_stop - f_pass) / (0.5 * self.rate_in))
             half = math.ceil((numtaps - 1) / (2 * factor))       # delay a whole number of output samples
             numtaps = 2 * half * factor + 1
-            self.taps = firwin(numtaps, 0.45 * self.rate_out, window=("kaiser", beta), fs=self.rate_in)
+            self.taps = firwin(numtaps, 0.5 * (f_pass + f_stop), window=("kaiser", beta), fs=self.rate_in)
         self.delay_out = (self.taps.size - 1) // (2 * self.factor)   # group delay in output samples
         self.reset()
 
@@ -81,29 +114,20 @@ class Decimator:
         self._next_out = -self.delay_out  # index of the next output sample
 
     def state(self) -> tuple[Array, int, int]:
-        return self._hist.copy(), self._count, self._next_out
+        return self._hist, self._count, self._next_out   # the history is never written in place
 
     def set_state(self, state: tuple[Array, int, int]) -> None:
-        self._hist, self._count, self._next_out = state[0].copy(), state[1], state[2]
+        self._hist, self._count, self._next_out = state
 
     def push(self, x: Array) -> tuple[int, Array]:
         """Feed input rows ``x`` (n, channels); returns (index of the first output row, rows).
         Output row j of the stream is the filtered signal at input sample j·factor."""
-        x = np.asarray(x, dtype=float).reshape(-1, self.channels)
-        full = np.vstack([self._hist, x])
-        L = self.taps.size
-        # input sample (global) g sits at full row g − count + L − 1; an output is produced
-        # when the newest sample g ≡ 0 (mod factor), covering g − L + 1 … g
-        g0 = self._count
-        first_g = g0 + (-g0) % self.factor
-        gs = np.arange(first_g, g0 + x.shape[0], self.factor)
-        rows = gs - g0 + L - 1
-        out = np.zeros((gs.size, self.channels))
-        _fir_rows(full, rows, self.taps, out)
-        self._hist = full[full.shape[0] - (L - 1):]
+        x = np.ascontiguousarray(x, dtype=float).reshape(-1, self.channels)
+        # an output is produced when the newest input sample g ≡ 0 (mod factor)
+        out, self._hist = fir_decimate(self._hist, x, self.taps, (-self._count) % self.factor, self.factor)
         self._count += x.shape[0]
         first_out = self._next_out
-        self._next_out += gs.size
+        self._next_out += out.shape[0]
         if first_out < 0:   # drop the start-up rows that stand for t < 0
             drop = min(-first_out, out.shape[0])
             out = out[drop:]
@@ -111,6 +135,60 @@ class Decimator:
         if out.shape[0] == 0:
             first_out = max(self._next_out, 0)
         return first_out, out
+
+
+def smallest_factor(n: int) -> int:
+    """The smallest prime factor of ``n`` ≥ 2."""
+    return next(p for p in range(2, n + 1) if n % p == 0)
+
+
+class DecimationChain:
+    """A stream's decimation from ``rate_in`` by ``factors`` in turn (each an integer).
+
+    ``kaiser``: the total factor in two stages (Crochiere & Rabiner's multistage decimation) —
+    a wide-transition stage that stops only what would fold into the final band, then the sharp
+    stage (passband to 0.4 f_out, −``attenuation_db`` from 0.5 f_out) by the total's smallest
+    prime factor; a prime total is one sharp stage. ``bartlett``: one triangle stage per factor
+    (each interval-averages over ± its own output period). ``push``, ``reset``, ``state`` as
+    :class:`Decimator`'s; ``delay`` the group delay (s) the stamps compensate.
+    """
+
+    def __init__(self, rate_in: float, factors: tuple[int, ...], channels: int, window: str = "kaiser",
+                 attenuation_db: float = 80.0) -> None:
+        factors = tuple(int(f) for f in factors if int(f) > 1) or (1,)
+        rate_out = rate_in / math.prod(factors)
+        if window == "bartlett":
+            self.stages = []
+            rate = float(rate_in)
+            for f in factors:
+                self.stages.append(Decimator(rate, f, channels, window="bartlett"))
+                rate /= f
+        else:
+            total = math.prod(factors)
+            last = smallest_factor(total) if total > 1 else 1
+            self.stages = ([Decimator(rate_in, total // last, channels, attenuation_db, band_rate=rate_out)]
+                           if total // last > 1 else [])
+            self.stages.append(Decimator(rate_in * last / total, last, channels, attenuation_db))
+        self.rate_out = self.stages[-1].rate_out
+        self.delay = sum(d.delay_out / d.rate_out for d in self.stages)
+
+    def reset(self, first: Array | None = None) -> None:
+        for d in self.stages:
+            d.reset(first)
+
+    def state(self) -> list[tuple[Array, int, int]]:
+        return [d.state() for d in self.stages]
+
+    def set_state(self, state: list[tuple[Array, int, int]]) -> None:
+        for d, st in zip(self.stages, state, strict=True):
+            d.set_state(st)
+
+    def push(self, x: Array) -> tuple[int, Array]:
+        """Feed input rows ``x`` (n, channels); returns (index of the first output row, rows)."""
+        first, data = 0, x
+        for d in self.stages:
+            first, data = d.push(data)
+        return first, data
 
 
 class SensorResonance:
