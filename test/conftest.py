@@ -31,6 +31,23 @@ def config_dict(paper_dict: dict) -> dict:
     return copy.deepcopy(paper_dict)
 
 
+def share_compiled_kernels(install: Path) -> None:
+    """Copy the compiled kernels of this tree's ``rotor_rig`` to where numba looks for those of
+    the copy installed under ``install``."""
+    import numba
+    from numba.core.caching import _CacheLocator
+
+    import rotor_rig
+
+    cache = Path(numba.config.CACHE_DIR)
+    installed = next(install.rglob("site-packages/rotor_rig"))
+    for sub in rotor_rig.KERNEL_PACKAGES:
+        src, dst = (cache / _CacheLocator.get_suitable_cache_subpath(str(root / sub / "__init__.py"))
+                    for root in (REPO / "rotor_rig", installed))
+        if src.is_dir():
+            shutil.copytree(src, dst, dirs_exist_ok=True)
+
+
 @pytest.fixture(scope="session")
 def colcon_install(tmp_path_factory) -> Path:
     """``colcon build`` of this package into a temporary workspace; returns its install/."""
@@ -41,9 +58,12 @@ def colcon_install(tmp_path_factory) -> Path:
                           cwd=ws, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     install = ws / "install"
-    # compile the installed copy's kernels once, for the preset the process tests run (numba
-    # caches them by source path, so this copy starts cold): every node a test starts is then
-    # as quick to its first chunk as a user's second start, and no test waits on a compile
+    # numba files a kernel's cache under its source folder's path, so the installed copy would
+    # start cold: hand it the source tree's compiled kernels (the same sources, so the same
+    # cache version folder, docs/engine.md §5), then compile there whatever the source tree has
+    # not compiled yet for the preset the process tests run: every node a test starts is then as
+    # quick to its first chunk as a user's second start, and no test waits on a compile
+    share_compiled_kernels(install)
     warm = "; ".join(("from rotor_rig.config import load_config", "from rotor_rig.engine.engine import Engine",
                       f"e = Engine(load_config({str(REPO / 'config' / 'fast.yaml')!r}))", "e.advance(100 * e.h)"))
     proc = subprocess.run(["bash", "-c", f'source "{install}/setup.bash" && exec {sys.executable} -c "{warm}"'],

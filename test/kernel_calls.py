@@ -6,6 +6,7 @@ into the system's contact table (docs/engine.md §8)."""
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -103,11 +104,16 @@ def ring_values(p: RingParams, theta: float, v) -> tuple[float, float]:
                          np.asarray(v, float), 0)
 
 
+_RING_BLOCKS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()   # a ring's order blocks, built once
+
+
 def ring_qdd(ring: OuterRing, q, qd, Q, qdd) -> float:
     """q̈ of ``ring`` under generalized forces Q into ``qdd``; returns the dissipated power."""
     m = ring.size
     y = np.concatenate([np.asarray(q, float), np.asarray(qd, float)])
     dy = np.zeros(2 * m)
-    diss = ring_accelerations(ring_blocks([ring]), 0, m, y, 0, np.asarray(Q, float).reshape(1, m), dy)
+    if ring not in _RING_BLOCKS:
+        _RING_BLOCKS[ring] = ring_blocks([ring])
+    diss = ring_accelerations(_RING_BLOCKS[ring], 0, m, y, 0, np.asarray(Q, float).reshape(1, m), dy)
     qdd[:] = dy[m:]
     return diss
