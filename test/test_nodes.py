@@ -298,6 +298,9 @@ def test_speed_controller_pi_limits_and_anti_windup():
         ctl = h.add(SpeedController(context=h.ctx, parameter_overrides=[
             Parameter("gains", value="custom"), Parameter("kp", value=0.05), Parameter("ki", value=0.5),
             Parameter("torque_limit", value=2.0), Parameter("rate", value=100.0)]))
+        heard: list = []
+        h.probe.create_subscription(Float64, "/rotor_rig/motor_torque", heard.append, 100)
+        h.spin_until(lambda: ctl.pub.get_subscription_count() > 0, 60, "a subscriber of motor_torque")
         sp = ctl.get_parameter("setpoint").value
         for i in range(200):                         # 1 kHz samples, far below the setpoint: saturated
             ctl._on_joint_states(_joint(i / 1000, 0.0))
@@ -511,6 +514,28 @@ def test_tachometer_topic_and_load_input_reach_the_engine():
         assert block_rate(tach[0]) == pytest.approx(sim.cfg.simulation.accelerometer_rate)
         values = np.concatenate([block_array(m)["tachometer[V]"] for m in tach])
         assert set(np.unique(values)) == {0.0, 5.0}
+
+
+def test_the_controller_answers_an_instant_only_once_a_command_can_be_heard():
+    """A controller that starts (or restarts) while a lockstep sim waits answers the sim's
+    re-sent joint state; an answer published before discovery has matched the sim's
+    subscription would be lost and the loop would wait for ever. So an instant is left
+    unanswered while nobody subscribes to the command, answered at its re-send once someone
+    does, and answered once only."""
+    with Harness() as h:
+        ctl = h.add(SpeedController(context=h.ctx))
+        assert ctl.pub.get_subscription_count() == 0
+        ctl._on_joint_states(_joint(0.5, 0.0))          # the sim's last joint state, nobody listening yet
+        assert ctl.commands == 0
+        heard: list = []
+        h.probe.create_subscription(Float64, "/rotor_rig/motor_torque", heard.append, 100)
+        h.spin_until(lambda: ctl.pub.get_subscription_count() > 0, 60, "a subscriber of motor_torque")
+        ctl._on_joint_states(_joint(0.5, 0.0))          # its re-send (the sim's heartbeat)
+        h.spin_until(lambda: heard, 30, "the command")
+        assert ctl.commands == 1 and heard[0].data == ctl.last_command > 0
+        ctl._on_joint_states(_joint(0.5, 0.0))          # another re-send of the same instant
+        h.spin_for(0.5)
+        assert ctl.commands == 1 and len(heard) == 1
 
 
 def test_speed_controller_ramp_profile():

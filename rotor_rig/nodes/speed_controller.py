@@ -5,7 +5,8 @@ command ``motor_torque`` (std_msgs/Float64, N m) at ``rate`` Hz of *simulated* t
 control instants are k/rate on the stamps of the joint states (the sim's clock), so the loop
 is the same whatever the pacing, and in the sim's ``lockstep`` pacing deterministic across
 processes (a controller that starts or restarts while the sim waits answers the sim's
-re-sent last joint state at once). The law::
+re-sent last joint state as soon as its command has a subscriber: an instant is answered only
+once a command can be heard, so no answer is lost to discovery). The law::
 
     e = ω_ref − ω,   τ = sat(kp e + ki ∫e dt, ±torque_limit)
 
@@ -119,6 +120,11 @@ class SpeedController(Node):
         if self._next_k is None:   # the first sample (a start, a restart, a reset) is acted on at once
             self._next_k = math.floor(t * rate + 1e-9)
         if t < self._next_k / rate - 1e-9:
+            return
+        if self.pub.get_subscription_count() == 0:
+            # nobody hears a command yet (discovery of the sim's subscription is still under way,
+            # the usual case right after a start or restart): leave this instant unanswered, so
+            # that the sim's re-sent joint state of it (lockstep) is answered once it can be heard
             return
         # one command per control instant k/rate, from the first sample at or after it
         self._next_k = math.floor(t * rate + 1e-9) + 1
