@@ -5,6 +5,7 @@ functions the tests import live in ``helpers.py`` (on the path through pytest's
 from __future__ import annotations
 
 import copy
+import hashlib
 import os
 import shutil
 import subprocess
@@ -14,7 +15,19 @@ from pathlib import Path
 import pytest
 from helpers import PAPER_YAML, REPO, installed_env
 
-os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+
+def _domain_id() -> int:
+    """A ROS domain of this test process's own (discovery is localhost-only besides): under
+    pytest-xdist one per worker of the run (gw0, gw1, …), so the workers' nodes never meet."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER")
+    if worker is None:
+        return 100 + os.getpid() % 100
+    count = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    run = int(hashlib.sha1(os.environ.get("PYTEST_XDIST_TESTRUNUID", "").encode()).hexdigest(), 16)
+    return 100 + run % max(1, 100 // count) * count + int(worker.removeprefix("gw"))
+
+
+os.environ.setdefault("ROS_DOMAIN_ID", str(_domain_id()))
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 
 
