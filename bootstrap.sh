@@ -41,5 +41,7 @@ export AMENT_PREFIX_PATH="$venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
 export PATH="$venv/bin:$PATH"
 case "$job" in
   main) exec "$venv/bin/rotor-rig" run --config config/paper.yaml "$@" ;;
-  test) "$venv/bin/ruff" check --no-cache . && exec "$venv/bin/python" -m pytest "$@" ;;
+  # one BLAS thread per process: the suite's two workers share the cores (test/conftest.py)
+  test) "$venv/bin/ruff" check --no-cache . && OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 \
+          exec "$venv/bin/python" -m pytest "$@" ;;
 esac

@@ -15,6 +15,14 @@ from pathlib import Path
 import pytest
 from helpers import PAPER_YAML, REPO, installed_env
 
+# one BLAS thread per process: the suite runs on two workers (pyproject.toml), and two
+# processes each spinning a BLAS thread per core on a 2-core machine made the stiff reference
+# solves (an LU every Radau step) 5-20x slower. The test command (bootstrap.sh) sets these
+# before Python starts (pytest has loaded NumPy by the time it reads this file, for its warning
+# filters); here they reach the processes the tests start
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
 
 def _domain_id() -> int:
     """A ROS domain of this test process's own (discovery is localhost-only besides): under
