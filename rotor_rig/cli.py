@@ -56,6 +56,16 @@ def _mode_count(text: str) -> int:
     return v
 
 
+def _job_count(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if not 1 <= v <= 64:
+        raise argparse.ArgumentTypeError(f"must be 1 … 64 processes, got {v}")
+    return v
+
+
 def _build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="rotor-rig", description="Rotor–bearing test-rig emulator (Torsvik & Pedersen 2020).")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -80,7 +90,7 @@ def _build_parser() -> argparse.ArgumentParser:
     r.add_argument("--case", choices=["undamaged", "damaged", "both"], default="both",
                    help="bearings healthy, the inner-race spall on, or both (default)")
     r.add_argument("--out", default="results", help="output folder (default: results)")
-    r.add_argument("--jobs", type=_mode_count, default=2, help="cases run in parallel processes (default 2)")
+    r.add_argument("--jobs", type=_job_count, default=2, help="cases run in parallel processes, 1 … 64 (default 2)")
     r.add_argument("--quiet", action="store_true", help="no progress lines")
     s = sub.add_parser("signatures", help="the paper's damaged-bearing signatures of finished runs: "
                                           "signatures.json in each, a markdown table row per run")

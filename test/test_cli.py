@@ -141,6 +141,7 @@ def test_an_interrupted_run_leaves_readable_recordings_and_no_process():
     (["--out", "/proc/rotor-rig-out"], "--out /proc/rotor-rig-out: cannot write there"),
     (["--duration", "0.001"], "--duration 0.001: must be ≥ 0.1 s"),
     (["--config", "{blob}"], "config error: <file> = '{blob}': is not a text file"),
+    (["--jobs", "0"], "argument --jobs: must be 1 … 64 processes, got 0"),
 ])
 def test_run_rejects_bad_options_with_one_line(tmp_path, args, words):
     file = tmp_path / "a_file"

@@ -201,7 +201,9 @@ def run_job(config_file: str, cases: list[str], duration: float, out: str | Path
             quiet: bool = False) -> dict | None:
     """``rotor-rig run``: the cases (:func:`run_cases`), then ``summary.json`` and the figures in
     ``out``; returns the summary, or None when SIGINT/SIGTERM interrupted the cases (their
-    recordings closed and readable)."""
+    recordings closed and readable). ``jobs``: processes at a time, ≥ 1."""
+    if jobs < 1:
+        raise ValueError(f"jobs = {jobs!r}: must be ≥ 1")
     from ..analysis.paper_signatures import signatures
     from ..analysis.runup_plots import plot_runup
     from ..analysis.runup_summary import load_streams, summarize
@@ -214,8 +216,8 @@ def run_job(config_file: str, cases: list[str], duration: float, out: str | Path
     tic = time.perf_counter()
     if not quiet:
         print(f"rotor-rig run: {config_file}, {', '.join(cases)}, {duration:g} s simulated each, "
-              f"{max(1, min(jobs, len(cases)))} at a time -> {out}/", flush=True)
-    if not run_cases(config_file, cases, duration, out, jobs=max(1, jobs), quiet=quiet, stop=stop):
+              f"{min(jobs, len(cases))} at a time -> {out}/", flush=True)
+    if not run_cases(config_file, cases, duration, out, jobs=jobs, quiet=quiet, stop=stop):
         if not quiet:
             print(f"rotor-rig run: interrupted; the recordings in {out}/ are closed and readable "
                   "(no summary, no figures)", flush=True)
