@@ -269,3 +269,36 @@ def test_every_other_executable_ends_cleanly(colcon_install, exe, node, sig):
     finally:
         (rc, err), = stop_all(proc, sig=sig)
     assert_clean(rc, err)
+
+
+@pytest.mark.timeout(300)
+@pytest.mark.parametrize(("exe", "args", "words"), [
+    ("sim", ["-p", "pacing:=warp"], "sim: config error: pacing = 'warp': must be one of realtime, max, lockstep"),
+    ("sim", ["-p", "damage.location:=rust"], "sim: config error: damage.location = 'rust': must be one of"),
+    ("sim", ["-p", "pacing:=3"], "sim: parameter error: Trying to set parameter 'pacing' to '3'"),
+    ("sim", ["-p", "chunk_duration:=5.0"], "Parameter chunk_duration out of range"),
+    ("speed_controller", ["-p", "rate:=abc"], "speed_controller: parameter error: Trying to set parameter 'rate'"),
+    ("sim", ["--params-file", "/nonexistent/rig.yaml"],
+     "sim: bad ROS arguments: --params-file /nonexistent/rig.yaml: cannot read it"),
+    ("envelope_monitor", ["--params-file", "{bad_yaml}"], "envelope_monitor: bad ROS arguments: --params-file"),
+    ("foxglove_bridge", ["-p", "port:={taken}"], "foxglove_bridge: config error: port = {taken}: cannot serve"),
+])
+def test_every_start_up_error_is_one_line_and_exit_2(colcon_install, tmp_path, exe, args, words):
+    """A start-up parameter is checked as a run-time set is (a value the running node refuses is
+    refused at start), and whatever is wrong at start — a value of the wrong type or outside its
+    range, a missing or malformed params file, a port in use — is one line naming it, exit 2."""
+    import socket
+
+    bad_yaml = tmp_path / "bad.yaml"
+    bad_yaml.write_text("sim: {ros__parameters: {pacing: [\n")
+    with socket.socket() as holder:
+        holder.bind(("127.0.0.1", 0))
+        holder.listen()
+        taken = holder.getsockname()[1]
+        fill = {"bad_yaml": bad_yaml, "taken": taken}
+        proc = start_node(colcon_install, exe, *(a.format(**fill) for a in args))
+        _, err = proc.communicate(timeout=240)
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert proc.returncode == 2, err
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert words.format(**fill) in lines[0], err

@@ -4,13 +4,18 @@ and the ``main()`` that inits, spins and shuts down cleanly on SIGINT and SIGTER
 
 from __future__ import annotations
 
+import re
 import sys
 from collections.abc import Callable
+from pathlib import Path
 
 import rclpy
+import yaml
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
@@ -74,14 +79,25 @@ def qos_parameters(node: Node, group: str, depth: int, profile: str = "reliable"
 
 def run_node(make: Callable[[], Node], name: str, args: list[str] | None = None) -> int:
     """Init rclpy (without its signal handlers), spin the node ``make()`` builds until SIGINT,
-    SIGTERM or shutdown, tear down, exit 0. A config error while building ends with one line
-    on stderr and exit code 2; so does a node that refuses to run (its ``refused`` attribute
-    set to a message, e.g. a second rig in the same namespace)."""
+    SIGTERM or shutdown, tear down, exit 0. Bad input at start ends with one line on stderr and
+    exit code 2: ROS arguments that rcl cannot use (a missing or malformed params file), a
+    parameter of the wrong type or outside its range (from ``-p`` or a params file, checked as
+    a run-time set is), a config error; so does a node that refuses to run (its ``refused``
+    attribute set to a message, e.g. a second rig in the same namespace)."""
     stop = StopSignal().install()
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node = None
-    executor = SingleThreadedExecutor()
+    executor = None
     try:
+        problem = params_file_problem(sys.argv if args is None else args)
+        if problem:   # found before rcl, which would log its own line first
+            print(f"{name}: bad ROS arguments: {problem}", file=sys.stderr)
+            return 2
+        try:
+            rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        except _rclpy.RCLError as exc:
+            print(f"{name}: bad ROS arguments: {_rcl_message(exc)}", file=sys.stderr)
+            return 2
+        executor = SingleThreadedExecutor()
         node = make()
         executor.add_node(node)
         while not stop.requested and rclpy.ok():
@@ -93,12 +109,43 @@ def run_node(make: Callable[[], Node], name: str, args: list[str] | None = None)
     except ConfigError as exc:
         print(f"{name}: config error: {exc}", file=sys.stderr)
         return 2
+    except ParameterException as exc:
+        print(f"{name}: parameter error: {exc}", file=sys.stderr)
+        return 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        executor.shutdown(timeout_sec=1.0)
+        if executor is not None:
+            executor.shutdown(timeout_sec=1.0)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
         ignore_stop_signals()   # torn down: a stop request during the exit must not kill it
     return 0
+
+
+def params_file_problem(argv: list[str]) -> str | None:
+    """What is wrong with the first ``--params-file`` of the ROS arguments in ``argv`` that rcl
+    could not use — missing, unreadable, not YAML, not a mapping — or None."""
+    ros = False
+    for i, arg in enumerate(argv):
+        if arg == "--ros-args":
+            ros = True
+        elif arg == "--":
+            ros = False
+        elif ros and arg == "--params-file" and i + 1 < len(argv):
+            path = argv[i + 1]
+            try:
+                doc = yaml.safe_load(Path(path).read_text())
+            except OSError as exc:
+                return f"--params-file {path}: cannot read it ({exc.strerror or exc})"
+            except (yaml.YAMLError, UnicodeDecodeError) as exc:
+                return f"--params-file {path}: not valid YAML ({' '.join(str(exc).split())})"
+            if not isinstance(doc, dict):
+                return f"--params-file {path}: must be a mapping of node names to ros__parameters"
+    return None
+
+
+def _rcl_message(exc: Exception) -> str:
+    """rcl's error text without its source locations (``, at /path/file.c:123``)."""
+    return re.sub(r", at [^,]+:\d+", "", str(exc)).strip()

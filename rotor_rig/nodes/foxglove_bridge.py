@@ -25,6 +25,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
+from ..config import ConfigError
 from .common import GLOBAL_TOPICS, NAMESPACE, RIG_TOPICS, int_param, run_node
 from .recorder import clock_ns, msg_definition, type_name
 
@@ -70,9 +71,13 @@ class FoxgloveBridge(Node):
             capabilities.append(foxglove.Capability.ClientPublish)
             pubs = {self._resolved(t): self.create_publisher(cls, t, QoSProfile(depth=50)) for t, cls in INPUTS.items()}
             listener = _ClientInputs(pubs)
-        self.server = foxglove.start_server(
-            name="rotor_rig", host=self.get_parameter("host").value, port=int(self.get_parameter("port").value),
-            capabilities=capabilities, server_listener=listener, supported_encodings=["cdr"])
+        host, port = self.get_parameter("host").value, int(self.get_parameter("port").value)
+        try:
+            self.server = foxglove.start_server(name="rotor_rig", host=host, port=port, capabilities=capabilities,
+                                                server_listener=listener, supported_encodings=["cdr"])
+        except RuntimeError as exc:   # the SDK's FoxgloveError: the address is taken or not this machine's
+            raise ConfigError("port", port, f"cannot serve on {host}:{port} ({exc}); choose another port, "
+                                            "or 0 for any free one") from None
         self._t_ns = 0
         self.forwarded = 0
         topics = {self._resolved(t): cls for t, cls in RIG_TOPICS.items()} | GLOBAL_TOPICS

@@ -56,6 +56,7 @@ from .common import NAMESPACE, float_param, int_param, qos_parameters, run_node
 __all__ = ["PACING", "SimNode", "main"]
 
 PACING = ("realtime", "max", "lockstep")
+PACING_RULE = "must be one of " + ", ".join(PACING)
 DAMAGE_KEYS = ("bearing", "location", "depth", "width", "phase_deg")
 TICK = 0.0005          # s (wall): the stepping timer's period while the rig can advance
 HEARTBEAT = 0.5        # s (wall): lockstep re-sends the last joint state this often while it waits
@@ -110,6 +111,7 @@ class SimNode(Node):
                                                                        -360.0, 360.0))
 
         self.engine = Engine(cfg)
+        self._check_start_parameters()
         self.chunk = self.engine.h * max(1, round(self.get_parameter("chunk_duration").value / self.engine.h))
         acc_names = self.engine.streams["accelerometer"][0]
         keep_t = bool(self.get_parameter("tangential_accelerometers").value)
@@ -182,6 +184,14 @@ class SimNode(Node):
             f"chunks of {self.chunk * 1e3:.2f} ms, pacing {self.get_parameter('pacing').value}")
 
     # -- parameters ------------------------------------------------------------------------
+    def _check_start_parameters(self) -> None:
+        """The start-up values (``-p``, a params file) checked as a run-time set is, before the rig
+        runs: a ConfigError naming the parameter (one line, exit 2)."""
+        pacing = self.get_parameter("pacing").value
+        if pacing not in PACING:
+            raise ConfigError("pacing", pacing, PACING_RULE)
+        self.engine.damage_geometry(**{k: self.get_parameter(f"damage.{k}").value for k in DAMAGE_KEYS})
+
     def _on_set_parameters(self, params: Sequence[Parameter]) -> SetParametersResult:
         """Validate the whole set first (nothing changes on a rejection), then apply it."""
         if not self.control:
@@ -189,8 +199,7 @@ class SimNode(Node):
         changes = {p.name.split(".", 1)[1]: p.value for p in params if p.name.startswith("damage.")}
         for p in params:
             if p.name == "pacing" and p.value not in PACING:
-                return SetParametersResult(successful=False,
-                                           reason=f"pacing = {p.value!r}: must be one of {', '.join(PACING)}")
+                return SetParametersResult(successful=False, reason=f"pacing = {p.value!r}: {PACING_RULE}")
         if changes:
             current = {k: self.get_parameter(f"damage.{k}").value for k in DAMAGE_KEYS}
             current.update(changes)
