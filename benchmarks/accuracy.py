@@ -128,7 +128,7 @@ def compare_window(cfg, case: str, args: argparse.Namespace) -> None:
     # aligned by time stamp, start-up of the fresh filter skipped
     fs = cfg.simulation.accelerometer_rate
     blocks = np.vstack(acc)
-    skip = 2 * dec.delay_out
+    skip = 2 * round(dec.delay * dec.rate_out)   # the fresh chain's start-up: its whole span
     m = min(blocks.shape[0], acc_ref.shape[0]) - skip
     eng = blocks[skip:skip + m]
     rf = acc_ref[skip:skip + m]
