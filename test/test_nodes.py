@@ -459,7 +459,8 @@ def test_features_are_named_per_channel_and_match_the_block():
 
 def test_ros2_control_effort_commands_drive_the_rotor():
     """The topic-based ros2_control interface: sensor_msgs/JointState on ``joint_commands``
-    with an effort for ``rotor`` sets the motor torque (limits as for motor_torque)."""
+    with an effort for ``rotor`` sets the motor torque (limits as for motor_torque); a command
+    whose efforts do not pair with its names is rejected and counted."""
     with Harness() as h:
         sim = sim_node(h)
         pub = h.probe.create_publisher(JointState, "/rotor_rig/joint_commands", 10)
@@ -468,6 +469,10 @@ def test_ros2_control_effort_commands_drive_the_rotor():
         h.spin_until(lambda: sim._torque == 0.4, 10, "the effort applied")
         pub.publish(JointState(name=["rotor"], effort=[1e9]))
         h.spin_until(lambda: sim._rejected == 1, 10, "the absurd effort rejected")
+        assert sim._torque == 0.4
+        pub.publish(JointState(name=["rotor"], effort=[0.3, 0.9]))      # efforts and names that do not pair
+        pub.publish(JointState(name=["rotor", "cage_1"], effort=[0.3]))
+        h.spin_until(lambda: sim._rejected == 3, 10, "the mismatched commands rejected")
         assert sim._torque == 0.4
 
 

@@ -227,10 +227,11 @@ class SimNode(Node):
         if "rotor" not in msg.name:
             return
         i = msg.name.index("rotor")
-        if i >= len(msg.effort):
+        if len(msg.effort) != len(msg.name):   # one effort per joint name, as ros2_control writes them
             self._rejected += 1
-            self.get_logger().warning("joint_commands for rotor without an effort rejected (effort interface only)",
-                                      throttle_duration_sec=1.0)
+            why = ("without an effort (effort interface only)" if not msg.effort else
+                   f"with {len(msg.effort)} efforts for {len(msg.name)} joint names")
+            self.get_logger().warning(f"joint_commands {why} rejected", throttle_duration_sec=1.0)
             return
         self._command(msg.effort[i], "joint_commands")
 
