@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import zipfile
 from collections.abc import Sequence
 from typing import NoReturn
 
@@ -193,14 +194,24 @@ def _cmd_signatures(args: argparse.Namespace) -> int:
             summary = json.loads((run / "summary.json").read_text())
         except (OSError, ValueError) as exc:
             raise _BadInput(f"{run}: no readable summary.json of a finished `rotor-rig run` ({exc})") from None
-        streams = [run / f"{c}_streams.npz" for c in summary["cases"]]
+        cases = summary.get("cases") if isinstance(summary, dict) else None
+        if not (isinstance(cases, dict) and cases and all(isinstance(c, dict) for c in cases.values())):
+            raise _BadInput(f"{run}/summary.json: not a `rotor-rig run` summary (no 'cases' mapping each case "
+                            "to its numbers)")
+        streams = [run / f"{c}_streams.npz" for c in cases]
         if all(f.is_file() for f in streams):
-            cfg = load_config(args.config or summary["config"])
-            cases = {c: load_streams(f) for c, f in zip(summary["cases"], streams, strict=True)}
-            sig = signatures(cfg, cases, summary["cases"])
+            cfg = load_config(args.config or summary.get("config", ""))
+            try:   # a truncated or foreign .npz, a summary without a case's numbers
+                sig = signatures(cfg, {c: load_streams(f) for c, f in zip(cases, streams, strict=True)}, cases)
+            except (OSError, ValueError, KeyError, IndexError, EOFError, zipfile.BadZipFile) as exc:
+                raise _BadInput(f"{run}: streams or summary not those of a `rotor-rig run` "
+                                f"({type(exc).__name__}: {' '.join(str(exc).split())[:200]})") from None
             (run / "signatures.json").write_text(json.dumps(sig, indent=2) + "\n")
         elif (run / "signatures.json").is_file():   # streams not kept (docs/results/study): the stored row
-            sig = json.loads((run / "signatures.json").read_text())
+            try:
+                sig = json.loads((run / "signatures.json").read_text())
+            except ValueError as exc:
+                raise _BadInput(f"{run}/signatures.json: not JSON ({exc})") from None
         else:
             raise _BadInput(f"{run}: neither the streams ({', '.join(f.name for f in streams)}) nor a signatures.json")
         rows.append(table_row(run.name, sig))

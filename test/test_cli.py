@@ -162,6 +162,25 @@ def test_signatures_bad_input_is_one_line_exit_2(tmp_path):
     assert proc.stderr.count("\n") == 1 and "summary.json" in proc.stderr and "Traceback" not in proc.stderr
 
 
+@pytest.mark.parametrize("summary, npz", [
+    ({"config": "x"}, None),                         # no cases
+    ([1, 2], None),                                  # not a mapping
+    ({"cases": ["damaged"]}, None),                  # cases without their numbers
+    ({"cases": {"damaged": {"critical_passage_s": 1.0}}}, b"PK\x03\x04 truncated"),   # a corrupt .npz
+])
+def test_signatures_of_a_malformed_run_is_one_line_exit_2(tmp_path, summary, npz):
+    """`rotor-rig signatures` on a run whose summary.json is not a run's, or whose streams are
+    corrupt: one line naming the run, exit 2, no traceback."""
+    if isinstance(summary, dict) and "cases" in summary:
+        summary = {**summary, "config": str(PAPER_YAML.parent / "fast.yaml")}
+    (tmp_path / "summary.json").write_text(json.dumps(summary))
+    if npz is not None:
+        (tmp_path / "damaged_streams.npz").write_bytes(npz)
+    proc = run("signatures", str(tmp_path))
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.count("\n") == 1 and str(tmp_path) in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+
+
 def test_signatures_of_stored_runs_print_the_study_table():
     """The committed study runs keep their signatures: the table has the header and a row each."""
     runs = sorted((REPO / "docs" / "results" / "study").glob("*/signatures.json"))
