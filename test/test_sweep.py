@@ -136,6 +136,31 @@ def test_sweep_runs_on_ray_and_a_second_command_skips_every_finished_run(tmp_pat
     assert json.loads(again.stdout.strip().splitlines()[-1])["skipped"] == 4
     assert {p.name: p.stat().st_mtime_ns for p in out.glob("*.h5")} == times
     assert not ray_processes()
+    # finished files damaged afterwards: truncated, emptied, one byte altered (the size kept);
+    # then the index lost as well, with a truncated file: the same command finds each, moves it
+    # aside, makes it again and says so
+    files = sorted(out.glob("*.h5"))
+    assert all(len(r) == 64 for r in index["sha256"]) and list(index["bytes"]) == [p.stat().st_size for p in files]
+    files[0].write_bytes(files[0].read_bytes()[: files[0].stat().st_size // 2])
+    files[1].write_bytes(b"")
+    data = bytearray(files[2].read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    files[2].write_bytes(bytes(data))
+    for damaged in ([0, 1, 2], [3]):
+        if damaged == [3]:
+            (out / "index.parquet").unlink()
+            files[3].write_bytes(files[3].read_bytes()[:4096])
+        fixed = subprocess.run(sweep_cmd(sweep, out), capture_output=True, text=True, timeout=300)
+        assert fixed.returncode == 0, fixed.stderr[-3000:]
+        summary = json.loads(fixed.stdout.strip().splitlines()[-1])
+        assert sorted(m["file"] for m in summary["moved_aside"]) == [files[i].name for i in damaged], summary
+        assert summary["done"] == len(damaged) and summary["complete"]
+        assert all(f"{files[i].name}: " in fixed.stderr for i in damaged), fixed.stderr[-3000:]
+        assert len(list((out / "corrupt").iterdir())) == (3 if damaged == [0, 1, 2] else 4)
+        for i in damaged:
+            with h5py.File(files[i]) as f:
+                assert f["accelerometer"].shape[0] > 0
+    assert not ray_processes()
 
 
 @pytest.mark.timeout(600)

@@ -26,11 +26,12 @@ from ..analysis.bearing_frequencies import defect_orders, waviness_orders
 from ..config import config_to_dict
 from .sweep_plan import RunSpec
 
-__all__ = ["INDEX_COLUMNS", "index_row", "read_metadata", "read_run", "write_index", "write_run"]
+__all__ = ["INDEX_COLUMNS", "check_run_file", "file_sha256", "index_row", "read_index", "read_metadata", "read_run",
+           "write_index", "write_run"]
 
 INDEX_COLUMNS = ("run_id", "file", "label", "fault", "fault_width", "fault_depth", "fault_angle_deg", "bearing",
                  "speed_rpm", "speed_end_rpm", "radial_load", "load_direction_deg", "brake_torque", "seed",
-                 "duration", "sample_rate", "profile", "compute_s")
+                 "duration", "sample_rate", "profile", "compute_s", "bytes", "sha256")
 
 
 def software_version() -> str:
@@ -158,10 +159,58 @@ def read_run(path: Path) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
     return meta, streams
 
 
+def file_sha256(path: Path) -> str:
+    """SHA-256 of a file's bytes (hex)."""
+    import hashlib
+
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
 def index_row(meta: dict[str, Any], path: Path) -> dict[str, Any]:
+    """The run's index row: its labels from the metadata, the file's name, size (bytes) and
+    SHA-256 (what a resumed sweep and a data set's user check the file against)."""
     row = {k: meta.get(k) for k in INDEX_COLUMNS}
     row["file"] = path.name
+    row["bytes"] = path.stat().st_size
+    row["sha256"] = file_sha256(path)
     return row
+
+
+def read_index(out: Path) -> dict[str, dict[str, Any]]:
+    """The rows of ``out/index.parquet`` by file name; empty if there is none or it is unreadable."""
+    try:
+        import pyarrow.parquet as pq
+
+        return {r["file"]: r for r in pq.read_table(out / "index.parquet").to_pylist()}
+    except Exception:   # no index yet, or one cut short: the files themselves are checked then
+        return {}
+
+
+def check_run_file(path: Path, run_id: str, recorded: dict[str, Any] | None = None) -> str | None:
+    """What is wrong with a finished run file, or None: its size and SHA-256 against the index
+    row ``recorded`` (when it has them), else that it opens and reads whole as run ``run_id``."""
+    if recorded and recorded.get("sha256"):
+        size = path.stat().st_size
+        if recorded.get("bytes") is not None and size != recorded["bytes"]:
+            return f"{size} bytes, the index says {recorded['bytes']}"
+        if file_sha256(path) != recorded["sha256"]:
+            return "its SHA-256 is not the index's"
+        return None
+    try:
+        meta, streams = read_run(path)
+    except Exception as exc:   # whatever h5py or SciPy raise on a truncated or foreign file
+        return f"unreadable ({type(exc).__name__}: {' '.join(str(exc).split())[:160]})"
+    if meta.get("run_id") != run_id:
+        return f"holds run {meta.get('run_id')!r}, not {run_id!r}"
+    for name, st in streams.items():   # the recording's length (± a sample of where its grid falls)
+        expected = float(meta["duration"]) * st["rate"]
+        if abs(np.shape(st["data"])[0] - expected) > 2:
+            return f"{name} has {np.shape(st['data'])[0]} samples, not {expected:.0f}"
+    return None
 
 
 def write_index(rows: list[dict[str, Any]], out: Path) -> tuple[Path, Path]:

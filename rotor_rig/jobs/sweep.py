@@ -7,7 +7,10 @@ Ray (``max_retries``); each run is idempotent — its file name carries the run 
 its config), it is written under a hidden temporary name and renamed when complete, and a
 run whose file exists is skipped — so the same command resumes a sweep whose driver was
 killed. The index (``index.parquet``, ``index.csv``) is rewritten after every completed run
-(the finished runs' rows kept in memory) and once more from the files at the end.
+(the finished runs' rows kept in memory, each with its file's size and SHA-256) and once more
+from the files at the end. On a resume every finished file is checked first — size and
+checksum against the index, or opened and read whole — and one that fails is moved to
+``corrupt/``, reported, and made again.
 SIGINT/SIGTERM: the running tasks are cancelled, their partial files removed, Ray shut down,
 exit 0.
 """
@@ -25,9 +28,10 @@ from .dataset_run import PARTIAL_SUFFIX, execute_run
 from .process_guard import start_guard
 from .sweep_plan import RunSpec, SweepPlan
 
-__all__ = ["MAX_RETRIES", "run_sweep", "warm_kernels"]
+__all__ = ["CORRUPT_DIR", "MAX_RETRIES", "run_sweep", "warm_kernels"]
 
 MAX_RETRIES = 3
+CORRUPT_DIR = "corrupt"   # where a resumed sweep moves the finished files that fail their check
 
 
 def warm_kernels(plan: SweepPlan) -> None:
@@ -49,6 +53,31 @@ def warm_kernels(plan: SweepPlan) -> None:
 def _remove_partials(out: Path) -> None:
     for p in out.glob(f".*{PARTIAL_SUFFIX}"):
         p.unlink(missing_ok=True)
+
+
+def _move_aside_corrupt(plan: SweepPlan, out: Path) -> list[dict[str, str]]:
+    """Check every finished run file (:func:`~rotor_rig.jobs.dataset_export.check_run_file`,
+    against the index's size and checksum where it has them); move a bad one to
+    ``out/corrupt/`` (kept for inspection, never overwritten), so that the run is made again.
+    Returns what was moved and why; each also one line on stderr."""
+    from .dataset_export import check_run_file, read_index
+
+    recorded = read_index(out)
+    moved = []
+    for spec in plan.runs:
+        path = out / spec.file_name
+        if not path.exists():
+            continue
+        problem = check_run_file(path, spec.run_id, recorded.get(spec.file_name))
+        if problem is None:
+            continue
+        (out / CORRUPT_DIR).mkdir(exist_ok=True)
+        target = out / CORRUPT_DIR / f"{path.name}.{time.strftime('%Y%m%dT%H%M%S')}.{os.getpid()}"
+        os.replace(path, target)
+        moved.append({"file": spec.file_name, "problem": problem, "moved_to": str(target.relative_to(out))})
+        print(f"rotor-rig: {spec.file_name}: {problem}; moved to {target.relative_to(out)}, the run is made again",
+              file=sys.stderr)
+    return moved
 
 
 def _rows_from_files(plan: SweepPlan, out: Path) -> list[dict[str, Any]]:
@@ -75,11 +104,13 @@ def run_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None, progress:
     stop = stop or StopSignal()
     out.mkdir(parents=True, exist_ok=True)
     _remove_partials(out)   # of a driver or worker killed before
+    moved = _move_aside_corrupt(plan, out)
     todo = [s for s in plan.runs if not (out / s.file_name).exists()]
     skipped = len(plan.runs) - len(todo)
     rows = {r["file"]: r for r in _rows_from_files(plan, out)}   # the index so far, kept in memory
     t0 = time.monotonic()
-    summary: dict[str, Any] = {"planned": len(plan.runs), "skipped": skipped, "done": 0, "failed": []}
+    summary: dict[str, Any] = {"planned": len(plan.runs), "skipped": skipped, "done": 0, "failed": [],
+                               "moved_aside": moved}
     if todo:
         warm_kernels(SweepPlan(plan.source, tuple(todo)))
     address = os.environ.get("RAY_ADDRESS")
