@@ -128,3 +128,33 @@ def test_the_shipped_layout_plots_what_the_rig_publishes(colcon_install):
         for key in ("topicPath", "topicToRender"):
             if key in cfg:
                 assert cfg[key] in served, (panel, cfg[key])
+
+
+def test_a_malformed_client_message_is_dropped_and_never_poisons_the_channel():
+    """With ``client_publish``, a client's message that is not the topic's CDR (empty,
+    truncated) is dropped and counted; the next good one reaches the rig's subscribers."""
+    from types import SimpleNamespace
+
+    from rclpy.parameter import Parameter
+    from rclpy.serialization import serialize_message
+    from rosutil import Harness
+    from std_msgs.msg import Float64
+
+    from rotor_rig.nodes.foxglove_bridge import FoxgloveBridge
+
+    with Harness() as h:
+        bridge = h.add(FoxgloveBridge(context=h.ctx, parameter_overrides=[
+            Parameter("port", value=0), Parameter("client_publish", value=True)]))
+        heard: list = []
+        h.probe.create_subscription(Float64, "/rotor_rig/motor_torque", heard.append, 10)
+        inputs = bridge.client_inputs
+        client, channel = SimpleNamespace(id=1), SimpleNamespace(id=7, topic="/rotor_rig/motor_torque", encoding="cdr")
+        inputs.on_client_advertise(client, channel)
+        h.spin_until(lambda: bridge.count_subscribers("/rotor_rig/motor_torque") > 0, 30, "the probe matched")
+        for payload in (b"", b"\x00\x01\x00", serialize_message(Float64(data=0.25))):
+            inputs.on_message_data(client, 7, payload)
+        h.spin_until(lambda: heard, 30, "the good command")
+        h.spin_for(0.3)
+        assert [m.data for m in heard] == [0.25]
+        assert inputs.dropped == 2 and inputs.forwarded == 1
+        bridge.server.stop()

@@ -21,6 +21,7 @@ import foxglove
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
@@ -35,11 +36,19 @@ INPUTS = {"motor_torque": Float64, "joint_commands": JointState}
 
 
 class _ClientInputs(foxglove.ServerListener):
-    """Forwards what a Foxglove client publishes on the rig's input topics (CDR as is)."""
+    """Forwards what a Foxglove client publishes on the rig's input topics. Each message is
+    decoded first (CDR of the topic's type) and republished as a message: a malformed one — a
+    client's empty or truncated payload — is dropped, counted (``dropped``) and logged; it
+    never reaches the rig's subscribers, where a sample that does not decode would block every
+    later one from this publisher."""
 
-    def __init__(self, publishers: dict[str, object]) -> None:
+    def __init__(self, publishers: dict[str, object], types: dict[str, type], logger) -> None:
         self._publishers = publishers
+        self._types = types
+        self._logger = logger
         self._channels: dict[tuple[int, int], str] = {}
+        self.forwarded = 0
+        self.dropped = 0
 
     def on_client_advertise(self, client, channel) -> None:
         if channel.topic in self._publishers and channel.encoding == "cdr":
@@ -50,8 +59,17 @@ class _ClientInputs(foxglove.ServerListener):
 
     def on_message_data(self, client, client_channel_id: int, data: bytes) -> None:
         topic = self._channels.get((client.id, client_channel_id))
-        if topic is not None:
-            self._publishers[topic].publish(data)
+        if topic is None:
+            return
+        try:
+            msg = deserialize_message(bytes(data), self._types[topic])
+        except Exception as exc:   # rclpy's deserializer raises on a payload that is not the type's CDR
+            self.dropped += 1
+            self._logger.warning(f"a client's message on {topic} dropped ({len(data)} bytes, not a "
+                                 f"{type_name(self._types[topic])}: {exc})", throttle_duration_sec=1.0)
+            return
+        self._publishers[topic].publish(msg)
+        self.forwarded += 1
 
 
 class FoxgloveBridge(Node):
@@ -66,11 +84,11 @@ class FoxgloveBridge(Node):
         self.declare_parameter("client_publish", False, ParameterDescriptor(
             description="let Foxglove clients publish motor_torque and joint_commands to the rig", read_only=True))
         capabilities = [foxglove.Capability.Time]
-        listener = None
+        listener = None   # the client inputs (``client_inputs``) when clients may publish
         if self.get_parameter("client_publish").value:
             capabilities.append(foxglove.Capability.ClientPublish)
             pubs = {self._resolved(t): self.create_publisher(cls, t, QoSProfile(depth=50)) for t, cls in INPUTS.items()}
-            listener = _ClientInputs(pubs)
+            listener = _ClientInputs(pubs, {self._resolved(t): cls for t, cls in INPUTS.items()}, self.get_logger())
         host, port = self.get_parameter("host").value, int(self.get_parameter("port").value)
         try:
             self.server = foxglove.start_server(name="rotor_rig", host=host, port=port, capabilities=capabilities,
@@ -78,6 +96,7 @@ class FoxgloveBridge(Node):
         except RuntimeError as exc:   # the SDK's FoxgloveError: the address is taken or not this machine's
             raise ConfigError("port", port, f"cannot serve on {host}:{port} ({exc}); choose another port, "
                                             "or 0 for any free one") from None
+        self.client_inputs = listener
         self._t_ns = 0
         self.forwarded = 0
         topics = {self._resolved(t): cls for t, cls in RIG_TOPICS.items()} | GLOBAL_TOPICS
