@@ -35,7 +35,11 @@ def _domain_id() -> int:
     return 100 + run % max(1, 100 // count) * count + int(worker.removeprefix("gw"))
 
 
-os.environ.setdefault("ROS_DOMAIN_ID", str(_domain_id()))
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    # a worker inherits the controller's environment, this variable included: its own domain
+    os.environ["ROS_DOMAIN_ID"] = str(_domain_id())
+else:
+    os.environ.setdefault("ROS_DOMAIN_ID", str(_domain_id()))
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 
 
