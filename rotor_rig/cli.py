@@ -105,6 +105,8 @@ def _build_parser() -> argparse.ArgumentParser:
     w.add_argument("--num-cpus", type=_mode_count, default=None,
                    help="Ray CPUs on this machine (default: all; ignored with RAY_ADDRESS)")
     w.add_argument("--no-progress", action="store_true", help="no progress bar")
+    w.add_argument("--dry-run", action="store_true",
+                   help="plan and measure only: print the sweep's size, estimated time and disk as JSON, run nothing")
     return p
 
 
@@ -120,9 +122,16 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.num_cpus == 0:
         raise _BadInput("--num-cpus 0: must be ≥ 1")
     out = Path(args.out)
-    _writable_folder(out)
+    if not args.dry_run:
+        _writable_folder(out)
     from .jobs.sweep import run_sweep
+    from .jobs.sweep_estimate import describe, estimate_sweep
 
+    estimate = estimate_sweep(plan, out, args.num_cpus)   # measured on this machine, before anything starts
+    print(f"rotor-rig sweep: {describe(estimate)}", file=sys.stderr, flush=True)
+    if args.dry_run:
+        print(_json.dumps(estimate))
+        return 0
     summary = run_sweep(plan, out, num_cpus=args.num_cpus, progress=not args.no_progress, stop=stop)
     print(_json.dumps(summary))
     if stop.requested:

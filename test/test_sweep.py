@@ -118,6 +118,27 @@ def test_run_files_hold_the_streams_and_metadata(tmp_path):
     assert (tmp_path / row["file"]).stat().st_mtime_ns == before
 
 
+@pytest.mark.timeout(300)
+def test_a_sweep_says_its_size_and_cost_and_dry_run_starts_nothing(tmp_path):
+    """``--dry-run``: the plan's size (runs, simulated seconds), its measured cost (wall time per
+    simulated second of each model, the estimated wall time on the CPUs) and its disk, as JSON;
+    no file, no index, no Ray process. A 10 000-run grid says so in one line before anything."""
+    big = {**TINY, "grid": {**TINY["grid"], "seed": list(range(1, 2501))}}   # 2 × 2 × 2500 runs
+    sweep, out = write(tmp_path, big), tmp_path / "out"
+    proc = subprocess.run(sweep_cmd(sweep, out, "--dry-run", "--num-cpus", "4"), capture_output=True, text=True,
+                          timeout=280)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    est = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert est["planned"] == est["to_make"] == 10_000 and est["finished"] == 0 and est["cpus"] == 4
+    assert est["simulated_s"] == pytest.approx(10_000 * (TINY["settle"] + TINY["duration"]))
+    assert len(est["wall_per_simulated_s"]) == 1 and est["wall_per_simulated_s"][0] > 0
+    assert est["estimated_wall_s"] >= est["simulated_s"] * est["wall_per_simulated_s"][0] / 4   # + starts, margins
+    assert est["estimated_bytes"] > 0
+    assert "10000 runs (0 finished, 10000 to make)" in proc.stderr and "on 4 CPUs" in proc.stderr
+    assert not any(out.glob("*")) if out.exists() else True
+    assert not ray_processes()
+
+
 @pytest.mark.timeout(600)
 def test_sweep_runs_on_ray_and_a_second_command_skips_every_finished_run(tmp_path):
     sweep, out = write(tmp_path, TINY), tmp_path / "out"
