@@ -8,6 +8,7 @@ frequency and level. Targets (docs/engine.md §6): slip and drag within 5 %, cag
 0.5 %, the BPFI line within one frequency bin and its level within a factor 2.
 
     .venv/bin/python benchmarks/live_vs_paper.py [--window 1.0] [--band 2000 10000] [--json out.json]
+    .venv/bin/python benchmarks/live_vs_paper.py --set simulation.oversampling=5 [--set simulation.jacobian_every=8]
 """
 
 from __future__ import annotations
@@ -29,8 +30,18 @@ from rotor_rig.engine.engine import Engine  # noqa: E402
 from rotor_rig.units import RPM  # noqa: E402
 
 
-def measure(path: Path, window: float, spinup: float, band: tuple[float, float]) -> dict[str, float]:
-    cfg = with_changes(load_config(path), **{"damage.enabled": True})
+def _value(text: str) -> object:
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def measure(path: Path, window: float, spinup: float, band: tuple[float, float],
+            changes: dict[str, object] | None = None) -> dict[str, float]:
+    cfg = with_changes(load_config(path), **{"damage.enabled": True, **(changes or {})})
     e = Engine(cfg)
     e.set_speed_profile(3600 * RPM, 0.02)
     e.advance(e.h * round(spinup / e.h))
@@ -69,9 +80,13 @@ def main() -> None:
     ap.add_argument("--spinup", type=float, default=0.1)
     ap.add_argument("--band", type=float, nargs=2, default=(2000.0, 10000.0), metavar=("LO", "HI"),
                     help="band-pass of the envelope analysis (Hz)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a change to the live preset, e.g. simulation.oversampling=5 (repeatable)")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
-    res = {name: measure(ROOT / "config" / f"{name}.yaml", args.window, args.spinup, tuple(args.band))
+    changes = {k: _value(v) for k, v in (kv.split("=", 1) for kv in args.set)}
+    res = {name: measure(ROOT / "config" / f"{name}.yaml", args.window, args.spinup, tuple(args.band),
+                         changes if name == "live" else None)
            for name in ("paper", "live")}
     p, lv = res["paper"], res["live"]
     print(f"3600 rpm, inner-race spall on, {args.window:g} s window after {args.spinup:g} s; envelope band "
