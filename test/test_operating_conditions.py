@@ -238,3 +238,26 @@ def test_tachometer_gives_the_speed(fast_cfg):
     widths = falls[falls > edges[0]][:edges.size - 1] - edges[:-1][:falls[falls > edges[0]].size]
     want = fast_cfg.simulation.tachometer_pulse_deg / 360.0 * tach.rate / (w / (2 * np.pi))
     assert np.abs(widths - want).max() <= 1.0   # samples
+
+
+@pytest.mark.parametrize("preset", ["paper", "live", "fast", "dataset", "paper_20sim"])
+def test_the_largest_radial_load_allowed_is_one_every_preset_survives(preset):
+    """``load.radial_force`` up to its limit (MAX_RADIAL_LOAD): taken on at rest and at 3600 rpm
+    from the next chunk, as the ``load`` topic does, the rig runs on (no numerical failure); one
+    newton more is refused naming the key."""
+    from rotor_rig.config import ConfigError, default_config_path, load_config
+    from rotor_rig.config.schema import MAX_RADIAL_LOAD
+    from rotor_rig.engine.engine import Engine
+
+    cfg = load_config(default_config_path(preset))
+    for speed in (0.0, 3600 * RPM):
+        e = Engine(cfg, start="static_equilibrium", speed=speed)
+        e.set_speed_profile(speed, 0.0)
+        chunk = e.h * round(0.01 / e.h)
+        e.advance(chunk)
+        e.set_load(radial_force=MAX_RADIAL_LOAD)
+        for _ in range(5):
+            e.advance(chunk)   # a NumericalFailure fails the test
+        assert np.all(np.isfinite(e.y))
+    with pytest.raises(ConfigError, match=r"load\.radial_force"):
+        e.set_load(radial_force=MAX_RADIAL_LOAD + 1.0)

@@ -53,7 +53,7 @@ def ray_processes() -> list[str]:
     ({"grid": {"fault": ["ball"]}}, "grid.fault = 'ball': a ball defect needs bearing.ball_model dynamic"),
     ({"grid": {"wind": [1]}}, "grid.wind = [1]: unknown axis"),
     ({"grid": {"fault_width": [0.02]}}, "grid.fault_width = 0.02: must be ≥ 1e-06 and ≤ 0.005"),
-    ({"grid": {"radial_load": [1e6]}}, "grid.radial_load = 1000000.0: must be ≥ 0.0 and ≤ 100000.0"),
+    ({"grid": {"radial_load": [1e6]}}, "grid.radial_load = 1000000.0: must be ≥ 0.0 and ≤ 10000.0"),
     ({"set": {"contact.preload": -1}}, "set.contact.preload = -1: must be ≥ 0"),
     ({"export": {"sample_rate": 44100}}, "export.sample_rate = 44100: must be one of native"),
     ({"duration": 0}, "duration = 0: must be ≥ 0.001"),

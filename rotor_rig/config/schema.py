@@ -301,10 +301,17 @@ class DamageConfig:
         """0-based position of the damaged bearing in the system's bearing list."""
         return self.bearing - 1
 
+# N: the largest static radial load. Beyond ≈ 2.7× the 6202's static load rating (C0 ≈ 3.75 kN)
+# a real bearing deforms permanently, which the elastic Hertz contacts do not describe; every
+# preset survives it, at rest and at 3600 rpm (tested; the live and fast presets failed
+# numerically from ≈ 80 kN and ≈ 32 kN at rest)
+MAX_RADIAL_LOAD = 1e4
+
+
 @dataclass(frozen=True)
 class LoadConfig:
     """Operating load (docs/model.md §2.5): a static radial force on the shaft and a brake."""
-    radial_force: float = num("N", ge=0, le=1e5, doc="magnitude of the static radial load")
+    radial_force: float = num("N", ge=0, le=MAX_RADIAL_LOAD, doc="magnitude of the static radial load")
     direction_deg: float = num("deg", ge=-360, le=360, doc="its direction in the X-Y plane, from +X toward +Y")
     position: float = num("m", ge=0, doc="axial position z of the load on the shaft")
     brake_torque: float = num("N m", ge=0, le=1e4, doc="load torque T_b opposing the spin, T_b tanh(θ̇/1 rad/s)")

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from ..config import ConfigError, RigConfig, config_to_dict, read_yaml, with_changes
+from ..config.schema import MAX_RADIAL_LOAD
 from ..units import RPM
 
 __all__ = ["AXES", "FAULTS", "ExportOptions", "RunSpec", "SweepPlan", "load_sweep", "plan_sweep"]
@@ -38,7 +39,7 @@ AXES: dict[str, tuple[str, Any]] = {
     "fault_angle_deg": ("deg", (-360.0, 360.0)),
     "speed_rpm": ("rpm", (1.0, 30000.0)),
     "speed_end_rpm": ("rpm", (0.0, 30000.0)),
-    "radial_load": ("N", (0.0, 1e5)),
+    "radial_load": ("N", (0.0, MAX_RADIAL_LOAD)),
     "load_direction_deg": ("deg", (-360.0, 360.0)),
     "brake_torque": ("N m", (0.0, 1e4)),
     "seed": ("-", (0, 2**31 - 1)),
