@@ -187,26 +187,27 @@ class SimNode(Node):
     def _check_start_parameters(self) -> None:
         """The start-up values (``-p``, a params file) checked as a run-time set is, before the rig
         runs: a ConfigError naming the parameter (one line, exit 2)."""
-        pacing = self.get_parameter("pacing").value
-        if pacing not in PACING:
-            raise ConfigError("pacing", pacing, PACING_RULE)
-        self.engine.damage_geometry(**{k: self.get_parameter(f"damage.{k}").value for k in DAMAGE_KEYS})
+        self._validate([self.get_parameter(n) for n in ("pacing", *(f"damage.{k}" for k in DAMAGE_KEYS))])
+
+    def _validate(self, params: Sequence[Parameter]) -> None:
+        """Raise ConfigError naming the first of ``params`` the rig refuses: a pacing it does not
+        have, a damage geometry (the set merged into the present one) the config loader would
+        refuse (applied at the next toggle)."""
+        for p in params:
+            if p.name == "pacing" and p.value not in PACING:
+                raise ConfigError("pacing", p.value, PACING_RULE)
+        changes = {p.name.split(".", 1)[1]: p.value for p in params if p.name.startswith("damage.")}
+        if changes:
+            self.engine.damage_geometry(**{k: self.get_parameter(f"damage.{k}").value for k in DAMAGE_KEYS} | changes)
 
     def _on_set_parameters(self, params: Sequence[Parameter]) -> SetParametersResult:
         """Validate the whole set first (nothing changes on a rejection), then apply it."""
         if not self.control:
             return SetParametersResult(successful=False, reason="the control surface is off (control_surface:=false)")
-        changes = {p.name.split(".", 1)[1]: p.value for p in params if p.name.startswith("damage.")}
-        for p in params:
-            if p.name == "pacing" and p.value not in PACING:
-                return SetParametersResult(successful=False, reason=f"pacing = {p.value!r}: {PACING_RULE}")
-        if changes:
-            current = {k: self.get_parameter(f"damage.{k}").value for k in DAMAGE_KEYS}
-            current.update(changes)
-            try:   # validate the whole geometry as the config loader would (applied at the next toggle)
-                self.engine.damage_geometry(**current)
-            except ConfigError as exc:
-                return SetParametersResult(successful=False, reason=str(exc))
+        try:
+            self._validate(params)
+        except ConfigError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
         for p in params:
             if p.name == "pacing":
                 self._wall0, self._sim0 = time.monotonic(), self.engine.t
