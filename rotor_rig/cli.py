@@ -10,7 +10,7 @@ import argparse
 import json
 import sys
 import zipfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import NoReturn
 
 from .config import ConfigError, default_config_path, load_config
@@ -47,24 +47,21 @@ def _positive_float(text: str) -> float:
     return v
 
 
-def _mode_count(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if not 0 <= v <= 200:
-        raise argparse.ArgumentTypeError(f"must be 0 … 200, got {v}")
-    return v
+def _int_in(lo: int, hi: int, what: str = "") -> Callable[[str], int]:
+    """An argparse type: an integer lo … hi (``what``: its unit in the message)."""
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"must be {lo} … {hi}{' ' + what if what else ''}, got {v}")
+        return v
+    return parse
 
 
-def _job_count(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if not 1 <= v <= 64:
-        raise argparse.ArgumentTypeError(f"must be 1 … 64 processes, got {v}")
-    return v
+_mode_count = _int_in(0, 200)
+_job_count = _int_in(1, 64, "processes")
 
 
 def _build_parser() -> argparse.ArgumentParser:
