@@ -12,6 +12,7 @@ one row per run, read back from the files.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from fractions import Fraction
@@ -160,7 +161,15 @@ def read_run(path: Path) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
 
 
 def file_sha256(path: Path) -> str:
-    """SHA-256 of a file's bytes (hex)."""
+    """SHA-256 of a file's bytes (hex); a file unchanged since (same size and modification
+    time) is not read again in this process — a resumed sweep checks, indexes and re-indexes
+    the same files."""
+    st = Path(path).stat()
+    return _sha256(str(Path(path).resolve()), st.st_size, st.st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=65536)
+def _sha256(path: str, size: int, mtime_ns: int) -> str:   # size and time: the cache key only
     import hashlib
 
     digest = hashlib.sha256()

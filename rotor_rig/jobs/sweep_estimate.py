@@ -62,8 +62,13 @@ def estimate_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None) -> d
     (settle + recording) to make; the measured wall time per simulated second of each model; the
     estimated wall time on ``num_cpus`` (default: this machine's cores; one run per CPU); the disk
     the files will take."""
-    todo = [s for s in plan.runs if not (out / s.file_name).exists()]
-    finished = [out / s.file_name for s in plan.runs if (out / s.file_name).exists()]
+    from .dataset_export import check_run_file, read_index
+
+    recorded = read_index(out)
+    done = {s.file_name for s in plan.runs if (out / s.file_name).exists()   # a corrupt file is made again
+            and check_run_file(out / s.file_name, s.run_id, recorded.get(s.file_name)) is None}
+    todo = [s for s in plan.runs if s.file_name not in done]
+    finished = [out / name for name in sorted(done)]
     cpus = max(1, num_cpus or os.cpu_count() or 1)
     cost: dict[tuple, tuple[float, float]] = {}
     for spec in todo:
