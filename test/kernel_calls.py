@@ -58,7 +58,7 @@ def outer_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, damaged, order, 
     shapes = np.zeros(2 * max(m, 1))
     y = np.concatenate([np.asarray(q, float), np.asarray(qd, float)])
     uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, np.asarray(order, np.int64).reshape(1, m),
-                                             np.ascontiguousarray(coef, float).reshape(1, m, 4), 0, m, y, 0, shapes)
+                                             np.ascontiguousarray(coef, float).reshape(1, m, 4), 0, m, m, y, 0, shapes)
     if p.wavy_outer:
         W, dW = waviness_at(c_th, s_th, bearing.wav_outer[None], 0)
         uR += W

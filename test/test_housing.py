@@ -69,6 +69,30 @@ def test_static_compliance_is_the_seat_and_the_modes_in_series(fast):
     assert q[1] == 0.0                                   # nothing in y
 
 
+def test_the_contacts_load_the_race_coordinates_only_and_the_housing_is_two_blocks(fast):
+    """The housing's modes have no race shape: they sit after the race's coordinates (the
+    contacts' loops stop at race_size), no ball load reaches them directly, and the order-1
+    block splits into its uncoupled x and y halves (docs/engine.md §2.2)."""
+    cfg = with_changes(housed(fast), **{"damage.enabled": True})
+    system = RotorBearingSystem(cfg)
+    ring = system.rings[0]
+    n_modes = len(cfg.housing.mode_frequencies)
+    names = ring.coordinate_names
+    assert ring.race_size == ring.size - 2 * n_modes
+    assert all(n.startswith("housing_") for n in names[ring.race_size:])
+    assert not np.any(ring.params.coef[ring.race_size:])
+    y = system.rolling(system.static_start(), 300.0)
+    system.rhs(0.0, y)
+    forces = system.ring_forces[0]
+    assert np.any(forces[:ring.race_size]) and not np.any(forces[ring.race_size:ring.size])
+    blocks = system.kernel_model().ring_blocks
+    block_of = {names[blocks.index[0, g, 0]]: g for g in range(blocks.count[0])}
+    g = block_of["n1_ring_x"]
+    x_block = [names[i] for i in blocks.index[0, g, :blocks.size[0, g]]]
+    assert x_block == ["n1_ring_x"] + [f"housing_mode{j + 1}_x" for j in range(n_modes)]
+    assert blocks.count[0] == len(cfg.outer_ring.orders) + 2
+
+
 def test_the_accelerometer_on_the_housing_reads_its_modes(fast):
     """With the sensor on the housing, its radial reading at angle α is Σ_j γ_j (η̈_jx cos α +
     η̈_jy sin α); on the ring it is the ring's, translation included."""

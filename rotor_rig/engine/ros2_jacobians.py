@@ -140,8 +140,12 @@ def ring_jacobians(t: float, h: float, y: Array, contacts: Array, model: SystemM
     for b in range(len(model.bearings)):
         p = model.bearings[b]
         m = model.ring_size[b]
+        mc = model.race_size[b]
         if rb.count[b] == 0 or p.quasi_static:
             continue
+        for i in range(mc, m):   # the housing's modes: no race shape
+            phi[i] = 0.0
+            psi[i] = 0.0
         o = model.offsets[b]
         Z = p.Z
         for g in range(g_max):
@@ -161,7 +165,7 @@ def ring_jacobians(t: float, h: float, y: Array, contacts: Array, model: SystemM
             c1 = (bx * ca + by * sa) / rho     # material angle α − Ωt of the contact
             s1 = (by * ca - bx * sa) / rho
             n_cur, cs, sn = 0, 1.0, 0.0
-            for i in range(m):
+            for i in range(mc):
                 n_cur, cs, sn = ring_harmonic(model.ring_order[b, i], n_cur, cs, sn, c1, s1)
                 phi[i] = model.ring_coef[b, i, 0] * cs + model.ring_coef[b, i, 1] * sn
                 psi[i] = model.ring_coef[b, i, 2] * cs + model.ring_coef[b, i, 3] * sn

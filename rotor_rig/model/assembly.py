@@ -147,6 +147,7 @@ def kernel_model(rotor: RotorParams | None, shapes: Array, bearings: list[Bearin
                        stacked_tables([br.wav_outer for br in bearings]),
                        np.asarray(ring_offsets, dtype=np.int64),
                        np.array([0 if r is None else r.size for r in rings], dtype=np.int64),
+                       np.array([0 if r is None else r.race_size for r in rings], dtype=np.int64),
                        order, coef, sensor_coef, ring_blocks(rings), np.ascontiguousarray(sensor_angles, dtype=float),
                        np.ascontiguousarray(probe_shapes, dtype=float))
 

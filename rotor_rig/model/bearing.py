@@ -142,6 +142,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     pockets, wav_inner, wav_outer = model.pockets, model.wav_inner, model.wav_outer
     ring_order, ring_coef = model.ring_order, model.ring_coef
     m = model.ring_size[b]
+    mc = model.race_size[b]
     ro = model.ring_offsets[b]
     Z = p.Z
     npos = 3 * Z + 3
@@ -199,7 +200,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         ny = by / rho
         c_th = nx * c_ring + ny * s_ring
         s_th = ny * c_ring - nx * s_ring
-        uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, ring_order, ring_coef, b, m, y, ro, ring_shapes)
+        uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, ring_order, ring_coef, b, m, mc, y, ro, ring_shapes)
         if p.wavy_outer:
             W, dW = waviness_at(c_th, s_th, wav_outer, b)
             uR += W
@@ -207,7 +208,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         near = (loc == DAMAGE_BALL and j == 0) or (loc == DAMAGE_OUTER and nx * pit_c + ny * pit_s > pit_cos)
         fx, fy, tq_b, d, pr, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, near, uR, duR, uRd, uthd,
                                                         contacts, b, j)
-        ring_load_at(ring_shapes, m, N, -Ft, ring_forces, b)
+        ring_load_at(ring_shapes, mc, N, -Ft, ring_forces, b)
         fbx += fx
         fby += fy
         tqb += tq_b

@@ -62,6 +62,7 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
     """
     p = model.bearings[b]
     m = model.ring_size[b]
+    mc = model.race_size[b]
     ro = model.ring_offsets[b]
     ring_order, ring_coef, wav_inner, wav_outer = model.ring_order, model.ring_coef, model.wav_inner, model.wav_outer
     ring_angle = p.ring_speed * t
@@ -88,7 +89,7 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
         e_t = -rx * s + ry * c
         c_r = c * cr + s * sr    # cos, sin of θ_r = ψ − Ωt
         s_r = s * cr - c * sr
-        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, ring_order, ring_coef, b, m, y, ro, ring_shapes)
+        uR, duR, uRd, _ = ring_deformation_at(c_r, s_r, ring_order, ring_coef, b, m, mc, y, ro, ring_shapes)
         if p.wavy_outer:   # outer race radius r_o + W(θ_r) (docs/model.md §3.10)
             W, dW = waviness_at(c_r, s_r, wav_outer, b)
             uR += W
@@ -133,7 +134,7 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
             fy -= N * s
             tq -= N * dd_th
             p_ring += N * duR * p.ring_speed
-            ring_load_at(ring_shapes, m, N, 0.0, ring_forces, b)
+            ring_load_at(ring_shapes, mc, N, 0.0, ring_forces, b)
     return fx, fy, tq, diss, p_ring
 
 
@@ -147,6 +148,7 @@ def quasi_static_ring_jacobian(model: SystemModel, b: int, t: float, th: float, 
     of scratch (m: ring b's coordinates)."""
     p = model.bearings[b]
     m = shape.size
+    mc = model.race_size[b]
     ring_angle = p.ring_speed * t
     for i in range(m):
         for k in range(2 * m):
@@ -158,9 +160,9 @@ def quasi_static_ring_jacobian(model: SystemModel, b: int, t: float, th: float, 
         delta = contacts[b, j, CONTACT_INNER, OUT_DELTA] / p.qs_split
         kn = 1.5 * p.k_s * math.sqrt(max(delta, 0.0))
         theta_r = psi_c + 2.0 * math.pi * j / p.Z - ring_angle
-        ring_radial_shapes(math.cos(theta_r), math.sin(theta_r), model.ring_order, model.ring_coef, b, m, shape)
-        for i in range(m):
-            for k in range(m):
+        ring_radial_shapes(math.cos(theta_r), math.sin(theta_r), model.ring_order, model.ring_coef, b, mc, shape)
+        for i in range(mc):   # the housing's modes (k ≥ mc) carry no ball load
+            for k in range(mc):
                 ff = shape[i] * shape[k]
                 Jz[i, k] -= kn * ff
                 Jz[i, m + k] -= p.c_s * ff

@@ -68,19 +68,20 @@ def ring_harmonic(n: int, n_cur: int, c: float, s: float, c1: float, s1: float) 
 
 
 @nb.njit(cache=True, inline="always")
-def ring_deformation_at(c1: float, s1: float, orders: NDArray[np.int64], coefs: Array, b: int, m: int, y: Array,
-                        ro: int, shapes: Array) -> tuple[float, float, float, float]:
+def ring_deformation_at(c1: float, s1: float, orders: NDArray[np.int64], coefs: Array, b: int, m: int, mc: int,
+                        y: Array, ro: int, shapes: Array) -> tuple[float, float, float, float]:
     """Deformation of ring ``b`` at the ring angle θ given as (cos θ, sin θ) = (c1, s1), from its
     coordinates q = y[ro:ro + m], q̇ = y[ro + m:ro + 2m] and its rows of the stacked coordinate
-    tables (``orders`` (n_b, m_max), ``coefs`` (n_b, m_max, 4)); stores each coordinate's radial
-    and circumferential shape at θ in ``shapes[2k]``, ``shapes[2k + 1]`` (for :func:`ring_load_at`).
-    Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ."""
+    tables (``orders`` (n_b, m_max), ``coefs`` (n_b, m_max, 4)), of which the first ``mc`` move
+    the race (the housing's modes, last, do not: :attr:`OuterRing.race_size`); stores each of
+    those coordinates' radial and circumferential shape at θ in ``shapes[2k]``, ``shapes[2k + 1]``
+    (for :func:`ring_load_at`). Returns (u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t) at θ."""
     uR = 0.0
     duR = 0.0
     uRd = 0.0
     uthd = 0.0
     n_cur, c, s = 0, 1.0, 0.0
-    for k in range(m):
+    for k in range(mc):
         n = orders[b, k]
         n_cur, c, s = ring_harmonic(n, n_cur, c, s, c1, s1)
         c0 = coefs[b, k, 0]
@@ -99,10 +100,10 @@ def ring_deformation_at(c1: float, s1: float, orders: NDArray[np.int64], coefs: 
 
 
 @nb.njit(cache=True, inline="always")
-def ring_load_at(shapes: Array, m: int, f_radial: float, f_tangential: float, Q: Array, b: int) -> None:
-    """Q[b, k] += shape_k·(F_R, F_θ) of a point load at the angle whose shapes
-    :func:`ring_deformation_at` stored in ``shapes``; Q·q̇ = F·u̇ (docs/model.md §4.2)."""
-    for k in range(m):
+def ring_load_at(shapes: Array, mc: int, f_radial: float, f_tangential: float, Q: Array, b: int) -> None:
+    """Q[b, k] += shape_k·(F_R, F_θ), k < ``mc``, of a point load on the race at the angle whose
+    shapes :func:`ring_deformation_at` stored in ``shapes``; Q·q̇ = F·u̇ (docs/model.md §4.2)."""
+    for k in range(mc):
         Q[b, k] += shapes[2 * k] * f_radial + shapes[2 * k + 1] * f_tangential
 
 
@@ -121,7 +122,7 @@ def ring_deformation(theta: float, order: NDArray[np.int64], coef: Array, q: Arr
     y[:m] = q
     y[m:] = qd
     return ring_deformation_at(math.cos(theta), math.sin(theta), order.reshape((1, m)),
-                               np.ascontiguousarray(coef).reshape((1, m, 4)), 0, m, y, 0, np.empty(2 * m))
+                               np.ascontiguousarray(coef).reshape((1, m, 4)), 0, m, m, y, 0, np.empty(2 * m))
 
 
 @nb.njit(cache=True)
@@ -132,25 +133,27 @@ def ring_load(theta: float, order: NDArray[np.int64], coef: Array, f_radial: flo
     m = Q.size
     shapes = np.empty(2 * m)
     ring_deformation_at(math.cos(theta), math.sin(theta), order.reshape((1, m)),
-                        np.ascontiguousarray(coef).reshape((1, m, 4)), 0, m, np.zeros(2 * m), 0, shapes)
+                        np.ascontiguousarray(coef).reshape((1, m, 4)), 0, m, m, np.zeros(2 * m), 0, shapes)
     Qb = Q.reshape((1, m))
     ring_load_at(shapes, m, f_radial, f_tangential, Qb, 0)
 
 
 @nb.njit(cache=True, inline="always")
-def ring_radial_shapes(c1: float, s1: float, orders: NDArray[np.int64], coefs: Array, b: int, m: int,
+def ring_radial_shapes(c1: float, s1: float, orders: NDArray[np.int64], coefs: Array, b: int, mc: int,
                        out: Array) -> None:
-    """Radial shape of every coordinate of ring ``b`` at ring angle θ: out_k = ∂u_R(θ)/∂q_k."""
+    """Radial shape of the first ``mc`` coordinates of ring ``b`` (those that move the race) at
+    ring angle θ: out_k = ∂u_R(θ)/∂q_k."""
     n_cur, c, s = 0, 1.0, 0.0
-    for k in range(m):
+    for k in range(mc):
         n_cur, c, s = ring_harmonic(orders[b, k], n_cur, c, s, c1, s1)
         out[k] = coefs[b, k, 0] * c + coefs[b, k, 1] * s
 
 
 class RingBlocks(NamedTuple):
-    """The rings' matrices grouped by Fourier order (they are block-diagonal by order), for all
-    rings at once: block g of ring b acts on the coordinates ``index[b, g, :size[b, g]]`` and
-    their rates (docs/engine.md §2.2)."""
+    """The rings' matrices in their blocks (block-diagonal: one per Fourier order, and one per
+    direction of the housing, :attr:`OuterRing.groups`), for all rings at once: block g of
+    ring b acts on the coordinates ``index[b, g, :size[b, g]]`` and their rates
+    (docs/engine.md §2.2)."""
     count: NDArray[np.int64]    # (n_b,) blocks per ring
     size: NDArray[np.int64]     # (n_b, g_max) coordinates per block
     index: NDArray[np.int64]    # (n_b, g_max, k_max) coordinate indices
@@ -162,11 +165,11 @@ class RingBlocks(NamedTuple):
 
 def ring_blocks(rings: list[OuterRing | None]) -> RingBlocks:
     """:class:`RingBlocks` of ``rings`` (None: a rigid ring); raises ValueError if a ring's
-    matrices couple orders."""
+    matrices couple two of its blocks."""
     groups = []
     for r in rings:
-        order = np.zeros(0, dtype=np.int64) if r is None else r.params.order
-        groups.append([np.nonzero(order == n)[0] for n in dict.fromkeys(order.tolist())])
+        key = np.zeros(0, dtype=np.int64) if r is None else r.groups
+        groups.append([np.nonzero(key == g)[0] for g in dict.fromkeys(key.tolist())])
     nb_ = len(rings)
     g_max = max([len(g) for g in groups] + [1])
     k_max = max([len(i) for g in groups for i in g] + [1])
@@ -183,7 +186,7 @@ def ring_blocks(rings: list[OuterRing | None]) -> RingBlocks:
             k = idx.size
             others = np.setdiff1d(np.arange(r.size), idx)
             if np.any(K[np.ix_(idx, others)]) or np.any(D[np.ix_(idx, others)]) or np.any(Mi[np.ix_(idx, others)]):
-                raise ValueError("ring matrices couple different orders")
+                raise ValueError("ring matrices couple two of its blocks")
             ix = np.ix_(idx, idx)
             size[b, g] = k
             index[b, g, :k] = idx
@@ -264,8 +267,10 @@ def _roots(M: Array, G: Array, K: Array) -> Array:
 class OuterRing:
     """The flexible outer ring of one bearing, built from a scenario.
 
-    ``size`` coordinates (state: q then q̇). ``params`` feeds the kernels; ``table`` lists
-    (order, kind) per coordinate for humans.
+    ``size`` coordinates (state: q then q̇), of which the first ``race_size`` move the race
+    (the rest: the housing's modes); ``groups`` gives each coordinate's block of the matrices
+    (an order, or one direction of the housing). ``params`` feeds the kernels; ``labels`` names each
+    coordinate for humans.
     """
 
     def __init__(self, cfg: RigConfig) -> None:
@@ -277,6 +282,7 @@ class OuterRing:
         self.k_r, self.k_t = ring.transverse_stiffness, ring.circumferential_stiffness
         self.zeta = ring.modal_damping_ratio
         orders, coefs, labels, seen = [], [], [], []   # seen: each coordinate's motion at the accelerometer
+        groups: list[int] = []   # each coordinate's block of W (docs/engine.md §2.2): an order, a housing direction
         blocks: list[tuple[Array, Array, Array, Array]] = []   # per block: M, G, C, K (generalized)
         on_ring = cfg.simulation.accelerometer_location == "outer_ring"
         if self.variant != "rigid":
@@ -290,6 +296,7 @@ class OuterRing:
                 labels.append("n=0 breathing")
                 blocks.append((np.array([[rh * area]]), np.zeros((1, 1)), np.array([[2 * self.zeta * w0 * rh * area]]),
                                np.array([[k0 * area]])))
+                groups.append(len(set(groups)))
                 seen.append(coefs[-1] if on_ring else [0.0] * 4)
             if cfg.housing.enabled:
                 o, c, lab, blk, sens = self._housing_block(cfg.housing, on_ring)
@@ -298,6 +305,8 @@ class OuterRing:
                 labels += lab
                 blocks.append(blk)
                 seen += sens
+                g0 = len(set(groups))   # x and y uncoupled in M, C, K: two blocks
+                groups += [g0 + i % 2 for i in range(len(o))]
             for n in sorted(ring.orders):
                 o, c, lab, blk = self._order_block(n)
                 orders += o
@@ -305,9 +314,8 @@ class OuterRing:
                 labels += lab
                 blocks.append(blk)
                 seen += c if on_ring else [[0.0] * 4 for _ in c]
+                groups += [len(set(groups))] * len(o)
         m = len(orders)
-        self.size = m
-        self.labels = tuple(labels)
         M = np.zeros((m, m))
         G = np.zeros((m, m))
         C = np.zeros((m, m))
@@ -317,12 +325,22 @@ class OuterRing:
             j = i + bM.shape[0]
             M[i:j, i:j], G[i:j, i:j], C[i:j, i:j], K[i:j, i:j] = bM, bG, bC, bK
             i = j
-        self.M, self.G, self.C, self.K = M, G, C, K
-        self.params = RingParams(order=np.array(orders, dtype=np.int64),
-                                 coef=np.array(coefs, dtype=float).reshape(m, 4),
-                                 sensor_coef=np.array(seen, dtype=float).reshape(m, 4),
-                                 M_inv=np.linalg.inv(M) if m else np.zeros((0, 0)),
-                                 D=np.ascontiguousarray(G + C), K=np.ascontiguousarray(K))
+        # the coordinates that move the race first, the housing's modes (no race shape) last,
+        # so that the contacts' loops stop at race_size (docs/model.md §7.2)
+        coef_arr = np.array(coefs, dtype=float).reshape(m, 4)
+        moves_race = np.any(coef_arr != 0.0, axis=1)
+        perm = np.concatenate([np.nonzero(moves_race)[0], np.nonzero(~moves_race)[0]]).astype(np.int64)
+        ix = np.ix_(perm, perm)
+        self.size = m
+        self.race_size = int(np.count_nonzero(moves_race))
+        self.labels = tuple(labels[k] for k in perm)
+        self.groups = np.array(groups, dtype=np.int64)[perm]
+        self.M, self.G, self.C, self.K = M[ix], G[ix], C[ix], K[ix]
+        self.params = RingParams(order=np.array(orders, dtype=np.int64)[perm],
+                                 coef=np.ascontiguousarray(coef_arr[perm]),
+                                 sensor_coef=np.array(seen, dtype=float).reshape(m, 4)[perm],
+                                 M_inv=np.linalg.inv(self.M) if m else np.zeros((0, 0)),
+                                 D=np.ascontiguousarray(self.G + self.C), K=np.ascontiguousarray(self.K))
 
     @property
     def coordinate_names(self) -> tuple[str, ...]:

@@ -42,6 +42,7 @@ class SystemModel(NamedTuple):
     wav_outer: Array                # (n_b, 2, k + 1) outer-race waviness tables
     ring_offsets: NDArray[np.int64]  # (n_b,) state offset of each ring's [q; q̇]
     ring_size: NDArray[np.int64]    # (n_b,) coordinates of each ring (0: rigid)
+    race_size: NDArray[np.int64]    # (n_b,) of those, the leading ones that move the race (the housing's modes follow)
     ring_order: NDArray[np.int64]   # (n_b, m_max) Fourier order of each coordinate
     ring_coef: Array                # (n_b, m_max, 4) shape coefficients (rc, rs, tc, ts)
     sensor_coef: Array              # (n_b, m_max, 4) the same for the accelerometer's motion (ring or housing)
