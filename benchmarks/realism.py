@@ -1,21 +1,31 @@
 """How a detector sees the data sets: healthy against faulty runs, beside public test rigs.
 
+    .venv/bin/python benchmarks/realism.py --sweep DIR [--band 8000 24000] [--json out.json]
     .venv/bin/python benchmarks/realism.py [--base config/dataset.yaml] [--set KEY=VALUE ...]
         [--speeds 1500 2700] [--width 0.6e-3] [--depth 60e-6] [--load 50] [--band 8000 24000]
         [--settle 0.3] [--duration 1.0] [--json out.json]
 
-Runs, on the engine (as the sweep does: rolling start, load taken on, native rate), healthy,
-inner race, outer race and ball at each speed, and reports for bearing 1's 0° radial
-accelerometer: full-band and resonance-band (``--band``) RMS, kurtosis and crest factor,
-the fault-to-healthy band-RMS ratio, and the defect line over the envelope spectrum's floor.
+With ``--sweep`` it reads a sweep's folder (its ``index.parquet`` and run files: e.g. the
+catalogue, ``rotor-rig sweep sweeps/catalogue.yaml --out DIR``); without, it runs on the engine
+(as the sweep does: rolling start, load taken on, native rate) healthy, inner race, outer race
+and ball at each speed. Per run, for the damaged bearing's 0° radial accelerometer:
+
+- RMS, kurtosis and crest factor in three bands: the whole record; 0–6 kHz, what a 12 kHz
+  record holds (the band of CWRU's 12 kHz records, so the ratios compare like with like); the
+  resonance band (``--band``) that envelope analysis demodulates;
+- the fault-to-healthy RMS ratio in each band, against the healthy run of the same condition
+  (speed, load, background level, seed);
+- the defect line (BPFI, BPFO, 2·BSF) over the envelope spectrum's floor.
+
 Beside them, the same statistics of public data sets (docs/datasets.md §5 gives the sources):
 
 - CWRU Bearing Data Center, drive-end accelerometer, 1 hp (1772 rpm), 0.007 in (0.18 mm) EDM
   faults, whole records at 12 kHz (the normal baseline decimated from 48 kHz);
 - University of Ottawa UORED-VAFCLS (constant speed), medians over its records.
 
-Targets of a realistic set (docs/datasets.md §5): healthy band kurtosis 2.5–4, healthy RMS
-≥ 5× the sensor's noise floor, fault-to-healthy ratios within the public range (≈ 2–10).
+Targets of a realistic set (docs/datasets.md §5): healthy resonance-band kurtosis 2.5–4,
+healthy RMS ≥ 5× the sensor's noise floor, fault-to-healthy ratios within the public range
+(CWRU 2.3–9.6 at 0–6 kHz).
 """
 
 from __future__ import annotations
@@ -69,8 +79,119 @@ def line_over_floor(x: np.ndarray, rate: float, band: tuple[float, float], f_lin
     return float(spec[near].max() / np.median(spec[around]))
 
 
+LOW_BAND = 6000.0   # Hz: the band of a 12 kHz record (CWRU's)
+
+
+def run_row(meta: dict, x: np.ndarray, rate: float, band: tuple[float, float]) -> dict:
+    """The statistics of one run (its metadata ``meta``, the accelerometer channel ``x`` at
+    ``rate`` Hz)."""
+    xb = sosfiltfilt(butter(4, list(band), btype="bandpass", fs=rate, output="sos"), x)
+    xl = sosfiltfilt(butter(8, LOW_BAND, btype="lowpass", fs=rate, output="sos"), x)
+    row = {k: meta[k] for k in ("fault", "fault_width", "speed_rpm", "radial_load", "background_scale", "seed",
+                                "sensor_noise_rms", "background_rms")}
+    row["rate_hz"] = rate
+    for pre, sig in (("", x), ("low_", xl), ("band_", xb)):
+        row[pre + "rms"], row[pre + "kurtosis"], row[pre + "crest"] = stats(sig)
+    if meta["fault"] != "healthy":
+        name, mult = LINE[meta["fault"]]
+        f_line = mult * meta[f"{name}_per_shaft_hz"] * meta["speed_rpm"] / 60.0
+        row["line_hz"], row["line_over_floor"] = f_line, line_over_floor(xb, rate, band, f_line)
+    return row
+
+
+def channel(meta: dict, acc: dict) -> np.ndarray:
+    """The damaged bearing's 0° radial channel of an accelerometer stream."""
+    names = list(acc.get("names", acc.get("channels")))
+    return np.asarray(acc["data"])[:, names.index(f"bearing{int(meta['bearing'])}_0deg_radial")]
+
+
+def rows_of_sweep(folder: Path, band: tuple[float, float]) -> list[dict]:
+    """Every run of a sweep's folder."""
+    import pandas as pd
+
+    from rotor_rig.jobs.dataset_export import read_run
+
+    rows = []
+    for name in pd.read_parquet(folder / "index.parquet")["file"]:
+        meta, streams = read_run(folder / name)
+        acc = streams["accelerometer"]
+        rows.append(run_row(meta, channel(meta, acc), acc["rate"], band))
+    return rows
+
+
+def rows_of_engine(args: argparse.Namespace) -> list[dict]:
+    """The runs of ``args`` simulated here."""
+    doc = {"base": args.base, "settle": args.settle, "duration": args.duration,
+           "set": {"damage.bearing": 1, **parse_changes(args.set)},
+           "grid": {"fault": list(FAULTS), "fault_width": [args.width], "fault_depth": [args.depth],
+                    "speed_rpm": args.speeds, "radial_load": [args.load]}}
+    rows = []
+    for spec in plan_sweep(doc, ROOT).runs:
+        t0 = time.monotonic()
+        acc = simulate_run(spec)["accelerometer"]
+        rate = float(acc["rate"])
+        meta = metadata(spec, rate)
+        rows.append(run_row(meta, channel(meta, acc), rate, tuple(args.band)))
+        print(f"  {meta['fault']:<10} {meta['speed_rpm']:>6.0f} rpm: band RMS {rows[-1]['band_rms']:.4g} m/s², "
+              f"kurtosis {rows[-1]['band_kurtosis']:.3g} ({time.monotonic() - t0:.0f} s)", flush=True)
+    return rows
+
+
+def condition(r: dict) -> tuple:
+    return r["speed_rpm"], r["radial_load"], r["background_scale"], r["seed"]
+
+
+def add_ratios(rows: list[dict]) -> None:
+    """Each run's RMS over its condition's healthy run's, per band."""
+    healthy = {condition(r): r for r in rows if r["fault"] == "healthy"}
+    for r in rows:
+        h = healthy[condition(r)]
+        for pre in ("", "low_", "band_"):
+            r[pre + "ratio"] = r[pre + "rms"] / h[pre + "rms"]
+
+
+def span(values: list[float]) -> str:
+    return f"{min(values):.3g}–{max(values):.3g}" if values else "–"
+
+
+def print_report(rows: list[dict], band: tuple[float, float]) -> None:
+    head = (f"{'condition':<34}" + "".join(f"|{t:^30}" for t in ("whole record", f"0–{LOW_BAND / 1e3:g} kHz",
+                                                                    f"{band[0] / 1e3:g}–{band[1] / 1e3:g} kHz"))
+            + f"{'line/floor':>11}")
+    print(head)
+    print(f"{'':<34}" + f"|{'RMS':>9}{'kurt':>7}{'crest':>7}{'ratio':>7}" * 3)
+    for r in sorted(rows, key=lambda r: (r["speed_rpm"], r["radial_load"], r["background_scale"], r["fault"],
+                                         r["fault_width"])):
+        name = (f"{r['fault']} {r['fault_width'] * 1e3:g} mm" if r["fault"] != "healthy" else "healthy")
+        cond = f"{r['speed_rpm']:.0f} rpm {r['radial_load']:g} N" + (
+            f" bg×{r['background_scale']:g}" if r["background_scale"] != 1.0 else "")
+        cells = "".join(f"|{r[p + 'rms']:>9.4g}{r[p + 'kurtosis']:>7.3g}{r[p + 'crest']:>7.3g}{r[p + 'ratio']:>7.3g}"
+                        for p in ("", "low_", "band_"))
+        print(f"{name + ', ' + cond:<34}{cells}{r.get('line_over_floor', math.nan):>11.3g}")
+    print()
+    for name, table in PUBLIC.items():
+        base = table["healthy"][0]
+        for fault, (rms, kurt, crest) in table.items():
+            ratio = rms if isinstance(rms, str) else (f"{rms / base:.3g}" if rms and base else "")
+            shown = "" if rms is None or isinstance(rms, str) else f"{rms:.4g}"
+            print(f"{(name + ' ' + fault)[:40]:<40}  RMS {shown:>8}  kurtosis {kurt if kurt else '':>6}  "
+                  f"crest {crest if crest else '':>5}  ratio {ratio}")
+    h = [r for r in rows if r["fault"] == "healthy"]
+    print(f"\nhealthy ({len(h)} conditions): resonance-band kurtosis {span([r['band_kurtosis'] for r in h])} "
+          f"(target 2.5–4), 0–6 kHz kurtosis {span([r['low_kurtosis'] for r in h])}; RMS / noise floor "
+          f"{min(r['rms'] / r['sensor_noise_rms'] for r in h):.3g} at the least (target ≥ 5)")
+    print("fault / healthy RMS by defect width: whole record | 0–6 kHz (CWRU 0.18 mm: 2.3–9.6) | resonance band "
+          "| line over floor")
+    for w in sorted({r["fault_width"] for r in rows if r["fault"] != "healthy"}):
+        f = [r for r in rows if r["fault"] != "healthy" and r["fault_width"] == w]
+        print(f"  {w * 1e3:5.2f} mm ({len(f)} runs): {span([r['ratio'] for r in f])} | "
+              f"{span([r['low_ratio'] for r in f])} | {span([r['band_ratio'] for r in f])} | "
+              f"{span([r['line_over_floor'] for r in f])}")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sweep", default=None, help="a sweep's output folder: report its runs instead of simulating")
     ap.add_argument("--base", default=str(ROOT / "config" / "dataset.yaml"))
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="a change to the base config (YAML value), repeatable")
@@ -83,60 +204,19 @@ def main() -> int:
     ap.add_argument("--duration", type=float, default=1.0)
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
-    changes = parse_changes(args.set)
-    doc = {"base": args.base, "settle": args.settle, "duration": args.duration, "set": {"damage.bearing": 1, **changes},
-           "grid": {"fault": list(FAULTS), "fault_width": [args.width], "fault_depth": [args.depth],
-                    "speed_rpm": args.speeds, "radial_load": [args.load]}}
-    plan = plan_sweep(doc, ROOT)
-    rows = []
-    for spec in plan.runs:
-        t0 = time.monotonic()
-        streams = simulate_run(spec)
-        acc = streams["accelerometer"]
-        rate = float(acc["rate"])
-        x = acc["data"][:, list(acc["names"]).index("bearing1_0deg_radial")]
-        sos = butter(4, list(args.band), btype="bandpass", fs=rate, output="sos")
-        xb = sosfiltfilt(sos, x)
-        lab = spec.labels
-        meta = metadata(spec, rate)
-        row = {"fault": lab["fault"], "speed_rpm": lab["speed_rpm"], "rate_hz": rate,
-               "noise_rms": spec.cfg.simulation.accelerometer_noise,
-               "background_rms": meta["background_rms"], "wall_s": time.monotonic() - t0}
-        row["rms"], row["kurtosis"], row["crest"] = stats(x)
-        row["band_rms"], row["band_kurtosis"], row["band_crest"] = stats(xb)
-        if lab["fault"] != "healthy":
-            name, mult = LINE[lab["fault"]]
-            f_line = mult * meta[f"{name}_per_shaft_hz"] * lab["speed_rpm"] / 60.0
-            row["line_hz"], row["line_over_floor"] = f_line, line_over_floor(xb, rate, tuple(args.band), f_line)
-        rows.append(row)
-        print(f"  {lab['fault']:<10} {lab['speed_rpm']:>6.0f} rpm: band RMS {row['band_rms']:.4g} m/s², "
-              f"kurtosis {row['band_kurtosis']:.3g} ({row['wall_s']:.0f} s)", flush=True)
-    healthy = {r["speed_rpm"]: r for r in rows if r["fault"] == "healthy"}
-    for r in rows:
-        r["band_ratio"] = r["band_rms"] / healthy[r["speed_rpm"]]["band_rms"]
-        r["rms_ratio"] = r["rms"] / healthy[r["speed_rpm"]]["rms"]
-    print(f"\n{args.base} {' '.join(args.set)}; {args.width * 1e3:g} mm × {args.depth * 1e6:g} µm defects, "
-          f"{args.load:g} N, band {args.band[0]:g}–{args.band[1]:g} Hz, {args.duration:g} s per run")
-    print(f"{'condition':<22}{'RMS':>9}{'kurt':>7}{'crest':>7}{'ratio':>9} |{'band RMS':>10}{'kurt':>7}{'crest':>7}"
-          f"{'ratio':>9}{'line/floor':>11}")
-    for r in rows:
-        print(f"{r['fault'] + ' ' + format(r['speed_rpm'], '.0f'):<22}{r['rms']:>9.4g}{r['kurtosis']:>7.3g}"
-              f"{r['crest']:>7.3g}{r['rms_ratio']:>9.3g} |{r['band_rms']:>10.4g}{r['band_kurtosis']:>7.3g}"
-              f"{r['band_crest']:>7.3g}{r['band_ratio']:>9.3g}{r.get('line_over_floor', math.nan):>11.3g}")
-    for name, table in PUBLIC.items():
-        base = table["healthy"][0]
-        for fault, (rms, kurt, crest) in table.items():
-            ratio = rms if isinstance(rms, str) else (f"{rms / base:.3g}" if rms and base else "")
-            shown = "" if rms is None or isinstance(rms, str) else f"{rms:.4g}"
-            print(f"{(name + ' ' + fault)[:40]:<40}  RMS {shown:>8}  kurtosis {kurt if kurt else '':>6}  "
-                  f"crest {crest if crest else '':>5}  ratio {ratio}")
-    h = list(healthy.values())
-    print(f"\nhealthy band kurtosis {min(r['band_kurtosis'] for r in h):.3g}–{max(r['band_kurtosis'] for r in h):.3g} "
-          f"(target 2.5–4); healthy RMS / noise floor {min(r['rms'] / r['noise_rms'] for r in h):.3g} (target ≥ 5); "
-          f"fault/healthy band ratio {min(r['band_ratio'] for r in rows if r['fault'] != 'healthy'):.3g}–"
-          f"{max(r['band_ratio'] for r in rows if r['fault'] != 'healthy'):.3g} (public ≈ 2–10)")
+    band = tuple(args.band)
+    if args.sweep:
+        rows = rows_of_sweep(Path(args.sweep), band)
+        print(f"sweep {Path(args.sweep).name}: {len(rows)} runs; band {band[0]:g}–{band[1]:g} Hz")
+    else:
+        rows = rows_of_engine(args)
+        print(f"\n{args.base} {' '.join(args.set)}; {args.width * 1e3:g} mm × {args.depth * 1e6:g} µm defects, "
+              f"{args.load:g} N, band {band[0]:g}–{band[1]:g} Hz, {args.duration:g} s per run")
+    add_ratios(rows)
+    print_report(rows, band)
     if args.json:
-        Path(args.json).write_text(json.dumps({"args": vars(args), "rows": rows, "public": PUBLIC}, indent=1))
+        Path(args.json).write_text(json.dumps({"args": vars(args), "rows": rows, "public": PUBLIC}, indent=1,
+                                              default=float))
     return 0
 
 

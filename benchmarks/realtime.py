@@ -79,9 +79,9 @@ F_REF = 0.54e-6          # s: the floor as measured on this project's 2-core mac
 FLOOR_N = 200_000        # iterations of the floor's jitted loop per timing
 FLOOR_TIMINGS = 5        # timings at the start and again at the end of the process
 CHUNK = 0.01             # s simulated per advance
-VARIANTS = ("paper", "live", "dataset", "fast", "dataset_housing")
-OPT_IN = ("dataset_housing",)   # run only when named in --only: the dataset preset with its housing on
-HOUSING_CHANGES: dict[str, Any] = {"housing.enabled": True, "simulation.accelerometer_location": "housing"}
+VARIANTS = ("paper", "live", "dataset", "fast", "dataset_ring")
+OPT_IN = ("dataset_ring",)   # run only when named in --only: the dataset preset without its housing
+RING_CHANGES: dict[str, Any] = {"housing.enabled": False, "simulation.accelerometer_location": "outer_ring"}
 LIVE_CHANGES: dict[str, Any] = {
     "simulation.integrator": "rosenbrock_w2", "outer_ring.variant": "inextensional", "outer_ring.orders": [2, 3, 4],
     "outer_ring.breathing_mode": False, "simulation.accelerometer_rate": 25600.0, "simulation.oversampling": 4,
@@ -99,8 +99,11 @@ def variant_config(name: str) -> tuple[RigConfig, str]:
         if (folder / "live.yaml").exists():
             return load_config(folder / "live.yaml"), "config/live.yaml"
         return with_changes(load_config(folder / "paper.yaml"), **LIVE_CHANGES), "config/paper.yaml + live changes"
-    if name == "dataset_housing":
-        return with_changes(load_config(folder / "dataset.yaml"), **HOUSING_CHANGES), "config/dataset.yaml + housing"
+    if name == "dataset_ring":   # a tree from before the housing has no housing: its preset as it is
+        cfg = load_config(folder / "dataset.yaml")
+        if getattr(getattr(cfg, "housing", None), "enabled", False):
+            cfg = with_changes(cfg, **RING_CHANGES)
+        return cfg, "config/dataset.yaml without the housing (the sensor on the ring)"
     return load_config(folder / f"{name}.yaml"), f"config/{name}.yaml"
 
 

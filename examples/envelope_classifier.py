@@ -8,26 +8,28 @@ and for each run
    takes the envelope (Hilbert) and its amplitude spectrum (m/s², Hann-corrected),
 3. reads the envelope amplitude at each defect line — BPFO, BPFI and 2·BSF (a ball defect
    strikes both races once per ball turn), from the file's per-shaft-hertz metadata and the
-   measured speed, the largest bin within ±1.5 % of the line — and names the fault with the
-   largest line above ``THRESHOLD`` (an absolute envelope severity, as condition-monitoring
-   practice sets alarm levels in gE), else healthy,
+   measured speed, the largest bin within ±1.5 % of the line — and names the fault whose line
+   stands highest over the envelope spectrum's median within ±20 % of it, if that is over
+   ``--floor-ratio`` (default 5: a detector that knows neither the sensor's gain nor the
+   machine's level), else healthy; ``--threshold A`` instead names the largest line above an
+   absolute envelope amplitude A (m/s², as condition-monitoring practice sets alarm levels in
+   gE),
 4. for the healthy runs, checks the inner-race waviness lines the metadata predicts in the
    plain spectrum.
 
-    python examples/envelope_classifier.py DATA_DIR [--curve] [--floor-ratio R]
+    python examples/envelope_classifier.py DATA_DIR [--curve] [--floor-ratio R | --threshold A]
 
-Prints one line per run and a summary; exit 1 if any run is misclassified, its speed off by
-more than 0.1 %, or a healthy run lacks a waviness line or shows a fault line. ``--curve``
-instead prints the learning curve of a severity sweep (``sweeps/severity.yaml``): the share of
+Prints one line per run, the share named right per fault type and defect width, and with
+``--curve`` the learning curve of a severity sweep (``sweeps/severity.yaml``): the share of
 runs named right per defect width and background level (the index's ``fault_width`` and
-``background_scale``), healthy runs counted at every width, and exits 0. ``--floor-ratio R``
-replaces the absolute threshold by a relative one: a line counts if it stands R× over the
-envelope spectrum's median within ±20 % of it (a detector that does not know the sensor's
-gain or the machine's level).
+``background_scale``), healthy runs counted at every width. Exit 1 if a run's files disagree
+with its labels: its speed off by more than 0.1 % or a healthy run without its waviness lines
+(a misnamed run is the detector's miss, counted, not an error of the files).
 """
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -36,7 +38,7 @@ import numpy as np
 import pandas as pd
 from scipy.signal import butter, hilbert, sosfiltfilt
 
-THRESHOLD = 1.0           # m/s², envelope amplitude of a defect line (≈ 0.1 gE)
+FLOOR_RATIO = 5.0         # a defect line over its envelope floor that names a fault
 LINE_WIDTH = 0.015        # ± relative search window around a line
 BAND = (8000.0, 24000.0)  # Hz, the demodulation band (the mounted resonance is at 25 kHz)
 WAVINESS_SNR = 5.0        # waviness line over the plain spectrum's local floor
@@ -70,7 +72,7 @@ def line_over_floor(freq: np.ndarray, spec: np.ndarray, f: float) -> float:
     return line_amplitude(freq, spec, f) / float(np.median(spec[around]))
 
 
-def classify(path: Path, floor_ratio: float | None = None) -> dict:
+def classify(path: Path, floor_ratio: float = FLOOR_RATIO, threshold: float | None = None) -> dict:
     with h5py.File(path, "r") as f:
         meta = dict(f.attrs)
         acc = f["accelerometer"]
@@ -84,8 +86,8 @@ def classify(path: Path, floor_ratio: float | None = None) -> dict:
              "ball": 2 * meta["BSF_per_shaft_hz"]}
     amps = {k: line_amplitude(freq, spec, v * fs) for k, v in lines.items()}
     best = max(amps, key=amps.get)
-    if floor_ratio is None:
-        guess = best if amps[best] > THRESHOLD else "healthy"
+    if threshold is not None:
+        guess = best if amps[best] > threshold else "healthy"
     else:
         ratios = {k: line_over_floor(freq, spec, v * fs) for k, v in lines.items()}
         best = max(ratios, key=ratios.get)
@@ -105,11 +107,10 @@ def classify(path: Path, floor_ratio: float | None = None) -> dict:
     return row
 
 
-def curve(index: pd.DataFrame, rows: list[dict]) -> None:
-    """Accuracy by defect width (rows) and background level (columns); each cell holds the
-    faulty runs of that width and level with the healthy runs of that level (chance: 1/4)."""
-    right = {r["file"]: r["guess"] == r["label"] for r in rows}
-    index = index.assign(right=index["file"].map(right))
+def curve(index: pd.DataFrame) -> None:
+    """Accuracy by defect width (rows) and background level (columns) of an index with a
+    ``right`` column; each cell holds the faulty runs of that width and level with the healthy
+    runs of that level (chance: 1/4)."""
     scales = sorted(index["background_scale"].unique())
     widths = sorted(index.loc[index["label"] != "healthy", "fault_width"].unique())
     print("accuracy (faults of that width and the healthy runs, per background level)")
@@ -122,28 +123,39 @@ def curve(index: pd.DataFrame, rows: list[dict]) -> None:
         print(f"{w * 1e3:>9.2f} " + " ".join(cells))
 
 
-def main(folder: str, show_curve: bool = False, floor_ratio: float | None = None) -> int:
+def main(folder: str, show_curve: bool = False, floor_ratio: float = FLOOR_RATIO,
+         threshold: float | None = None) -> int:
     index = pd.read_parquet(Path(folder) / "index.parquet")
-    rows = [classify(Path(folder) / name, floor_ratio) for name in index["file"]]
+    rows = [classify(Path(folder) / name, floor_ratio, threshold) for name in index["file"]]
     bad = 0
     for r in rows:
-        ok = r["guess"] == r["label"] and abs(r["speed_error"]) < 1e-3
+        files_ok = abs(r["speed_error"]) < 1e-3
         if r["label"] == "healthy":
-            ok &= min(r["waviness_snr"]) > WAVINESS_SNR
-        bad += not ok
-        print(f"{'ok ' if ok else 'BAD'} {r['file']:<48} label {r['label']:<10} guess {r['guess']:<10} "
+            files_ok &= min(r["waviness_snr"]) > WAVINESS_SNR
+        bad += not files_ok
+        mark = "BAD" if not files_ok else ("ok " if r["guess"] == r["label"] else "miss")
+        print(f"{mark:<4} {r['file']:<48} label {r['label']:<10} guess {r['guess']:<10} "
               f"envelope lines (m/s²) BPFO {r['line_outer_race']:>8} BPFI {r['line_inner_race']:>8} "
               f"2BSF {r['line_ball']:>8} "
               f"speed {r['speed_error'] * 100:+.4f} %" + (f" waviness {r['waviness_snr']}" if "waviness_snr" in r
                                                           else ""))
-    print(f"{len(rows) - bad} of {len(rows)} runs right (fault type, speed to 0.1 %, healthy waviness lines)")
+    rule = f"a line {floor_ratio:g}× over its floor" if threshold is None else f"a line over {threshold:g} m/s²"
+    print(f"{len(rows) - bad} of {len(rows)} runs' files agree with their labels (speed to 0.1 %, healthy "
+          f"waviness lines); fault type named right ({rule}):")
+    right = {r["file"]: r["guess"] == r["label"] for r in rows}
+    index = index.assign(right=index["file"].map(right))
+    for (label, width), group in index.groupby(["label", "fault_width"]):
+        print(f"  {label:<10} {width * 1e3:5.2f} mm: {int(group['right'].sum())} of {len(group)}")
     if show_curve:
-        curve(index, rows)
-        return 0
+        curve(index)
     return 1 if bad else 0
 
 
 if __name__ == "__main__":
-    args = sys.argv[2:]
-    ratio = float(args[args.index("--floor-ratio") + 1]) if "--floor-ratio" in args else None
-    sys.exit(main(sys.argv[1], "--curve" in args, ratio))
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("folder", help="a sweep's output folder")
+    ap.add_argument("--curve", action="store_true", help="also the accuracy by defect width and background level")
+    ap.add_argument("--floor-ratio", type=float, default=FLOOR_RATIO, help="a line over its envelope floor (×)")
+    ap.add_argument("--threshold", type=float, default=None, help="an absolute line amplitude instead (m/s²)")
+    a = ap.parse_args()
+    sys.exit(main(a.folder, a.curve, a.floor_ratio, a.threshold))
