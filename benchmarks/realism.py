@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/realism.py --sweep DIR [--band 8000 24000] [--json out.json]
     .venv/bin/python benchmarks/realism.py [--base config/dataset.yaml] [--set KEY=VALUE ...]
-        [--speeds 1500 2700] [--width 0.6e-3] [--depth 60e-6] [--load 50] [--band 8000 24000]
+        [--speeds 1500 2700] [--faults healthy ...] [--width 0.6e-3] [--depth 60e-6] [--load 50] [--band 8000 24000]
         [--settle 0.3] [--duration 1.0] [--json out.json]
 
 With ``--sweep`` it reads a sweep's folder (its ``index.parquet`` and run files: e.g. the
@@ -123,7 +123,7 @@ def rows_of_engine(args: argparse.Namespace) -> list[dict]:
     """The runs of ``args`` simulated here."""
     doc = {"base": args.base, "settle": args.settle, "duration": args.duration,
            "set": {"damage.bearing": 1, **parse_changes(args.set)},
-           "grid": {"fault": list(FAULTS), "fault_width": [args.width], "fault_depth": [args.depth],
+           "grid": {"fault": list(args.faults), "fault_width": [args.width], "fault_depth": [args.depth],
                     "speed_rpm": args.speeds, "radial_load": [args.load]}}
     rows = []
     for spec in plan_sweep(doc, ROOT).runs:
@@ -196,6 +196,7 @@ def main() -> int:
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="a change to the base config (YAML value), repeatable")
     ap.add_argument("--speeds", type=float, nargs="+", default=[1500.0, 2700.0])
+    ap.add_argument("--faults", nargs="+", default=list(FAULTS), choices=FAULTS, help="the conditions to run")
     ap.add_argument("--width", type=float, default=0.6e-3, help="defect width (m)")
     ap.add_argument("--depth", type=float, default=60e-6, help="defect depth (m)")
     ap.add_argument("--load", type=float, default=50.0, help="radial load (N)")

@@ -3,8 +3,9 @@
 # ball defects), the inextensional outer ring with orders 2-4, the second-order ROS2 step at
 # h = 7.81 µs, accelerometers at 64 kHz with a mounted resonance at 25 kHz, race waviness,
 # a balance-grade imbalance (G 6.3 at 3600 rpm), the machine's background vibration (shaft lines,
-# the motor's line, structure-borne noise: docs/model.md §7), the healthy baseline of the sweeps
-# (rotor-rig sweep, docs/datasets.md). Everything else as config/paper.yaml.
+# the motor's line, structure-borne noise: docs/model.md §7.1), each outer ring seated in a housing
+# with the accelerometers on the housing (§7.2), the healthy baseline of the sweeps (rotor-rig
+# sweep, docs/datasets.md). Everything else as config/paper.yaml.
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is
 # required; derived quantities (masses, inertias, contact radii, preload approach δ0)
 # are computed by the loader, not stated here.
@@ -127,7 +128,7 @@ simulation:                     # integrator and sensor sampling
   accelerometer_resonance: 25000.0  # Hz, mounted resonance of each accelerometer (0 = an ideal sensor)
   accelerometer_resonance_damping: 0.05  # -, its damping ratio
   tachometer_pulse_deg: 10.0     # deg, width of the once-per-revolution tachometer pulse
-  accelerometer_location: outer_ring  # outer_ring (the paper's sensor) | housing (needs housing.enabled)
+  accelerometer_location: housing  # outer_ring (the paper's sensor) | housing (needs housing.enabled)
 
 background:                     # the machine's own vibration at each accelerometer besides the bearing (docs/model.md §7)
   reference_speed_rpm: 1800.0   # rpm: the levels below are at this shaft speed (CWRU's rig runs at 1730-1797 rpm)
@@ -135,13 +136,14 @@ background:                     # the machine's own vibration at each accelerome
   shaft_harmonic_phases_deg: [0.0, 60.0, 120.0]  # deg, each line's phase against the rotor's body angle
   electrical_frequency: 120.0   # Hz: the motor's electromagnetic line (twice a 60 Hz supply)
   electrical_amplitude: 0.05    # m/s^2 RMS of that line
-  broadband_rms: 0.5            # m/s^2 RMS of the structure-borne noise at the reference speed (∝ speed)
+  broadband_rms: 0.6            # m/s^2 RMS of the structure-borne noise at the reference speed (∝ speed)
   broadband_band: [200.0, 30000.0]  # Hz: its band, through the sensor's 25 kHz resonance: a healthy run's
                                 # resonance band near-Gaussian (kurtosis 3.05) at 1.25 m/s^2 RMS in all at 1500 rpm
                                 # (CWRU's healthy drive end: 0.61 m/s^2, kurtosis 2.98; docs/datasets.md §5)
+  broadband_corner: 2000.0  # Hz: above it the noise falls 6 dB per octave (0: flat)
 
 housing:                        # each bearing's housing (docs/model.md §7.2); disabled: the ring's centre fixed (paper)
-  enabled: false
+  enabled: true                 # an illustrative small pedestal housing (a measured housing's FRF gives its own modes)
   seat_stiffness: 1.0e9         # N/m, outer ring to bore, per direction
   seat_damping: 100.0           # N s/m
   mode_frequencies: [1800.0, 4500.0, 8200.0]  # Hz, the housing's modes at its bore

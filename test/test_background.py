@@ -85,6 +85,28 @@ def test_broadband_noise_has_its_rms_in_its_band_grows_with_speed_and_is_gaussia
     np.testing.assert_allclose(slow, x / 2, rtol=1e-12, atol=1e-15)    # the same noise, half the level
 
 
+def test_broadband_noise_falls_six_db_per_octave_above_its_corner_at_its_rms():
+    """With a corner f_c the band's PSD is the flat one × 1/(1 + (ν/ν_c)²), ν = tan(π f/f_s) the
+    bilinear transform's frequency: −6 dB per octave well above f_c (×4.3 in power from 8 to
+    16 kHz at f_s = 102.4 kHz), flat well below it; RMS as set."""
+    bg = background(broadband_rms=0.5, broadband_band=(200.0, 30000.0), broadband_corner=2000.0)
+    n = int(RATE * 4)
+    _, angle, speed = steady(n)
+    x = bg.signal(0, 1.0 / RATE, angle, speed)[int(RATE * 0.05):, 0]
+    assert np.sqrt(np.mean(x ** 2)) == pytest.approx(0.5, rel=0.03)
+    psd = np.abs(np.fft.rfft(x)) ** 2
+    f = np.fft.rfftfreq(x.size, 1.0 / RATE)
+
+    def level(lo: float, hi: float) -> float:
+        return float(np.mean(psd[(f > lo) & (f < hi)]))
+
+    def roll_off(f1: float) -> float:
+        return 1.0 + (math.tan(math.pi * f1 / RATE) / math.tan(math.pi * 2000.0 / RATE)) ** 2
+
+    assert level(7500.0, 8500.0) / level(15000.0, 17000.0) == pytest.approx(roll_off(16000) / roll_off(8000), rel=0.1)
+    assert level(400.0, 600.0) / level(700.0, 900.0) == pytest.approx(roll_off(800) / roll_off(500), rel=0.1)
+
+
 def test_chunking_snapshots_and_seeds():
     bg = background(shaft_harmonics=(0.2,), shaft_harmonic_phases_deg=(10.0,), electrical_amplitude=0.05,
                     broadband_rms=0.4)
@@ -108,6 +130,8 @@ def test_chunking_snapshots_and_seeds():
     ("background.shaft_harmonic_phases_deg", [0.0], "one phase per line"),
     ("background.broadband_band", [5000.0, 1000.0], "low < high"),
     ("background.broadband_band", [1000.0, 60000.0], "0.4 × the step rate"),
+    ("background.broadband_corner", 60000.0, "0.4 × the step rate"),
+    ("background.broadband_corner", -1.0, "≥ 0"),
     ("background.electrical_frequency", 0.0, "> 0"),
     ("background.broadband_rms", -1.0, "≥ 0"),
     ("background.shaft_harmonics", [0.1] * 11, "at most 10"),

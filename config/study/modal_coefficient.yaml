@@ -132,6 +132,7 @@ background:                     # the machine's own vibration at each accelerome
   electrical_amplitude: 0.0     # m/s^2 RMS of that line
   broadband_rms: 0.0            # m/s^2 RMS of the structure-borne noise at the reference speed (∝ speed)
   broadband_band: [500.0, 10000.0]  # Hz: its band; all levels 0: the bearing alone, as in the paper
+  broadband_corner: 0.0     # Hz: above it the noise falls 6 dB per octave (0: flat)
 
 housing:                        # each bearing's housing (docs/model.md §7.2); disabled: the ring's centre fixed (paper)
   enabled: false

@@ -362,6 +362,9 @@ class BackgroundConfig:
                                doc="RMS of the structure-borne noise at the reference speed (∝ speed)")
     broadband_band: tuple[float, ...] = num("Hz", gt=0, le=1e6, length=2,
                                             doc="its band [low, high] (an 8th-order Butterworth band-pass)")
+    broadband_corner: float = num("Hz", ge=0, le=1e6,
+                                  doc="above it the noise falls 6 dB per octave (a one-pole roll-off); 0: flat "
+                                      "over its band")
 
     def check(self, path: str) -> None:
         if len(self.shaft_harmonics) > MAX_BACKGROUND_HARMONICS:
@@ -532,7 +535,8 @@ class RigConfig:
             raise ConfigError(f"{pre}housing.mode_frequencies", list(hs.mode_frequencies),
                               f"must lie below 0.4 × the step rate ({0.4 * f_step:.6g} Hz)")
         bg = self.background
-        for key, f in (("broadband_band", max(bg.broadband_band)), ("electrical_frequency", bg.electrical_frequency)):
+        for key, f in (("broadband_band", max(bg.broadband_band)), ("electrical_frequency", bg.electrical_frequency),
+                       ("broadband_corner", bg.broadband_corner)):
             if f >= 0.4 * f_step:
                 raise ConfigError(f"{pre}background.{key}", getattr(bg, key),
                                   f"must lie below 0.4 × the step rate ({0.4 * f_step:.6g} Hz; raise "

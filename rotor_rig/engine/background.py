@@ -12,7 +12,8 @@ ring), chunk-exact and deterministic:
 - **the motor's electromagnetic line**: √2 A_e cos(2π f_e t) on every channel (f_e twice the
   supply frequency of a motor on the mains);
 - **broadband structure-borne noise**: white Gaussian noise through an 8th-order Butterworth
-  band-pass, scaled to RMS B |ω|/ω_ref, independent per channel, drawn from
+  band-pass and, with a ``broadband_corner`` f_c, a one-pole low-pass there (−6 dB per octave
+  above f_c), scaled to RMS B |ω|/ω_ref, independent per channel, drawn from
   ``simulation.noise_seed`` (a stream of its own, apart from the sensor's noise).
 """
 
@@ -62,6 +63,9 @@ class MachineBackground:
         self._w_ref = config.reference_speed_rpm * math.pi / 30.0
         self._sos = butter(BAND_ORDER // 2, list(config.broadband_band), btype="bandpass", fs=self.rate,
                            output="sos")
+        if config.broadband_corner > 0.0:
+            self._sos = np.vstack([self._sos, butter(1, config.broadband_corner, btype="lowpass", fs=self.rate,
+                                                     output="sos")])
         self._gain = 1.0 / math.sqrt(_noise_power(self._sos, self.rate, config.broadband_band[0]))
         self.reset()
 
