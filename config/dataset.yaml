@@ -137,10 +137,10 @@ background:                     # the machine's own vibration at each accelerome
   electrical_frequency: 120.0   # Hz: the motor's electromagnetic line (twice a 60 Hz supply)
   electrical_amplitude: 0.05    # m/s^2 RMS of that line
   broadband_rms: 0.6            # m/s^2 RMS of the structure-borne noise at the reference speed (∝ speed)
-  broadband_band: [200.0, 30000.0]  # Hz: its band, through the sensor's 25 kHz resonance: a healthy run's
-                                # resonance band near-Gaussian (kurtosis 3.05) at 1.25 m/s^2 RMS in all at 1500 rpm
-                                # (CWRU's healthy drive end: 0.61 m/s^2, kurtosis 2.98; docs/datasets.md §5)
-  broadband_corner: 2000.0  # Hz: above it the noise falls 6 dB per octave (0: flat)
+  broadband_band: [200.0, 30000.0]  # Hz: its band, through the sensor's 25 kHz resonance
+  broadband_corner: 2000.0      # Hz: above it the noise falls 6 dB per octave (0: flat). With these levels a
+                                # healthy run's 0-6 kHz band at 1800 rpm: 0.61 m/s^2 RMS, kurtosis 2.95, crest 4.53
+                                # (CWRU's healthy drive end, 12 kHz: 0.61, 2.98, 4.58; docs/datasets.md §5)
 
 housing:                        # each bearing's housing (docs/model.md §7.2); disabled: the ring's centre fixed (paper)
   enabled: true                 # an illustrative small pedestal housing (a measured housing's FRF gives its own modes)

@@ -15,7 +15,8 @@ and for each run
    absolute envelope amplitude A (m/s², as condition-monitoring practice sets alarm levels in
    gE),
 4. for the healthy runs, checks the inner-race waviness lines the metadata predicts in the
-   plain spectrum.
+   spectrum of the bearing's inner-ring displacement (the probes: the machine's background,
+   which hides them in the accelerometer's spectrum, is on the accelerometers only).
 
     python examples/envelope_classifier.py DATA_DIR [--curve] [--floor-ratio R | --threshold A]
 
@@ -41,7 +42,7 @@ from scipy.signal import butter, hilbert, sosfiltfilt
 FLOOR_RATIO = 5.0         # a defect line over its envelope floor that names a fault
 LINE_WIDTH = 0.015        # ± relative search window around a line
 BAND = (8000.0, 24000.0)  # Hz, the demodulation band (the mounted resonance is at 25 kHz)
-WAVINESS_SNR = 5.0        # waviness line over the plain spectrum's local floor
+WAVINESS_SNR = 5.0        # waviness line over the displacement spectrum's local floor
 
 
 def tach_speed(pulse: np.ndarray, rate: float) -> float:
@@ -81,6 +82,9 @@ def classify(path: Path, floor_ratio: float = FLOOR_RATIO, threshold: float | No
         x = acc[:, channels.index(f"bearing{int(meta['bearing'])}_0deg_radial")]
         tach = f["tachometer"]
         fs = tach_speed(tach[()], float(tach.attrs["sample_rate"]))
+        disp = f["displacement"]
+        d_rate = float(disp.attrs["sample_rate"])
+        d = disp[:, [str(c) for c in disp.attrs["channels"]].index(f"inner_ring{int(meta['bearing'])}_x")]
     freq, spec = envelope_spectrum(x, rate)
     lines = {"outer_race": meta["BPFO_per_shaft_hz"], "inner_race": meta["BPFI_per_shaft_hz"],
              "ball": 2 * meta["BSF_per_shaft_hz"]}
@@ -94,10 +98,10 @@ def classify(path: Path, floor_ratio: float = FLOOR_RATIO, threshold: float | No
         guess = best if ratios[best] > floor_ratio else "healthy"
     row = {"file": path.name, "label": meta["label"], "guess": guess,
            **{f"line_{k}": round(v, 3) for k, v in amps.items()}, "speed_error": fs * 60.0 / meta["speed_rpm"] - 1.0}
-    if meta["label"] == "healthy":   # the waviness lines in the plain spectrum
-        xs = x - x.mean()
-        plain = np.abs(np.fft.rfft(xs * np.hanning(xs.size)))
-        pf = np.fft.rfftfreq(xs.size, 1 / rate)
+    if meta["label"] == "healthy":   # the waviness lines in the inner ring's displacement
+        ds = d - d.mean()
+        plain = np.abs(np.fft.rfft(ds * np.hanning(ds.size)))
+        pf = np.fft.rfftfreq(ds.size, 1 / d_rate)
         snrs = []
         for order in np.atleast_1d(meta["waviness_inner_lines"]):
             f0 = order * fs
