@@ -26,11 +26,15 @@ from rotor_rig.model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_NORMAL
 from rotor_rig.units import RPM
 
 ROOT = Path(__file__).resolve().parents[2]
+# the dataset preset as it was recorded: its ring's centre fixed and the sensor on the ring (the
+# preset has since put each ring in a housing, docs/model.md §7.2)
+RING = {"housing.enabled": False, "simulation.accelerometer_location": "outer_ring"}
 CASES = {
-    "dataset_inner": ("dataset.yaml", {"damage.location": "inner_race"}),
-    "dataset_source": ("dataset.yaml", {"damage.location": "inner_race", "damage.formulation": "velocity_source"}),
-    "dataset_outer": ("dataset.yaml", {"damage.location": "outer_race"}),
-    "dataset_ball": ("dataset.yaml", {"damage.location": "ball"}),
+    "dataset_inner": ("dataset.yaml", {**RING, "damage.location": "inner_race"}),
+    "dataset_source": ("dataset.yaml", {**RING, "damage.location": "inner_race",
+                                        "damage.formulation": "velocity_source"}),
+    "dataset_outer": ("dataset.yaml", {**RING, "damage.location": "outer_race"}),
+    "dataset_ball": ("dataset.yaml", {**RING, "damage.location": "ball"}),
     "paper_inner": ("paper.yaml", {}),
     # the first-order step: dynamic balls (the balls' finite-difference Jacobian), and the fast
     # preset's quasi-static bearing
