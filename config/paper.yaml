@@ -68,6 +68,7 @@ contact:
   stiffness_cage: 2.751e9       # N/m^1.5
   damping: 36.0                 # N s/m
   damping_model: paper          # paper (regardless of clearance) | in_contact
+  causality: geometric          # geometric (δ from positions) | integrated (δ a state: the paper's bond graph)
   friction:                     # Kragelsky, paper eq. 25
     a: -0.1                     # -
     b: 22.28                    # s/m

@@ -40,7 +40,7 @@ def inner_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy
         ct, st = math.cos(th), math.sin(th)
         W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, bearing.wav_inner[None], 0)
     table = np.zeros((1, 1, 4, CONTACT_COLS))
-    res = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, damaged, W, dW, table, 0, 0)
+    res = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, damaged, W, dW, table, 0, 0, 0.0)
     out[:] = table[0, 0, CONTACT_INNER]
     return res
 
@@ -65,7 +65,7 @@ def outer_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, damaged, order, 
         duR += dW
     table = np.zeros((1, 1, 4, CONTACT_COLS))
     fx, fy, tq, diss, p_ring, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, damaged, uR, duR, uRd, uthd,
-                                                         table, 0, 0)
+                                                         table, 0, 0, 0.0)
     for k in range(m):
         Q[k] += shapes[2 * k] * N - shapes[2 * k + 1] * Ft
     out[:] = table[0, 0, CONTACT_OUTER]
@@ -75,7 +75,7 @@ def outer_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, damaged, order, 
 def pocket(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, psi, cw, out):
     """One pocket wall (``side`` ±1) of ball–cage; its row into ``out``."""
     table = np.zeros((1, 1, 4, CONTACT_COLS))
-    res = pocket_contact(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, psi, cw, table, 0, 0)
+    res = pocket_contact(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, psi, cw, table, 0, 0, 0.0)
     out[:] = table[0, 0, CONTACT_POCKET_PLUS if side > 0 else CONTACT_POCKET_MINUS]
     return res
 

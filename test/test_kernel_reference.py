@@ -55,7 +55,8 @@ def test_right_hand_side_equals_the_recorded_one(case):
     dy = sysm.rhs(t, y)
     ref_contacts = REFERENCE[f"{name}/contacts"]
     healthy = sysm.contacts.copy()
-    assert _rel(sysm.contacts, ref_contacts) <= 1e-14
+    # the columns recorded (the table has since grown the integrated causality's δ̇ and drift)
+    assert _rel(sysm.contacts[..., :ref_contacts.shape[-1]], ref_contacts) <= 1e-14
     assert _rel(sysm.bearing_out, REFERENCE[f"{name}/bearing_out"]) <= 1e-13
     assert _rel(sysm.ring_forces, REFERENCE[f"{name}/ring_forces"]) <= 1e-13
     assert _rel(dy, REFERENCE[f"{name}/dy"]) <= 1e-13

@@ -263,6 +263,10 @@ class ContactConfig:
     damping: float = num("N s/m", ge=0, doc="c in N = κδ^1.5 H(δ) + c δ̇")
     damping_model: Literal["paper", "in_contact"] = num(
         doc="paper: damping regardless of clearance; in_contact: c δ̇ H(δ)")
+    causality: Literal["geometric", "integrated"] = num(
+        doc="geometric: each contact's δ from the bodies' positions (docs/model.md §3); integrated: every race "
+            "and pocket contact's δ a state, δ̇ integrated from the bodies' velocities (the paper's bond graph, "
+            "docs/model.md §3.11)")
     friction: FrictionConfig
 
     @property
@@ -515,6 +519,11 @@ class RigConfig:
             raise ConfigError(f"{pre}damage.location", self.damage.location,
                               "must be inner_race or outer_race with bearing.ball_model quasi_static "
                               "(massless balls have no spin angle to carry a defect)")
+        if self.contact.causality == "integrated" and (brg.ball_model != "dynamic"
+                                                      or self.simulation.integrator != "rosenbrock_w2"):
+            raise ConfigError(f"{pre}contact.causality", "integrated",
+                              "needs bearing.ball_model dynamic and simulation.integrator rosenbrock_w2 (each "
+                              "contact's δ a state of the step)")
         if brg.ball_model == "quasi_static" and self.damage.formulation == "velocity_source":
             raise ConfigError(f"{pre}damage.formulation", self.damage.formulation,
                               "needs bearing.ball_model dynamic (the source acts on each ball's own contact)")

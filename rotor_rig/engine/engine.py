@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import copy
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -130,6 +131,7 @@ class Engine:
         self.load_config = self.cfg
         self.system.rotor.set_load(self.cfg.load.force, self.cfg.load.brake_torque)
         self.system.set_damage(self.cfg.damage.enabled)
+        self.y = self.system.with_geometric_contact_states(0.0, self.y)   # the spall's geometry included
         self._e0 = self.system.energy(0.0, self.y)
         self._e_offset = 0.0   # energy put in by switching the spall (the potential jumps)
         self._rng = np.random.default_rng(self.cfg.simulation.noise_seed)   # accelerometer noise
@@ -205,8 +207,17 @@ class Engine:
 
     def set_damage(self, on: bool) -> None:
         """Switch the spall on/off (the bearing and geometry in force, see set_damage_geometry)."""
+        self._change_geometry(lambda: self.system.set_damage(on))
+
+    def _change_geometry(self, change: Callable[[], None]) -> None:
+        """Apply a change of the races' geometry (the spall switched or moved), booking the
+        potential's jump as energy put in; with integrated contacts each contact state moves with
+        the geometry, so that its drift stays what it was (docs/model.md §3.11)."""
         before = self.energy()
-        self.system.set_damage(on)
+        drift = self.system.contact_drift(self.t, self.y) if self.system.integrated else None
+        change()
+        if drift is not None:
+            self.y = self.system.with_contact_drift(self.t, self.y, drift)
         self._e_offset += self.energy() - before
 
     def set_damage_geometry(self, **changes: object) -> RigConfig:
@@ -214,9 +225,7 @@ class Engine:
         ``width``, ``phase_deg``), validated like the config file (ConfigError naming the key,
         nothing changed); the switch stays as it is. Returns the config now in force."""
         new = self.damage_geometry(**changes)
-        before = self.energy()
-        self.system.set_damage_site(new)
-        self._e_offset += self.energy() - before
+        self._change_geometry(lambda: self.system.set_damage_site(new))
         self.damage_config = new
         return new
 

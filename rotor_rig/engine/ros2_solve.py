@@ -1,17 +1,29 @@
 """v ← W⁻¹ v with the factored blocks of :class:`~rotor_rig.engine.ros2_jacobians.RosenbrockState`
 (docs/engine.md §2.2): per bearing the balls' arrowhead through the cage's Schur complement,
-per ring each order block; the parts with J = 0 (rotor, accounting) are unchanged."""
+per ring each order block; the parts with J = 0 (rotor, accounting) are unchanged; the
+integrated contacts' δ rows (docs/model.md §3.11) by :func:`apply_contact_rows` once the
+bodies' velocities are solved."""
 
 from __future__ import annotations
+
+import math
 
 import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
+from ..model.contact import (
+    CONTACT_INNER,
+    CONTACT_OUTER,
+    CONTACT_POCKET_PLUS,
+    OUT_G,
+    OUT_G_CAGE,
+)
+from ..model.ring import ring_radial_shapes
 from ..model.system_model import SystemModel
-from .ros2_jacobians import GAMMA, RosenbrockState
+from .ros2_jacobians import GAMMA, GAMMA_RING, RosenbrockState
 
-__all__ = ["SOLVE_WORK", "apply_w_inverse"]
+__all__ = ["SOLVE_WORK", "apply_contact_rows", "apply_w_inverse"]
 
 Array = NDArray[np.float64]
 
@@ -95,3 +107,53 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
             for i in range(k):
                 v[ro + rb.index[b, g, i]] = w[2 * k + i]
                 v[ro + m + rb.index[b, g, i]] = w[3 * k + i]
+
+
+@nb.njit(cache=True, inline="always")
+def apply_contact_rows(h: float, t: float, v: Array, y: Array, model: SystemModel, contacts: Array,
+                       shape: Array) -> None:
+    """The integrated contacts' rows of v ← W⁻¹ v, after :func:`apply_w_inverse` has solved the
+    bodies' velocities (docs/model.md §3.11): each contact state's row of J is ∂δ̇/∂q̇ = −G on
+    the ball's, the cage's and the ring's velocities (the bodies whose q̇ = v rows J holds, each
+    with that body's γ; the rotor's, with J = 0, left out), so that W keeps the linear relation
+    δ = δ(q) that the bodies' positions and the contact states share — a Rosenbrock step with a
+    J that breaks it drifts δ from the geometry by O(h²) per unit time. ``contacts``: the table
+    of the step's first right-hand side (G, the same W for both stages), ``y``: the state there;
+    ``shape``: ≥ m_max floats of scratch."""
+    for b in range(len(model.bearings)):
+        so = model.contact_offsets[b]
+        if so < 0:
+            continue
+        p = model.bearings[b]
+        Z = p.Z
+        o = model.offsets[b]
+        npos = 3 * Z + 3
+        vc = o + npos + 3 * Z          # the cage's rates in v
+        mc = model.race_size[b]
+        ro = model.ring_offsets[b]
+        m = model.ring_size[b]
+        ca, sa = math.cos(p.ring_speed * t), math.sin(p.ring_speed * t)
+        gh = GAMMA * h
+        ghr = GAMMA_RING * h
+        for j in range(Z):
+            vx, vy, vw = v[o + npos + j], v[o + npos + Z + j], v[o + npos + 2 * Z + j]
+            ci, co, cp = CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS
+            v[so + j] -= gh * (contacts[b, j, ci, OUT_G] * vx + contacts[b, j, ci, OUT_G + 1] * vy
+                               + contacts[b, j, ci, OUT_G + 2] * vw)
+            acc = (contacts[b, j, co, OUT_G] * vx + contacts[b, j, co, OUT_G + 1] * vy
+                   + contacts[b, j, co, OUT_G + 2] * vw)
+            ring = 0.0
+            if mc > 0:   # δ_o = … − u_R(θ_c): ∂δ̇_o/∂q̇_k = −φ_k(θ_c)
+                bx, by = y[o + j], y[o + Z + j]
+                rho = math.sqrt(bx * bx + by * by)
+                nx, ny = bx / rho, by / rho
+                ring_radial_shapes(nx * ca + ny * sa, ny * ca - nx * sa, model.ring_order, model.ring_coef, b, mc,
+                                   shape)
+                for k in range(mc):
+                    ring += shape[k] * v[ro + m + k]
+            v[so + Z + j] -= gh * acc + ghr * ring
+            # the pocket's e: ė = δ̇ of the + wall
+            v[so + 2 * Z + j] -= gh * (contacts[b, j, cp, OUT_G] * vx + contacts[b, j, cp, OUT_G + 1] * vy
+                                       + contacts[b, j, cp, OUT_G + 2] * vw + contacts[b, j, cp, OUT_G_CAGE] * v[vc]
+                                       + contacts[b, j, cp, OUT_G_CAGE + 1] * v[vc + 1]
+                                       + contacts[b, j, cp, OUT_G_CAGE + 2] * v[vc + 2])

@@ -42,7 +42,7 @@ from .ros2_jacobians import (
     merge_linearisation,
     ring_jacobians,
 )
-from .ros2_solve import SOLVE_WORK, apply_w_inverse
+from .ros2_solve import SOLVE_WORK, apply_contact_rows, apply_w_inverse
 from .step_acceleration import record_step_acceleration
 
 __all__ = ["StepWork", "rosenbrock_w2_steps", "step_work"]
@@ -92,6 +92,7 @@ def ros2_stages(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
         for i in range(last):
             k1[i] = f1[i]
         apply_w_inverse(hs, k1, model, st, w.solve)
+        apply_contact_rows(hs, t, k1, y, model, w.stage1.contacts, w.ring_jac)
         for i in range(last):
             y2[i] = y[i] + hs * k1[i]
         assembly_rhs(t + hs, y2, model, d, w.stage2)
@@ -114,6 +115,7 @@ def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
     for i in range(last):
         k2[i] -= 2.0 * k1[i]
     apply_w_inverse(hs, k2, model, st, w.solve)
+    apply_contact_rows(hs, t, k2, y, model, w.stage1.contacts, w.ring_jac)
     for i in range(last):
         inc = 1.5 * k1[i] + 0.5 * k2[i]
         y[i] += hs * inc

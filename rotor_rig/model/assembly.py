@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from ..config import RigConfig
 from .bearing import Bearing, bearing_dynamics
-from .contact import CONTACT_COLS
+from .contact import CONTACT_COLS, CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS, OUT_DRIFT
 from .quasi_static_bearing import quasi_static_bearing
 from .ring import OuterRing, ring_accelerations, ring_blocks, ring_point_values
 from .rotor import (
@@ -123,9 +123,11 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
 
 
 def kernel_model(rotor: RotorParams | None, shapes: Array, bearings: list[Bearing], rings: list[OuterRing | None],
-                 ring_offsets: NDArray[np.int64], sensor_angles: Array, probe_shapes: Array) -> SystemModel:
+                 ring_offsets: NDArray[np.int64], sensor_angles: Array, probe_shapes: Array,
+                 contact_offsets: NDArray[np.int64] | None = None) -> SystemModel:
     """The :class:`~rotor_rig.model.system_model.SystemModel` of these parts (``rotor`` None
-    for a rig without one: the bearing's test stand)."""
+    for a rig without one: the bearing's test stand); ``contact_offsets``: where each bearing's
+    contact states sit (integrated causality; default none, −1)."""
     nb_ = len(bearings)
     Z = bearings[0].params.Z
     m_max = max([r.size for r in rings if r is not None] + [1])
@@ -146,6 +148,8 @@ def kernel_model(rotor: RotorParams | None, shapes: Array, bearings: list[Bearin
                        stacked_tables([br.wav_inner for br in bearings]),
                        stacked_tables([br.wav_outer for br in bearings]),
                        np.asarray(ring_offsets, dtype=np.int64),
+                       np.full(nb_, -1, dtype=np.int64) if contact_offsets is None
+                       else np.asarray(contact_offsets, dtype=np.int64),
                        np.array([0 if r is None else r.size for r in rings], dtype=np.int64),
                        np.array([0 if r is None else r.race_size for r in rings], dtype=np.int64),
                        order, coef, sensor_coef, ring_blocks(rings), np.ascontiguousarray(sensor_angles, dtype=float),
@@ -180,6 +184,12 @@ class RotorBearingSystem:
         for i, r in enumerate(self.rings):
             self.ring_offsets[i] = off
             off += 2 * r.size
+        # integrated causality (docs/model.md §3.11): per dynamic bearing Z inner δ, Z outer δ, Z pocket e
+        self.contact_offsets = np.full(len(self.bearings), -1, dtype=np.int64)
+        if cfg.contact.causality == "integrated":
+            for i, b in enumerate(self.bearings):
+                self.contact_offsets[i] = off
+                off += 3 * b.params.Z
         self.size = off + 2
         self.sensor_angles = np.radians(np.asarray(sensor_angles, dtype=float))
         self.drive = drive or Drive()
@@ -198,7 +208,8 @@ class RotorBearingSystem:
         (n_p, n) (default: the bearing sections). Rebuilt after :meth:`set_damage_site`."""
         if self._model is None:
             self._model = kernel_model(self.rotor.params, self.rotor.bearing_shapes, self.bearings, self.rings,
-                                       self.ring_offsets, self.sensor_angles, self.rotor.bearing_shapes)
+                                       self.ring_offsets, self.sensor_angles, self.rotor.bearing_shapes,
+                                       self.contact_offsets)
         if probe_shapes is None:
             return self._model
         return self._model._replace(probe_shapes=np.ascontiguousarray(probe_shapes, dtype=float))
@@ -240,13 +251,57 @@ class RotorBearingSystem:
         self._model = None
         self.set_damage(on)
 
+    @property
+    def integrated(self) -> bool:
+        """True when the contacts' δ are states (``contact.causality: integrated``)."""
+        return bool(np.any(self.contact_offsets >= 0))
+
+    def contact_slices(self, i: int) -> tuple[slice, slice, slice]:
+        """(δ_inner, δ_outer, e_pocket) slices of bearing i's contact states (integrated
+        causality; raises ValueError without them)."""
+        o = int(self.contact_offsets[i])
+        if o < 0:
+            raise ValueError("no contact states: contact.causality is geometric")
+        Z = self.bearings[i].params.Z
+        return slice(o, o + Z), slice(o + Z, o + 2 * Z), slice(o + 2 * Z, o + 3 * Z)
+
+    def contact_drift(self, t: float, y: Array) -> Array:
+        """Each contact's drift δ_state − δ_geometric (n_b, Z, 4: inner, outer, pocket +, −; m)
+        at state ``y``; zero in the geometric causality (docs/model.md §3.11)."""
+        self.rhs(t, y)
+        return self.contacts[:, :, :, OUT_DRIFT].copy()
+
+    def with_contact_drift(self, t: float, y: Array, drift: Array) -> Array:
+        """A copy of ``y`` whose contact states differ from the geometric values of its bodies'
+        positions by ``drift`` (as :meth:`contact_drift` gives it)."""
+        y = y.copy()
+        if not self.integrated:
+            return y
+        now = self.contact_drift(t, y)
+        for i in range(len(self.bearings)):
+            if self.contact_offsets[i] < 0:
+                continue
+            si, so, se = self.contact_slices(i)
+            for sl, c in ((si, CONTACT_INNER), (so, CONTACT_OUTER), (se, CONTACT_POCKET_PLUS)):
+                y[sl] += drift[i, :, c] - now[i, :, c]
+        return y
+
+    def with_geometric_contact_states(self, t: float, y: Array) -> Array:
+        """A copy of ``y`` whose contact states are the geometric values of its bodies'
+        positions (no drift): how every start state of the integrated causality begins."""
+        if not self.integrated:
+            return y.copy()
+        return self.with_contact_drift(t, y, np.zeros((len(self.bearings), self.cfg.bearing.ball_count, 4)))
+
     def paper_start(self, omega: float = 0.0) -> Array:
-        """Paper §5: everything at rest and undeformed, preloaded contacts, centred pockets."""
+        """Paper §5: everything at rest and undeformed, preloaded contacts, centred pockets (with
+        integrated contacts: their δ at the preload approach, the pockets' e at 0, i.e. each wall
+        half the clearance away)."""
         y = np.zeros(self.size)
         y[self.rotor.layout.omega] = omega
         for b in self.bearings:
             b.paper_start(y)
-        return y
+        return self.with_geometric_contact_states(0.0, y)
 
     def rolling(self, y: Array, omega: float) -> Array:
         """A copy of start state ``y`` with the rotor spinning at ``omega`` rad/s and every
@@ -256,7 +311,7 @@ class RotorBearingSystem:
         y[self.rotor.layout.omega] = omega
         for b in self.bearings:
             b.set_rolling(y, omega)
-        return y
+        return self.with_geometric_contact_states(0.0, y)
 
     def static_start(self, tol: float = 1e-10) -> Array:
         """Static equilibrium under gravity and preload, at rest (docs/model.md §3.8); the static
@@ -298,7 +353,7 @@ class RotorBearingSystem:
                 y[b.layout.y] = r * s_
                 y[b.layout.cage.start:b.layout.cage.start + 2] = u[k + Z:k + Z + 2] * 1e-6
                 k += Z + 2
-            return y
+            return self.with_geometric_contact_states(0.0, y)
 
         def residual(u: Array) -> Array:
             y = unpack(u)
@@ -411,6 +466,8 @@ class BearingRig:
     def __init__(self, cfg: RigConfig, load: tuple[float, float] = (0.0, 0.0), inner_ring_mass: float = 0.5,
                  inner_ring_damping: float = 0.0, drive: Drive | None = None, gravity: bool = False,
                  bearing_index: int | None = None, damaged: bool | None = None) -> None:
+        if cfg.contact.causality == "integrated":
+            raise ValueError("BearingRig: contact.causality integrated needs the rotor-bearing system's contact states")
         index = cfg.damage.bearing_index if bearing_index is None else bearing_index
         self.bearing = Bearing(cfg, index, gravity=gravity)
         self.load = load

@@ -32,12 +32,15 @@ from numpy.typing import NDArray
 from ..config import RaceWavinessConfig, RigConfig
 from .contact import (
     CONTACT_INNER,
+    CONTACT_OUTER,
+    CONTACT_POCKET_PLUS,
     DAMAGE_BALL,
     DAMAGE_CODES,
     DAMAGE_INNER,
     DAMAGE_NONE,
     DAMAGE_OUTER,
     OUT_DELTA,
+    OUT_RATE,
     OUT_SOURCE,
     BearingParams,
     cage_guidance,
@@ -146,6 +149,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     ro = model.ring_offsets[b]
     Z = p.Z
     npos = 3 * Z + 3
+    so = model.contact_offsets[b]   # the contact states [δ_i; δ_o; e] (integrated causality), else −1
     cx, cy, cth = y[o + 3 * Z], y[o + 3 * Z + 1], y[o + 3 * Z + 2]
     cvx, cvy, cw = y[o + npos + 3 * Z], y[o + npos + 3 * Z + 1], y[o + npos + 3 * Z + 2]
     for i in range(npos):
@@ -174,6 +178,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     for j in range(j_first, j_last):
         bx, by, bphi = y[o + j], y[o + Z + j], y[o + 2 * Z + j]
         bvx, bvy, bw = y[o + npos + j], y[o + npos + Z + j], y[o + npos + 2 * Z + j]
+        s_i, s_o, s_e = (y[so + j], y[so + Z + j], y[so + 2 * Z + j]) if so >= 0 else (0.0, 0.0, 0.0)
         # -- inner race
         W, dW, nx, ny = 0.0, 0.0, 1.0, 0.0
         dx = bx - rx
@@ -186,7 +191,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
                 W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, wav_inner, b)
         near = (loc == DAMAGE_BALL and j == 0) or (loc == DAMAGE_INNER and nx * pit_c + ny * pit_s > pit_cos)
         fx, fy, tqb, tq_r, d = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, near, W,
-                                                  dW, contacts, b, j)
+                                                  dW, contacts, b, j, s_i)
         f_irx -= fx
         f_iry -= fy
         tq_rotor += tq_r
@@ -207,7 +212,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
             duR += dW
         near = (loc == DAMAGE_BALL and j == 0) or (loc == DAMAGE_OUTER and nx * pit_c + ny * pit_s > pit_cos)
         fx, fy, tq_b, d, pr, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, near, uR, duR, uRd, uthd,
-                                                        contacts, b, j)
+                                                        contacts, b, j, s_o)
         ring_load_at(ring_shapes, mc, N, -Ft, ring_forces, b)
         fbx += fx
         fby += fy
@@ -220,7 +225,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         for k in range(2):
             side = 1.0 if k == 0 else -1.0
             fx, fy, tq_b, tq_cage, d, _ = pocket_contact_cs(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, erx, ery,
-                                                            cw, contacts, b, j)
+                                                            cw, contacts, b, j, s_e)
             fbx += fx
             fby += fy
             tqb += tq_b
@@ -231,6 +236,10 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         dy[o + npos + j] = fbx / p.m_b
         dy[o + npos + Z + j] = fby / p.m_b
         dy[o + npos + 2 * Z + j] = tqb / p.I_b
+        if so >= 0:   # δ̇ of each contact state: the rates its contact computed (docs/model.md §3.11)
+            dy[so + j] = contacts[b, j, CONTACT_INNER, OUT_RATE]
+            dy[so + Z + j] = contacts[b, j, CONTACT_OUTER, OUT_RATE]
+            dy[so + 2 * Z + j] = contacts[b, j, CONTACT_POCKET_PLUS, OUT_RATE]   # ė (the + wall's δ̇)
     dy[o + npos + 3 * Z] = fcx / p.m_c
     dy[o + npos + 3 * Z + 1] = fcy / p.m_c
     dy[o + npos + 3 * Z + 2] = tq_c / p.I_c
@@ -275,7 +284,8 @@ class Bearing:
             c_s=0.5 * c.damping,
             qs_split=(k_series / c.stiffness_inner) ** (2.0 / 3.0),
             cage_ratio=b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius),
-            wavy_inner=bool(b.waviness.inner.orders), wavy_outer=bool(b.waviness.outer.orders))
+            wavy_inner=bool(b.waviness.inner.orders), wavy_outer=bool(b.waviness.outer.orders),
+            integrated=c.causality == "integrated")
         self.pocket_angle = 2 * np.pi * np.arange(Z) / Z   # ψ_j − θ_c of each pocket (rad)
         self.wav_inner = waviness_table(*_race(b.waviness.inner))   # the races' profiles (model/waviness.py)
         self.wav_outer = waviness_table(*_race(b.waviness.outer))

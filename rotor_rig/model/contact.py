@@ -42,12 +42,14 @@ __all__ = [
     "DAMAGE_OUTER",
     "OUT_DAMPING",
     "OUT_DELTA",
+    "OUT_DRIFT",
     "OUT_FRICTION",
     "OUT_G",
     "OUT_G_CAGE",
     "OUT_MU",
     "OUT_MU_SLOPE",
     "OUT_NORMAL",
+    "OUT_RATE",
     "OUT_SLIP",
     "OUT_SOURCE",
     "OUT_STIFFNESS",
@@ -84,7 +86,10 @@ OUT_G, OUT_T, OUT_G_CAGE, OUT_T_CAGE = 8, 11, 14, 17   # 3 columns each
 # power the damage's velocity source puts into the contact, N v_D (W; 0 but in a damaged
 # inner-race contact with damage.formulation velocity_source, docs/model.md §3.5)
 OUT_SOURCE = 20
-CONTACT_COLS = 21
+# with contact.causality integrated (docs/model.md §3.11): the contact's δ̇ (m/s; the pockets': ±ė),
+# the state's rate, and its drift δ_state − δ_geometric (m; 0 in the geometric causality)
+OUT_RATE, OUT_DRIFT = 21, 22
+CONTACT_COLS = 23
 
 
 class BearingParams(NamedTuple):
@@ -129,6 +134,7 @@ class BearingParams(NamedTuple):
     qs_split: float     # δ_i/δ of the series pair, (κ_s/κ_i)^(2/3)
     wavy_inner: bool    # the inner race has a waviness profile (docs/model.md §3.10)
     wavy_outer: bool    # the outer race has one
+    integrated: bool    # contact.causality integrated: δ (race) and e (pocket) are states (docs/model.md §3.11)
 
 
 
@@ -249,6 +255,8 @@ def friction_and_record(p: BearingParams, kappa: float, delta: float, ddelta: fl
     table[b, j, c, OUT_DAMPING] = p.c_n if damped else 0.0
     table[b, j, c, OUT_MU] = mu
     table[b, j, c, OUT_SOURCE] = 0.0
+    table[b, j, c, OUT_RATE] = ddelta
+    table[b, j, c, OUT_DRIFT] = 0.0
     return Ft, diss
 
 
@@ -275,14 +283,16 @@ def _directions(table: Array, b: int, j: int, c: int, gx: float, gy: float, gw: 
 @nb.njit(cache=True, inline="always")
 def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
                        rx: float, ry: float, rvx: float, rvy: float, th: float, om: float, damaged: bool,
-                       W: float, dW: float, table: Array, b: int, j: int
+                       W: float, dW: float, table: Array, b: int, j: int, d_state: float
                        ) -> tuple[float, float, float, float, float]:
     """Ball–inner race. Ball (centre, velocity, spin angle/speed), inner ring (centre, velocity,
     spin angle/speed); ``W``, ``dW``: the race's waviness W(α − θ) and dW/dφ at the contact
     (m, m/rad; :func:`~rotor_rig.model.waviness.waviness_at`, 0 for a round race); ``damaged``:
-    the defect (spall or ball defect) may touch this contact. Returns (F_x, F_y on the ball,
-    torque on the ball, torque on the rotor, dissipated power); the inner ring gets −F. Writes
-    the contact's row ``table[b, j, CONTACT_INNER]``."""
+    the defect (spall or ball defect) may touch this contact; ``d_state``: the contact's δ state
+    (m), which replaces the geometric δ in the force when ``p.integrated`` (docs/model.md §3.11;
+    ignored otherwise). Returns (F_x, F_y on the ball, torque on the ball, torque on the rotor,
+    dissipated power); the inner ring gets −F. Writes the contact's row
+    ``table[b, j, CONTACT_INNER]`` (its δ̇ the state's rate)."""
     dx = bx - rx
     dy = by - ry
     rho = math.sqrt(dx * dx + dy * dy)
@@ -327,10 +337,15 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
             ddelta -= dD * p.r_b * (alphad - bw)
             g_t += dD * p.r_b / rho
             dmg_ball = -dD * p.r_b
+    drift = 0.0
+    if p.integrated:
+        drift = d_state - delta
+        delta = d_state
     N = normal_force(delta, ddelta, p.k_i, p.c_n, p.damp_in_contact)
     s = ut - p.r_b * bw - p.r_i * om
     Ft, diss = friction_and_record(p, p.k_i, delta, ddelta, N, s, table, b, j, CONTACT_INNER)
     table[b, j, CONTACT_INNER, OUT_SOURCE] = N * v_source
+    table[b, j, CONTACT_INNER, OUT_DRIFT] = drift
     _directions(table, b, j, CONTACT_INNER, nx + g_t * tx, ny + g_t * ty, dmg_ball, tx, ty, -p.r_b)
     ft_total = N * g_t + Ft
     fx = N * nx + ft_total * tx
@@ -340,8 +355,8 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
 
 @nb.njit(cache=True, inline="always")
 def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
-                       damaged: bool, uR: float, duR: float, uRd: float, uthd: float, table: Array, b: int, j: int
-                       ) -> tuple[float, float, float, float, float, float, float]:
+                       damaged: bool, uR: float, duR: float, uRd: float, uthd: float, table: Array, b: int, j: int,
+                       d_state: float) -> tuple[float, float, float, float, float, float, float]:
     """Ball–outer race (ring centre fixed at O, ring turned by Ωt).
 
     ``uR``, ``duR``, ``uRd``, ``uthd``: the race's radial displacement, ∂u_R/∂θ, ∂u_R/∂t and
@@ -351,7 +366,7 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     torque on the ball, dissipated power, ring-drive power, N, F_t); the ring's reaction is
     N outward and −F_t along +θ (the caller loads the ring coordinates). The ring-drive power
     Ω (N ∂u_R/∂θ + F_t r_o) is what keeps a loaded ring turning at Ω (0 for Ω = 0). Writes
-    the contact's row ``table[b, j, CONTACT_OUTER]``.
+    the contact's row ``table[b, j, CONTACT_OUTER]``. ``d_state``: as in :func:`inner_race_contact`.
     """
     rho = math.sqrt(bx * bx + by * by)
     nx = bx / rho
@@ -377,9 +392,14 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
         ddelta -= dD * p.r_b * (alphad - bw)
         g_t += dD * p.r_b / rho
         dmg_ball = -dD * p.r_b
+    drift = 0.0
+    if p.integrated:
+        drift = d_state - delta
+        delta = d_state
     N = normal_force(delta, ddelta, p.k_o, p.c_n, p.damp_in_contact)
     s = vt + p.r_b * bw - uthd - p.ring_speed * p.r_o
     Ft, diss = friction_and_record(p, p.k_o, delta, ddelta, N, s, table, b, j, CONTACT_OUTER)
+    table[b, j, CONTACT_OUTER, OUT_DRIFT] = drift
     _directions(table, b, j, CONTACT_OUTER, -nx + g_t * tx, -ny + g_t * ty, dmg_ball, tx, ty, p.r_b)
     ft_total = N * g_t + Ft
     fx = -N * nx + ft_total * tx
@@ -389,22 +409,24 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
 
 @nb.njit(cache=True, inline="always")
 def pocket_contact(p: BearingParams, side: float, bx: float, by: float, bvx: float, bvy: float, bw: float,
-                   cx: float, cy: float, cvx: float, cvy: float, psi: float, cw: float, table: Array, b: int, j: int
-                   ) -> tuple[float, float, float, float, float, float]:
+                   cx: float, cy: float, cvx: float, cvy: float, psi: float, cw: float, table: Array, b: int, j: int,
+                   e_state: float) -> tuple[float, float, float, float, float, float]:
     """Ball–cage pocket side ``side`` = +1 or −1 (flat wall at e = ±c_p/2 along e_t(ψ)).
 
     Returns (F_x, F_y, torque on the ball, torque on the cage about P_c, dissipated power,
     e); the cage gets −F at the contact point P_j ± r_b e_t (variable arms, paper eqs 18–19).
     Writes the contact's row ``table[b, j, CONTACT_POCKET_PLUS or CONTACT_POCKET_MINUS]``.
+    ``e_state``: the ball's offset in its pocket as a state (m), which replaces the geometric e
+    in δ± when ``p.integrated`` (docs/model.md §3.11).
     """
     return pocket_contact_cs(p, side, bx, by, bvx, bvy, bw, cx, cy, cvx, cvy, math.cos(psi), math.sin(psi), cw,
-                             table, b, j)
+                             table, b, j, e_state)
 
 
 @nb.njit(cache=True, inline="always")
 def pocket_contact_cs(p: BearingParams, side: float, bx: float, by: float, bvx: float, bvy: float, bw: float,
                       cx: float, cy: float, cvx: float, cvy: float, erx: float, ery: float, cw: float, table: Array,
-                      b: int, j: int) -> tuple[float, float, float, float, float, float]:
+                      b: int, j: int, e_state: float) -> tuple[float, float, float, float, float, float]:
     """:func:`pocket_contact` with the pocket direction e_r(ψ) = (cos ψ, sin ψ) given."""
     etx = -ery
     ety = erx
@@ -415,7 +437,7 @@ def pocket_contact_cs(p: BearingParams, side: float, bx: float, by: float, bvx: 
     ux = bvx - cvx
     uy = bvy - cvy
     edot = ux * etx + uy * ety - cw * a
-    delta = side * e - 0.5 * p.c_p
+    delta = side * (e_state if p.integrated else e) - 0.5 * p.c_p
     ddelta = side * edot
     N = normal_force(delta, ddelta, p.k_c, p.c_n, p.damp_in_contact)
     # sliding along e_r of the ball surface point P_j + side r_b e_t against the cage there
@@ -425,6 +447,8 @@ def pocket_contact_cs(p: BearingParams, side: float, bx: float, by: float, bvx: 
     s = v_ball - v_cage
     c = CONTACT_POCKET_PLUS if side > 0.0 else CONTACT_POCKET_MINUS
     Ff, diss = friction_and_record(p, p.k_c, delta, ddelta, N, s, table, b, j, c)
+    if p.integrated:
+        table[b, j, c, OUT_DRIFT] = side * (e_state - e)
     table[b, j, c, OUT_G] = -side * etx
     table[b, j, c, OUT_G + 1] = -side * ety
     table[b, j, c, OUT_G + 2] = 0.0

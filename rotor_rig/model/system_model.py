@@ -41,6 +41,7 @@ class SystemModel(NamedTuple):
     wav_inner: Array                # (n_b, 2, k + 1) inner-race waviness tables (model/waviness.py), zero-padded
     wav_outer: Array                # (n_b, 2, k + 1) outer-race waviness tables
     ring_offsets: NDArray[np.int64]  # (n_b,) state offset of each ring's [q; q̇]
+    contact_offsets: NDArray[np.int64]  # (n_b,) state offset of each bearing's contact states [δ_i; δ_o; e] (−1: none)
     ring_size: NDArray[np.int64]    # (n_b,) coordinates of each ring (0: rigid)
     race_size: NDArray[np.int64]    # (n_b,) of those, the leading ones that move the race (the housing's modes follow)
     ring_order: NDArray[np.int64]   # (n_b, m_max) Fourier order of each coordinate
