@@ -90,6 +90,7 @@ damage:
   width: 3.0e-3                 # m
   phase_deg: 50.0               # deg
   formulation: pit_geometry     # pit_geometry (the pit in the contact geometry) | velocity_source (paper §3.5)
+  source_speed: passing         # velocity_source's ẋ: passing (the ball's own) | rated (nominal at the target speed)
 
 outer_ring:
   model: flexible               # flexible | rigid

@@ -12,11 +12,21 @@ import math
 import numpy as np
 import pytest
 from helpers import REPO
+from kernel_calls import inner_contact
 
 from rotor_rig.config import ConfigError, load_config, with_changes
 from rotor_rig.engine.engine import Engine
 from rotor_rig.model.assembly import RotorBearingSystem
-from rotor_rig.model.contact import CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS, OUT_DELTA, OUT_DRIFT, OUT_RATE
+from rotor_rig.model.bearing import Bearing
+from rotor_rig.model.contact import (
+    CONTACT_COLS,
+    CONTACT_INNER,
+    CONTACT_OUTER,
+    CONTACT_POCKET_PLUS,
+    OUT_DELTA,
+    OUT_DRIFT,
+    OUT_RATE,
+)
 from rotor_rig.units import RPM
 
 PAPER = REPO / "config" / "paper.yaml"
@@ -123,3 +133,32 @@ def test_the_paper_start_preloads_every_state():
     np.testing.assert_allclose(y[so], c.preload_approach_outer, rtol=1e-9)
     np.testing.assert_allclose(y[se], 0.0, atol=1e-15)
     assert math.isclose(float(np.abs(s.contact_drift(0.0, y)).max()), 0.0, abs_tol=1e-15)
+
+
+@pytest.mark.parametrize("source_speed", ["passing", "rated"])
+def test_the_velocity_sources_integral_over_one_passage_at_constant_speed(source_speed):
+    """A ball crossing the inner-race spall at a constant passing speed ẋ = r_i α̇, half the
+    rated one: ∫v_D dt over the passage is 0 for both readings of the paper's source, and what
+    it has taken out of δ at the spall's centre is h_d with the ball's own ẋ (reading i) and
+    h_d ẋ_rated/ẋ = 2 h_d with the rated one (reading ii) (docs/model.md §3.11)."""
+    cfg = integrated(**{"damage.formulation": "velocity_source", "damage.source_speed": source_speed,
+                        "damage.phase_deg": 0.0})
+    bearing = Bearing(cfg, cfg.damage.bearing - 1, gravity=False)
+    p = bearing.params
+    x_rated = p.r_i * (p.r_i / (p.r_i + p.r_o) - 1.0) * SPEED      # ẋ at the rated speed (m/s, < 0)
+    alpha_dot = 0.5 * x_rated / p.r_i                                # the ball's angular speed, ring at rest
+    rho = p.r_i + p.r_b                                              # ball centre on the race
+    half = 0.5 * p.dmg_width / p.r_i
+    alphas = np.linspace(half * 1.02, -half * 1.02, 40001)           # the ball meets the spall's + edge first
+    row = np.zeros(CONTACT_COLS)
+    v_d = np.empty(alphas.size)
+    for k, a in enumerate(alphas):
+        c, s = math.cos(a), math.sin(a)
+        inner_contact(bearing, rho * c, rho * s, -rho * alpha_dot * s, rho * alpha_dot * c, 0.0, 0.0,
+                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, True, row)
+        v_d[k] = row[OUT_RATE]                                       # no normal motion: δ̇ = v_D
+    dt = (alphas[1] - alphas[0]) / alpha_dot
+    taken = np.concatenate([[0.0], np.cumsum(0.5 * (v_d[1:] + v_d[:-1]) * dt)])
+    depth = p.dmg_depth * (1.0 if source_speed == "passing" else 2.0)
+    assert abs(taken[-1]) < 1e-6 * depth
+    assert taken[alphas.size // 2] == pytest.approx(-depth, rel=1e-4)

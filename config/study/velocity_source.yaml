@@ -84,6 +84,7 @@ damage:
   width: 3.0e-3                 # m
   phase_deg: 50.0               # deg
   formulation: velocity_source  # study: the paper's modulated flow source on δ̇ (§3.5)
+  source_speed: passing         # velocity_source's ẋ: passing (the ball's own) | rated (nominal at the target speed)
 
 outer_ring:
   model: flexible               # flexible | rigid

@@ -296,6 +296,10 @@ class DamageConfig:
             "pit's slope (conservative); velocity_source: the paper's §3.5 / Fig. 5 modulated flow source, a "
             "trapezoidal velocity profile on δ̇ of the inner-race contact, frame not turned, no tangential "
             "force (a power source; docs/model.md §3.5)")
+    source_speed: Literal["passing", "rated"] = num(
+        doc="the velocity source's v_D = −D_s′(x) ẋ with passing: ẋ the ball's own passing speed (reading i); "
+            "rated: ẋ its nominal value at scenario.target_speed_rpm (reading ii: the profile a function of the "
+            "passing angle alone; needs contact.causality integrated, docs/model.md §3.11)")
 
     def check(self, path: str) -> None:
         if self.formulation == "velocity_source" and self.location != "inner_race":
@@ -519,6 +523,11 @@ class RigConfig:
             raise ConfigError(f"{pre}damage.location", self.damage.location,
                               "must be inner_race or outer_race with bearing.ball_model quasi_static "
                               "(massless balls have no spin angle to carry a defect)")
+        if self.damage.source_speed == "rated" and (self.contact.causality != "integrated"
+                                                    or self.damage.formulation != "velocity_source"):
+            raise ConfigError(f"{pre}damage.source_speed", "rated",
+                              "needs damage.formulation velocity_source and contact.causality integrated (a v_D "
+                              "that is no position's derivative can only be integrated)")
         if self.contact.causality == "integrated" and (brg.ball_model != "dynamic"
                                                       or self.simulation.integrator != "rosenbrock_w2"):
             raise ConfigError(f"{pre}contact.causality", "integrated",

@@ -18,8 +18,10 @@ from ..model.contact import (
     CONTACT_POCKET_PLUS,
     OUT_G,
     OUT_G_CAGE,
+    OUT_RATE_T,
 )
 from ..model.ring import ring_radial_shapes
+from ..model.rotor import section_kinematics
 from ..model.system_model import SystemModel
 from .ros2_jacobians import GAMMA, GAMMA_RING, RosenbrockState
 
@@ -135,11 +137,17 @@ def apply_contact_rows(h: float, t: float, v: Array, y: Array, model: SystemMode
         ca, sa = math.cos(p.ring_speed * t), math.sin(p.ring_speed * t)
         gh = GAMMA * h
         ghr = GAMMA_RING * h
+        rx, ry, _, _ = section_kinematics(model.section_shapes, b, y)   # the inner ring's centre
         for j in range(Z):
             vx, vy, vw = v[o + npos + j], v[o + npos + Z + j], v[o + npos + 2 * Z + j]
             ci, co, cp = CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS
             v[so + j] -= gh * (contacts[b, j, ci, OUT_G] * vx + contacts[b, j, ci, OUT_G + 1] * vy
                                + contacts[b, j, ci, OUT_G + 2] * vw)
+            rt = contacts[b, j, ci, OUT_RATE_T]
+            if rt != 0.0:   # the velocity source's v_D through the ball's tangential velocity
+                dx, dyy = y[o + j] - rx, y[o + Z + j] - ry
+                rho = math.sqrt(dx * dx + dyy * dyy)
+                v[so + j] += gh * rt * (-dyy * vx + dx * vy) / rho
             acc = (contacts[b, j, co, OUT_G] * vx + contacts[b, j, co, OUT_G + 1] * vy
                    + contacts[b, j, co, OUT_G + 2] * vw)
             ring = 0.0

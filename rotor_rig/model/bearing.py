@@ -278,6 +278,8 @@ class Bearing:
             dmg_location=DAMAGE_CODES[dmg.location] if self.has_damage_site else DAMAGE_NONE,
             dmg_depth=dmg.depth, dmg_width=dmg.width, dmg_phase=self.damage_angle(cfg, index),
             dmg_source=dmg.formulation == "velocity_source",
+            src_rate=(b.inner_race_radius * (b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius) - 1.0)
+                      * cfg.scenario.target_speed_rpm * math.pi / 30.0 if dmg.source_speed == "rated" else 0.0),
             ring_speed=cfg.outer_ring.angular_velocity,
             quasi_static=b.ball_model == "quasi_static",
             k_s=k_series,

@@ -50,6 +50,7 @@ __all__ = [
     "OUT_MU_SLOPE",
     "OUT_NORMAL",
     "OUT_RATE",
+    "OUT_RATE_T",
     "OUT_SLIP",
     "OUT_SOURCE",
     "OUT_STIFFNESS",
@@ -89,7 +90,11 @@ OUT_SOURCE = 20
 # with contact.causality integrated (docs/model.md §3.11): the contact's δ̇ (m/s; the pockets': ±ė),
 # the state's rate, and its drift δ_state − δ_geometric (m; 0 in the geometric causality)
 OUT_RATE, OUT_DRIFT = 21, 22
-CONTACT_COLS = 23
+# ∂δ̇/∂u_t beyond −G (dimensionless) of an inner contact under the velocity source read with the
+# ball's own passing speed, v_D = −D_s′ r_i (α̇ − θ̇): −D_s′ r_i/ρ (0 elsewhere; for the integrated
+# contacts' rows of W, docs/model.md §3.11)
+OUT_RATE_T = 23
+CONTACT_COLS = 24
 
 
 class BearingParams(NamedTuple):
@@ -126,6 +131,7 @@ class BearingParams(NamedTuple):
     dmg_width: float    # w_d (m)
     dmg_phase: float    # θ_D (rad): body angle on the inner ring / ball, fixed angle for the outer race
     dmg_source: bool    # the paper's velocity source on δ̇ (inner race) instead of the pit geometry
+    src_rate: float     # its ẋ = r_i(α̇ − θ̇) fixed at the rated speed (m/s; reading ii), 0: the ball's own
     ring_speed: float   # Ω of the outer ring (rad/s)
     quasi_static: bool  # massless balls on a kinematic cage (:func:`quasi_static_bearing`)
     k_s: float          # κ of the inner and outer contact in series (N/m^1.5)
@@ -257,6 +263,7 @@ def friction_and_record(p: BearingParams, kappa: float, delta: float, ddelta: fl
     table[b, j, c, OUT_SOURCE] = 0.0
     table[b, j, c, OUT_RATE] = ddelta
     table[b, j, c, OUT_DRIFT] = 0.0
+    table[b, j, c, OUT_RATE_T] = 0.0
     return Ft, diss
 
 
@@ -309,6 +316,7 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     dmg_ball = 0.0   # −∂δ/∂φ_ball per unit N
     dmg_ring = 0.0   # −∂δ/∂θ per unit N
     v_source = 0.0   # the velocity source's v_D on δ̇ (m/s)
+    rate_t = 0.0     # ∂v_D/∂u_t
     alphad = ut / rho
     if p.wavy_inner:   # race radius r_i + W(α − θ) (docs/model.md §3.10)
         delta += W
@@ -320,7 +328,8 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
         if p.dmg_location == DAMAGE_INNER and p.dmg_source:   # the paper's flow source on δ̇
             x = p.r_i * wrap_angle(alpha - th - p.dmg_phase)
             D, dD = source_depth(x, p.dmg_depth, p.dmg_width)
-            v_source = -dD * p.r_i * (alphad - om)
+            v_source = -dD * (p.r_i * (alphad - om) if p.src_rate == 0.0 else p.src_rate)
+            rate_t = -dD * p.r_i / rho if p.src_rate == 0.0 else 0.0
             delta -= D
             ddelta += v_source
         elif p.dmg_location == DAMAGE_INNER:   # pit on the inner race, moving with the shaft
@@ -346,6 +355,7 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     Ft, diss = friction_and_record(p, p.k_i, delta, ddelta, N, s, table, b, j, CONTACT_INNER)
     table[b, j, CONTACT_INNER, OUT_SOURCE] = N * v_source
     table[b, j, CONTACT_INNER, OUT_DRIFT] = drift
+    table[b, j, CONTACT_INNER, OUT_RATE_T] = rate_t
     _directions(table, b, j, CONTACT_INNER, nx + g_t * tx, ny + g_t * ty, dmg_ball, tx, ty, -p.r_b)
     ft_total = N * g_t + Ft
     fx = N * nx + ft_total * tx
