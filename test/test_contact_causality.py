@@ -100,11 +100,15 @@ def test_power_balance_holds_with_the_states_energy():
     assert residual["integrated"] < 1.2 * residual["geometric"]
 
 
-def test_switching_the_spall_keeps_every_contacts_drift():
+def test_switching_the_spall_keeps_every_contacts_drift_and_the_internals_carry_it():
     e = rolling_engine(integrated(), 0.005)
     e.set_damage(True)
-    e.advance(e.h * e.steps_for(0.01))
+    chunk = e.advance(e.h * e.steps_for(0.01))
     before = e.system.contact_drift(e.t, e.y)
+    blk = chunk.blocks["internals"]
+    recorded = blk.data[:, blk.names.index("bearing1_inner_drift")]
+    assert np.all(np.isfinite(recorded)) and np.abs(recorded).max() > 0
+    assert np.abs(recorded).max() < 2 * np.abs(before[0, :, CONTACT_INNER]).max() + 1e-9
     assert np.abs(before).max() > 0
     e.set_damage(False)
     np.testing.assert_allclose(e.system.contact_drift(e.t, e.y), before, rtol=0, atol=1e-15)

@@ -16,6 +16,7 @@ from ..model.contact import (
     CONTACT_INNER,
     CONTACT_OUTER,
     CONTACT_POCKET_PLUS,
+    OUT_DRIFT,
     OUT_FRICTION,
     OUT_G_CAGE,
     OUT_MU_SLOPE,
@@ -36,6 +37,7 @@ from .streams import (
     INT_FORCE_X,
     INT_FORCE_Y,
     INT_GUIDANCE_TORQUE,
+    INT_INNER_DRIFT,
     INT_INNER_LOAD,
     INT_INNER_TRACTION,
     INT_MAX_SLIP,
@@ -99,7 +101,7 @@ def record_step(step: int, y: Array, model: SystemModel, out: RhsOutputs, torque
         p = model.bearings[b]
         sp = SPEED_N_FIXED + SPEED_N_PER_BEARING * b
         ib = INT_N_PER_BEARING * b
-        pocket = traction = sliding = source = 0.0
+        pocket = traction = sliding = source = drift = 0.0
         if p.quasi_static:
             cx, cy, _, _ = section_kinematics(model.section_shapes, b, y)   # the inner ring's centre
             rec.speed[step, sp + SPEED_CAGE_ANGLE] = p.cage_ratio * th
@@ -122,6 +124,7 @@ def record_step(step: int, y: Array, model: SystemModel, out: RhsOutputs, torque
                         sliding += 1.0
                 traction += abs(contacts[b, j, CONTACT_INNER, OUT_FRICTION])
                 source += contacts[b, j, CONTACT_INNER, OUT_SOURCE]
+                drift += contacts[b, j, CONTACT_INNER, OUT_DRIFT]
         load = 0.0
         smax = 0.0
         for j in range(p.Z):
@@ -133,6 +136,7 @@ def record_step(step: int, y: Array, model: SystemModel, out: RhsOutputs, torque
         rec.internals[step, ib + INT_INNER_TRACTION] = traction
         rec.internals[step, ib + INT_SLIDING] = sliding
         rec.internals[step, ib + INT_DAMAGE_POWER] = source
+        rec.internals[step, ib + INT_INNER_DRIFT] = drift / p.Z
         rec.internals[step, ib + INT_FORCE_X] = out.bearing_out[b, 0]
         rec.internals[step, ib + INT_FORCE_Y] = out.bearing_out[b, 1]
         rec.internals[step, ib + INT_CAGE_X] = cx

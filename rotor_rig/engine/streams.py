@@ -23,12 +23,14 @@ SPEED_PER_BEARING = (("cage{b}_angle", "rad"), ("cage{b}_speed", "rad/s"))
 # the train's torque and traction balance (docs/model.md §3.3, §3.4): on the cage, the guidance's
 # rotational damping c_r(θ̇ − θ̇_c) and the balls' push through the pockets; at the inner race,
 # the sum of the loads N⁺, the sum of the tractions |F_t|, the loaded race contacts past the
-# friction peak (μ′ < 0: sliding) and the damage velocity source's power
+# friction peak (μ′ < 0: sliding), the damage velocity source's power, and the inner contacts'
+# mean drift δ_state − δ_geometric (integrated causality, docs/model.md §3.11; 0 otherwise)
 INTERNALS_PER_BEARING = (("bearing{b}_force_x", "N"), ("bearing{b}_force_y", "N"), ("cage{b}_x", "m"),
                          ("cage{b}_y", "m"), ("bearing{b}_max_slip", "m/s"),
                          ("cage{b}_guidance_torque", "N m"), ("cage{b}_pocket_torque", "N m"),
                          ("bearing{b}_inner_load", "N"), ("bearing{b}_inner_traction", "N"),
-                         ("bearing{b}_sliding_contacts", "-"), ("bearing{b}_damage_power", "W"))
+                         ("bearing{b}_sliding_contacts", "-"), ("bearing{b}_damage_power", "W"),
+                         ("bearing{b}_inner_drift", "m"))
 
 
 def _column(channels: tuple, name: str) -> int:
@@ -54,6 +56,7 @@ INT_INNER_LOAD = _column(INTERNALS_PER_BEARING, "bearing{b}_inner_load")
 INT_INNER_TRACTION = _column(INTERNALS_PER_BEARING, "bearing{b}_inner_traction")
 INT_SLIDING = _column(INTERNALS_PER_BEARING, "bearing{b}_sliding_contacts")
 INT_DAMAGE_POWER = _column(INTERNALS_PER_BEARING, "bearing{b}_damage_power")
+INT_INNER_DRIFT = _column(INTERNALS_PER_BEARING, "bearing{b}_inner_drift")
 INT_N_PER_BEARING = len(INTERNALS_PER_BEARING)
 ACC_RADIAL = _column(ACCELEROMETER_PER_SENSOR, "bearing{b}_{angle}deg_radial")
 ACC_TANGENTIAL = _column(ACCELEROMETER_PER_SENSOR, "bearing{b}_{angle}deg_tangential")
