@@ -8,7 +8,9 @@
 With ``--sweep`` it reads a sweep's folder (its ``index.parquet`` and run files: e.g. the
 catalogue, ``rotor-rig sweep sweeps/catalogue.yaml --out DIR``); without, it runs on the engine
 (as the sweep does: rolling start, load taken on, native rate) healthy, inner race, outer race
-and ball at each speed. Per run, for the damaged bearing's 0° radial accelerometer:
+and ball at each speed. Per run, for the damaged bearing's 90° radial accelerometer (vertical, in
+line with the load zone, as CWRU's drive-end sensor at 12 o'clock; a housing's x and y do not
+couple, so the 0° sensor barely sees a spall at the load zone's centre):
 
 - RMS, kurtosis and crest factor in three bands: the whole record; 0–6 kHz, what a 12 kHz
   record holds (the band of CWRU's 12 kHz records, so the ratios compare like with like); the
@@ -99,10 +101,13 @@ def run_row(meta: dict, x: np.ndarray, rate: float, band: tuple[float, float]) -
     return row
 
 
+SENSOR = "90deg_radial"   # the vertical accelerometer, in line with the load zone (CWRU's drive end: 12 o'clock)
+
+
 def channel(meta: dict, acc: dict) -> np.ndarray:
-    """The damaged bearing's 0° radial channel of an accelerometer stream."""
+    """The damaged bearing's vertical radial channel (``SENSOR``) of an accelerometer stream."""
     names = list(acc.get("names", acc.get("channels")))
-    return np.asarray(acc["data"])[:, names.index(f"bearing{int(meta['bearing'])}_0deg_radial")]
+    return np.asarray(acc["data"])[:, names.index(f"bearing{int(meta['bearing'])}_{SENSOR}")]
 
 
 def rows_of_sweep(folder: Path, band: tuple[float, float]) -> list[dict]:

@@ -4,7 +4,8 @@ Reads every run of a sweep's index with h5py (nothing from rotor_rig but the fil
 and for each run
 
 1. measures the shaft speed from the tachometer (rising edges of the key-phasor pulse),
-2. band-passes the damaged bearing's radial accelerometer around the sensor's resonance and
+2. band-passes the damaged bearing's vertical (90°) radial accelerometer, in line with the load
+   zone, around the sensor's resonance and
    takes the envelope (Hilbert) and its amplitude spectrum (m/s², Hann-corrected),
 3. reads the envelope amplitude at each defect line — BPFO, BPFI and 2·BSF (a ball defect
    strikes both races once per ball turn), from the file's per-shaft-hertz metadata and the
@@ -79,7 +80,7 @@ def classify(path: Path, floor_ratio: float = FLOOR_RATIO, threshold: float | No
         acc = f["accelerometer"]
         rate = float(acc.attrs["sample_rate"])
         channels = [str(c) for c in acc.attrs["channels"]]
-        x = acc[:, channels.index(f"bearing{int(meta['bearing'])}_0deg_radial")]
+        x = acc[:, channels.index(f"bearing{int(meta['bearing'])}_90deg_radial")]
         tach = f["tachometer"]
         fs = tach_speed(tach[()], float(tach.attrs["sample_rate"]))
         disp = f["displacement"]
