@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..config import RaceWavinessConfig, RigConfig
+from ..units import RPM
 from .contact import (
     CONTACT_INNER,
     CONTACT_OUTER,
@@ -265,6 +266,7 @@ class Bearing:
         k_series = (c.stiffness_inner ** (-2.0 / 3.0) + c.stiffness_outer ** (-2.0 / 3.0)) ** -1.5
         g = cfg.gravity.vector if gravity else (0.0, 0.0)
         Z = b.ball_count
+        cage_ratio = b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius)   # kinematic cage / shaft
         self.index = index
         self.has_damage_site = dmg.bearing_index == index
         self.params = BearingParams(
@@ -278,14 +280,15 @@ class Bearing:
             dmg_location=DAMAGE_CODES[dmg.location] if self.has_damage_site else DAMAGE_NONE,
             dmg_depth=dmg.depth, dmg_width=dmg.width, dmg_phase=self.damage_angle(cfg, index),
             dmg_source=dmg.formulation == "velocity_source",
-            src_rate=(b.inner_race_radius * (b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius) - 1.0)
-                      * cfg.scenario.target_speed_rpm * math.pi / 30.0 if dmg.source_speed == "rated" else 0.0),
+            # ẋ = r_i(α̇ − θ̇) of a ball on the kinematic cage at the rated speed
+            src_rate=(b.inner_race_radius * (cage_ratio - 1.0) * cfg.scenario.target_speed_rpm * RPM
+                      if dmg.source_speed == "rated" else 0.0),
             ring_speed=cfg.outer_ring.angular_velocity,
             quasi_static=b.ball_model == "quasi_static",
             k_s=k_series,
             c_s=0.5 * c.damping,
             qs_split=(k_series / c.stiffness_inner) ** (2.0 / 3.0),
-            cage_ratio=b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius),
+            cage_ratio=cage_ratio,
             wavy_inner=bool(b.waviness.inner.orders), wavy_outer=bool(b.waviness.outer.orders),
             integrated=c.causality == "integrated")
         self.pocket_angle = 2 * np.pi * np.arange(Z) / Z   # ψ_j − θ_c of each pocket (rad)
