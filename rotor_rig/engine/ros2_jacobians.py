@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 
 from ..model.contact import (
     CONTACT_COLS,
+    CONTACT_INNER,
     CONTACT_OUTER,
     OUT_DAMPING,
     OUT_G,
@@ -42,8 +43,10 @@ from ..model.ring import RingBlocks, ring_harmonic
 from ..model.system_model import SystemModel
 from .small_solvers import inverse, inverse3
 
-__all__ = ["GAMMA", "GAMMA_RING", "JACOBIAN_WORK", "RosenbrockState", "bearing_jacobians", "build_w",
-           "linearisation_jumped", "merge_linearisation", "ring_jacobians", "rosenbrock_state"]
+__all__ = ["GAMMA", "GAMMA_RING", "JACOBIAN_WORK", "RosenbrockState", "ball_block", "ball_linearisation_jumped",
+           "bearing_jacobians", "build_w", "held_changed", "linearisation_jumped", "merge_ball_linearisation",
+           "merge_linearisation",
+           "ring_jacobians", "rosenbrock_state"]
 
 Array = NDArray[np.float64]
 
@@ -57,7 +60,7 @@ class RosenbrockState(NamedTuple):
     engine). Per ball j: A_q, A_v = ∂a_j/∂(x, y, φ), ∂a_j/∂(ẋ, ẏ, φ̇) of its own contacts
     (A_q kept, S⁻¹ = (I − γh A_v − γ²h² A_q)⁻¹ stored); C_q, C_v = ∂a_cage/∂(ball j);
     P_j = W_jj⁻¹ W_jc (6×6); per cage the inverse of its Schur complement (6×6)."""
-    ball_aq: Array    # (n_b, Z, 3, 3)
+    ball_aq: Array    # (n_b, Z, 3, 3) hΓA_q
     ball_sinv: Array  # (n_b, Z, 3, 3)
     ball_cq: Array    # (n_b, Z, 3, 3) ∂a_cage/∂(x_j, y_j, φ_j)
     ball_cv: Array    # (n_b, Z, 3, 3) ∂a_cage/∂(ẋ_j, ẏ_j, φ̇_j)
@@ -66,50 +69,75 @@ class RosenbrockState(NamedTuple):
     ring_inv: Array   # (n_b, g_max, 2 k_max, 2 k_max) W⁻¹ of each ring's order block
     jac_table: Array  # (n_b, Z, 4, CONTACT_COLS) the contact table J was built from
     jac_h: Array      # (1,) the step W = I − γhJ was factored for (0: not yet)
+    jac_held: NDArray[np.bool_]  # (n_b, Z) the balls J leaves out: those the step W was built for advances apart
+    rate: Array       # the last step's mean rate Δy/h (the impact sub-steps' prediction, docs/engine.md §2.6)
+    rate_known: Array  # (1,) 1 once ``rate`` holds a step's (0: a new run)
+    gamma: Array      # (3,) γ: the balls' along the race and on their spin, and the cages'; the impact
+    #                   sub-steps'; the balls' along their contact normal
+    ball_hg: Array    # (n_b, Z, 3, 3) each ball's hΓ
 
 
-def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks) -> RosenbrockState:
-    """An empty :class:`RosenbrockState` (rebuilt at the first step)."""
+def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks, n_state: int) -> RosenbrockState:
+    """An empty :class:`RosenbrockState` (rebuilt at the first step) of a system of
+    ``n_state`` states."""
     z3 = np.zeros((n_bearings, Z, 3, 3))
     g_max, k_max = rb.index.shape[1], rb.index.shape[2]
     return RosenbrockState(z3, z3.copy(), z3.copy(), z3.copy(), np.zeros((n_bearings, Z, 6, 6)),
                            np.zeros((n_bearings, 6, 6)), np.zeros((n_bearings, g_max, 2 * k_max, 2 * k_max)),
-                           np.zeros((n_bearings, Z, 4, CONTACT_COLS)), np.zeros(1))
+                           np.zeros((n_bearings, Z, 4, CONTACT_COLS)), np.zeros(1),
+                           np.zeros((n_bearings, Z), dtype=np.bool_), np.zeros(n_state), np.zeros(1),
+                           np.array([GAMMA, GAMMA, GAMMA]), z3.copy())
 
 
-@nb.njit(cache=True)
-def linearisation_jumped(h: float, built: Array, now: Array, model: SystemModel) -> bool:
-    """True when a contact of ``now`` (the stage-2 table) is much stiffer for the implicit
-    step than in the table J was ``built`` from — a contact closing, a pit edge's damping
-    spike: measured on the ball as σ = h²k/m_b + h(c + μ′N)/m_b, jumped when σ_now > 2σ_built + 0.1."""
-    for b in range(len(model.bearings)):
-        p = model.bearings[b]
-        if p.quasi_static:
-            continue
-        a2 = h * h / p.m_b
-        a1 = h / p.m_b
-        for j in range(p.Z):
-            for c in range(4):
-                s_b = a2 * built[b, j, c, OUT_STIFFNESS] + a1 * (built[b, j, c, OUT_DAMPING]
-                                                                 + built[b, j, c, OUT_MU_SLOPE])
-                s_n = a2 * now[b, j, c, OUT_STIFFNESS] + a1 * (now[b, j, c, OUT_DAMPING] + now[b, j, c, OUT_MU_SLOPE])
-                if s_n > 2.0 * s_b + 0.1:
-                    return True
+@nb.njit(cache=True, inline="always")
+def ball_linearisation_jumped(h: float, m_b: float, built: Array, now: Array, b: int, j: int) -> bool:
+    """True when a contact of ball ``j`` of bearing ``b`` in ``now`` (a stage-2 table) is much
+    stiffer for the implicit step than in the table J was ``built`` from — a contact closing,
+    a pit edge's damping spike: measured on the ball as σ = h²k/m_b + h(c + μ′N)/m_b, jumped
+    when σ_now > 2σ_built + 0.1."""
+    a2 = h * h / m_b
+    a1 = h / m_b
+    for c in range(4):
+        s_b = a2 * built[b, j, c, OUT_STIFFNESS] + a1 * (built[b, j, c, OUT_DAMPING] + built[b, j, c, OUT_MU_SLOPE])
+        s_n = a2 * now[b, j, c, OUT_STIFFNESS] + a1 * (now[b, j, c, OUT_DAMPING] + now[b, j, c, OUT_MU_SLOPE])
+        if s_n > 2.0 * s_b + 0.1:
+            return True
     return False
 
 
 @nb.njit(cache=True)
+def linearisation_jumped(h: float, built: Array, now: Array, model: SystemModel, held: NDArray[np.bool_]) -> bool:
+    """True when a ball's contacts have jumped (:func:`ball_linearisation_jumped`) between the
+    table J was ``built`` from and ``now`` (the stage-2 table); the ``held`` balls (advanced
+    apart, their stage-2 rows not evaluated) are not looked at."""
+    for b in range(len(model.bearings)):
+        p = model.bearings[b]
+        if p.quasi_static:
+            continue
+        for j in range(p.Z):
+            if not held[b, j] and ball_linearisation_jumped(h, p.m_b, built, now, b, j):
+                return True
+    return False
+
+
+@nb.njit(cache=True, inline="always")
+def merge_ball_linearisation(built: Array, now: Array, b: int, j: int) -> None:
+    """Rows ``built[b, j]`` ← per contact the stiffer of the two linearisations (k, c, μ′N each
+    the larger; μ from the row with the larger μ′N), its directions kept."""
+    for c in range(4):
+        if now[b, j, c, OUT_MU_SLOPE] > built[b, j, c, OUT_MU_SLOPE]:
+            built[b, j, c, OUT_MU_SLOPE] = now[b, j, c, OUT_MU_SLOPE]
+            built[b, j, c, OUT_MU] = now[b, j, c, OUT_MU]
+        built[b, j, c, OUT_STIFFNESS] = max(built[b, j, c, OUT_STIFFNESS], now[b, j, c, OUT_STIFFNESS])
+        built[b, j, c, OUT_DAMPING] = max(built[b, j, c, OUT_DAMPING], now[b, j, c, OUT_DAMPING])
+
+
+@nb.njit(cache=True)
 def merge_linearisation(built: Array, now: Array) -> None:
-    """``built`` ← per contact the stiffer of the two linearisations (k, c, μ′N each the
-    larger; μ from the row with the larger μ′N), its directions kept."""
+    """``built`` ← per contact the stiffer of the two linearisations (:func:`merge_ball_linearisation`)."""
     for b in range(built.shape[0]):
         for j in range(built.shape[1]):
-            for c in range(4):
-                if now[b, j, c, OUT_MU_SLOPE] > built[b, j, c, OUT_MU_SLOPE]:
-                    built[b, j, c, OUT_MU_SLOPE] = now[b, j, c, OUT_MU_SLOPE]
-                    built[b, j, c, OUT_MU] = now[b, j, c, OUT_MU]
-                built[b, j, c, OUT_STIFFNESS] = max(built[b, j, c, OUT_STIFFNESS], now[b, j, c, OUT_STIFFNESS])
-                built[b, j, c, OUT_DAMPING] = max(built[b, j, c, OUT_DAMPING], now[b, j, c, OUT_DAMPING])
+            merge_ball_linearisation(built, now, b, j)
 
 
 @nb.njit(cache=True)
@@ -155,6 +183,8 @@ def ring_jacobians(t: float, h: float, y: Array, contacts: Array, model: SystemM
                     dqv[g, i, jj] = 0.0
         ca, sa = math.cos(p.ring_speed * t), math.sin(p.ring_speed * t)
         for j in range(Z):
+            if st.jac_held[b, j]:   # advanced apart: its contact acts on the ring as a held force
+                continue
             kn = contacts[b, j, CONTACT_OUTER, OUT_STIFFNESS]
             cn = contacts[b, j, CONTACT_OUTER, OUT_DAMPING]
             mu = contacts[b, j, CONTACT_OUTER, OUT_MU]
@@ -198,6 +228,36 @@ def ring_jacobians(t: float, h: float, y: Array, contacts: Array, model: SystemM
                     ring_inv[b, g, i, jj] = Wi[i, jj]
 
 
+@nb.njit(cache=True, inline="always")
+def ball_block(contacts: Array, b: int, j: int, inert: Array, Jq: Array, Jv: Array, g6: Array, t6: Array) -> None:
+    """Ball ``j``'s own J block over (x, y, φ) of the ball and (x_c, y_c, θ_c) of the cage,
+    Jq = ∂a/∂q and Jv = ∂a/∂q̇ (6×6, ``inert`` the six inertias), from its four contact rows:
+    a contact with directions G, T, slope k, damping c, μ and μ′N⁺ adds ∂F/∂q = −k U Gᵀ,
+    ∂F/∂q̇ = −c U Gᵀ − μ′N T Tᵀ with U = G − μT (:func:`bearing_jacobians`); the race contacts
+    touch the ball only. ``g6``, ``t6``: 6 floats of scratch each."""
+    for i in range(6):
+        for jj in range(6):
+            Jq[i, jj] = 0.0
+            Jv[i, jj] = 0.0
+    for c in range(4):
+        k = contacts[b, j, c, OUT_STIFFNESS]
+        cd = contacts[b, j, c, OUT_DAMPING]
+        mu = contacts[b, j, c, OUT_MU]
+        mun = contacts[b, j, c, OUT_MU_SLOPE]
+        n6 = 3 if c < 2 else 6   # race contacts touch the ball only
+        for i in range(3):
+            g6[i] = contacts[b, j, c, OUT_G + i]
+            t6[i] = contacts[b, j, c, OUT_T + i]
+            g6[3 + i] = contacts[b, j, c, OUT_G_CAGE + i]
+            t6[3 + i] = contacts[b, j, c, OUT_T_CAGE + i]
+        for i in range(n6):
+            ui = (g6[i] - mu * t6[i]) / inert[i]
+            tm = mun * t6[i] / inert[i]
+            for jj in range(n6):
+                Jq[i, jj] -= k * ui * g6[jj]
+                Jv[i, jj] -= cd * ui * g6[jj] + tm * t6[jj]
+
+
 @nb.njit(cache=True)
 def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: RosenbrockState, w: Array) -> None:
     """Rebuild each dynamic bearing's J block — balls, cage and their pocket coupling, the
@@ -209,7 +269,9 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
     ∂F/∂q = −k U Gᵀ, ∂F/∂q̇ = −c U Gᵀ − μ′N T Tᵀ (the geometric terms N ∂G/∂q, of relative
     size N/(kρ) ≈ 1e-4, are left out: a W-method keeps its order with any J).
     ``w``: scratch of ≥ :data:`JACOBIAN_WORK` floats."""
-    gh = GAMMA * h
+    g_t = st.gamma[0]
+    dg = st.gamma[2] - g_t
+    gh = g_t * h          # the cage's
     Jq = w[0:36].reshape((6, 6))
     Jv = w[36:72].reshape((6, 6))
     Sc = w[72:108].reshape((6, 6))
@@ -219,7 +281,11 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
     g6 = w[162:168]
     t6 = w[168:174]
     inert = w[174:180]
-    aq, sinv, cq, cv, pj, csinv = st.ball_aq, st.ball_sinv, st.ball_cq, st.ball_cv, st.ball_p, st.cage_sinv
+    hG = w[180:189].reshape((3, 3))
+    Dq3 = w[189:198].reshape((3, 3))
+    Dv3 = w[198:207].reshape((3, 3))
+    aq, sinv, cq, cv, pj, csinv, hg = (st.ball_aq, st.ball_sinv, st.ball_cq, st.ball_cv, st.ball_p, st.cage_sinv,
+                                       st.ball_hg)
     for b in range(len(model.bearings)):
         p = model.bearings[b]
         if p.quasi_static:
@@ -238,56 +304,73 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
         Dv[0, 0] = Dv[1, 1] = -p.c_g / p.m_c
         Dv[2, 2] = -p.c_r / p.I_c
         for j in range(Z):
-            for i in range(6):
-                for jj in range(6):
-                    Jq[i, jj] = 0.0
-                    Jv[i, jj] = 0.0
-            for c in range(4):
-                k = contacts[b, j, c, OUT_STIFFNESS]
-                cd = contacts[b, j, c, OUT_DAMPING]
-                mu = contacts[b, j, c, OUT_MU]
-                mun = contacts[b, j, c, OUT_MU_SLOPE]
-                n6 = 3 if c < 2 else 6   # race contacts touch the ball only
+            if st.jac_held[b, j]:   # advanced apart (docs/engine.md §2.6): no block, no coupling
                 for i in range(3):
-                    g6[i] = contacts[b, j, c, OUT_G + i]
-                    t6[i] = contacts[b, j, c, OUT_T + i]
-                    g6[3 + i] = contacts[b, j, c, OUT_G_CAGE + i]
-                    t6[3 + i] = contacts[b, j, c, OUT_T_CAGE + i]
-                for i in range(n6):
-                    ui = (g6[i] - mu * t6[i]) / inert[i]
-                    tm = mun * t6[i] / inert[i]
-                    for jj in range(n6):
-                        Jq[i, jj] -= k * ui * g6[jj]
-                        Jv[i, jj] -= cd * ui * g6[jj] + tm * t6[jj]
+                    for jj in range(3):
+                        aq[b, j, i, jj] = 0.0
+                        hg[b, j, i, jj] = 0.0
+                        cq[b, j, i, jj] = 0.0
+                        cv[b, j, i, jj] = 0.0
+                        sinv[b, j, i, jj] = 1.0 if i == jj else 0.0
+                for i in range(6):
+                    for jj in range(6):
+                        pj[b, j, i, jj] = 0.0
+                continue
+            ball_block(contacts, b, j, inert, Jq, Jv, g6, t6)
             for i in range(3):
                 for jj in range(3):
-                    aq[b, j, i, jj] = Jq[i, jj]
                     cq[b, j, i, jj] = Jq[3 + i, jj]
                     cv[b, j, i, jj] = Jv[3 + i, jj]
                     Dq[i, jj] += Jq[3 + i, 3 + jj]
                     Dv[i, jj] += Jv[3 + i, 3 + jj]
+            # hΓ of the ball: γ_n along its contact normal n, γ_t along the race and on its spin
+            # (n from the inner contact's tangent T = (−n_y, n_x))
+            nx = contacts[b, j, CONTACT_INNER, OUT_T + 1]
+            ny = -contacts[b, j, CONTACT_INNER, OUT_T]
+            for i in range(3):
+                for jj in range(3):
+                    hG[i, jj] = 0.0
+            hG[0, 0] = h * (g_t + dg * nx * nx)
+            hG[0, 1] = hG[1, 0] = h * dg * nx * ny
+            hG[1, 1] = h * (g_t + dg * ny * ny)
+            hG[2, 2] = h * g_t
+            for i in range(3):   # hΓA_q, hΓA_v, then S = I − hΓA_v − hΓA_q hΓ
+                for jj in range(3):
+                    a_q = 0.0
+                    a_v = 0.0
+                    for kk in range(3):
+                        a_q += hG[i, kk] * Jq[kk, jj]
+                        a_v += hG[i, kk] * Jv[kk, jj]
+                    aq[b, j, i, jj] = a_q
+                    hg[b, j, i, jj] = hG[i, jj]
+                    Dq3[i, jj] = a_v
+            for i in range(3):
+                for jj in range(3):
+                    acc = 0.0
+                    for kk in range(3):
+                        acc += aq[b, j, i, kk] * hG[kk, jj]
+                    Dv3[i, jj] = (1.0 if i == jj else 0.0) - Dq3[i, jj] - acc
             s00, s01, s02, s10, s11, s12, s20, s21, s22 = inverse3(
-                1.0 - gh * Jv[0, 0] - gh * gh * Jq[0, 0], -gh * Jv[0, 1] - gh * gh * Jq[0, 1],
-                -gh * Jv[0, 2] - gh * gh * Jq[0, 2], -gh * Jv[1, 0] - gh * gh * Jq[1, 0],
-                1.0 - gh * Jv[1, 1] - gh * gh * Jq[1, 1], -gh * Jv[1, 2] - gh * gh * Jq[1, 2],
-                -gh * Jv[2, 0] - gh * gh * Jq[2, 0], -gh * Jv[2, 1] - gh * gh * Jq[2, 1],
-                1.0 - gh * Jv[2, 2] - gh * gh * Jq[2, 2])
+                Dv3[0, 0], Dv3[0, 1], Dv3[0, 2], Dv3[1, 0], Dv3[1, 1], Dv3[1, 2], Dv3[2, 0], Dv3[2, 1], Dv3[2, 2])
             sinv[b, j, 0, 0], sinv[b, j, 0, 1], sinv[b, j, 0, 2] = s00, s01, s02
             sinv[b, j, 1, 0], sinv[b, j, 1, 1], sinv[b, j, 1, 2] = s10, s11, s12
             sinv[b, j, 2, 0], sinv[b, j, 2, 1], sinv[b, j, 2, 2] = s20, s21, s22
-            # P_j = W_jj⁻¹ W_jc, W_jc = −γh [0 0; B_q B_v] (B = the ball rows' cage columns):
-            # column kk of P is W_jj⁻¹ (0; r_v) with r_v = −γh B[:, kk], by the Schur form
-            # k_v = S⁻¹ r_v, k_q = γh k_v
+            # P_j = W_jj⁻¹ W_jc, W_jc = −h [0 0; ΓB_q ΓB_v] (B = the ball rows' cage columns):
+            # column kk of P is W_jj⁻¹ (0; r_v) with r_v = −hΓ B[:, kk], by the Schur form
+            # k_v = S⁻¹ r_v, k_q = hΓ k_v
             for kk in range(6):
-                r0 = -gh * (Jq[0, 3 + kk] if kk < 3 else Jv[0, kk])
-                r1 = -gh * (Jq[1, 3 + kk] if kk < 3 else Jv[1, kk])
-                r2 = -gh * (Jq[2, 3 + kk] if kk < 3 else Jv[2, kk])
+                b0 = Jq[0, 3 + kk] if kk < 3 else Jv[0, kk]
+                b1 = Jq[1, 3 + kk] if kk < 3 else Jv[1, kk]
+                b2 = Jq[2, 3 + kk] if kk < 3 else Jv[2, kk]
+                r0 = -(hG[0, 0] * b0 + hG[0, 1] * b1 + hG[0, 2] * b2)
+                r1 = -(hG[1, 0] * b0 + hG[1, 1] * b1 + hG[1, 2] * b2)
+                r2 = -(hG[2, 0] * b0 + hG[2, 1] * b1 + hG[2, 2] * b2)
                 k0 = s00 * r0 + s01 * r1 + s02 * r2
                 k1 = s10 * r0 + s11 * r1 + s12 * r2
                 k2 = s20 * r0 + s21 * r1 + s22 * r2
-                pj[b, j, 0, kk] = gh * k0
-                pj[b, j, 1, kk] = gh * k1
-                pj[b, j, 2, kk] = gh * k2
+                pj[b, j, 0, kk] = hG[0, 0] * k0 + hG[0, 1] * k1 + hG[0, 2] * k2
+                pj[b, j, 1, kk] = hG[1, 0] * k0 + hG[1, 1] * k1 + hG[1, 2] * k2
+                pj[b, j, 2, kk] = hG[2, 0] * k0 + hG[2, 1] * k1 + hG[2, 2] * k2
                 pj[b, j, 3, kk] = k0
                 pj[b, j, 4, kk] = k1
                 pj[b, j, 5, kk] = k2
@@ -315,14 +398,26 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
 
 @nb.njit(cache=True)
 def build_w(hs: float, t: float, y: Array, table: Array, model: SystemModel, st: RosenbrockState, w_bearing: Array,
-            w_ring: Array) -> None:
-    """Factor W = I − γ hs J from the contact table of f(t, y) (kept in ``st.jac_table``)."""
+            w_ring: Array, held: NDArray[np.bool_]) -> None:
+    """Factor W = I − γ hs J from the contact table of f(t, y) (kept in ``st.jac_table``),
+    without the ``held`` balls (kept in ``st.jac_held``: those the step advances apart)."""
     jt = st.jac_table
     for b in range(table.shape[0]):
         for j in range(table.shape[1]):
+            st.jac_held[b, j] = held[b, j]
             for c in range(4):
                 for k in range(table.shape[3]):
                     jt[b, j, c, k] = table[b, j, c, k]
     bearing_jacobians(hs, jt, model, st, w_bearing)
     ring_jacobians(t, hs, y, jt, model, st, w_ring)
     st.jac_h[0] = hs
+
+
+@nb.njit(cache=True, inline="always")
+def held_changed(st: RosenbrockState, held: NDArray[np.bool_]) -> bool:
+    """True when ``held`` is not the set of balls W was built without."""
+    for b in range(held.shape[0]):
+        for j in range(held.shape[1]):
+            if held[b, j] != st.jac_held[b, j]:
+                return True
+    return False

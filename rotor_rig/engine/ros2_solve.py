@@ -1,5 +1,6 @@
 """v ← W⁻¹ v with the factored blocks of :class:`~rotor_rig.engine.ros2_jacobians.RosenbrockState`
-(docs/engine.md §2.2): per bearing the balls' arrowhead through the cage's Schur complement,
+(docs/engine.md §2.2): per bearing the balls' arrowhead through the cage's Schur complement
+(a ball W was built without, one the step advances apart, gets 0),
 per ring each order block; the parts with J = 0 (rotor, accounting) are unchanged; the
 integrated contacts' δ rows (docs/model.md §3.11) by :func:`apply_contact_rows` once the
 bodies' velocities are solved."""
@@ -37,9 +38,9 @@ SOLVE_WORK = 12
 def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState, w: Array) -> None:
     """v ← W⁻¹ v, in place, block by block (module docstring). ``w``: scratch of
     ≥ 6 Z + 12 + 4 k_max floats."""
-    gh = GAMMA * h
-    aq, sinv, cq, cv, pj, csinv, ring_inv = (st.ball_aq, st.ball_sinv, st.ball_cq, st.ball_cv, st.ball_p,
-                                             st.cage_sinv, st.ring_inv)
+    gh = st.gamma[0] * h
+    aq, sinv, cq, cv, pj, csinv, ring_inv, hg = (st.ball_aq, st.ball_sinv, st.ball_cq, st.ball_cv, st.ball_p,
+                                                 st.cage_sinv, st.ring_inv, st.ball_hg)
     rb = model.ring_blocks
     for b in range(len(model.bearings)):
         p = model.bearings[b]
@@ -52,20 +53,24 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
             for k in range(3):
                 w[k] = v[ci + k]
                 w[3 + k] = v[ci + npos + k]
+            held = st.jac_held
             for j in range(Z):   # t_j = W_jj⁻¹ r_j (the 3×3 Schur form); r_c −= W_cj t_j
+                if held[b, j]:   # advanced apart (docs/engine.md §2.6): its rows stay 0
+                    for k in range(6):
+                        w[tb + 6 * j + k] = 0.0
+                    continue
                 rq0 = v[o + j]
                 rq1 = v[o + Z + j]
                 rq2 = v[o + 2 * Z + j]
-                r0 = v[o + j + npos] + gh * (aq[b, j, 0, 0] * rq0 + aq[b, j, 0, 1] * rq1 + aq[b, j, 0, 2] * rq2)
-                r1 = v[o + Z + j + npos] + gh * (aq[b, j, 1, 0] * rq0 + aq[b, j, 1, 1] * rq1 + aq[b, j, 1, 2] * rq2)
-                r2 = v[o + 2 * Z + j + npos] + gh * (aq[b, j, 2, 0] * rq0 + aq[b, j, 2, 1] * rq1
-                                                     + aq[b, j, 2, 2] * rq2)
+                r0 = v[o + j + npos] + aq[b, j, 0, 0] * rq0 + aq[b, j, 0, 1] * rq1 + aq[b, j, 0, 2] * rq2
+                r1 = v[o + Z + j + npos] + aq[b, j, 1, 0] * rq0 + aq[b, j, 1, 1] * rq1 + aq[b, j, 1, 2] * rq2
+                r2 = v[o + 2 * Z + j + npos] + aq[b, j, 2, 0] * rq0 + aq[b, j, 2, 1] * rq1 + aq[b, j, 2, 2] * rq2
                 k0 = sinv[b, j, 0, 0] * r0 + sinv[b, j, 0, 1] * r1 + sinv[b, j, 0, 2] * r2
                 k1 = sinv[b, j, 1, 0] * r0 + sinv[b, j, 1, 1] * r1 + sinv[b, j, 1, 2] * r2
                 k2 = sinv[b, j, 2, 0] * r0 + sinv[b, j, 2, 1] * r1 + sinv[b, j, 2, 2] * r2
-                t0 = rq0 + gh * k0
-                t1 = rq1 + gh * k1
-                t2 = rq2 + gh * k2
+                t0 = rq0 + hg[b, j, 0, 0] * k0 + hg[b, j, 0, 1] * k1 + hg[b, j, 0, 2] * k2
+                t1 = rq1 + hg[b, j, 1, 0] * k0 + hg[b, j, 1, 1] * k1 + hg[b, j, 1, 2] * k2
+                t2 = rq2 + hg[b, j, 2, 0] * k0 + hg[b, j, 2, 1] * k1 + hg[b, j, 2, 2] * k2
                 o6 = tb + 6 * j
                 w[o6] = t0
                 w[o6 + 1] = t1
