@@ -258,6 +258,49 @@ def ball_block(contacts: Array, b: int, j: int, inert: Array, Jq: Array, Jv: Arr
                 Jv[i, jj] -= cd * ui * g6[jj] + tm * t6[jj]
 
 
+@nb.njit(cache=True, inline="always")
+def ball_schur(h: float, g_t: float, dg: float, contacts: Array, b: int, j: int, Jq: Array, Jv: Array,
+               st: RosenbrockState, hG: Array, D1: Array, D2: Array
+               ) -> tuple[float, float, float, float, float, float, float, float, float]:
+    """Ball ``j``'s own part of W from its J block (``Jq``, ``Jv``, :func:`ball_block`; their
+    3×3 ball rows and columns): hΓ with γ_t + ``dg`` along its contact normal n and γ_t
+    (``g_t``) along the race and on its spin (n from the inner contact's tangent
+    T = (−n_y, n_x)), stored with hΓA_q and S⁻¹ = (I − hΓA_v − hΓA_q hΓ)⁻¹ in ``st``;
+    returns S⁻¹. ``hG``, ``D1``, ``D2``: 3×3 scratch."""
+    aq, hg, sinv = st.ball_aq, st.ball_hg, st.ball_sinv
+    nx = contacts[b, j, CONTACT_INNER, OUT_T + 1]
+    ny = -contacts[b, j, CONTACT_INNER, OUT_T]
+    for i in range(3):
+        for jj in range(3):
+            hG[i, jj] = 0.0
+    hG[0, 0] = h * (g_t + dg * nx * nx)
+    hG[0, 1] = hG[1, 0] = h * dg * nx * ny
+    hG[1, 1] = h * (g_t + dg * ny * ny)
+    hG[2, 2] = h * g_t
+    for i in range(3):   # hΓA_q, hΓA_v, then S = I − hΓA_v − hΓA_q hΓ
+        for jj in range(3):
+            a_q = 0.0
+            a_v = 0.0
+            for kk in range(3):
+                a_q += hG[i, kk] * Jq[kk, jj]
+                a_v += hG[i, kk] * Jv[kk, jj]
+            aq[b, j, i, jj] = a_q
+            hg[b, j, i, jj] = hG[i, jj]
+            D1[i, jj] = a_v
+    for i in range(3):
+        for jj in range(3):
+            acc = 0.0
+            for kk in range(3):
+                acc += aq[b, j, i, kk] * hG[kk, jj]
+            D2[i, jj] = (1.0 if i == jj else 0.0) - D1[i, jj] - acc
+    s00, s01, s02, s10, s11, s12, s20, s21, s22 = inverse3(
+        D2[0, 0], D2[0, 1], D2[0, 2], D2[1, 0], D2[1, 1], D2[1, 2], D2[2, 0], D2[2, 1], D2[2, 2])
+    sinv[b, j, 0, 0], sinv[b, j, 0, 1], sinv[b, j, 0, 2] = s00, s01, s02
+    sinv[b, j, 1, 0], sinv[b, j, 1, 1], sinv[b, j, 1, 2] = s10, s11, s12
+    sinv[b, j, 2, 0], sinv[b, j, 2, 1], sinv[b, j, 2, 2] = s20, s21, s22
+    return s00, s01, s02, s10, s11, s12, s20, s21, s22
+
+
 @nb.njit(cache=True)
 def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: RosenbrockState, w: Array) -> None:
     """Rebuild each dynamic bearing's J block — balls, cage and their pocket coupling, the
@@ -323,38 +366,8 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
                     cv[b, j, i, jj] = Jv[3 + i, jj]
                     Dq[i, jj] += Jq[3 + i, 3 + jj]
                     Dv[i, jj] += Jv[3 + i, 3 + jj]
-            # hΓ of the ball: γ_n along its contact normal n, γ_t along the race and on its spin
-            # (n from the inner contact's tangent T = (−n_y, n_x))
-            nx = contacts[b, j, CONTACT_INNER, OUT_T + 1]
-            ny = -contacts[b, j, CONTACT_INNER, OUT_T]
-            for i in range(3):
-                for jj in range(3):
-                    hG[i, jj] = 0.0
-            hG[0, 0] = h * (g_t + dg * nx * nx)
-            hG[0, 1] = hG[1, 0] = h * dg * nx * ny
-            hG[1, 1] = h * (g_t + dg * ny * ny)
-            hG[2, 2] = h * g_t
-            for i in range(3):   # hΓA_q, hΓA_v, then S = I − hΓA_v − hΓA_q hΓ
-                for jj in range(3):
-                    a_q = 0.0
-                    a_v = 0.0
-                    for kk in range(3):
-                        a_q += hG[i, kk] * Jq[kk, jj]
-                        a_v += hG[i, kk] * Jv[kk, jj]
-                    aq[b, j, i, jj] = a_q
-                    hg[b, j, i, jj] = hG[i, jj]
-                    Dq3[i, jj] = a_v
-            for i in range(3):
-                for jj in range(3):
-                    acc = 0.0
-                    for kk in range(3):
-                        acc += aq[b, j, i, kk] * hG[kk, jj]
-                    Dv3[i, jj] = (1.0 if i == jj else 0.0) - Dq3[i, jj] - acc
-            s00, s01, s02, s10, s11, s12, s20, s21, s22 = inverse3(
-                Dv3[0, 0], Dv3[0, 1], Dv3[0, 2], Dv3[1, 0], Dv3[1, 1], Dv3[1, 2], Dv3[2, 0], Dv3[2, 1], Dv3[2, 2])
-            sinv[b, j, 0, 0], sinv[b, j, 0, 1], sinv[b, j, 0, 2] = s00, s01, s02
-            sinv[b, j, 1, 0], sinv[b, j, 1, 1], sinv[b, j, 1, 2] = s10, s11, s12
-            sinv[b, j, 2, 0], sinv[b, j, 2, 1], sinv[b, j, 2, 2] = s20, s21, s22
+            s00, s01, s02, s10, s11, s12, s20, s21, s22 = ball_schur(h, g_t, dg, contacts, b, j, Jq, Jv, st,
+                                                                     hG, Dq3, Dv3)
             # P_j = W_jj⁻¹ W_jc, W_jc = −h [0 0; ΓB_q ΓB_v] (B = the ball rows' cage columns):
             # column kk of P is W_jj⁻¹ (0; r_v) with r_v = −hΓ B[:, kk], by the Schur form
             # k_v = S⁻¹ r_v, k_q = hΓ k_v
@@ -421,3 +434,19 @@ def held_changed(st: RosenbrockState, held: NDArray[np.bool_]) -> bool:
             if held[b, j] != st.jac_held[b, j]:
                 return True
     return False
+
+
+@nb.njit(cache=True)
+def refresh_bearing_w(hs: float, table: Array, model: SystemModel, st: RosenbrockState, w_bearing: Array) -> None:
+    """Refactor the bearings' blocks of W (balls and cages, :func:`bearing_jacobians`) from the
+    contact table of f(t, y), the rings' kept: one fixed W for the step's two stages, so
+    still ROS2 (any J). (Each ball's own block alone, its cage coupling and the cage's Schur
+    complement kept from an older table, is another W, but not a good one: measured, the
+    slip went wrong tenfold.)"""
+    jt = st.jac_table
+    for b in range(table.shape[0]):
+        for j in range(table.shape[1]):
+            for c in range(4):
+                for k in range(table.shape[3]):
+                    jt[b, j, c, k] = table[b, j, c, k]
+    bearing_jacobians(hs, jt, model, st, w_bearing)

@@ -42,6 +42,7 @@ from .ros2_jacobians import (
     held_changed,
     linearisation_jumped,
     merge_linearisation,
+    refresh_bearing_w,
     ring_jacobians,
 )
 from .ros2_solve import SOLVE_WORK, apply_contact_rows, apply_w_inverse
@@ -134,7 +135,7 @@ def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
 @nb.njit(cache=True)
 def rosenbrock_w2_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
                         st: RosenbrockState, rec: StepRecords, step0: int, jac_every: int, substeps: int,
-                        margin: float) -> bool:
+                        margin: float, ball_every: int) -> bool:
     """Advance ``y`` in place by ``nsteps`` ROS2 steps of h from t0 (module docstring);
     records every step's start values into ``rec`` (:func:`~rotor_rig.engine.recording.record_step`,
     :func:`~rotor_rig.engine.step_acceleration.record_step_acceleration`). W is refactored when
@@ -164,6 +165,8 @@ def rosenbrock_w2_steps(nsteps: int, h: float, t0: float, y: Array, model: Syste
         record_step(step, y, model, w.stage1, d.torque, rec)
         if (step0 + step) % jac_every == 0 or st.jac_h[0] != h or held_changed(st, held):
             build_w(h, t, y, w.stage1.contacts, model, st, w.jac, w.ring_jac, held)
+        elif (step0 + step) % ball_every == 0:
+            refresh_bearing_w(h, w.stage1.contacts, model, st, w.jac)
         ros2_stages(h, t, y, model, d, st, w)
         ros2_finish(h, t, y, model, d, st, w)
         if any_held:

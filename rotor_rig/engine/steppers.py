@@ -11,6 +11,7 @@ that :class:`~rotor_rig.engine.engine.Engine` calls one thing whatever the metho
 
 from __future__ import annotations
 
+import os
 from typing import Protocol
 
 import numpy as np
@@ -69,7 +70,6 @@ class RosenbrockW2:
 
     def reset(self) -> None:
         self._st = rosenbrock_state(self._n_b, self._Z, self._blocks, self._size)
-        import os
         if "RR_GAMMA" in os.environ:
             self._st.gamma[:] = [float(v) for v in os.environ["RR_GAMMA"].split(",")]
 
@@ -82,7 +82,7 @@ class RosenbrockW2:
     def run(self, nsteps: int, t0: float, y: Array, model: SystemModel, drive: DriveInputs, rec: StepRecords,
             step0: int) -> bool:
         return rosenbrock_w2_steps(nsteps, self.h, t0, y, model, drive, self._st, rec, step0, self.jac_every,
-                                   self.substeps, self.margin)
+                                   self.substeps, self.margin, int(os.environ.get("RR_BALL_EVERY", self.jac_every)))
 
 
 class LinearlyImplicitEuler:

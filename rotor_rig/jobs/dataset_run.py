@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -29,9 +30,11 @@ LOAD_STEPS = 20
 CHUNK_MARGIN = 1e-3   # s
 
 
-def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
+def simulate_run(spec: RunSpec, observe: Callable[[Any], None] | None = None,
+                 chunk: float = CHUNK) -> dict[str, dict[str, Any]]:
     """The run's recorded streams ({stream: {t, data, names, units, rate}}, t from the start
-    of the recording)."""
+    of the recording); ``observe`` (if given) is called with the engine after every chunk of
+    ``chunk`` seconds of the recording (a benchmark's look at the state)."""
     from ..engine.engine import Engine
 
     e = Engine(spec.cfg, start="static_equilibrium", speed=spec.speed_start)
@@ -42,14 +45,16 @@ def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
         e.set_load(radial_force=0.0)
     h = e.h
 
-    def advance(duration: float) -> list:
+    def advance(duration: float, watch: Callable[[Any], None] | None = None) -> list:
         n_total = round(duration / h)
-        per = max(1, round(CHUNK / h))
+        per = max(1, round(chunk / h))
         chunks, done = [], 0
         while done < n_total:
             n = min(per, n_total - done)
             chunks.append(e.advance(n * h))
             done += n
+            if watch is not None:
+                watch(e)
         return chunks
 
     # the radial load is taken on in LOAD_STEPS equal steps over the first half of the settle
@@ -66,7 +71,7 @@ def simulate_run(spec: RunSpec) -> dict[str, dict[str, Any]]:
     if spec.profile == "ramp":
         e.set_speed_profile(spec.speed_end, spec.duration)
     # past the recording by the filters' delay, so that every stream has its samples to its end
-    chunks = advance(spec.duration + e.output_delay + 2 * CHUNK_MARGIN)
+    chunks = advance(spec.duration + e.output_delay + 2 * CHUNK_MARGIN, observe)
     streams = {}
     for name in ("accelerometer", "tachometer", "speed", "displacement"):
         s = concat_blocks(chunks, name)
