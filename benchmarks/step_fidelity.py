@@ -90,10 +90,12 @@ def measure(doc: dict[str, Any], band: tuple[float, float] | None, sample: float
     orders = defect_orders(cfg.bearing)
     Z = cfg.bearing.ball_count
     fault = spec.labels["fault"]
+    spin = (f_shaft - f_cage) / (1 - orders["FTF"])   # the shaft against the cage, per the kinematic ratio
     f_line = {"inner_race": Z * (f_shaft - f_cage), "outer_race": Z * f_cage,
-              "ball": 2 * orders["BSF"] * (f_shaft - f_cage) / (1 - orders["FTF"])}.get(fault)
-    res = {"h_us": cfg.simulation.step * 1e6, "rtf": (spec.settle + spec.duration) / wall, "cage_speed": 2 * math.pi * f_cage,
-           "slip_mm_s": float(np.mean(slip)) * 1e3, "drag_mNm": float(np.mean(drag)) * 1e3}
+              "ball": 2 * orders["BSF"] * spin}.get(fault)
+    res = {"h_us": cfg.simulation.step * 1e6, "rtf": (spec.settle + spec.duration) / wall,
+           "cage_speed": 2 * math.pi * f_cage, "slip_mm_s": float(np.mean(slip)) * 1e3,
+           "drag_mNm": float(np.mean(drag)) * 1e3}
     names = list(disp["names"])
     for ax in "xy":
         x = disp["data"][:, names.index(f"inner_ring{b}_{ax}")]

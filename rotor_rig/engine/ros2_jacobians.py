@@ -43,10 +43,9 @@ from ..model.ring import RingBlocks, ring_harmonic
 from ..model.system_model import SystemModel
 from .small_solvers import inverse, inverse3
 
-__all__ = ["GAMMA", "GAMMA_RING", "JACOBIAN_WORK", "RosenbrockState", "ball_block", "ball_linearisation_jumped",
-           "bearing_jacobians", "build_w", "held_changed", "linearisation_jumped", "merge_ball_linearisation",
-           "merge_linearisation",
-           "ring_jacobians", "rosenbrock_state"]
+__all__ = ["GAMMA", "GAMMA_RING", "JACOBIAN_WORK", "RosenbrockState", "ball_block", "ball_gamma",
+           "bearing_jacobians", "build_bearing_w", "build_w",
+           "linearisation_jumped", "merge_linearisation", "ring_jacobians", "rosenbrock_state"]
 
 Array = NDArray[np.float64]
 
@@ -56,88 +55,68 @@ JACOBIAN_WORK = 256                        # floats of scratch :func:`bearing_ja
 
 
 class RosenbrockState(NamedTuple):
-    """Each bearing's W = I − γhJ in factored form, carried between chunks (snapshot with the
+    """Each bearing's W = I − hΓJ in factored form, carried between chunks (snapshot with the
     engine). Per ball j: A_q, A_v = ∂a_j/∂(x, y, φ), ∂a_j/∂(ẋ, ẏ, φ̇) of its own contacts
-    (A_q kept, S⁻¹ = (I − γh A_v − γ²h² A_q)⁻¹ stored); C_q, C_v = ∂a_cage/∂(ball j);
-    P_j = W_jj⁻¹ W_jc (6×6); per cage the inverse of its Schur complement (6×6)."""
+    (hΓA_q kept, S⁻¹ = (I − hΓA_v − hΓA_q hΓ)⁻¹ stored, and hΓ); C_q, C_v = ∂a_cage/∂(ball j);
+    its coupling to the cage F B (:func:`bearing_jacobians`); per cage the inverse of its
+    Schur complement (6×6); Γ itself."""
     ball_aq: Array    # (n_b, Z, 3, 3) hΓA_q
     ball_sinv: Array  # (n_b, Z, 3, 3)
     ball_cq: Array    # (n_b, Z, 3, 3) ∂a_cage/∂(x_j, y_j, φ_j)
     ball_cv: Array    # (n_b, Z, 3, 3) ∂a_cage/∂(ẋ_j, ẏ_j, φ̇_j)
-    ball_p: Array     # (n_b, Z, 6, 6)
+    ball_fb: Array    # (n_b, Z, 3, 6) F B = S⁻¹hΓ [B_q B_v]: its coupling to the cage (bearing_jacobians)
     cage_sinv: Array  # (n_b, 6, 6)
     ring_inv: Array   # (n_b, g_max, 2 k_max, 2 k_max) W⁻¹ of each ring's order block
     jac_table: Array  # (n_b, Z, 4, CONTACT_COLS) the contact table J was built from
     jac_h: Array      # (1,) the step W = I − γhJ was factored for (0: not yet)
-    jac_held: NDArray[np.bool_]  # (n_b, Z) the balls J leaves out: those the step W was built for advances apart
-    rate: Array       # the last step's mean rate Δy/h (the impact sub-steps' prediction, docs/engine.md §2.6)
-    rate_known: Array  # (1,) 1 once ``rate`` holds a step's (0: a new run)
-    gamma: Array      # (3,) γ: the balls' along the race and on their spin, and the cages'; the impact
-    #                   sub-steps'; the balls' along their contact normal
     ball_hg: Array    # (n_b, Z, 3, 3) each ball's hΓ
+    gamma: Array      # (2,) γ_t (balls along the race and on their spin, cages), γ_n (balls along their contact normal)
 
 
-def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks, n_state: int) -> RosenbrockState:
-    """An empty :class:`RosenbrockState` (rebuilt at the first step) of a system of
-    ``n_state`` states."""
+def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks, gamma_normal: float = GAMMA) -> RosenbrockState:
+    """An empty :class:`RosenbrockState` (rebuilt at the first step) with the balls' γ_n
+    ``gamma_normal`` along their contact normal (γ_t = :data:`GAMMA` elsewhere)."""
     z3 = np.zeros((n_bearings, Z, 3, 3))
     g_max, k_max = rb.index.shape[1], rb.index.shape[2]
-    return RosenbrockState(z3, z3.copy(), z3.copy(), z3.copy(), np.zeros((n_bearings, Z, 6, 6)),
+    return RosenbrockState(z3, z3.copy(), z3.copy(), z3.copy(), np.zeros((n_bearings, Z, 3, 6)),
                            np.zeros((n_bearings, 6, 6)), np.zeros((n_bearings, g_max, 2 * k_max, 2 * k_max)),
-                           np.zeros((n_bearings, Z, 4, CONTACT_COLS)), np.zeros(1),
-                           np.zeros((n_bearings, Z), dtype=np.bool_), np.zeros(n_state), np.zeros(1),
-                           np.array([GAMMA, GAMMA, GAMMA]), z3.copy())
-
-
-@nb.njit(cache=True, inline="always")
-def ball_linearisation_jumped(h: float, m_b: float, built: Array, now: Array, b: int, j: int) -> bool:
-    """True when a contact of ball ``j`` of bearing ``b`` in ``now`` (a stage-2 table) is much
-    stiffer for the implicit step than in the table J was ``built`` from — a contact closing,
-    a pit edge's damping spike: measured on the ball as σ = h²k/m_b + h(c + μ′N)/m_b, jumped
-    when σ_now > 2σ_built + 0.1."""
-    a2 = h * h / m_b
-    a1 = h / m_b
-    for c in range(4):
-        s_b = a2 * built[b, j, c, OUT_STIFFNESS] + a1 * (built[b, j, c, OUT_DAMPING] + built[b, j, c, OUT_MU_SLOPE])
-        s_n = a2 * now[b, j, c, OUT_STIFFNESS] + a1 * (now[b, j, c, OUT_DAMPING] + now[b, j, c, OUT_MU_SLOPE])
-        if s_n > 2.0 * s_b + 0.1:
-            return True
-    return False
+                           np.zeros((n_bearings, Z, 4, CONTACT_COLS)), np.zeros(1), z3.copy(),
+                           np.array([GAMMA, gamma_normal]))
 
 
 @nb.njit(cache=True)
-def linearisation_jumped(h: float, built: Array, now: Array, model: SystemModel, held: NDArray[np.bool_]) -> bool:
-    """True when a ball's contacts have jumped (:func:`ball_linearisation_jumped`) between the
-    table J was ``built`` from and ``now`` (the stage-2 table); the ``held`` balls (advanced
-    apart, their stage-2 rows not evaluated) are not looked at."""
+def linearisation_jumped(h: float, built: Array, now: Array, model: SystemModel) -> bool:
+    """True when a contact of ``now`` (the stage-2 table) is much stiffer for the implicit
+    step than in the table J was ``built`` from — a contact closing, a pit edge's damping
+    spike: measured on the ball as σ = h²k/m_b + h(c + μ′N)/m_b, jumped when σ_now > 2σ_built + 0.1."""
     for b in range(len(model.bearings)):
         p = model.bearings[b]
         if p.quasi_static:
             continue
+        a2 = h * h / p.m_b
+        a1 = h / p.m_b
         for j in range(p.Z):
-            if not held[b, j] and ball_linearisation_jumped(h, p.m_b, built, now, b, j):
-                return True
+            for c in range(4):
+                s_b = a2 * built[b, j, c, OUT_STIFFNESS] + a1 * (built[b, j, c, OUT_DAMPING]
+                                                                 + built[b, j, c, OUT_MU_SLOPE])
+                s_n = a2 * now[b, j, c, OUT_STIFFNESS] + a1 * (now[b, j, c, OUT_DAMPING] + now[b, j, c, OUT_MU_SLOPE])
+                if s_n > 2.0 * s_b + 0.1:
+                    return True
     return False
-
-
-@nb.njit(cache=True, inline="always")
-def merge_ball_linearisation(built: Array, now: Array, b: int, j: int) -> None:
-    """Rows ``built[b, j]`` ← per contact the stiffer of the two linearisations (k, c, μ′N each
-    the larger; μ from the row with the larger μ′N), its directions kept."""
-    for c in range(4):
-        if now[b, j, c, OUT_MU_SLOPE] > built[b, j, c, OUT_MU_SLOPE]:
-            built[b, j, c, OUT_MU_SLOPE] = now[b, j, c, OUT_MU_SLOPE]
-            built[b, j, c, OUT_MU] = now[b, j, c, OUT_MU]
-        built[b, j, c, OUT_STIFFNESS] = max(built[b, j, c, OUT_STIFFNESS], now[b, j, c, OUT_STIFFNESS])
-        built[b, j, c, OUT_DAMPING] = max(built[b, j, c, OUT_DAMPING], now[b, j, c, OUT_DAMPING])
 
 
 @nb.njit(cache=True)
 def merge_linearisation(built: Array, now: Array) -> None:
-    """``built`` ← per contact the stiffer of the two linearisations (:func:`merge_ball_linearisation`)."""
+    """``built`` ← per contact the stiffer of the two linearisations (k, c, μ′N each the
+    larger; μ from the row with the larger μ′N), its directions kept."""
     for b in range(built.shape[0]):
         for j in range(built.shape[1]):
-            merge_ball_linearisation(built, now, b, j)
+            for c in range(4):
+                if now[b, j, c, OUT_MU_SLOPE] > built[b, j, c, OUT_MU_SLOPE]:
+                    built[b, j, c, OUT_MU_SLOPE] = now[b, j, c, OUT_MU_SLOPE]
+                    built[b, j, c, OUT_MU] = now[b, j, c, OUT_MU]
+                built[b, j, c, OUT_STIFFNESS] = max(built[b, j, c, OUT_STIFFNESS], now[b, j, c, OUT_STIFFNESS])
+                built[b, j, c, OUT_DAMPING] = max(built[b, j, c, OUT_DAMPING], now[b, j, c, OUT_DAMPING])
 
 
 @nb.njit(cache=True)
@@ -183,8 +162,6 @@ def ring_jacobians(t: float, h: float, y: Array, contacts: Array, model: SystemM
                     dqv[g, i, jj] = 0.0
         ca, sa = math.cos(p.ring_speed * t), math.sin(p.ring_speed * t)
         for j in range(Z):
-            if st.jac_held[b, j]:   # advanced apart: its contact acts on the ring as a held force
-                continue
             kn = contacts[b, j, CONTACT_OUTER, OUT_STIFFNESS]
             cn = contacts[b, j, CONTACT_OUTER, OUT_DAMPING]
             mu = contacts[b, j, CONTACT_OUTER, OUT_MU]
@@ -229,12 +206,12 @@ def ring_jacobians(t: float, h: float, y: Array, contacts: Array, model: SystemM
 
 
 @nb.njit(cache=True, inline="always")
-def ball_block(contacts: Array, b: int, j: int, inert: Array, Jq: Array, Jv: Array, g6: Array, t6: Array) -> None:
-    """Ball ``j``'s own J block over (x, y, φ) of the ball and (x_c, y_c, θ_c) of the cage,
-    Jq = ∂a/∂q and Jv = ∂a/∂q̇ (6×6, ``inert`` the six inertias), from its four contact rows:
-    a contact with directions G, T, slope k, damping c, μ and μ′N⁺ adds ∂F/∂q = −k U Gᵀ,
-    ∂F/∂q̇ = −c U Gᵀ − μ′N T Tᵀ with U = G − μT (:func:`bearing_jacobians`); the race contacts
-    touch the ball only. ``g6``, ``t6``: 6 floats of scratch each."""
+def ball_block(contacts: Array, b: int, j: int, inv_inert: Array, Jq: Array, Jv: Array, g6: Array, t6: Array) -> None:
+    """Ball ``j``'s J block over (x, y, φ) of the ball and (x_c, y_c, θ_c) of the cage,
+    Jq = ∂a/∂q and Jv = ∂a/∂q̇ (6×6; ``inv_inert`` the six inverse inertias), from its four
+    contact rows: a contact with directions G, T, slope k, damping c, μ and μ′N⁺ adds
+    ∂F/∂q = −k U Gᵀ, ∂F/∂q̇ = −c U Gᵀ − μ′N T Tᵀ with U = G − μT (:func:`bearing_jacobians`);
+    the race contacts touch the ball only. ``g6``, ``t6``: 6 floats of scratch each."""
     for i in range(6):
         for jj in range(6):
             Jq[i, jj] = 0.0
@@ -251,70 +228,50 @@ def ball_block(contacts: Array, b: int, j: int, inert: Array, Jq: Array, Jv: Arr
             g6[3 + i] = contacts[b, j, c, OUT_G_CAGE + i]
             t6[3 + i] = contacts[b, j, c, OUT_T_CAGE + i]
         for i in range(n6):
-            ui = (g6[i] - mu * t6[i]) / inert[i]
-            tm = mun * t6[i] / inert[i]
+            ui = (g6[i] - mu * t6[i]) * inv_inert[i]
+            tm = mun * t6[i] * inv_inert[i]
             for jj in range(n6):
                 Jq[i, jj] -= k * ui * g6[jj]
                 Jv[i, jj] -= cd * ui * g6[jj] + tm * t6[jj]
 
 
 @nb.njit(cache=True, inline="always")
-def ball_schur(h: float, g_t: float, dg: float, contacts: Array, b: int, j: int, Jq: Array, Jv: Array,
-               st: RosenbrockState, hG: Array, D1: Array, D2: Array
-               ) -> tuple[float, float, float, float, float, float, float, float, float]:
-    """Ball ``j``'s own part of W from its J block (``Jq``, ``Jv``, :func:`ball_block`; their
-    3×3 ball rows and columns): hΓ with γ_t + ``dg`` along its contact normal n and γ_t
-    (``g_t``) along the race and on its spin (n from the inner contact's tangent
-    T = (−n_y, n_x)), stored with hΓA_q and S⁻¹ = (I − hΓA_v − hΓA_q hΓ)⁻¹ in ``st``;
-    returns S⁻¹. ``hG``, ``D1``, ``D2``: 3×3 scratch."""
-    aq, hg, sinv = st.ball_aq, st.ball_hg, st.ball_sinv
+def ball_gamma(h: float, g_t: float, g_n: float, contacts: Array, b: int, j: int, hG: Array) -> None:
+    """hΓ of ball ``j`` (3×3 over its x, y, φ): γ_n along its contact normal n, γ_t along the
+    race and on its spin (n from the inner contact's tangent T = (−n_y, n_x))."""
     nx = contacts[b, j, CONTACT_INNER, OUT_T + 1]
     ny = -contacts[b, j, CONTACT_INNER, OUT_T]
-    for i in range(3):
-        for jj in range(3):
-            hG[i, jj] = 0.0
+    dg = g_n - g_t
     hG[0, 0] = h * (g_t + dg * nx * nx)
     hG[0, 1] = hG[1, 0] = h * dg * nx * ny
     hG[1, 1] = h * (g_t + dg * ny * ny)
+    hG[0, 2] = hG[1, 2] = hG[2, 0] = hG[2, 1] = 0.0
     hG[2, 2] = h * g_t
-    for i in range(3):   # hΓA_q, hΓA_v, then S = I − hΓA_v − hΓA_q hΓ
-        for jj in range(3):
-            a_q = 0.0
-            a_v = 0.0
-            for kk in range(3):
-                a_q += hG[i, kk] * Jq[kk, jj]
-                a_v += hG[i, kk] * Jv[kk, jj]
-            aq[b, j, i, jj] = a_q
-            hg[b, j, i, jj] = hG[i, jj]
-            D1[i, jj] = a_v
-    for i in range(3):
-        for jj in range(3):
-            acc = 0.0
-            for kk in range(3):
-                acc += aq[b, j, i, kk] * hG[kk, jj]
-            D2[i, jj] = (1.0 if i == jj else 0.0) - D1[i, jj] - acc
-    s00, s01, s02, s10, s11, s12, s20, s21, s22 = inverse3(
-        D2[0, 0], D2[0, 1], D2[0, 2], D2[1, 0], D2[1, 1], D2[1, 2], D2[2, 0], D2[2, 1], D2[2, 2])
-    sinv[b, j, 0, 0], sinv[b, j, 0, 1], sinv[b, j, 0, 2] = s00, s01, s02
-    sinv[b, j, 1, 0], sinv[b, j, 1, 1], sinv[b, j, 1, 2] = s10, s11, s12
-    sinv[b, j, 2, 0], sinv[b, j, 2, 1], sinv[b, j, 2, 2] = s20, s21, s22
-    return s00, s01, s02, s10, s11, s12, s20, s21, s22
 
 
 @nb.njit(cache=True)
 def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: RosenbrockState, w: Array) -> None:
     """Rebuild each dynamic bearing's J block — balls, cage and their pocket coupling, the
     races, rotor and rings held — from the linearisation columns of the contact table of
-    f(t, y) (``contacts``, docs/engine.md §2.2), and store W = I − γhJ factored in ``st``.
+    f(t, y) (``contacts``, docs/engine.md §2.2), and store W = I − hΓJ factored in ``st``.
 
     A contact with directions G = −∂δ/∂q, T = ∂s/∂q̇ over (ball; cage), slope k = dN/dδ,
     damping c, μ and μ′N⁺ exerts N G + F_t T, so with U = G − μT:
     ∂F/∂q = −k U Gᵀ, ∂F/∂q̇ = −c U Gᵀ − μ′N T Tᵀ (the geometric terms N ∂G/∂q, of relative
     size N/(kρ) ≈ 1e-4, are left out: a W-method keeps its order with any J).
+
+    Γ: on each ball's rows hΓ (:func:`ball_gamma`: γ_n = ``st.gamma[1]`` along its contact
+    normal, γ_t = ``st.gamma[0]`` along the race and on its spin), on the cage's γ_t. The
+    arrowhead W = [W_jj W_jc; W_cj W_cc] is solved through the cage's Schur complement
+    S_c = W_cc − Σ_j W_cj W_jj⁻¹ W_jc: with W_jc = −hΓ[0 0; B_q B_v] (B: the ball rows' cage
+    columns), W_cj = −γ_t h [0 0; C_q C_v] and W_jj⁻¹ in its Schur form (k_v = S⁻¹ r_v,
+    k_q = hΓ k_v for a right-hand side (0; r_v)), W_jj⁻¹ W_jc = −[hΓ F B; F B] with
+    F = S⁻¹hΓ, and W_cj W_jj⁻¹ W_jc = γ_t h [0; (C_q hΓ + C_v) F B]: per ball ``st.ball_fb``
+    = F B (3×6) is all the solve needs of the coupling.
     ``w``: scratch of ≥ :data:`JACOBIAN_WORK` floats."""
     g_t = st.gamma[0]
-    dg = st.gamma[2] - g_t
-    gh = g_t * h          # the cage's
+    g_n = st.gamma[1]
+    gh = g_t * h   # the cage's rows
     Jq = w[0:36].reshape((6, 6))
     Jv = w[36:72].reshape((6, 6))
     Sc = w[72:108].reshape((6, 6))
@@ -323,21 +280,21 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
     Dv = w[153:162].reshape((3, 3))
     g6 = w[162:168]
     t6 = w[168:174]
-    inert = w[174:180]
+    inv_inert = w[174:180]
     hG = w[180:189].reshape((3, 3))
-    Dq3 = w[189:198].reshape((3, 3))
-    Dv3 = w[198:207].reshape((3, 3))
-    aq, sinv, cq, cv, pj, csinv, hg = (st.ball_aq, st.ball_sinv, st.ball_cq, st.ball_cv, st.ball_p, st.cage_sinv,
-                                       st.ball_hg)
+    E = w[189:198].reshape((3, 3))
+    F = w[198:207].reshape((3, 3))
+    aq, sinv, cq, cv, fb, hg, csinv = (st.ball_aq, st.ball_sinv, st.ball_cq, st.ball_cv, st.ball_fb, st.ball_hg,
+                                       st.cage_sinv)
     for b in range(len(model.bearings)):
         p = model.bearings[b]
         if p.quasi_static:
             continue
         Z = p.Z
-        inert[0] = inert[1] = p.m_b
-        inert[2] = p.I_b
-        inert[3] = inert[4] = p.m_c
-        inert[5] = p.I_c
+        inv_inert[0] = inv_inert[1] = 1.0 / p.m_b
+        inv_inert[2] = 1.0 / p.I_b
+        inv_inert[3] = inv_inert[4] = 1.0 / p.m_c
+        inv_inert[5] = 1.0 / p.I_c
         # the cage's own block starts with its guidance (linear)
         for i in range(3):
             for jj in range(3):
@@ -346,63 +303,68 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
         Dq[0, 0] = Dq[1, 1] = -p.k_g / p.m_c
         Dv[0, 0] = Dv[1, 1] = -p.c_g / p.m_c
         Dv[2, 2] = -p.c_r / p.I_c
+        for i in range(6):
+            for jj in range(6):
+                Sc[i, jj] = 1.0 if i == jj else 0.0
         for j in range(Z):
-            if st.jac_held[b, j]:   # advanced apart (docs/engine.md §2.6): no block, no coupling
-                for i in range(3):
-                    for jj in range(3):
-                        aq[b, j, i, jj] = 0.0
-                        hg[b, j, i, jj] = 0.0
-                        cq[b, j, i, jj] = 0.0
-                        cv[b, j, i, jj] = 0.0
-                        sinv[b, j, i, jj] = 1.0 if i == jj else 0.0
-                for i in range(6):
-                    for jj in range(6):
-                        pj[b, j, i, jj] = 0.0
-                continue
-            ball_block(contacts, b, j, inert, Jq, Jv, g6, t6)
+            ball_block(contacts, b, j, inv_inert, Jq, Jv, g6, t6)
+            ball_gamma(h, g_t, g_n, contacts, b, j, hG)
             for i in range(3):
                 for jj in range(3):
                     cq[b, j, i, jj] = Jq[3 + i, jj]
                     cv[b, j, i, jj] = Jv[3 + i, jj]
+                    hg[b, j, i, jj] = hG[i, jj]
                     Dq[i, jj] += Jq[3 + i, 3 + jj]
                     Dv[i, jj] += Jv[3 + i, 3 + jj]
-            s00, s01, s02, s10, s11, s12, s20, s21, s22 = ball_schur(h, g_t, dg, contacts, b, j, Jq, Jv, st,
-                                                                     hG, Dq3, Dv3)
-            # P_j = W_jj⁻¹ W_jc, W_jc = −h [0 0; ΓB_q ΓB_v] (B = the ball rows' cage columns):
-            # column kk of P is W_jj⁻¹ (0; r_v) with r_v = −hΓ B[:, kk], by the Schur form
-            # k_v = S⁻¹ r_v, k_q = hΓ k_v
-            for kk in range(6):
-                b0 = Jq[0, 3 + kk] if kk < 3 else Jv[0, kk]
-                b1 = Jq[1, 3 + kk] if kk < 3 else Jv[1, kk]
-                b2 = Jq[2, 3 + kk] if kk < 3 else Jv[2, kk]
-                r0 = -(hG[0, 0] * b0 + hG[0, 1] * b1 + hG[0, 2] * b2)
-                r1 = -(hG[1, 0] * b0 + hG[1, 1] * b1 + hG[1, 2] * b2)
-                r2 = -(hG[2, 0] * b0 + hG[2, 1] * b1 + hG[2, 2] * b2)
-                k0 = s00 * r0 + s01 * r1 + s02 * r2
-                k1 = s10 * r0 + s11 * r1 + s12 * r2
-                k2 = s20 * r0 + s21 * r1 + s22 * r2
-                pj[b, j, 0, kk] = hG[0, 0] * k0 + hG[0, 1] * k1 + hG[0, 2] * k2
-                pj[b, j, 1, kk] = hG[1, 0] * k0 + hG[1, 1] * k1 + hG[1, 2] * k2
-                pj[b, j, 2, kk] = hG[2, 0] * k0 + hG[2, 1] * k1 + hG[2, 2] * k2
-                pj[b, j, 3, kk] = k0
-                pj[b, j, 4, kk] = k1
-                pj[b, j, 5, kk] = k2
-        # cage Schur complement S_c = W_cc − Σ_j W_cj P_j, W_cj = −γh [0 0; C_q C_v]
-        for i in range(6):
-            for jj in range(6):
-                Sc[i, jj] = 1.0 if i == jj else 0.0
+            # hΓA_q, then S = I − hΓA_v − hΓA_q hΓ (E: hΓA_v)
+            for i in range(3):
+                for jj in range(3):
+                    a_q = 0.0
+                    a_v = 0.0
+                    for kk in range(3):
+                        a_q += hG[i, kk] * Jq[kk, jj]
+                        a_v += hG[i, kk] * Jv[kk, jj]
+                    aq[b, j, i, jj] = a_q
+                    E[i, jj] = a_v
+            for i in range(3):
+                for jj in range(3):
+                    acc = 0.0
+                    for kk in range(3):
+                        acc += aq[b, j, i, kk] * hG[kk, jj]
+                    F[i, jj] = (1.0 if i == jj else 0.0) - E[i, jj] - acc
+            s00, s01, s02, s10, s11, s12, s20, s21, s22 = inverse3(
+                F[0, 0], F[0, 1], F[0, 2], F[1, 0], F[1, 1], F[1, 2], F[2, 0], F[2, 1], F[2, 2])
+            sinv[b, j, 0, 0], sinv[b, j, 0, 1], sinv[b, j, 0, 2] = s00, s01, s02
+            sinv[b, j, 1, 0], sinv[b, j, 1, 1], sinv[b, j, 1, 2] = s10, s11, s12
+            sinv[b, j, 2, 0], sinv[b, j, 2, 1], sinv[b, j, 2, 2] = s20, s21, s22
+            # F = S⁻¹hΓ, E = C_q hΓ + C_v, F B into st.ball_fb, then S_c −= γ_t h [0; E F B]
+            for i in range(3):
+                for jj in range(3):
+                    f_ = 0.0
+                    e_ = Jv[3 + i, jj]
+                    for kk in range(3):
+                        f_ += sinv[b, j, i, kk] * hG[kk, jj]
+                        e_ += Jq[3 + i, kk] * hG[kk, jj]
+                    F[i, jj] = f_
+                    E[i, jj] = e_
+            for i in range(3):
+                for jj in range(6):
+                    acc = 0.0
+                    for kk in range(3):
+                        acc += F[i, kk] * (Jq[kk, 3 + jj] if jj < 3 else Jv[kk, jj])
+                    fb[b, j, i, jj] = acc
+            for i in range(3):
+                for jj in range(6):
+                    acc = 0.0
+                    for kk in range(3):
+                        acc += E[i, kk] * fb[b, j, kk, jj]
+                    Sc[3 + i, jj] -= gh * acc
+        # cage Schur complement S_c = W_cc − Σ_j W_cj W_jj⁻¹ W_jc (the balls' terms above)
         for i in range(3):
             Sc[i, 3 + i] -= gh
             for jj in range(3):
                 Sc[3 + i, jj] -= gh * Dq[i, jj]
                 Sc[3 + i, 3 + jj] -= gh * Dv[i, jj]
-        for j in range(Z):
-            for i in range(3):
-                for jj in range(6):
-                    acc = 0.0
-                    for kk in range(3):
-                        acc += cq[b, j, i, kk] * pj[b, j, kk, jj] + cv[b, j, i, kk] * pj[b, j, 3 + kk, jj]
-                    Sc[3 + i, jj] += gh * acc
         inverse(Sc, Sci, 6)
         for i in range(6):
             for jj in range(6):
@@ -410,43 +372,25 @@ def bearing_jacobians(h: float, contacts: Array, model: SystemModel, st: Rosenbr
 
 
 @nb.njit(cache=True)
-def build_w(hs: float, t: float, y: Array, table: Array, model: SystemModel, st: RosenbrockState, w_bearing: Array,
-            w_ring: Array, held: NDArray[np.bool_]) -> None:
-    """Factor W = I − γ hs J from the contact table of f(t, y) (kept in ``st.jac_table``),
-    without the ``held`` balls (kept in ``st.jac_held``: those the step advances apart)."""
+def build_bearing_w(hs: float, table: Array, model: SystemModel, st: RosenbrockState, w_bearing: Array) -> None:
+    """Factor the bearings' blocks of W (balls and cages, :func:`bearing_jacobians`) from the
+    contact table of f(t, y), kept in ``st.jac_table``; the rings' blocks stay (W is one fixed
+    matrix over the step's two stages either way: still ROS2). (Each ball's own block alone,
+    with its coupling to the cage and the cage's Schur complement of an older table, is another
+    W but not a good one: measured, the slip went wrong tenfold.)"""
     jt = st.jac_table
     for b in range(table.shape[0]):
         for j in range(table.shape[1]):
-            st.jac_held[b, j] = held[b, j]
             for c in range(4):
                 for k in range(table.shape[3]):
                     jt[b, j, c, k] = table[b, j, c, k]
     bearing_jacobians(hs, jt, model, st, w_bearing)
-    ring_jacobians(t, hs, y, jt, model, st, w_ring)
-    st.jac_h[0] = hs
-
-
-@nb.njit(cache=True, inline="always")
-def held_changed(st: RosenbrockState, held: NDArray[np.bool_]) -> bool:
-    """True when ``held`` is not the set of balls W was built without."""
-    for b in range(held.shape[0]):
-        for j in range(held.shape[1]):
-            if held[b, j] != st.jac_held[b, j]:
-                return True
-    return False
 
 
 @nb.njit(cache=True)
-def refresh_bearing_w(hs: float, table: Array, model: SystemModel, st: RosenbrockState, w_bearing: Array) -> None:
-    """Refactor the bearings' blocks of W (balls and cages, :func:`bearing_jacobians`) from the
-    contact table of f(t, y), the rings' kept: one fixed W for the step's two stages, so
-    still ROS2 (any J). (Each ball's own block alone, its cage coupling and the cage's Schur
-    complement kept from an older table, is another W, but not a good one: measured, the
-    slip went wrong tenfold.)"""
-    jt = st.jac_table
-    for b in range(table.shape[0]):
-        for j in range(table.shape[1]):
-            for c in range(4):
-                for k in range(table.shape[3]):
-                    jt[b, j, c, k] = table[b, j, c, k]
-    bearing_jacobians(hs, jt, model, st, w_bearing)
+def build_w(hs: float, t: float, y: Array, table: Array, model: SystemModel, st: RosenbrockState, w_bearing: Array,
+            w_ring: Array) -> None:
+    """Factor W = I − γ hs J from the contact table of f(t, y) (kept in ``st.jac_table``)."""
+    build_bearing_w(hs, table, model, st, w_bearing)
+    ring_jacobians(t, hs, y, st.jac_table, model, st, w_ring)
+    st.jac_h[0] = hs

@@ -11,7 +11,6 @@ that :class:`~rotor_rig.engine.engine.Engine` calls one thing whatever the metho
 
 from __future__ import annotations
 
-import os
 from typing import Protocol
 
 import numpy as np
@@ -21,10 +20,14 @@ from ..model.assembly import RotorBearingSystem, assembly_rhs
 from ..model.system_model import DriveInputs, SystemModel
 from .linearly_implicit_euler import linearly_implicit_euler_steps, ring_steps
 from .recording import StepRecords
-from .ros2_jacobians import rosenbrock_state
+from .ros2_jacobians import GAMMA, GAMMA_RING, rosenbrock_state
 from .rosenbrock_w2 import rosenbrock_w2_steps
 
-__all__ = ["LinearlyImplicitEuler", "RosenbrockW2", "Stepper", "stepper_for"]
+__all__ = ["NORMAL_GAMMA", "LinearlyImplicitEuler", "RosenbrockW2", "Stepper", "stepper_for"]
+
+# simulation.contact_normal_damping → the ROS2 step's γ along each ball's contact normal
+# (docs/engine.md §2.6): both roots of the L-stable family
+NORMAL_GAMMA = {"strong": GAMMA, "weak": GAMMA_RING}
 
 Array = NDArray[np.float64]
 
@@ -56,22 +59,21 @@ def _copied(arrays: tuple) -> tuple:
 
 class RosenbrockW2:
     """The second-order Rosenbrock-W step ROS2 (docs/engine.md §2) with W rebuilt every
-    ``jac_every`` steps, and the balls at a defect in ``simulation.impact_substeps`` sub-steps
+    ``jac_every`` steps, its bearings' blocks every ``simulation.bearing_jacobian_every``, and
+    the balls' γ along their contact normal from ``simulation.contact_normal_damping``
     (docs/engine.md §2.6)."""
     name = "rosenbrock_w2"
 
     def __init__(self, system: RotorBearingSystem, h: float, jac_every: int) -> None:
-        self.h, self.jac_every = h, jac_every
         sim = system.cfg.simulation
-        self.substeps, self.margin = sim.impact_substeps, sim.impact_margin
+        self.h, self.jac_every, self.bearing_every = h, jac_every, sim.bearing_jacobian_every
+        self.gamma_normal = NORMAL_GAMMA[sim.contact_normal_damping]
         self._blocks = system.kernel_model().ring_blocks
-        self._n_b, self._Z, self._size = len(system.bearings), system.cfg.bearing.ball_count, system.size
+        self._n_b, self._Z = len(system.bearings), system.cfg.bearing.ball_count
         self.reset()
 
     def reset(self) -> None:
-        self._st = rosenbrock_state(self._n_b, self._Z, self._blocks, self._size)
-        if "RR_GAMMA" in os.environ:
-            self._st.gamma[:] = [float(v) for v in os.environ["RR_GAMMA"].split(",")]
+        self._st = rosenbrock_state(self._n_b, self._Z, self._blocks, self.gamma_normal)
 
     def state(self) -> tuple:
         return _copied(self._st)
@@ -82,7 +84,7 @@ class RosenbrockW2:
     def run(self, nsteps: int, t0: float, y: Array, model: SystemModel, drive: DriveInputs, rec: StepRecords,
             step0: int) -> bool:
         return rosenbrock_w2_steps(nsteps, self.h, t0, y, model, drive, self._st, rec, step0, self.jac_every,
-                                   self.substeps, self.margin, int(os.environ.get("RR_BALL_EVERY", self.jac_every)))
+                                   self.bearing_every)
 
 
 class LinearlyImplicitEuler:
