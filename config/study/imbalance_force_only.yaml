@@ -121,7 +121,6 @@ simulation:                     # integrator and sensor sampling
   internals_decimation: 5      # -> internals (forces, cage centres, contact sums) at 10240 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
   jacobian_every: 4              # steps between refactorisations of W = I − γhJ (balls, cages, rings)
-  bearing_jacobian_every: 4      # ROS2: steps between rebuilds of W's bearing blocks (≤ jacobian_every)
   contact_normal_damping: strong # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
   accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)
   noise_seed: 1                 # sensor noise seed (same seed, same noise)

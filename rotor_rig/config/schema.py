@@ -456,14 +456,10 @@ class SimulationConfig:
                                     doc="accelerometer samples per internals sample (forces, cage centres, sums)")
     sensor_angles_deg: tuple[float, ...] = num("deg", ge=-360, le=360, doc="accelerometer angles on each ring")
     jacobian_every: int = num("-", ge=1, le=100, doc="steps between rebuilds of the implicit matrices (balls; ROS2: W)")
-    bearing_jacobian_every: int = num("-", ge=1, le=100,
-                                      doc="ROS2: steps between rebuilds of W's bearing blocks (balls, cages), "
-                                          "≤ jacobian_every; docs/engine.md §2.6")
     contact_normal_damping: Literal["strong", "weak"] = num(
         doc="ROS2: the step's damping along each ball's contact normal — strong: γ = 1 + 1/√2 (the ring modes "
             "the balls take part in damped 2–3× their own damping at ωh ≈ 0.4); weak: γ = 1 − 1/√2 "
-            "(oscillations below ωh ≈ 2 barely damped; its slip holds with bearing_jacobian_every 1); "
-            "docs/engine.md §2.6")
+            "(oscillations below ωh ≈ 2 barely damped); docs/engine.md §2.6")
     accelerometer_noise: float = num("m/s^2", ge=0, le=1000,
                                      doc="RMS white noise added to each accelerometer channel (the sensor's floor)")
     noise_seed: int = num("-", ge=0, le=2**31 - 1, doc="seed of the sensor noise (runs stay deterministic)")
@@ -536,10 +532,6 @@ class RigConfig:
                               f"{brg.ball_model} and simulation.integrator {self.simulation.integrator} the "
                               f"stiffest modes need h ≤ {h_max * 1e6:g} µs: "
                               "raise the oversampling")
-        sim = self.simulation
-        if sim.bearing_jacobian_every > sim.jacobian_every:
-            raise ConfigError(f"{pre}simulation.bearing_jacobian_every", sim.bearing_jacobian_every,
-                              f"must be ≤ simulation.jacobian_every ({sim.jacobian_every})")
         if brg.ball_model == "quasi_static" and self.damage.location == "ball":
             raise ConfigError(f"{pre}damage.location", self.damage.location,
                               "must be inner_race or outer_race with bearing.ball_model quasi_static "

@@ -1,8 +1,8 @@
 """v ← W⁻¹ v with the factored blocks of :class:`~rotor_rig.engine.ros2_jacobians.RosenbrockState`
-(docs/engine.md §2.2): per bearing the balls' arrowhead through the cage's Schur complement,
-per ring each order block; the parts with J = 0 (rotor, accounting) are unchanged; the
-integrated contacts' δ rows (docs/model.md §3.11) by :func:`apply_contact_rows` once the
-bodies' velocities are solved."""
+(docs/engine.md §2.2): per bearing the balls' arrowhead through the Schur complement of its
+hub (the cage and the outer ring), in velocity form; the parts with J = 0 (rotor, accounting)
+are unchanged; the integrated contacts' δ rows (docs/model.md §3.11) by
+:func:`apply_contact_rows` once the bodies' velocities are solved."""
 
 from __future__ import annotations
 
@@ -24,93 +24,88 @@ from ..model.ring import ring_radial_shapes
 from ..model.rotor import section_kinematics
 from ..model.system_model import SystemModel
 from .ros2_jacobians import GAMMA_RING, RosenbrockState
+from .small_solvers import lu_solve
 
-__all__ = ["SOLVE_WORK", "apply_contact_rows", "apply_w_inverse"]
+__all__ = ["apply_contact_rows", "apply_w_inverse", "solve_work"]
 
 Array = NDArray[np.float64]
 
-# floats of scratch of :func:`apply_w_inverse` for the cage; plus 6 per ball and 4 k_max for a ring block
-SOLVE_WORK = 12
+@nb.njit(cache=True, inline="always")
+def solve_work(Z: int, m_max: int) -> int:
+    """Floats of scratch :func:`apply_w_inverse` needs."""
+    return 2 * (3 + m_max) + 3 * Z
 
 
 @nb.njit(cache=True, inline="always")
 def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState, w: Array) -> None:
-    """v ← W⁻¹ v, in place, block by block (module docstring). ``w``: scratch of
-    ≥ 6 Z + 12 + 4 k_max floats."""
-    gh = st.gamma[0] * h   # the cage's rows
-    aq, sinv, cq, cv, fb, hg, csinv, ring_inv = (st.ball_aq, st.ball_sinv, st.ball_cq, st.ball_cv, st.ball_fb,
-                                                 st.ball_hg, st.cage_sinv, st.ring_inv)
-    rb = model.ring_blocks
+    """v ← W⁻¹ v, in place, bearing by bearing in velocity form (module docstring of
+    :mod:`~rotor_rig.engine.ros2_jacobians`): ρ = r_v + hΓA_q r_q for the balls and the hub,
+    t_j = V_jj⁻¹ρ_j, the hub's S_h k_h = ρ_h − Σ_j V_hj t_j, then k_j = t_j − X_j k_h and every
+    k_q = r_q + hΓk_v. ``w``: scratch of ≥ :func:`solve_work` floats."""
+    sinv, hg, aq, aqh, xj, hv, haqb = (st.ball_sinv, st.ball_hg, st.ball_aq, st.ball_aqh, st.ball_x, st.hub_v,
+                                       st.hub_aqb)
+    hub_aq, hub_hg, hub_lu, hub_piv = st.hub_aq, st.hub_hg, st.hub_lu, st.hub_piv
     for b in range(len(model.bearings)):
         p = model.bearings[b]
-        if not p.quasi_static:
-            Z = p.Z
-            o = model.offsets[b]
-            npos = 3 * Z + 3
-            ci = o + 3 * Z
-            tb = 12          # t_j of ball j at w[tb + 6j:tb + 6j + 6]; the cage's r_c at w[0:6], u_c at w[6:12]
-            for k in range(3):
-                w[k] = v[ci + k]
-                w[3 + k] = v[ci + npos + k]
-            for j in range(Z):   # t_j = W_jj⁻¹ r_j (the 3×3 Schur form); r_c −= W_cj t_j
-                rq0 = v[o + j]
-                rq1 = v[o + Z + j]
-                rq2 = v[o + 2 * Z + j]
-                r0 = v[o + j + npos] + aq[b, j, 0, 0] * rq0 + aq[b, j, 0, 1] * rq1 + aq[b, j, 0, 2] * rq2
-                r1 = v[o + Z + j + npos] + aq[b, j, 1, 0] * rq0 + aq[b, j, 1, 1] * rq1 + aq[b, j, 1, 2] * rq2
-                r2 = v[o + 2 * Z + j + npos] + aq[b, j, 2, 0] * rq0 + aq[b, j, 2, 1] * rq1 + aq[b, j, 2, 2] * rq2
-                k0 = sinv[b, j, 0, 0] * r0 + sinv[b, j, 0, 1] * r1 + sinv[b, j, 0, 2] * r2
-                k1 = sinv[b, j, 1, 0] * r0 + sinv[b, j, 1, 1] * r1 + sinv[b, j, 1, 2] * r2
-                k2 = sinv[b, j, 2, 0] * r0 + sinv[b, j, 2, 1] * r1 + sinv[b, j, 2, 2] * r2
-                t0 = rq0 + hg[b, j, 0, 0] * k0 + hg[b, j, 0, 1] * k1 + hg[b, j, 0, 2] * k2
-                t1 = rq1 + hg[b, j, 1, 0] * k0 + hg[b, j, 1, 1] * k1 + hg[b, j, 1, 2] * k2
-                t2 = rq2 + hg[b, j, 2, 0] * k0 + hg[b, j, 2, 1] * k1 + hg[b, j, 2, 2] * k2
-                o6 = tb + 6 * j
-                w[o6] = t0
-                w[o6 + 1] = t1
-                w[o6 + 2] = t2
-                w[o6 + 3] = k0
-                w[o6 + 4] = k1
-                w[o6 + 5] = k2
-                for rr in range(3):
-                    w[3 + rr] += gh * (cq[b, j, rr, 0] * t0 + cq[b, j, rr, 1] * t1 + cq[b, j, rr, 2] * t2
-                                       + cv[b, j, rr, 0] * k0 + cv[b, j, rr, 1] * k1 + cv[b, j, rr, 2] * k2)
-            for rr in range(6):
-                acc = 0.0
-                for cc in range(6):
-                    acc += csinv[b, rr, cc] * w[cc]
-                w[6 + rr] = acc
-            for k in range(3):
-                v[ci + k] = w[6 + k]
-                v[ci + npos + k] = w[9 + k]
-            for j in range(Z):   # u_j = t_j − W_jj⁻¹W_jc u_c = t_j + [hΓ F B u_c; F B u_c]
-                o6 = tb + 6 * j
-                c0 = c1 = c2 = 0.0
-                for cc in range(6):
-                    c0 += fb[b, j, 0, cc] * w[6 + cc]
-                    c1 += fb[b, j, 1, cc] * w[6 + cc]
-                    c2 += fb[b, j, 2, cc] * w[6 + cc]
-                v[o + j] = w[o6] + hg[b, j, 0, 0] * c0 + hg[b, j, 0, 1] * c1 + hg[b, j, 0, 2] * c2
-                v[o + Z + j] = w[o6 + 1] + hg[b, j, 1, 0] * c0 + hg[b, j, 1, 1] * c1 + hg[b, j, 1, 2] * c2
-                v[o + 2 * Z + j] = w[o6 + 2] + hg[b, j, 2, 0] * c0 + hg[b, j, 2, 1] * c1 + hg[b, j, 2, 2] * c2
-                v[o + j + npos] = w[o6 + 3] + c0
-                v[o + Z + j + npos] = w[o6 + 4] + c1
-                v[o + 2 * Z + j + npos] = w[o6 + 5] + c2
+        if p.quasi_static:
+            continue
+        Z = p.Z
+        o = model.offsets[b]
+        npos = 3 * Z + 3
         m = model.ring_size[b]
         ro = model.ring_offsets[b]
-        for g in range(rb.count[b]):
-            k = rb.size[b, g]
-            for i in range(k):
-                w[i] = v[ro + rb.index[b, g, i]]
-                w[k + i] = v[ro + m + rb.index[b, g, i]]
-            for i in range(2 * k):
-                acc = 0.0
-                for jj in range(2 * k):
-                    acc += ring_inv[b, g, i, jj] * w[jj]
-                w[2 * k + i] = acc
-            for i in range(k):
-                v[ro + rb.index[b, g, i]] = w[2 * k + i]
-                v[ro + m + rb.index[b, g, i]] = w[3 * k + i]
+        nh = 3 + m
+        rq_h = w[0:nh]
+        rho_h = w[nh:2 * nh]
+        tj = w[2 * nh:2 * nh + 3 * Z]
+        for k in range(3):
+            rq_h[k] = v[o + 3 * Z + k]
+            rho_h[k] = v[o + npos + 3 * Z + k]
+        for k in range(m):
+            rq_h[3 + k] = v[ro + k]
+            rho_h[3 + k] = v[ro + m + k]
+        for i in range(nh):
+            acc = 0.0
+            for jj in range(nh):
+                acc += hub_aq[b, i, jj] * rq_h[jj]
+            rho_h[i] += acc
+        for j in range(Z):
+            q0, q1, q2 = v[o + j], v[o + Z + j], v[o + 2 * Z + j]
+            r0 = v[o + npos + j] + aq[b, j, 0, 0] * q0 + aq[b, j, 0, 1] * q1 + aq[b, j, 0, 2] * q2
+            r1 = v[o + npos + Z + j] + aq[b, j, 1, 0] * q0 + aq[b, j, 1, 1] * q1 + aq[b, j, 1, 2] * q2
+            r2 = v[o + npos + 2 * Z + j] + aq[b, j, 2, 0] * q0 + aq[b, j, 2, 1] * q1 + aq[b, j, 2, 2] * q2
+            for jj in range(nh):
+                r0 += aqh[b, j, 0, jj] * rq_h[jj]
+                r1 += aqh[b, j, 1, jj] * rq_h[jj]
+                r2 += aqh[b, j, 2, jj] * rq_h[jj]
+            t0 = sinv[b, j, 0, 0] * r0 + sinv[b, j, 0, 1] * r1 + sinv[b, j, 0, 2] * r2
+            t1 = sinv[b, j, 1, 0] * r0 + sinv[b, j, 1, 1] * r1 + sinv[b, j, 1, 2] * r2
+            t2 = sinv[b, j, 2, 0] * r0 + sinv[b, j, 2, 1] * r1 + sinv[b, j, 2, 2] * r2
+            tj[3 * j] = t0
+            tj[3 * j + 1] = t1
+            tj[3 * j + 2] = t2
+            for i in range(nh):
+                rho_h[i] += (haqb[b, j, i, 0] * q0 + haqb[b, j, i, 1] * q1 + haqb[b, j, i, 2] * q2
+                             - hv[b, j, i, 0] * t0 - hv[b, j, i, 1] * t1 - hv[b, j, i, 2] * t2)
+        lu_solve(hub_lu[b], hub_piv[b], rho_h, nh)   # the hub's rates k_h
+        for j in range(Z):
+            k0, k1, k2 = tj[3 * j], tj[3 * j + 1], tj[3 * j + 2]
+            for jj in range(nh):
+                k0 -= xj[b, j, 0, jj] * rho_h[jj]
+                k1 -= xj[b, j, 1, jj] * rho_h[jj]
+                k2 -= xj[b, j, 2, jj] * rho_h[jj]
+            v[o + j] += hg[b, j, 0, 0] * k0 + hg[b, j, 0, 1] * k1 + hg[b, j, 0, 2] * k2
+            v[o + Z + j] += hg[b, j, 1, 0] * k0 + hg[b, j, 1, 1] * k1 + hg[b, j, 1, 2] * k2
+            v[o + 2 * Z + j] += hg[b, j, 2, 0] * k0 + hg[b, j, 2, 1] * k1 + hg[b, j, 2, 2] * k2
+            v[o + npos + j] = k0
+            v[o + npos + Z + j] = k1
+            v[o + npos + 2 * Z + j] = k2
+        for k in range(3):
+            v[o + 3 * Z + k] = rq_h[k] + hub_hg[b, k] * rho_h[k]
+            v[o + npos + 3 * Z + k] = rho_h[k]
+        for k in range(m):
+            v[ro + k] = rq_h[3 + k] + hub_hg[b, 3 + k] * rho_h[3 + k]
+            v[ro + m + k] = rho_h[3 + k]
 
 
 @nb.njit(cache=True, inline="always")

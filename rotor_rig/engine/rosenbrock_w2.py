@@ -34,16 +34,14 @@ from ..model.rotor import smooth_speed_profile
 from ..model.system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
 from .recording import StepRecords, record_step
 from .ros2_jacobians import (
-    JACOBIAN_WORK,
     RosenbrockState,
-    bearing_jacobians,
-    build_bearing_w,
+    bearing_w,
     build_w,
+    jacobian_work,
     linearisation_jumped,
     merge_linearisation,
-    ring_jacobians,
 )
-from .ros2_solve import SOLVE_WORK, apply_contact_rows, apply_w_inverse
+from .ros2_solve import apply_contact_rows, apply_w_inverse, solve_work
 from .step_acceleration import record_step_acceleration
 
 __all__ = ["StepWork", "rosenbrock_w2_steps", "step_work"]
@@ -58,25 +56,21 @@ class StepWork(NamedTuple):
     acc: Array          # the step's mean Δẏ/h
     stage1: RhsOutputs  # f(t_n, y_n) and its outputs (no sensor values: the step records its own)
     stage2: RhsOutputs  # f(t_n + h, y2) — its dy becomes k2
-    jac: Array          # bearing Jacobian scratch
-    ring_jac: Array     # ring Jacobian scratch
-    solve: Array        # block solve scratch
+    jac: Array          # W's scratch (:func:`~rotor_rig.engine.ros2_jacobians.jacobian_work`)
+    solve: Array        # the solves' scratch
+    shape: Array        # a ring's shapes at one contact (m_max)
 
 
 @nb.njit(cache=True)
 def step_work(y: Array, model: SystemModel) -> StepWork:
-    rb = model.ring_blocks
-    k_max = rb.index.shape[2]
-    g_max = rb.index.shape[1]
     m_max = model.ring_order.shape[1]
     Z = model.bearings[0].Z
     n_b = len(model.bearings)
     n = model.rotor.K.shape[0]
     return StepWork(np.zeros_like(y), np.zeros_like(y), np.zeros_like(y),
                     rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS),
-                    rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS), np.zeros(JACOBIAN_WORK),
-                    np.zeros(2 * m_max + 2 * g_max * k_max * k_max + 8 * k_max * k_max),
-                    np.zeros(SOLVE_WORK + 6 * Z + 4 * k_max))
+                    rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS), np.zeros(jacobian_work(m_max)),
+                    np.zeros(solve_work(Z, m_max)), np.zeros(max(m_max, 1)))
 
 
 @nb.njit(cache=True, inline="always")
@@ -93,15 +87,15 @@ def ros2_stages(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
         for i in range(last):
             k1[i] = f1[i]
         apply_w_inverse(hs, k1, model, st, w.solve)
-        apply_contact_rows(hs, t, k1, y, model, st, w.stage1.contacts, w.ring_jac)
+        apply_contact_rows(hs, t, k1, y, model, st, w.stage1.contacts, w.shape)
         for i in range(last):
             y2[i] = y[i] + hs * k1[i]
         assembly_rhs(t + hs, y2, model, d, w.stage2)
         if attempt == 2 or not linearisation_jumped(hs, st.jac_table, w.stage2.contacts, model):
             break
         merge_linearisation(st.jac_table, w.stage2.contacts)
-        bearing_jacobians(hs, st.jac_table, model, st, w.jac)
-        ring_jacobians(t, hs, y, st.jac_table, model, st, w.ring_jac)
+        bearing_w(t, hs, y, st.jac_table, model, st, w.jac)
+        st.builds[1] += 1.0
 
 
 @nb.njit(cache=True, inline="always")
@@ -116,7 +110,7 @@ def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
     for i in range(last):
         k2[i] -= 2.0 * k1[i]
     apply_w_inverse(hs, k2, model, st, w.solve)
-    apply_contact_rows(hs, t, k2, y, model, st, w.stage1.contacts, w.ring_jac)
+    apply_contact_rows(hs, t, k2, y, model, st, w.stage1.contacts, w.shape)
     for i in range(last):
         inc = 1.5 * k1[i] + 0.5 * k2[i]
         y[i] += hs * inc
@@ -129,14 +123,12 @@ def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
 
 @nb.njit(cache=True)
 def rosenbrock_w2_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
-                        st: RosenbrockState, rec: StepRecords, step0: int, jac_every: int, bearing_every: int
-                        ) -> bool:
+                        st: RosenbrockState, rec: StepRecords, step0: int, jac_every: int) -> bool:
     """Advance ``y`` in place by ``nsteps`` ROS2 steps of h from t0 (module docstring);
     records every step's start values into ``rec`` (:func:`~rotor_rig.engine.recording.record_step`,
     :func:`~rotor_rig.engine.step_acceleration.record_step_acceleration`). W is refactored when
     the global step index ``step0`` + step is a multiple of ``jac_every`` (or was last built
-    for another step size), its bearings' blocks alone when it is a multiple of
-    ``bearing_every``. Returns False (and stops) on a non-finite state."""
+    for another step size). Returns False (and stops) on a non-finite state."""
     w = step_work(y, model)
     d = inputs
     last = y.size
@@ -145,9 +137,7 @@ def rosenbrock_w2_steps(nsteps: int, h: float, t0: float, y: Array, model: Syste
         assembly_rhs(t, y, model, d, w.stage1)
         record_step(step, y, model, w.stage1, d.torque, rec)
         if (step0 + step) % jac_every == 0 or st.jac_h[0] != h:
-            build_w(h, t, y, w.stage1.contacts, model, st, w.jac, w.ring_jac)
-        elif (step0 + step) % bearing_every == 0:
-            build_bearing_w(h, w.stage1.contacts, model, st, w.jac)
+            build_w(h, t, y, w.stage1.contacts, model, st, w.jac)
         ros2_stages(h, t, y, model, d, st, w)
         ros2_finish(h, t, y, model, d, st, w)
         record_step_acceleration(step, t, w.acc, model, rec)

@@ -59,21 +59,21 @@ def _copied(arrays: tuple) -> tuple:
 
 class RosenbrockW2:
     """The second-order Rosenbrock-W step ROS2 (docs/engine.md §2) with W rebuilt every
-    ``jac_every`` steps, its bearings' blocks every ``simulation.bearing_jacobian_every``, and
-    the balls' γ along their contact normal from ``simulation.contact_normal_damping``
-    (docs/engine.md §2.6)."""
+    ``jac_every`` steps and the balls' γ along their contact normal from
+    ``simulation.contact_normal_damping`` (docs/engine.md §2.6)."""
     name = "rosenbrock_w2"
 
     def __init__(self, system: RotorBearingSystem, h: float, jac_every: int) -> None:
         sim = system.cfg.simulation
-        self.h, self.jac_every, self.bearing_every = h, jac_every, sim.bearing_jacobian_every
+        self.h, self.jac_every = h, jac_every
         self.gamma_normal = NORMAL_GAMMA[sim.contact_normal_damping]
-        self._blocks = system.kernel_model().ring_blocks
+        model = system.kernel_model()
+        self._blocks, self._m_max = model.ring_blocks, model.ring_order.shape[1]
         self._n_b, self._Z = len(system.bearings), system.cfg.bearing.ball_count
         self.reset()
 
     def reset(self) -> None:
-        self._st = rosenbrock_state(self._n_b, self._Z, self._blocks, self.gamma_normal)
+        self._st = rosenbrock_state(self._n_b, self._Z, self._blocks, self._m_max, self.gamma_normal)
 
     def state(self) -> tuple:
         return _copied(self._st)
@@ -83,8 +83,7 @@ class RosenbrockW2:
 
     def run(self, nsteps: int, t0: float, y: Array, model: SystemModel, drive: DriveInputs, rec: StepRecords,
             step0: int) -> bool:
-        return rosenbrock_w2_steps(nsteps, self.h, t0, y, model, drive, self._st, rec, step0, self.jac_every,
-                                   self.bearing_every)
+        return rosenbrock_w2_steps(nsteps, self.h, t0, y, model, drive, self._st, rec, step0, self.jac_every)
 
 
 class LinearlyImplicitEuler:
