@@ -456,6 +456,11 @@ class SimulationConfig:
                                     doc="accelerometer samples per internals sample (forces, cage centres, sums)")
     sensor_angles_deg: tuple[float, ...] = num("deg", ge=-360, le=360, doc="accelerometer angles on each ring")
     jacobian_every: int = num("-", ge=1, le=100, doc="steps between rebuilds of the implicit matrices (balls; ROS2: W)")
+    impact_substeps: int = num("-", ge=1, le=64,
+                               doc="ROS2: sub-steps of each step for the balls at a defect (1: none), "
+                                   "docs/engine.md §2.7")
+    impact_margin: float = num("s", ge=0, le=0.01,
+                               doc="how long before and after its contact with a defect a ball is sub-stepped")
     contact_normal_damping: Literal["strong", "weak"] = num(
         doc="ROS2: the step's damping along each ball's contact normal — strong: γ = 1 + 1/√2 (the ring modes "
             "the balls take part in damped 2–3× their own damping at ωh ≈ 0.4); weak: γ = 1 − 1/√2 "
@@ -532,6 +537,11 @@ class RigConfig:
                               f"{brg.ball_model} and simulation.integrator {self.simulation.integrator} the "
                               f"stiffest modes need h ≤ {h_max * 1e6:g} µs: "
                               "raise the oversampling")
+        if self.simulation.impact_substeps > 1 and (self.simulation.integrator != "rosenbrock_w2"
+                                                    or self.contact.causality != "geometric"):
+            raise ConfigError(f"{pre}simulation.impact_substeps", self.simulation.impact_substeps,
+                              "sub-steps need simulation.integrator rosenbrock_w2 and contact.causality geometric "
+                              "(1 otherwise)")
         if brg.ball_model == "quasi_static" and self.damage.location == "ball":
             raise ConfigError(f"{pre}damage.location", self.damage.location,
                               "must be inner_race or outer_race with bearing.ball_model quasi_static "

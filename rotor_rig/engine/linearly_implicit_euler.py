@@ -142,8 +142,8 @@ def _probe_ball(model: SystemModel, b: int, t: float, y: Array, rx: float, ry: f
                 th: float, om: float, damaged: bool, j: int, probe: RhsOutputs) -> None:
     """Ball j's accelerations alone into ``probe.dy`` (its Jacobian probes; a function of its
     own, so that the step's code stays small to compile)."""
-    bearing_dynamics(model, b, t, y, rx, ry, rvx, rvy, th, om, damaged, j, j + 1, probe.dy, probe.contacts,
-                     probe.ring_forces, probe.work)
+    bearing_dynamics(model, b, t, y, rx, ry, rvx, rvy, th, om, damaged, j, j + 1, True, probe.held,
+                     probe.held_forces, probe.dy, probe.contacts, probe.ring_forces, probe.work)
 
 
 @nb.njit(cache=True)

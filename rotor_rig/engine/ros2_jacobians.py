@@ -54,8 +54,9 @@ from ..model.ring import RingBlocks, ring_harmonic
 from ..model.system_model import SystemModel
 from .small_solvers import inverse3, lu_factor
 
-__all__ = ["GAMMA", "GAMMA_RING", "RosenbrockState", "ball_block", "ball_gamma", "bearing_w", "build_w",
-           "jacobian_work", "linearisation_jumped", "merge_linearisation", "rosenbrock_state"]
+__all__ = ["GAMMA", "GAMMA_RING", "RosenbrockState", "ball_block", "ball_gamma", "ball_linearisation_jumped",
+           "bearing_w", "build_w", "held_changed", "jacobian_work", "linearisation_jumped", "merge_ball_linearisation",
+           "merge_linearisation", "rosenbrock_state"]
 
 Array = NDArray[np.float64]
 
@@ -87,12 +88,16 @@ class RosenbrockState(NamedTuple):
     jac_h: Array       # (1,) the step W = I − γhJ was factored for (0: not yet)
     gamma: Array       # (2,) γ_t (balls along the race and on their spin, cages), γ_n (balls along their normal)
     builds: Array      # (2,) W's factorisations so far: on schedule, and again within a step (a contact stiffened)
+    jac_held: NDArray[np.bool_]  # (n_b, Z) the balls W leaves out: those the step advances apart (docs/engine.md §2.7)
+    rate: Array        # the last step's mean rate Δy/h (the impact sub-steps' prediction)
+    rate_known: Array  # (1,) 1 once ``rate`` holds a step's (0: a new run)
 
 
-def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks, m_max: int,
+def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks, m_max: int, n_state: int,
                      gamma_normal: float = GAMMA) -> RosenbrockState:
-    """An empty :class:`RosenbrockState` (rebuilt at the first step) with the balls' γ_n
-    ``gamma_normal`` along their contact normal (γ_t = :data:`GAMMA` elsewhere)."""
+    """An empty :class:`RosenbrockState` (rebuilt at the first step) of a system of
+    ``n_state`` states, with the balls' γ_n ``gamma_normal`` along their contact normal
+    (γ_t = :data:`GAMMA` elsewhere)."""
     nh = 3 + m_max   # a hub's rates: the cage's 3 and its ring's coordinates
     z3 = np.zeros((n_bearings, Z, 3, 3))
     return RosenbrockState(z3, z3.copy(), z3.copy(), np.zeros((n_bearings, Z, 3, nh)),
@@ -101,7 +106,7 @@ def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks, m_max: int,
                            np.zeros((n_bearings, nh)), np.zeros((n_bearings, nh, nh)),
                            np.zeros((n_bearings, nh), dtype=np.int64),
                            np.zeros((n_bearings, Z, 4, CONTACT_COLS)), np.zeros(1), np.array([GAMMA, gamma_normal]),
-                           np.zeros(2))
+                           np.zeros(2), np.zeros((n_bearings, Z), dtype=np.bool_), np.zeros(n_state), np.zeros(1))
 
 
 @nb.njit(cache=True, inline="always")
@@ -111,39 +116,65 @@ def jacobian_work(m_max: int) -> int:
     return 256 + 4 * nh * nh + 16 * nh + 4 * m_max * m_max + 4 * m_max
 
 
-@nb.njit(cache=True)
-def linearisation_jumped(h: float, built: Array, now: Array, model: SystemModel) -> bool:
-    """True when a contact of ``now`` (the stage-2 table) is much stiffer for the implicit
-    step than in the table J was ``built`` from — a contact closing, a pit edge's damping
-    spike: measured on the ball as σ = h²k/m_b + h(c + μ′N)/m_b, jumped when σ_now > 2σ_built + 0.1."""
-    for b in range(len(model.bearings)):
-        p = model.bearings[b]
-        if p.quasi_static:
-            continue
-        a2 = h * h / p.m_b
-        a1 = h / p.m_b
-        for j in range(p.Z):
-            for c in range(4):
-                s_b = a2 * built[b, j, c, OUT_STIFFNESS] + a1 * (built[b, j, c, OUT_DAMPING]
-                                                                 + built[b, j, c, OUT_MU_SLOPE])
-                s_n = a2 * now[b, j, c, OUT_STIFFNESS] + a1 * (now[b, j, c, OUT_DAMPING] + now[b, j, c, OUT_MU_SLOPE])
-                if s_n > 2.0 * s_b + 0.1:
-                    return True
+@nb.njit(cache=True, inline="always")
+def ball_linearisation_jumped(h: float, m_b: float, built: Array, now: Array, b: int, j: int) -> bool:
+    """True when a contact of ball ``j`` of bearing ``b`` in ``now`` (a stage-2 table) is much
+    stiffer for the implicit step than in the table J was ``built`` from — a contact closing,
+    a pit edge's damping spike: measured on the ball as σ = h²k/m_b + h(c + μ′N)/m_b, jumped
+    when σ_now > 2σ_built + 0.1."""
+    a2 = h * h / m_b
+    a1 = h / m_b
+    for c in range(4):
+        s_b = a2 * built[b, j, c, OUT_STIFFNESS] + a1 * (built[b, j, c, OUT_DAMPING] + built[b, j, c, OUT_MU_SLOPE])
+        s_n = a2 * now[b, j, c, OUT_STIFFNESS] + a1 * (now[b, j, c, OUT_DAMPING] + now[b, j, c, OUT_MU_SLOPE])
+        if s_n > 2.0 * s_b + 0.1:
+            return True
     return False
 
 
 @nb.njit(cache=True)
+def linearisation_jumped(h: float, built: Array, now: Array, model: SystemModel, held: NDArray[np.bool_]) -> bool:
+    """True when a ball's contacts have jumped (:func:`ball_linearisation_jumped`) between the
+    table J was ``built`` from and ``now`` (the stage-2 table); the ``held`` balls (advanced
+    apart, their stage-2 rows not evaluated) are not looked at."""
+    for b in range(len(model.bearings)):
+        p = model.bearings[b]
+        if p.quasi_static:
+            continue
+        for j in range(p.Z):
+            if not held[b, j] and ball_linearisation_jumped(h, p.m_b, built, now, b, j):
+                return True
+    return False
+
+
+@nb.njit(cache=True, inline="always")
+def merge_ball_linearisation(built: Array, now: Array, b: int, j: int) -> None:
+    """Rows ``built[b, j]`` ← per contact the stiffer of the two linearisations (k, c, μ′N each
+    the larger; μ from the row with the larger μ′N), its directions kept."""
+    for c in range(4):
+        if now[b, j, c, OUT_MU_SLOPE] > built[b, j, c, OUT_MU_SLOPE]:
+            built[b, j, c, OUT_MU_SLOPE] = now[b, j, c, OUT_MU_SLOPE]
+            built[b, j, c, OUT_MU] = now[b, j, c, OUT_MU]
+        built[b, j, c, OUT_STIFFNESS] = max(built[b, j, c, OUT_STIFFNESS], now[b, j, c, OUT_STIFFNESS])
+        built[b, j, c, OUT_DAMPING] = max(built[b, j, c, OUT_DAMPING], now[b, j, c, OUT_DAMPING])
+
+
+@nb.njit(cache=True)
 def merge_linearisation(built: Array, now: Array) -> None:
-    """``built`` ← per contact the stiffer of the two linearisations (k, c, μ′N each the
-    larger; μ from the row with the larger μ′N), its directions kept."""
+    """``built`` ← per contact the stiffer of the two linearisations (:func:`merge_ball_linearisation`)."""
     for b in range(built.shape[0]):
         for j in range(built.shape[1]):
-            for c in range(4):
-                if now[b, j, c, OUT_MU_SLOPE] > built[b, j, c, OUT_MU_SLOPE]:
-                    built[b, j, c, OUT_MU_SLOPE] = now[b, j, c, OUT_MU_SLOPE]
-                    built[b, j, c, OUT_MU] = now[b, j, c, OUT_MU]
-                built[b, j, c, OUT_STIFFNESS] = max(built[b, j, c, OUT_STIFFNESS], now[b, j, c, OUT_STIFFNESS])
-                built[b, j, c, OUT_DAMPING] = max(built[b, j, c, OUT_DAMPING], now[b, j, c, OUT_DAMPING])
+            merge_ball_linearisation(built, now, b, j)
+
+
+@nb.njit(cache=True, inline="always")
+def held_changed(st: RosenbrockState, held: NDArray[np.bool_]) -> bool:
+    """True when ``held`` is not the set of balls W was built without."""
+    for b in range(held.shape[0]):
+        for j in range(held.shape[1]):
+            if held[b, j] != st.jac_held[b, j]:
+                return True
+    return False
 
 
 @nb.njit(cache=True, inline="always")
@@ -286,6 +317,18 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
             psi[i] = 0.0
         ca, sa = math.cos(p.ring_speed * t), math.sin(p.ring_speed * t)
         for j in range(Z):
+            if st.jac_held[b, j]:   # advanced apart (docs/engine.md §2.7): no block, no coupling, its rows 0
+                for i in range(3):
+                    for jj in range(3):
+                        sinv[b, j, i, jj] = 0.0
+                        hg[b, j, i, jj] = 0.0
+                        aq[b, j, i, jj] = 0.0
+                    for jj in range(nh_max):
+                        aqh[b, j, i, jj] = 0.0
+                        xj[b, j, i, jj] = 0.0
+                        hv[b, j, jj, i] = 0.0
+                        haqb[b, j, jj, i] = 0.0
+                continue
             ball_block(contacts, b, j, inv_inert, Jq, Jv, g6, t6)
             ball_gamma(h, g_t, g_n, contacts, b, j, hG)
             # the ball's coupling to the hub: the cage's columns and rows from its block, the
@@ -394,11 +437,13 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
 
 @nb.njit(cache=True)
 def build_w(hs: float, t: float, y: Array, table: Array, model: SystemModel, st: RosenbrockState,
-            w: Array) -> None:
-    """Factor W = I − hΓJ from the contact table of f(t, y) (kept in ``st.jac_table``)."""
+            w: Array, held: NDArray[np.bool_]) -> None:
+    """Factor W = I − hΓJ from the contact table of f(t, y) (kept in ``st.jac_table``),
+    without the ``held`` balls (kept in ``st.jac_held``: those the step advances apart)."""
     jt = st.jac_table
     for b in range(table.shape[0]):
         for j in range(table.shape[1]):
+            st.jac_held[b, j] = held[b, j]
             for c in range(4):
                 for k in range(table.shape[3]):
                     jt[b, j, c, k] = table[b, j, c, k]

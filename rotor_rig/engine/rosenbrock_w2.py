@@ -32,11 +32,13 @@ from ..model.assembly import assembly_rhs
 from ..model.contact import CONTACT_COLS
 from ..model.rotor import smooth_speed_profile
 from ..model.system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
+from .impact_substeps import advance_held_balls, impact_work, place_held_balls, select_held
 from .recording import StepRecords, record_step
 from .ros2_jacobians import (
     RosenbrockState,
     bearing_w,
     build_w,
+    held_changed,
     jacobian_work,
     linearisation_jumped,
     merge_linearisation,
@@ -67,10 +69,13 @@ def step_work(y: Array, model: SystemModel) -> StepWork:
     Z = model.bearings[0].Z
     n_b = len(model.bearings)
     n = model.rotor.K.shape[0]
-    return StepWork(np.zeros_like(y), np.zeros_like(y), np.zeros_like(y),
-                    rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS),
-                    rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS), np.zeros(jacobian_work(m_max)),
-                    np.zeros(solve_work(Z, m_max)), np.zeros(max(m_max, 1)))
+    stage1 = rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS)
+    s2 = rhs_outputs(y.size, n_b, Z, 0, n, m_max, CONTACT_COLS)
+    # both stages leave out the same held balls and apply the same held forces
+    stage2 = RhsOutputs(s2.dy, s2.contacts, s2.bearing_out, s2.sensors, s2.ring_forces, s2.work, stage1.held,
+                        stage1.held_forces)
+    return StepWork(np.zeros_like(y), np.zeros_like(y), np.zeros_like(y), stage1, stage2,
+                    np.zeros(jacobian_work(m_max)), np.zeros(solve_work(Z, m_max)), np.zeros(max(m_max, 1)))
 
 
 @nb.njit(cache=True, inline="always")
@@ -91,7 +96,7 @@ def ros2_stages(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
         for i in range(last):
             y2[i] = y[i] + hs * k1[i]
         assembly_rhs(t + hs, y2, model, d, w.stage2)
-        if attempt == 2 or not linearisation_jumped(hs, st.jac_table, w.stage2.contacts, model):
+        if attempt == 2 or not linearisation_jumped(hs, st.jac_table, w.stage2.contacts, model, st.jac_held):
             break
         merge_linearisation(st.jac_table, w.stage2.contacts)
         bearing_w(t, hs, y, st.jac_table, model, st, w.jac)
@@ -123,24 +128,45 @@ def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
 
 @nb.njit(cache=True)
 def rosenbrock_w2_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
-                        st: RosenbrockState, rec: StepRecords, step0: int, jac_every: int) -> bool:
+                        st: RosenbrockState, rec: StepRecords, step0: int, jac_every: int, substeps: int,
+                        margin: float) -> bool:
     """Advance ``y`` in place by ``nsteps`` ROS2 steps of h from t0 (module docstring);
     records every step's start values into ``rec`` (:func:`~rotor_rig.engine.recording.record_step`,
     :func:`~rotor_rig.engine.step_acceleration.record_step_acceleration`). W is refactored when
     the global step index ``step0`` + step is a multiple of ``jac_every`` (or was last built
-    for another step size). Returns False (and stops) on a non-finite state."""
+    for another step size, or for other held balls). With ``substeps`` > 1 the balls at a
+    defect (within ``margin`` seconds of its edges) are advanced in that many sub-steps apart
+    from the rest (:mod:`~rotor_rig.engine.impact_substeps`, docs/engine.md §2.7). Returns
+    False (and stops) on a non-finite state."""
     w = step_work(y, model)
+    iw = impact_work(y, model)
     d = inputs
     last = y.size
+    held = w.stage1.held
+    rate = st.rate
     for step in range(nsteps):
         t = t0 + step * h
+        any_held = substeps > 1 and select_held(h, y, model, d, margin, held)
+        if any_held:
+            if st.rate_known[0] == 0.0:   # a new run: the prediction's rate from f(t, y) with every ball
+                full = rhs_outputs(last, held.shape[0], held.shape[1], 0, model.rotor.K.shape[0],
+                                   model.ring_order.shape[1], CONTACT_COLS)
+                assembly_rhs(t, y, model, d, full)
+                for i in range(last):
+                    rate[i] = full.dy[i]
+            advance_held_balls(h, substeps, t, y, model, d, rate, held, w.stage1, iw, st.gamma[1])
         assembly_rhs(t, y, model, d, w.stage1)
         record_step(step, y, model, w.stage1, d.torque, rec)
-        if (step0 + step) % jac_every == 0 or st.jac_h[0] != h:
-            build_w(h, t, y, w.stage1.contacts, model, st, w.jac)
+        if (step0 + step) % jac_every == 0 or st.jac_h[0] != h or held_changed(st, held):
+            build_w(h, t, y, w.stage1.contacts, model, st, w.jac, held)
         ros2_stages(h, t, y, model, d, st, w)
         ros2_finish(h, t, y, model, d, st, w)
+        if any_held:
+            place_held_balls(h, y, model, held, iw, w.acc)
         record_step_acceleration(step, t, w.acc, model, rec)
+        for i in range(last):
+            rate[i] = w.acc[i]
+        st.rate_known[0] = 1.0
         for i in range(last):
             if not math.isfinite(y[i]):
                 return False

@@ -59,21 +59,23 @@ def _copied(arrays: tuple) -> tuple:
 
 class RosenbrockW2:
     """The second-order Rosenbrock-W step ROS2 (docs/engine.md §2) with W rebuilt every
-    ``jac_every`` steps and the balls' γ along their contact normal from
-    ``simulation.contact_normal_damping`` (docs/engine.md §2.6)."""
+    ``jac_every`` steps, the balls' γ along their contact normal from
+    ``simulation.contact_normal_damping`` (docs/engine.md §2.6), and the balls at a defect in
+    ``simulation.impact_substeps`` sub-steps (docs/engine.md §2.7)."""
     name = "rosenbrock_w2"
 
     def __init__(self, system: RotorBearingSystem, h: float, jac_every: int) -> None:
         sim = system.cfg.simulation
         self.h, self.jac_every = h, jac_every
+        self.substeps, self.margin = sim.impact_substeps, sim.impact_margin
         self.gamma_normal = NORMAL_GAMMA[sim.contact_normal_damping]
         model = system.kernel_model()
         self._blocks, self._m_max = model.ring_blocks, model.ring_order.shape[1]
-        self._n_b, self._Z = len(system.bearings), system.cfg.bearing.ball_count
+        self._n_b, self._Z, self._size = len(system.bearings), system.cfg.bearing.ball_count, system.size
         self.reset()
 
     def reset(self) -> None:
-        self._st = rosenbrock_state(self._n_b, self._Z, self._blocks, self._m_max, self.gamma_normal)
+        self._st = rosenbrock_state(self._n_b, self._Z, self._blocks, self._m_max, self._size, self.gamma_normal)
 
     def state(self) -> tuple:
         return _copied(self._st)
@@ -83,7 +85,8 @@ class RosenbrockW2:
 
     def run(self, nsteps: int, t0: float, y: Array, model: SystemModel, drive: DriveInputs, rec: StepRecords,
             step0: int) -> bool:
-        return rosenbrock_w2_steps(nsteps, self.h, t0, y, model, drive, self._st, rec, step0, self.jac_every)
+        return rosenbrock_w2_steps(nsteps, self.h, t0, y, model, drive, self._st, rec, step0, self.jac_every,
+                                   self.substeps, self.margin)
 
 
 class LinearlyImplicitEuler:

@@ -59,6 +59,7 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
     section_shapes, ring_offsets, ring_size, ring_order, sensor_coef, blocks, sensor_angles = (
         model.section_shapes, model.ring_offsets, model.ring_size, model.ring_order, model.sensor_coef,
         model.ring_blocks, model.sensor_angles)
+    held, held_forces = out.held, out.held_forces
     damaged = drive.damaged
     load, load_shape, C = rp.load, rp.load_shape, rp.C
     n = rp.K.shape[0]
@@ -100,8 +101,9 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
             fx, fy, tb, d, pr = quasi_static_bearing(model, b, t, y, x, yy, vx, vy, th, om, damaged[b], contacts,
                                                      ring_forces, ring_shapes)
         else:
-            fx, fy, tb, d, pr = bearing_dynamics(model, b, t, y, x, yy, vx, vy, th, om, damaged[b], 0, p.Z, dy,
-                                                 contacts, ring_forces, ring_shapes)
+            fx, fy, tb, d, pr, _, _, _ = bearing_dynamics(model, b, t, y, x, yy, vx, vy, th, om, damaged[b], 0, p.Z,
+                                                          True, held, held_forces, dy, contacts, ring_forces,
+                                                          ring_shapes)
         add_section_force(section_shapes, b, fx, fy, QX, QY)
         tq += tb
         p_in += pr
@@ -441,8 +443,9 @@ def bearing_rig_rhs(t: float, y: Array, model: SystemModel, m_ir: float, c_ir: f
     dy = out.dy
     o = 6 * model.bearings[0].Z + 6
     rx, ry, th, rvx, rvy, om = y[o], y[o + 1], y[o + 2], y[o + 3], y[o + 4], y[o + 5]
-    fx, fy, tb, d, p_src = bearing_dynamics(model, 0, t, y, rx, ry, rvx, rvy, th, om, damaged, 0,
-                                            model.bearings[0].Z, dy, out.contacts, out.ring_forces, out.work)
+    fx, fy, tb, d, p_src, _, _, _ = bearing_dynamics(model, 0, t, y, rx, ry, rvx, rvy, th, om, damaged, 0,
+                                                     model.bearings[0].Z, True, out.held, out.held_forces, dy,
+                                                     out.contacts, out.ring_forces, out.work)
     _, alpha = smooth_speed_profile(t, speed_start, speed_end, ramp_start, ramp_time)
     dy[o] = rvx
     dy[o + 1] = rvy

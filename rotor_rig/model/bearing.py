@@ -52,7 +52,18 @@ from .contact import (
 )
 from .ring import ring_deformation_at, ring_load_at
 from .static_load import load_zone_angle
-from .system_model import SystemModel
+from .system_model import (
+    HELD_CAGE_TORQUE,
+    HELD_CAGE_X,
+    HELD_CAGE_Y,
+    HELD_DISS,
+    HELD_FX,
+    HELD_FY,
+    HELD_POWER,
+    HELD_RING,
+    HELD_TORQUE,
+    SystemModel,
+)
 from .waviness import waviness_at, waviness_table
 
 __all__ = ["Bearing", "BearingLayout", "bearing_dynamics"]
@@ -121,19 +132,25 @@ class BearingLayout:
 
 @nb.njit(cache=True, inline="always")
 def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, ry: float, rvx: float, rvy: float,
-                     th: float, om: float, damaged: bool, j_first: int, j_last: int, dy: Array, contacts: Array,
-                     ring_forces: Array, ring_shapes: Array) -> tuple[float, float, float, float, float]:
+                     th: float, om: float, damaged: bool, j_first: int, j_last: int, with_cage: bool,
+                     held: NDArray[np.bool_], held_forces: Array, dy: Array, contacts: Array, ring_forces: Array,
+                     ring_shapes: Array) -> tuple[float, float, float, float, float, float, float, float]:
     """Time derivative of bearing ``b``'s states (layout in the module docstring, at
     ``model.offsets[b]`` in the system state ``y``) into the same places of ``dy``, for the
-    balls ``j_first ≤ j < j_last`` and the cage (all balls: ``0, Z``).
+    balls ``j_first ≤ j < j_last`` and the cage (all balls: ``0, Z``); without ``with_cage``
+    the cage's guidance and weight are left out, so that the forces returned are those balls'
+    alone. A ball with ``held[b, j]`` is one a step advances apart (docs/engine.md §2.6): its
+    contacts are not evaluated and its rows of ``dy`` are zero; the forces it exerts on the
+    inner ring, rotor, cage and ring over the step come as ``held_forces[b]`` (columns
+    ``HELD_*`` of :mod:`~rotor_rig.model.system_model`) and are added here.
 
     Inner ring: centre (rx, ry), velocity (rvx, rvy), spin angle th and speed om; the outer
     ring's coordinates are ring b's in ``y`` (``model.ring_*``). Every contact of those balls
     writes its row of ``contacts`` (n_b, Z, 4, CONTACT_COLS); the outer contacts add their
     reactions to ``ring_forces[b]``; ``ring_shapes``: ≥ 2 m_max floats of scratch. Returns the
     force on the inner ring (F_x, F_y), the torque on the rotor, the power dissipated in the
-    bearing and the power put in: the ring drive's, and the damage velocity source's
-    (docs/model.md §3.5).
+    bearing, the power put in: the ring drive's, and the damage velocity source's
+    (docs/model.md §3.5), and the force and torque on the cage (F_x, F_y, τ).
 
     The per-ball code reads every table by index and calls only scalar helpers, so no
     reference counting happens inside the ball loop (docs/engine.md §8). A race pit is tested
@@ -156,13 +173,16 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     cvx, cvy, cw = y[o + npos + 3 * Z], y[o + npos + 3 * Z + 1], y[o + npos + 3 * Z + 2]
     for i in range(npos):
         dy[o + i] = y[o + npos + i]
-    fcx, fcy, tq_c, diss = cage_guidance(p, cx, cy, cvx, cvy, cw, rx, ry, rvx, rvy, om)
+    fcx, fcy, tq_c, diss = 0.0, 0.0, 0.0, 0.0
+    if with_cage:
+        fcx, fcy, tq_c, diss = cage_guidance(p, cx, cy, cvx, cvy, cw, rx, ry, rvx, rvy, om)
     f_irx = -fcx
     f_iry = -fcy
     tq_rotor = -tq_c
     p_ring = 0.0
-    fcx += p.m_c * p.gx
-    fcy += p.m_c * p.gy
+    if with_cage:
+        fcx += p.m_c * p.gx
+        fcy += p.m_c * p.gy
     c_cage, s_cage = math.cos(cth), math.sin(cth)
     ring_angle = p.ring_speed * t
     c_ring, s_ring = (1.0, 0.0) if ring_angle == 0.0 else (math.cos(ring_angle), math.sin(ring_angle))
@@ -177,7 +197,14 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         pit_c, pit_s = math.cos(centre), math.sin(centre)
         half = 0.5 * p.dmg_width / r_race * 1.01 + 1e-6
         pit_cos = math.cos(half) if half < math.pi else -2.0
+    any_held = False
     for j in range(j_first, j_last):
+        if held[b, j]:
+            any_held = True
+            for k in range(3):
+                dy[o + k * Z + j] = 0.0
+                dy[o + npos + k * Z + j] = 0.0
+            continue
         bx, by, bphi = y[o + j], y[o + Z + j], y[o + 2 * Z + j]
         bvx, bvy, bw = y[o + npos + j], y[o + npos + Z + j], y[o + npos + 2 * Z + j]
         s_i, s_o, s_e = (y[so + j], y[so + Z + j], y[so + 2 * Z + j]) if so >= 0 else (0.0, 0.0, 0.0)
@@ -242,10 +269,21 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
             dy[so + j] = contacts[b, j, CONTACT_INNER, OUT_RATE]
             dy[so + Z + j] = contacts[b, j, CONTACT_OUTER, OUT_RATE]
             dy[so + 2 * Z + j] = contacts[b, j, CONTACT_POCKET_PLUS, OUT_RATE]   # ė (the + wall's δ̇)
+    if any_held:
+        f_irx += held_forces[b, HELD_FX]
+        f_iry += held_forces[b, HELD_FY]
+        tq_rotor += held_forces[b, HELD_TORQUE]
+        fcx += held_forces[b, HELD_CAGE_X]
+        fcy += held_forces[b, HELD_CAGE_Y]
+        tq_c += held_forces[b, HELD_CAGE_TORQUE]
+        diss += held_forces[b, HELD_DISS]
+        p_ring += held_forces[b, HELD_POWER]
+        for k in range(mc):
+            ring_forces[b, k] += held_forces[b, HELD_RING + k]
     dy[o + npos + 3 * Z] = fcx / p.m_c
     dy[o + npos + 3 * Z + 1] = fcy / p.m_c
     dy[o + npos + 3 * Z + 2] = tq_c / p.I_c
-    return f_irx, f_iry, tq_rotor, diss, p_ring
+    return f_irx, f_iry, tq_rotor, diss, p_ring, fcx, fcy, tq_c
 
 
 # --------------------------------------------------------------------------- object layer

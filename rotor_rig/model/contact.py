@@ -46,6 +46,7 @@ __all__ = [
     "OUT_FRICTION",
     "OUT_G",
     "OUT_G_CAGE",
+    "OUT_G_SPIN",
     "OUT_MU",
     "OUT_MU_SLOPE",
     "OUT_NORMAL",
@@ -95,7 +96,12 @@ OUT_RATE, OUT_DRIFT = 21, 22
 # ball's own passing speed, v_D = −D_s′ r_i (α̇ − θ̇): −D_s′ r_i/ρ (0 elsewhere; for the integrated
 # contacts' rows of W, docs/model.md §3.11)
 OUT_RATE_T = 23
-CONTACT_COLS = 24
+# −∂δ/∂θ of the inner ring's spin angle per unit N (m): the rotor torque's share of an inner
+# contact's normal force (the race's waviness and the pit's slope; 0 for a round race and
+# in the other contacts) — with G, T and the cage's columns, every body's direction of a
+# contact's N and F_t (the impact sub-steps' reactions, docs/engine.md §2.6)
+OUT_G_SPIN = 24
+CONTACT_COLS = 25
 
 
 class BearingParams(NamedTuple):
@@ -382,6 +388,7 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     table[b, j, CONTACT_INNER, OUT_SOURCE] = N * v_source
     table[b, j, CONTACT_INNER, OUT_DRIFT] = drift
     table[b, j, CONTACT_INNER, OUT_RATE_T] = rate_t
+    table[b, j, CONTACT_INNER, OUT_G_SPIN] = dmg_ring
     _directions(table, b, j, CONTACT_INNER, nx + g_t * tx, ny + g_t * ty, dmg_ball, tx, ty, -p.r_b)
     ft_total = N * g_t + Ft
     fx = N * nx + ft_total * tx

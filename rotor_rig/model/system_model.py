@@ -26,7 +26,8 @@ from numpy.typing import NDArray
 from .ring import RingBlocks
 from .rotor import RotorParams
 
-__all__ = ["DriveInputs", "RhsOutputs", "SystemModel", "rhs_outputs"]
+__all__ = ["HELD_CAGE_TORQUE", "HELD_CAGE_X", "HELD_CAGE_Y", "HELD_DISS", "HELD_FX", "HELD_FY", "HELD_POWER",
+           "HELD_RING", "HELD_TORQUE", "DriveInputs", "RhsOutputs", "SystemModel", "rhs_outputs"]
 
 Array = NDArray[np.float64]
 
@@ -64,18 +65,31 @@ class DriveInputs(NamedTuple):
     ramp_time: float
 
 
+# columns of :attr:`RhsOutputs.held_forces`: what the balls a step advances apart exert on
+# the rest over the step, per bearing (docs/engine.md §2.6) — the force on the inner ring
+# (N), the torque on the rotor (N m), the force and torque on the cage, the power they
+# dissipate and put in (W), then the generalized forces on the ring's coordinates
+HELD_FX, HELD_FY, HELD_TORQUE, HELD_CAGE_X, HELD_CAGE_Y, HELD_CAGE_TORQUE, HELD_DISS, HELD_POWER = range(8)
+HELD_RING = 8
+
+
 class RhsOutputs(NamedTuple):
     """What :func:`~rotor_rig.model.assembly.assembly_rhs` writes: dy/dt, the contact table
     (n_b, Z, 4, CONTACT_COLS), per bearing F_x, F_y on the shaft, torque on the rotor and
     dissipated power (n_b, 4), the outer-ring accelerations at the sensors (n_b, n_s, 2; with
     n_s = 0 none are computed), the generalized forces on each ring's coordinates (n_b, m_max),
-    and scratch."""
+    and scratch — and what it reads besides the state: the balls a step advances apart
+    (``held``, (n_b, Z); their contacts are skipped and their rows of dy zero) and the mean
+    forces those balls exert on the rest over the step (``held_forces``, (n_b, HELD_RING +
+    m_max), columns ``HELD_*``), both zero but in the impact sub-steps of docs/engine.md §2.6."""
     dy: Array
     contacts: Array
     bearing_out: Array
     sensors: Array
     ring_forces: Array
     work: Array
+    held: NDArray[np.bool_]
+    held_forces: Array
 
 
 @nb.njit(cache=True)
@@ -87,4 +101,5 @@ def rhs_outputs(n_state: int, n_bearings: int, Z: int, n_sensors: int, n_rotor: 
     contact angle (2 m_max)."""
     m = max(m_max, 1)
     return RhsOutputs(np.zeros(n_state), np.zeros((n_bearings, Z, 4, contact_cols)), np.zeros((n_bearings, 4)),
-                      np.zeros((n_bearings, n_sensors, 2)), np.zeros((n_bearings, m)), np.zeros(8 * n_rotor + 2 * m))
+                      np.zeros((n_bearings, n_sensors, 2)), np.zeros((n_bearings, m)), np.zeros(8 * n_rotor + 2 * m),
+                      np.zeros((n_bearings, Z), dtype=np.bool_), np.zeros((n_bearings, HELD_RING + m)))
