@@ -92,6 +92,10 @@ BAD = [
     ("rotor.shaft.modal_damping_reading", "rayleigh", "rotor.shaft.modal_damping_reading", "mass_normalised"),
     ("damage.formulation", "flow", "damage.formulation", "velocity_source"),
     ("simulation.internals_decimation", 0, "simulation.internals_decimation", "≥ 1"),
+    ("simulation.contact_normal_damping", "medium", "simulation.contact_normal_damping", "weak"),
+    ("simulation.impact_substeps", 0, "simulation.impact_substeps", "≥ 1"),
+    ("simulation.impact_substeps", 65, "simulation.impact_substeps", "≤ 64"),
+    ("simulation.impact_margin", -1e-4, "simulation.impact_margin", "≥ 0"),
 ]
 
 
@@ -121,6 +125,15 @@ def test_quasi_static_bearing_rules(config_dict):
     config_dict["simulation"]["accelerometer_rate"] = 12000.0   # 41.7 µs: not
     with pytest.raises(ConfigError, match=r"h ≤ 25 µs"):
         config_from_dict(config_dict)
+
+
+def test_impact_substeps_need_the_second_order_step_and_geometric_contacts(config_dict):
+    for edits in ({"simulation.integrator": "linearly_implicit_euler"}, {"contact.causality": "integrated"}):
+        with pytest.raises(ConfigError) as err:
+            make_config(config_dict, **{"simulation.impact_substeps": 4, **edits})
+        assert err.value.path == "simulation.impact_substeps"
+        assert "rosenbrock_w2" in str(err.value) and "geometric" in str(err.value)
+    make_config(config_dict, **{"simulation.impact_substeps": 4})
 
 
 def test_velocity_source_damage_rules(config_dict):

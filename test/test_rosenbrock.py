@@ -48,11 +48,18 @@ def spun_up(cfg, t=0.004, damaged=False):
     return e
 
 
-def test_chunked_advance_equals_one_long_advance_and_restores():
+# the step's variants (docs/engine.md §2.6, §2.7): the balls' normal damping, the impact sub-steps
+VARIANTS = {"strong": {}, "weak": {"simulation.contact_normal_damping": "weak"},
+            "weak+substeps": {"simulation.contact_normal_damping": "weak", "simulation.impact_substeps": 4}}
+
+
+@pytest.mark.parametrize("variant", list(VARIANTS))
+def test_chunked_advance_equals_one_long_advance_and_restores(variant):
     """Bit-identical whatever the chunking — J is refreshed on the global step count, so
-    chunks of 1, 7, 300 steps (not multiples of jacobian_every) change nothing — and a
-    snapshot restores the integrator's own state (its factored W) with everything else."""
-    cfg = ros2()
+    chunks of 1, 7, 300 steps (not multiples of jacobian_every) change nothing; the impact
+    sub-steps' prediction rate and held set are carried between chunks — and a snapshot
+    restores the integrator's own state (its factored W) with everything else."""
+    cfg = ros2(**VARIANTS[variant])
     a = spun_up(cfg, damaged=True)
     b = spun_up(cfg, damaged=True)
     snap = b.snapshot()
@@ -78,11 +85,11 @@ def test_numerical_failure_rolls_back():
     assert e.step == step
 
 
-@pytest.fixture(scope="module")
-def spall_run():
-    """20 ms of rolling over the spall at 3600 rpm, h = 3.9 µs, after a 15 ms spin-up:
-    (engine, the 20 ms chunk)."""
-    e = Engine(ros2())
+@pytest.fixture(scope="module", params=list(VARIANTS))
+def spall_run(request):
+    """20 ms of rolling over the spall at 3600 rpm, h = 3.9 µs, after a 15 ms spin-up, with
+    each variant of the step: (engine, the 20 ms chunk)."""
+    e = Engine(ros2(**VARIANTS[request.param]))
     e.set_speed_profile(3600 * RPM, 0.01)
     e.advance(e.h * round(0.015 / e.h))
     e.set_damage(True)
@@ -91,7 +98,8 @@ def spall_run():
 
 def test_power_balance_through_the_spall(spall_run):
     """E − E0 = W_in − W_diss (docs/model.md §5.3) holds to the step's accuracy through 20 ms
-    of rolling over the spall at 3600 rpm, h = 3.9 µs."""
+    of rolling over the spall at 3600 rpm, h = 3.9 µs — with the impact sub-steps too: the
+    held balls' work and dissipation reach the accounts through their held forces."""
     e, _ = spall_run
     assert abs(e.power_balance_residual()) < 1e-3
 
@@ -112,14 +120,16 @@ def test_the_train_balance_channels_close_the_cage_torque(spall_run):
     assert 0.0 < ch["bearing1_inner_traction"].mean() < 0.12 * ch["bearing1_inner_load"].mean()
 
 
-def test_second_order_against_the_reference():
+@pytest.mark.parametrize("damping", ["strong", "weak"])
+def test_second_order_against_the_reference(damping):
     """Healthy rolling at 3600 rpm, 3 ms against Radau (rtol 1e-8) from the same state: the
     errors at h = 3.9 µs and 1.95 µs fall by ≥ 3 (order ≥ 1.6; the first-order step halves
     them), and at 3.9 µs the targets of benchmarks/accuracy.py hold: inner rings 1 % of
-    peak-to-peak, cage speed 0.1 %, mean race slip and drag torque 2 %."""
+    peak-to-peak, cage speed 0.1 %, mean race slip and drag torque 2 % — with either normal
+    damping (a W-method is second order with any Γ)."""
     errs = {}
     for over in (5, 10):
-        e = Engine(ros2(over))
+        e = Engine(ros2(over, **{"simulation.contact_normal_damping": damping}))
         e.set_speed_profile(3600 * RPM, 0.01)
         e.advance(e.h * round(0.015 / e.h))
         fast, ref = fast_and_reference(e, 0.003, n_out=30)
