@@ -2,9 +2,12 @@
 # with all of its bearing physics (every ball a body with its tangential and spin dynamics and
 # Kragelsky friction, the cage with its dynamics and pocket play, the inner-race spall), on the
 # inextensional outer ring with bending orders 2-4 (no breathing mode, no extensional roots:
-# docs/model.md §4.3), the second-order ROS2 step at h = 9.77 µs and accelerometers at 25.6 kHz,
-# so that one core runs it faster than real time (docs/engine.md §6). config/paper.yaml is the
-# paper's own model for the main job (rotor-rig run) and its reproduction.
+# docs/model.md §4.3), the second-order ROS2 step at h = 9.77 µs with the balls' normal damping
+# weak and W every 2 steps, accelerometers at 25.6 kHz: its fault signal within a few per cent of
+# the same model's converged one (BPFI envelope line 0.96×, accelerometer RMS 0.99×, slip and
+# drag within 5 %, docs/engine.md §6), at about 0.4× real time on one core of the 2-vCPU machine
+# of 2026-12-18 (docs/engine.md §6: real time is out of this step's reach). config/paper.yaml is
+# the paper's own model for the main job (rotor-rig run) and its reproduction.
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is
 # required; derived quantities (masses, inertias, contact radii, preload approach δ0)
 # are computed by the loader, not stated here.
@@ -125,10 +128,10 @@ simulation:                     # integrator and sensor sampling
   speed_decimation: 25          # -> speeds and angles at 1024 Hz
   internals_decimation: 25      # -> internals (forces, cage centres, contact sums) at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
-  jacobian_every: 4              # steps between refactorisations of W = I − γhJ (balls, cages, rings)
+  jacobian_every: 2              # steps between refactorisations of W = I − hΓJ (with weak normal damping: 4 puts slip +8 %)
   impact_substeps: 1             # ROS2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
   impact_margin: 0.0002          # s, how long before and after the defect a ball is sub-stepped
-  contact_normal_damping: strong # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
+  contact_normal_damping: weak   # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
   accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)
   noise_seed: 1                 # sensor noise seed (same seed, same noise)
   accelerometer_resonance: 0.0   # Hz, mounted resonance of each accelerometer (0 = an ideal sensor)

@@ -11,6 +11,10 @@ Round-off here: the contact table to 1e-14 of its largest entry; dy to 1e-13 of 
 entry; the ring accelerations and the sensor values (M⁻¹(Q − Kq − Dq̇), whose terms cancel to
 1e-5 of their size at the extensional roots) to 1e-9; the state after the spin-up and 40 steps
 to 1e-12 (1e-9 for the first-order step with dynamic balls: its finite-difference Jacobian).
+The ROS2 cases' states after the spin-up and the 40 steps are those of the step with the ring in
+W (docs/engine.md §2.2), re-recorded when it came (``make_kernel_reference.py --states-only``:
+before it they differed by 4.2e-7 (dataset model) and 1.4e-7 (paper model) of the largest
+entry; the right-hand side and its recorded state are unchanged).
 """
 
 from __future__ import annotations
@@ -79,6 +83,6 @@ def test_forty_steps_end_where_the_recorded_ones_did(case):
     # Jacobian at 1e-9, and the spin-up and the 40 steps through the pit carry that
     tol = 1e-9 if cfg.simulation.integrator == "linearly_implicit_euler" and cfg.bearing.ball_model == "dynamic" \
         else 1e-12
-    assert _rel(e.y, REFERENCE[f"{name}/y"]) <= tol
+    assert _rel(e.y, REFERENCE[f"{name}/y_spun"]) <= tol
     e.advance(40 * e.h)
     assert _rel(e.y, REFERENCE[f"{name}/y_after"]) <= tol

@@ -4,6 +4,12 @@ the same numbers to round-off. Run once with the kernels whose outputs are the r
 this file.
 
     .venv/bin/python test/data/make_kernel_reference.py
+    .venv/bin/python test/data/make_kernel_reference.py --states-only dataset_inner paper_inner …
+
+``--states-only``: where a change of the step method moved the integrated states (not the
+right-hand side), re-record only those cases' states after the spin-up and after the 40 steps
+(``y_spun``, ``y_after``), the recorded right-hand side and its state kept; prints each old and
+new state's largest difference relative to its largest entry.
 
 Cases (one pit inside a loaded contact each, rig spun up to 3600 rpm for 30 ms): inner-race pit,
 inner-race velocity source, outer-race pit, ball defect — on the dataset model (dynamic balls,
@@ -113,11 +119,46 @@ def main() -> None:
         sysm.set_damage(True)
         changed = np.abs(healthy - out[f"{name}/contacts"]).max()
         assert changed > 0.0, f"{name}: the defect is in no contact"
+        out[f"{name}/y_spun"] = e.y.copy()
         e.advance(40 * e.h)
         out[f"{name}/y_after"] = e.y.copy()
         print(f"{name}: t = {t:.6f} s, defect changes the contact table by {changed:.3e}")
-    np.savez_compressed(Path(__file__).with_name("kernel_reference.npz"), **out)
+    np.savez_compressed(FILE, **out)
 
+
+def spun_and_after(name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Case ``name``'s state after the spin-up (the defect turned under the loaded contact) and
+    40 steps later, with the step as it is now."""
+    file, changes = CASES[name]
+    cfg = with_changes(load_config(ROOT / "config" / file), **changes)
+    e = Engine(cfg)
+    e.set_speed_profile(3600 * RPM, 0.02)
+    e.advance(e.h * round(0.03 / e.h))
+    e.set_damage(True)
+    pit_under_loaded_ball(e, cfg.damage.location)
+    spun = e.y.copy()
+    e.advance(40 * e.h)
+    return spun, e.y.copy()
+
+
+def states_only(names: list[str]) -> None:
+    old = dict(np.load(FILE))
+    for name in names:
+        spun, after = spun_and_after(name)
+        for key, new in (("y_spun", spun), ("y_after", after)):
+            ref = old.get(f"{name}/{key}", old[f"{name}/y"] if key == "y_spun" else None)
+            rel = np.abs(new - ref).max() / np.abs(ref).max()
+            print(f"{name}/{key}: re-recorded, old → new differ by {rel:.3e} of the largest entry")
+            old[f"{name}/{key}"] = new
+    np.savez_compressed(FILE, **old)
+
+
+FILE = Path(__file__).with_name("kernel_reference.npz")
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    if len(sys.argv) > 2 and sys.argv[1] == "--states-only":
+        states_only(sys.argv[2:])
+    else:
+        main()
