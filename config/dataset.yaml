@@ -1,7 +1,9 @@
 # rotor_rig 'dataset' preset: the fastest model that carries every fault of the catalogue —
 # the paper's rig (Table 1) with dynamic balls (every ball a body: inner race, outer race and
 # ball defects), the inextensional outer ring with orders 2-4, the second-order ROS2 step at
-# h = 7.81 µs, accelerometers at 64 kHz with a mounted resonance at 25 kHz, race waviness,
+# h = 7.81 µs with the balls' normal damping weak (docs/engine.md §2.6: accelerometer RMS within
+# 10 % of the same model at h/8 for every fault type, the resonance band's defect line 0.67-0.78x
+# of it), accelerometers at 64 kHz with a mounted resonance at 25 kHz, race waviness,
 # a balance-grade imbalance (G 6.3 at 3600 rpm), the machine's background vibration (shaft lines,
 # the motor's line, structure-borne noise: docs/model.md §7.1), each outer ring seated in a housing
 # with the accelerometers on the housing (§7.2), the healthy baseline of the sweeps (rotor-rig
@@ -129,7 +131,7 @@ simulation:                     # integrator and sensor sampling
   jacobian_every: 4              # steps between refactorisations of W = I − γhJ
   impact_substeps: 1             # ROS2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
   impact_margin: 0.0002          # s, how long before and after the defect a ball is sub-stepped
-  contact_normal_damping: strong # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
+  contact_normal_damping: weak   # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
   accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)
   noise_seed: 1                 # sensor noise seed (same seed, same noise)
   accelerometer_resonance: 25000.0  # Hz, mounted resonance of each accelerometer (0 = an ideal sensor)

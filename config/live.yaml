@@ -3,10 +3,11 @@
 # Kragelsky friction, the cage with its dynamics and pocket play, the inner-race spall), on the
 # inextensional outer ring with bending orders 2-4 (no breathing mode, no extensional roots:
 # docs/model.md §4.3), the second-order ROS2 step at h = 9.77 µs with the balls' normal damping
-# weak and W every 2 steps, accelerometers at 25.6 kHz: its fault signal within a few per cent of
-# the same model's converged one (BPFI envelope line 0.96×, accelerometer RMS 0.99×, slip and
-# drag within 5 %, docs/engine.md §6), at about 0.4× real time on one core of the 2-vCPU machine
-# of 2026-12-18 (docs/engine.md §6: real time is out of this step's reach). config/paper.yaml is
+# weak, W every 2 steps and the ball at the spall in 4 sub-steps, accelerometers at 25.6 kHz: its
+# fault signal close to the same model's converged one (against h/16: BPFI envelope line 0.90x,
+# accelerometer RMS 0.96x, the line over its floor 0.48-0.54x, slip +2 %, drag +1.3 %;
+# docs/engine.md §2.6, §6), at about 0.37x real time on one core of the 2-vCPU machine of
+# 2026-12-18 (docs/engine.md §6: real time is out of this step's reach). config/paper.yaml is
 # the paper's own model for the main job (rotor-rig run) and its reproduction.
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is
 # required; derived quantities (masses, inertias, contact radii, preload approach δ0)
@@ -129,7 +130,7 @@ simulation:                     # integrator and sensor sampling
   internals_decimation: 25      # -> internals (forces, cage centres, contact sums) at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
   jacobian_every: 2              # steps between refactorisations of W = I − hΓJ (with weak normal damping: 4 puts slip +8 %)
-  impact_substeps: 1             # ROS2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
+  impact_substeps: 4             # ROS2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
   impact_margin: 0.0002          # s, how long before and after the defect a ball is sub-stepped
   contact_normal_damping: weak   # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
   accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)

@@ -66,20 +66,22 @@ GAMMA_RING = 1.0 - 1.0 / math.sqrt(2.0)   # rings: their oscillating modes barel
 
 class RosenbrockState(NamedTuple):
     """Each bearing's W = I − hΓJ in velocity form, factored, carried between chunks (snapshot
-    with the engine); nh = 3 + m_max hub rates (cage, ring).
+    with the engine); nh = 3 + m_max hub rates (cage, ring), m_max ring coordinates.
 
-    Per ball j (rows of its rates, columns as named): its V_jj⁻¹ (3×3), hΓ_j, hΓ_jA_q of its own
-    positions and of the hub's positions, X_j = V_jj⁻¹V_jh (its coupling to the hub's rates);
-    of the hub's rows: V_hj (the balls' rates) and hΓ_hA_q of the ball's positions. Per hub:
-    hΓ_hA_q of its own positions, hΓ_h (diagonal), the LU factors of its Schur complement
-    S_h = V_hh − Σ_j V_hj X_j."""
+    Per ball j: its V_jj⁻¹ (3×3), hΓ_j and hΓ_jA_q of its own positions; its coupling to the
+    hub's cage (3×3 blocks: hΓ_jA_q of the cage's positions, X = V_jj⁻¹V_jh of its rates, and
+    of the cage's rows V_hj and hΓ_hA_q of the ball's positions); its coupling to the ring, of
+    rank ≤ 2 through its outer contact, as vectors (:func:`bearing_w`): e, c′, d′ (ball rows:
+    hΓ_jA_q = eφᵀ, X = c′φᵀ + d′ψᵀ over the ring's columns), a, b, f (ring rows:
+    V_hj = (M_r⁻¹w)aᵀ + (M_r⁻¹ψ)bᵀ, hΓ_hA_q = (M_r⁻¹w)fᵀ), and the ring vectors φ, ψ, M_r⁻¹w,
+    M_r⁻¹ψ at the contact. Per hub: hΓ_hA_q of its own positions, hΓ_h (diagonal), the LU factors
+    of its Schur complement S_h = V_hh − Σ_j V_hj X_j."""
     ball_sinv: Array   # (n_b, Z, 3, 3) V_jj⁻¹
     ball_hg: Array     # (n_b, Z, 3, 3) hΓ_j
     ball_aq: Array     # (n_b, Z, 3, 3) hΓ_j A_q(ball j, ball j)
-    ball_aqh: Array    # (n_b, Z, 3, nh) hΓ_j A_q(ball j, hub)
-    ball_x: Array      # (n_b, Z, 3, nh) V_jj⁻¹ V_jh
-    hub_v: Array       # (n_b, Z, nh, 3) V_hj
-    hub_aqb: Array     # (n_b, Z, nh, 3) hΓ_h A_q(hub, ball j)
+    ball_cage: Array   # (n_b, Z, 4, 3, 3) hΓ_jA_q(j, cage), X(j, cage), V_hj(cage, j), hΓ_hA_q(cage, j)
+    ball_vec: Array    # (n_b, Z, 6, 3) e, c′, d′, a, b, f
+    ball_ring: Array   # (n_b, Z, 4, m_max) φ, ψ, M_r⁻¹w, M_r⁻¹ψ at its outer contact
     hub_aq: Array      # (n_b, nh, nh) hΓ_h A_q(hub, hub)
     hub_hg: Array      # (n_b, nh) hΓ_h (γ_t h on the cage's, γ_r h on the ring's)
     hub_lu: Array      # (n_b, nh, nh) LU factors of S_h
@@ -100,10 +102,9 @@ def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks, m_max: int, n_stat
     (γ_t = :data:`GAMMA` elsewhere)."""
     nh = 3 + m_max   # a hub's rates: the cage's 3 and its ring's coordinates
     z3 = np.zeros((n_bearings, Z, 3, 3))
-    return RosenbrockState(z3, z3.copy(), z3.copy(), np.zeros((n_bearings, Z, 3, nh)),
-                           np.zeros((n_bearings, Z, 3, nh)), np.zeros((n_bearings, Z, nh, 3)),
-                           np.zeros((n_bearings, Z, nh, 3)), np.zeros((n_bearings, nh, nh)),
-                           np.zeros((n_bearings, nh)), np.zeros((n_bearings, nh, nh)),
+    return RosenbrockState(z3, z3.copy(), z3.copy(), np.zeros((n_bearings, Z, 4, 3, 3)),
+                           np.zeros((n_bearings, Z, 6, 3)), np.zeros((n_bearings, Z, 4, max(m_max, 1))),
+                           np.zeros((n_bearings, nh, nh)), np.zeros((n_bearings, nh)), np.zeros((n_bearings, nh, nh)),
                            np.zeros((n_bearings, nh), dtype=np.int64),
                            np.zeros((n_bearings, Z, 4, CONTACT_COLS)), np.zeros(1), np.array([GAMMA, gamma_normal]),
                            np.zeros(2), np.zeros((n_bearings, Z), dtype=np.bool_), np.zeros(n_state), np.zeros(1))
@@ -113,7 +114,7 @@ def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks, m_max: int, n_stat
 def jacobian_work(m_max: int) -> int:
     """Floats of scratch :func:`bearing_w` needs."""
     nh = 3 + m_max
-    return 256 + 4 * nh * nh + 16 * nh + 4 * m_max * m_max + 4 * m_max
+    return 256 + 3 * nh * nh + 2 * m_max * m_max + 4 * m_max
 
 
 @nb.njit(cache=True, inline="always")
@@ -223,6 +224,19 @@ def ball_gamma(h: float, g_t: float, g_n: float, contacts: Array, b: int, j: int
     hG[2, 2] = h * g_t
 
 
+@nb.njit(cache=True, inline="always")
+def _ring_times(rb: RingBlocks, b: int, x: Array, mc: int, out: Array) -> None:
+    """out ← M_r⁻¹ x of ring ``b`` (its blocks), x nonzero in its first ``mc`` coordinates only."""
+    for g in range(rb.count[b]):
+        for i in range(rb.size[b, g]):
+            acc = 0.0
+            for k in range(rb.size[b, g]):
+                kk = rb.index[b, g, k]
+                if kk < mc:
+                    acc += rb.m_inv[b, g, i, k] * x[kk]
+            out[rb.index[b, g, i]] = acc
+
+
 @nb.njit(cache=True)
 def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel, st: RosenbrockState,
               w: Array) -> None:
@@ -231,11 +245,15 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
     factored in velocity form in ``st``.
 
     Per ball j: J's 6×6 over the ball and the cage (:func:`ball_block`) and, through its outer
-    contact with the ring's radial and circumferential shapes φ, ψ at the contact and
-    w = φ + μψ: ∂a_j/∂q_ring = −k U φᵀ/M_b, ∂a_j/∂q̇_ring = (−c U φᵀ + μ′N T ψᵀ)/M_b,
-    ∂q̈_ring/∂q_j = M_r⁻¹(−k w Gᵀ), ∂q̈_ring/∂q̇_j = M_r⁻¹(−c w Gᵀ + μ′N ψ Tᵀ), and the ring's
-    own ∂Q/∂q = −k w φᵀ, ∂Q/∂q̇ = −c w φᵀ − μ′N ψ ψᵀ with the balls held.
-    ``w``: scratch of ≥ :func:`jacobian_work` floats."""
+    contact with the ring's radial and circumferential shapes φ, ψ at the contact, w = φ + μψ,
+    u = (G − μT)/M_b, τ = T/M_b: ∂a_j/∂q_ring = −k uφᵀ, ∂a_j/∂q̇_ring = −c uφᵀ + μ′N τψᵀ,
+    ∂q̈_ring/∂q_j = −k M_r⁻¹w Gᵀ, ∂q̈_ring/∂q̇_j = −c M_r⁻¹w Gᵀ + μ′N M_r⁻¹ψ Tᵀ, and the ring's
+    own ∂Q/∂q = −k wφᵀ, ∂Q/∂q̇ = −c wφᵀ − μ′N ψψᵀ with the ball held. Every block that reaches
+    the ring is of rank ≤ 2 in φ, ψ (rows) or M_r⁻¹w, M_r⁻¹ψ (columns): with c = (c + kγ_rh)hΓu,
+    d = −μ′N hΓτ, a = γ_rh(cG + k hΓG), b = −γ_rh μ′N T, the ball's X over the ring is c′φᵀ + d′ψᵀ
+    (c′ = V_jj⁻¹c, d′ = V_jj⁻¹d), the ring's V_hj is (M_r⁻¹w)aᵀ + (M_r⁻¹ψ)bᵀ, and their product
+    in S_h is M_r⁻¹ times four outer products of φ and ψ, summed over the balls before one
+    product with M_r⁻¹ (block-diagonal). ``w``: scratch of ≥ :func:`jacobian_work` floats."""
     g_t = st.gamma[0]
     g_n = st.gamma[1]
     rb = model.ring_blocks
@@ -248,34 +266,21 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
     inv_inert = w[84:90]
     hG = w[90:99].reshape((3, 3))
     F = w[99:108].reshape((3, 3))
+    Vc = w[108:117].reshape((3, 3))   # V_jh over the cage's columns
+    vec = w[117:153].reshape((12, 3))  # u, τ, hΓu, hΓτ, c, d, a, b, and scratch
     o2 = 256
-    Aq = w[o2:o2 + nh_max * nh_max].reshape((nh_max, nh_max))     # the hub's A_q, A_v
+    Aq = w[o2:o2 + nh_max * nh_max].reshape((nh_max, nh_max))     # the hub's own A_q, A_v (no contacts)
     o2 += nh_max * nh_max
     Av = w[o2:o2 + nh_max * nh_max].reshape((nh_max, nh_max))
     o2 += nh_max * nh_max
     S = w[o2:o2 + nh_max * nh_max].reshape((nh_max, nh_max))      # its Schur complement
     o2 += nh_max * nh_max
-    Minv = w[o2:o2 + m_max * m_max].reshape((m_max, m_max))       # the ring's M⁻¹
+    Rs = w[o2:o2 + m_max * m_max].reshape((m_max, m_max))         # Σ over the balls before M_r⁻¹: S's, A_q's
     o2 += m_max * m_max
-    Bq = w[o2:o2 + 3 * nh_max].reshape((3, nh_max))               # ball rows, hub columns: A_q, A_v
-    o2 += 3 * nh_max
-    Bv = w[o2:o2 + 3 * nh_max].reshape((3, nh_max))
-    o2 += 3 * nh_max
-    Vjh = w[o2:o2 + 3 * nh_max].reshape((3, nh_max))
-    o2 += 3 * nh_max
-    Cq = w[o2:o2 + 3 * nh_max].reshape((nh_max, 3))               # hub rows, ball columns: A_q, A_v
-    o2 += 3 * nh_max
-    Cv = w[o2:o2 + 3 * nh_max].reshape((nh_max, 3))
-    o2 += 3 * nh_max
-    phi = w[o2:o2 + m_max]
-    o2 += m_max
-    psi = w[o2:o2 + m_max]
-    o2 += m_max
-    mw = w[o2:o2 + m_max]      # M_r⁻¹ w
-    o2 += m_max
-    mpsi = w[o2:o2 + m_max]    # M_r⁻¹ ψ
-    sinv, hg, aq, aqh, xj, hv, haqb = (st.ball_sinv, st.ball_hg, st.ball_aq, st.ball_aqh, st.ball_x, st.hub_v,
-                                       st.hub_aqb)
+    Rq = w[o2:o2 + m_max * m_max].reshape((m_max, m_max))
+    o2 += m_max * m_max
+    wv = w[o2:o2 + m_max]
+    sinv, hg, aq, cage, bv, ring = st.ball_sinv, st.ball_hg, st.ball_aq, st.ball_cage, st.ball_vec, st.ball_ring
     hub_aq, hub_hg, hub_lu, hub_piv = st.hub_aq, st.hub_hg, st.hub_lu, st.hub_piv
     ring_order, ring_coef = model.ring_order, model.ring_coef
     for b in range(len(model.bearings)):
@@ -287,34 +292,33 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
         m = model.ring_size[b]
         mc = model.race_size[b]
         nh = 3 + m
+        ghc = g_t * h          # the cage's hΓ
+        ghr = GAMMA_RING * h   # the ring's
         inv_inert[0] = inv_inert[1] = 1.0 / p.m_b
         inv_inert[2] = 1.0 / p.I_b
         inv_inert[3] = inv_inert[4] = 1.0 / p.m_c
         inv_inert[5] = 1.0 / p.I_c
         for i in range(nh):
-            hub_hg[b, i] = h * (g_t if i < 3 else GAMMA_RING)
+            hub_hg[b, i] = ghc if i < 3 else ghr
             for jj in range(nh):
                 Aq[i, jj] = 0.0
                 Av[i, jj] = 0.0
                 S[i, jj] = 0.0
+        for i in range(mc):
+            for jj in range(mc):
+                Rs[i, jj] = 0.0
+                Rq[i, jj] = 0.0
         # the hub's own J: the cage's guidance (linear), the ring's modal system M⁻¹(−K q − D q̇)
         Aq[0, 0] = Aq[1, 1] = -p.k_g / p.m_c
         Av[0, 0] = Av[1, 1] = -p.c_g / p.m_c
         Av[2, 2] = -p.c_r / p.I_c
-        for i in range(m):
-            for jj in range(m):
-                Minv[i, jj] = 0.0
         for g in range(rb.count[b]):
             for i in range(rb.size[b, g]):
                 ii = rb.index[b, g, i]
                 for jj in range(rb.size[b, g]):
                     kk = rb.index[b, g, jj]
-                    Minv[ii, kk] = rb.m_inv[b, g, i, jj]
                     Aq[3 + ii, 3 + kk] = -rb.mk[b, g, i, jj]
                     Av[3 + ii, 3 + kk] = -rb.md[b, g, i, jj]
-        for i in range(mc, m):   # the housing's modes: no race shape
-            phi[i] = 0.0
-            psi[i] = 0.0
         ca, sa = math.cos(p.ring_speed * t), math.sin(p.ring_speed * t)
         for j in range(Z):
             if st.jac_held[b, j]:   # advanced apart (docs/engine.md §2.7): no block, no coupling, its rows 0
@@ -323,62 +327,21 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
                         sinv[b, j, i, jj] = 0.0
                         hg[b, j, i, jj] = 0.0
                         aq[b, j, i, jj] = 0.0
-                    for jj in range(nh_max):
-                        aqh[b, j, i, jj] = 0.0
-                        xj[b, j, i, jj] = 0.0
-                        hv[b, j, jj, i] = 0.0
-                        haqb[b, j, jj, i] = 0.0
+                        for k in range(4):
+                            cage[b, j, k, i, jj] = 0.0
+                    for k in range(6):
+                        bv[b, j, k, i] = 0.0
+                for k in range(4):
+                    for i in range(m):
+                        ring[b, j, k, i] = 0.0
                 continue
             ball_block(contacts, b, j, inv_inert, Jq, Jv, g6, t6)
             ball_gamma(h, g_t, g_n, contacts, b, j, hG)
-            # the ball's coupling to the hub: the cage's columns and rows from its block, the
-            # ring's through its outer contact
             for i in range(3):
                 for jj in range(3):
-                    Bq[i, jj] = Jq[i, 3 + jj]
-                    Bv[i, jj] = Jv[i, 3 + jj]
-                    Cq[jj, i] = Jq[3 + jj, i]
-                    Cv[jj, i] = Jv[3 + jj, i]
-            for i in range(3):
-                for jj in range(3):
-                    Aq[i, jj] += Jq[3 + i, 3 + jj]
+                    Aq[i, jj] += Jq[3 + i, 3 + jj]   # the cage's own, through this ball's pockets
                     Av[i, jj] += Jv[3 + i, 3 + jj]
-            if m > 0:
-                kn = contacts[b, j, CONTACT_OUTER, OUT_STIFFNESS]
-                cn = contacts[b, j, CONTACT_OUTER, OUT_DAMPING]
-                mu = contacts[b, j, CONTACT_OUTER, OUT_MU]
-                mun = contacts[b, j, CONTACT_OUTER, OUT_MU_SLOPE]
-                bx = y[o + j]
-                by = y[o + Z + j]
-                rho = math.sqrt(bx * bx + by * by)
-                c1 = (bx * ca + by * sa) / rho     # material angle α − Ωt of the contact
-                s1 = (by * ca - bx * sa) / rho
-                n_cur, cs, sn = 0, 1.0, 0.0
-                for i in range(mc):
-                    n_cur, cs, sn = ring_harmonic(ring_order[b, i], n_cur, cs, sn, c1, s1)
-                    phi[i] = ring_coef[b, i, 0] * cs + ring_coef[b, i, 1] * sn
-                    psi[i] = ring_coef[b, i, 2] * cs + ring_coef[b, i, 3] * sn
-                for i in range(m):
-                    a_w = 0.0
-                    a_p = 0.0
-                    for jj in range(mc):
-                        a_w += Minv[i, jj] * (phi[jj] + mu * psi[jj])
-                        a_p += Minv[i, jj] * psi[jj]
-                    mw[i] = a_w
-                    mpsi[i] = a_p
-                for i in range(3):
-                    gi = contacts[b, j, CONTACT_OUTER, OUT_G + i]
-                    ti = contacts[b, j, CONTACT_OUTER, OUT_T + i]
-                    ui = (gi - mu * ti) * inv_inert[i]
-                    for jj in range(m):
-                        Bq[i, 3 + jj] = -kn * ui * phi[jj]
-                        Bv[i, 3 + jj] = -cn * ui * phi[jj] + mun * ti * inv_inert[i] * psi[jj]
-                        Cq[3 + jj, i] = -kn * mw[jj] * gi
-                        Cv[3 + jj, i] = -cn * mw[jj] * gi + mun * mpsi[jj] * ti
-                for i in range(m):   # the ring's own, the ball held
-                    for jj in range(mc):
-                        Aq[3 + i, 3 + jj] -= kn * mw[i] * phi[jj]
-                        Av[3 + i, 3 + jj] -= cn * mw[i] * phi[jj] + mun * mpsi[i] * psi[jj]
+                    hg[b, j, i, jj] = hG[i, jj]
             # V_jj = I − hΓ(A_v + A_q hΓ) of the ball's own rows, its inverse, hΓA_q
             for i in range(3):
                 for jj in range(3):
@@ -386,7 +349,6 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
                     for kk in range(3):
                         a_q += hG[i, kk] * Jq[kk, jj]
                     aq[b, j, i, jj] = a_q
-                    hg[b, j, i, jj] = hG[i, jj]
             for i in range(3):
                 for jj in range(3):
                     acc = 0.0
@@ -398,36 +360,134 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
             sinv[b, j, 0, 0], sinv[b, j, 0, 1], sinv[b, j, 0, 2] = s00, s01, s02
             sinv[b, j, 1, 0], sinv[b, j, 1, 1], sinv[b, j, 1, 2] = s10, s11, s12
             sinv[b, j, 2, 0], sinv[b, j, 2, 1], sinv[b, j, 2, 2] = s20, s21, s22
-            # V_jh = −hΓ_j(B_v + B_q hΓ_h), X_j = V_jj⁻¹V_jh, hΓ_jB_q
+            # the cage's columns and rows: hΓA_q, V_jh = −hΓ(B_v + B_q γ_t h), X = V_jj⁻¹V_jh;
+            # V_hj = −γ_t h(C_v + C_q hΓ), hΓ_hC_q
             for i in range(3):
-                for jj in range(nh):
-                    a_v = 0.0
-                    a_q = 0.0
-                    for kk in range(3):
-                        a_v += hG[i, kk] * Bv[kk, jj]
-                        a_q += hG[i, kk] * Bq[kk, jj]
-                    Vjh[i, jj] = -(a_v + a_q * hub_hg[b, jj])
-                    aqh[b, j, i, jj] = a_q
-            for i in range(3):
-                for jj in range(nh):
-                    xj[b, j, i, jj] = sinv[b, j, i, 0] * Vjh[0, jj] + sinv[b, j, i, 1] * Vjh[1, jj] \
-                        + sinv[b, j, i, 2] * Vjh[2, jj]
-            # V_hj = −hΓ_h(C_v + C_q hΓ_j), hΓ_hC_q; S_h −= V_hj X_j
-            for i in range(nh):
                 for jj in range(3):
                     a_q = 0.0
+                    a_v = 0.0
+                    c_q = 0.0
                     for kk in range(3):
-                        a_q += Cq[i, kk] * hG[kk, jj]
-                    hv[b, j, i, jj] = -hub_hg[b, i] * (Cv[i, jj] + a_q)
-                    haqb[b, j, i, jj] = hub_hg[b, i] * Cq[i, jj]
-            for i in range(nh):
-                v0, v1, v2 = hv[b, j, i, 0], hv[b, j, i, 1], hv[b, j, i, 2]
-                for jj in range(nh):
-                    S[i, jj] -= v0 * xj[b, j, 0, jj] + v1 * xj[b, j, 1, jj] + v2 * xj[b, j, 2, jj]
-        # V_hh = I − hΓ_h(A_v + A_q hΓ_h), hΓ_hA_q; then S_h's LU
+                        a_q += hG[i, kk] * Jq[kk, 3 + jj]
+                        a_v += hG[i, kk] * Jv[kk, 3 + jj]
+                        c_q += Jq[3 + i, kk] * hG[kk, jj]
+                    cage[b, j, 0, i, jj] = a_q
+                    Vc[i, jj] = -(a_v + a_q * ghc)
+                    cage[b, j, 2, i, jj] = -ghc * (Jv[3 + i, jj] + c_q)
+                    cage[b, j, 3, i, jj] = ghc * Jq[3 + i, jj]
+            for i in range(3):
+                for jj in range(3):
+                    cage[b, j, 1, i, jj] = sinv[b, j, i, 0] * Vc[0, jj] + sinv[b, j, i, 1] * Vc[1, jj] \
+                        + sinv[b, j, i, 2] * Vc[2, jj]
+            # S_h's cage block: − V_hj X over the cage
+            for i in range(3):
+                for jj in range(3):
+                    S[i, jj] -= (cage[b, j, 2, i, 0] * cage[b, j, 1, 0, jj] + cage[b, j, 2, i, 1] * cage[b, j, 1, 1, jj]
+                                 + cage[b, j, 2, i, 2] * cage[b, j, 1, 2, jj])
+            if m == 0:
+                continue
+            # the ring, through the outer contact: its shapes at the contact's material angle
+            kn = contacts[b, j, CONTACT_OUTER, OUT_STIFFNESS]
+            cn = contacts[b, j, CONTACT_OUTER, OUT_DAMPING]
+            mu = contacts[b, j, CONTACT_OUTER, OUT_MU]
+            mun = contacts[b, j, CONTACT_OUTER, OUT_MU_SLOPE]
+            bx = y[o + j]
+            by = y[o + Z + j]
+            rho = math.sqrt(bx * bx + by * by)
+            c1 = (bx * ca + by * sa) / rho     # material angle α − Ωt of the contact
+            s1 = (by * ca - bx * sa) / rho
+            n_cur, cs, sn = 0, 1.0, 0.0
+            for i in range(mc):
+                n_cur, cs, sn = ring_harmonic(ring_order[b, i], n_cur, cs, sn, c1, s1)
+                ring[b, j, 0, i] = ring_coef[b, i, 0] * cs + ring_coef[b, i, 1] * sn
+                ring[b, j, 1, i] = ring_coef[b, i, 2] * cs + ring_coef[b, i, 3] * sn
+                wv[i] = ring[b, j, 0, i] + mu * ring[b, j, 1, i]
+            for i in range(mc, m):   # the housing's modes: no race shape
+                ring[b, j, 0, i] = 0.0
+                ring[b, j, 1, i] = 0.0
+            _ring_times(rb, b, wv, mc, ring[b, j, 2])
+            _ring_times(rb, b, ring[b, j, 1], mc, ring[b, j, 3])
+            for i in range(3):
+                gi = contacts[b, j, CONTACT_OUTER, OUT_G + i]
+                ti = contacts[b, j, CONTACT_OUTER, OUT_T + i]
+                vec[0, i] = (gi - mu * ti) * inv_inert[i]   # u
+                vec[1, i] = ti * inv_inert[i]               # τ
+            for i in range(3):
+                hu = 0.0
+                ht = 0.0
+                hgi = 0.0
+                for kk in range(3):
+                    hu += hG[i, kk] * vec[0, kk]
+                    ht += hG[i, kk] * vec[1, kk]
+                    hgi += hG[i, kk] * contacts[b, j, CONTACT_OUTER, OUT_G + kk]
+                bv[b, j, 0, i] = -kn * hu                                   # e
+                vec[4, i] = (cn + kn * ghr) * hu                            # c
+                vec[5, i] = -mun * ht                                       # d
+                bv[b, j, 3, i] = ghr * (cn * contacts[b, j, CONTACT_OUTER, OUT_G + i] + kn * hgi)   # a
+                bv[b, j, 4, i] = -ghr * mun * contacts[b, j, CONTACT_OUTER, OUT_T + i]              # b
+                bv[b, j, 5, i] = -ghr * kn * contacts[b, j, CONTACT_OUTER, OUT_G + i]               # f
+            for i in range(3):   # c′ = V_jj⁻¹c, d′ = V_jj⁻¹d
+                bv[b, j, 1, i] = (sinv[b, j, i, 0] * vec[4, 0] + sinv[b, j, i, 1] * vec[4, 1]
+                                  + sinv[b, j, i, 2] * vec[4, 2])
+                bv[b, j, 2, i] = (sinv[b, j, i, 0] * vec[5, 0] + sinv[b, j, i, 1] * vec[5, 1]
+                                  + sinv[b, j, i, 2] * vec[5, 2])
+            # S_h's cage–ring blocks: −(V_hj,c c′)φᵀ − (V_hj,c d′)ψᵀ and −M_r⁻¹w (X_cᵀa)ᵀ − M_r⁻¹ψ (X_cᵀb)ᵀ
+            for i in range(3):
+                vc1 = 0.0
+                vd1 = 0.0
+                xa = 0.0
+                xb = 0.0
+                for kk in range(3):
+                    vc1 += cage[b, j, 2, i, kk] * bv[b, j, 1, kk]
+                    vd1 += cage[b, j, 2, i, kk] * bv[b, j, 2, kk]
+                    xa += cage[b, j, 1, kk, i] * bv[b, j, 3, kk]
+                    xb += cage[b, j, 1, kk, i] * bv[b, j, 4, kk]
+                for k in range(mc):
+                    S[i, 3 + k] -= vc1 * ring[b, j, 0, k] + vd1 * ring[b, j, 1, k]
+                for k in range(m):
+                    S[3 + k, i] -= xa * ring[b, j, 2, k] + xb * ring[b, j, 3, k]
+            # ring–ring, before M_r⁻¹: S's A1 wφᵀ + A2 wψᵀ + A3 ψφᵀ + A4 ψψᵀ (the Schur term and
+            # V_hh's contact part), A_q's −kγ_rh wφᵀ
+            ac = bv[b, j, 3, 0] * bv[b, j, 1, 0] + bv[b, j, 3, 1] * bv[b, j, 1, 1] + bv[b, j, 3, 2] * bv[b, j, 1, 2]
+            ad = bv[b, j, 3, 0] * bv[b, j, 2, 0] + bv[b, j, 3, 1] * bv[b, j, 2, 1] + bv[b, j, 3, 2] * bv[b, j, 2, 2]
+            bc = bv[b, j, 4, 0] * bv[b, j, 1, 0] + bv[b, j, 4, 1] * bv[b, j, 1, 1] + bv[b, j, 4, 2] * bv[b, j, 1, 2]
+            bd = bv[b, j, 4, 0] * bv[b, j, 2, 0] + bv[b, j, 4, 1] * bv[b, j, 2, 1] + bv[b, j, 4, 2] * bv[b, j, 2, 2]
+            A1 = -ac + ghr * (cn + kn * ghr)
+            A2 = -ad
+            A3 = -bc
+            A4 = -bd + ghr * mun
+            K21 = A1 * mu + A3
+            K22 = A2 * mu + A4
+            qk = -ghr * kn
+            for i in range(mc):
+                phi_i = ring[b, j, 0, i]
+                psi_i = ring[b, j, 1, i]
+                pp = A1 * phi_i + K21 * psi_i
+                ss = A2 * phi_i + K22 * psi_i
+                pq = qk * wv[i]
+                for jj in range(mc):
+                    Rs[i, jj] += pp * ring[b, j, 0, jj] + ss * ring[b, j, 1, jj]
+                    Rq[i, jj] += pq * ring[b, j, 0, jj]
+        # the ring's contact sums through M_r⁻¹ (its blocks)
+        for g in range(rb.count[b]):
+            for i in range(rb.size[b, g]):
+                ii = rb.index[b, g, i]
+                for jj in range(mc):
+                    acc_s = 0.0
+                    acc_q = 0.0
+                    for k in range(rb.size[b, g]):
+                        kk = rb.index[b, g, k]
+                        if kk < mc:
+                            acc_s += rb.m_inv[b, g, i, k] * Rs[kk, jj]
+                            acc_q += rb.m_inv[b, g, i, k] * Rq[kk, jj]
+                    S[3 + ii, 3 + jj] += acc_s
+                    hub_aq[b, 3 + ii, 3 + jj] = acc_q
+        # V_hh's own part I − hΓ_h(A_v + A_q hΓ_h), hΓ_hA_q; then S_h's LU
         for i in range(nh):
             for jj in range(nh):
-                hub_aq[b, i, jj] = hub_hg[b, i] * Aq[i, jj]
+                if not (i >= 3 and 3 <= jj < 3 + mc):   # all but the contact sums just stored
+                    hub_aq[b, i, jj] = 0.0
+                hub_aq[b, i, jj] += hub_hg[b, i] * Aq[i, jj]
                 S[i, jj] += (1.0 if i == jj else 0.0) - hub_hg[b, i] * (Av[i, jj] + Aq[i, jj] * hub_hg[b, jj])
         lu_factor(S, hub_piv[b], nh)
         for i in range(nh):

@@ -41,9 +41,9 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
     """v ← W⁻¹ v, in place, bearing by bearing in velocity form (module docstring of
     :mod:`~rotor_rig.engine.ros2_jacobians`): ρ = r_v + hΓA_q r_q for the balls and the hub,
     t_j = V_jj⁻¹ρ_j, the hub's S_h k_h = ρ_h − Σ_j V_hj t_j, then k_j = t_j − X_j k_h and every
-    k_q = r_q + hΓk_v. ``w``: scratch of ≥ :func:`solve_work` floats."""
-    sinv, hg, aq, aqh, xj, hv, haqb = (st.ball_sinv, st.ball_hg, st.ball_aq, st.ball_aqh, st.ball_x, st.hub_v,
-                                       st.hub_aqb)
+    k_q = r_q + hΓk_v — each ball's coupling to the ring through its vectors (rank ≤ 2).
+    ``w``: scratch of ≥ :func:`solve_work` floats."""
+    sinv, hg, aq, cage, bv, ring = st.ball_sinv, st.ball_hg, st.ball_aq, st.ball_cage, st.ball_vec, st.ball_ring
     hub_aq, hub_hg, hub_lu, hub_piv = st.hub_aq, st.hub_hg, st.hub_lu, st.hub_piv
     for b in range(len(model.bearings)):
         p = model.bearings[b]
@@ -53,6 +53,7 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
         o = model.offsets[b]
         npos = 3 * Z + 3
         m = model.ring_size[b]
+        mc = model.race_size[b]
         ro = model.ring_offsets[b]
         nh = 3 + m
         rq_h = w[0:nh]
@@ -71,29 +72,48 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
             rho_h[i] += acc
         for j in range(Z):
             q0, q1, q2 = v[o + j], v[o + Z + j], v[o + 2 * Z + j]
-            r0 = v[o + npos + j] + aq[b, j, 0, 0] * q0 + aq[b, j, 0, 1] * q1 + aq[b, j, 0, 2] * q2
-            r1 = v[o + npos + Z + j] + aq[b, j, 1, 0] * q0 + aq[b, j, 1, 1] * q1 + aq[b, j, 1, 2] * q2
-            r2 = v[o + npos + 2 * Z + j] + aq[b, j, 2, 0] * q0 + aq[b, j, 2, 1] * q1 + aq[b, j, 2, 2] * q2
-            for jj in range(nh):
-                r0 += aqh[b, j, 0, jj] * rq_h[jj]
-                r1 += aqh[b, j, 1, jj] * rq_h[jj]
-                r2 += aqh[b, j, 2, jj] * rq_h[jj]
+            pq = 0.0   # φ·r_q of the ring
+            for k in range(mc):
+                pq += ring[b, j, 0, k] * rq_h[3 + k]
+            c0, c1, c2 = rq_h[0], rq_h[1], rq_h[2]
+            r0 = (v[o + npos + j] + aq[b, j, 0, 0] * q0 + aq[b, j, 0, 1] * q1 + aq[b, j, 0, 2] * q2
+                  + cage[b, j, 0, 0, 0] * c0 + cage[b, j, 0, 0, 1] * c1 + cage[b, j, 0, 0, 2] * c2
+                  + bv[b, j, 0, 0] * pq)
+            r1 = (v[o + npos + Z + j] + aq[b, j, 1, 0] * q0 + aq[b, j, 1, 1] * q1 + aq[b, j, 1, 2] * q2
+                  + cage[b, j, 0, 1, 0] * c0 + cage[b, j, 0, 1, 1] * c1 + cage[b, j, 0, 1, 2] * c2
+                  + bv[b, j, 0, 1] * pq)
+            r2 = (v[o + npos + 2 * Z + j] + aq[b, j, 2, 0] * q0 + aq[b, j, 2, 1] * q1 + aq[b, j, 2, 2] * q2
+                  + cage[b, j, 0, 2, 0] * c0 + cage[b, j, 0, 2, 1] * c1 + cage[b, j, 0, 2, 2] * c2
+                  + bv[b, j, 0, 2] * pq)
             t0 = sinv[b, j, 0, 0] * r0 + sinv[b, j, 0, 1] * r1 + sinv[b, j, 0, 2] * r2
             t1 = sinv[b, j, 1, 0] * r0 + sinv[b, j, 1, 1] * r1 + sinv[b, j, 1, 2] * r2
             t2 = sinv[b, j, 2, 0] * r0 + sinv[b, j, 2, 1] * r1 + sinv[b, j, 2, 2] * r2
             tj[3 * j] = t0
             tj[3 * j + 1] = t1
             tj[3 * j + 2] = t2
-            for i in range(nh):
-                rho_h[i] += (haqb[b, j, i, 0] * q0 + haqb[b, j, i, 1] * q1 + haqb[b, j, i, 2] * q2
-                             - hv[b, j, i, 0] * t0 - hv[b, j, i, 1] * t1 - hv[b, j, i, 2] * t2)
+            for i in range(3):   # the cage's rows: + hΓ_hC_q q_j − V_hj t_j
+                rho_h[i] += (cage[b, j, 3, i, 0] * q0 + cage[b, j, 3, i, 1] * q1 + cage[b, j, 3, i, 2] * q2
+                             - cage[b, j, 2, i, 0] * t0 - cage[b, j, 2, i, 1] * t1 - cage[b, j, 2, i, 2] * t2)
+            if m > 0:   # the ring's: M_r⁻¹w (f·q_j − a·t_j) − M_r⁻¹ψ (b·t_j)
+                sw = (bv[b, j, 5, 0] * q0 + bv[b, j, 5, 1] * q1 + bv[b, j, 5, 2] * q2
+                      - bv[b, j, 3, 0] * t0 - bv[b, j, 3, 1] * t1 - bv[b, j, 3, 2] * t2)
+                sp = bv[b, j, 4, 0] * t0 + bv[b, j, 4, 1] * t1 + bv[b, j, 4, 2] * t2
+                for k in range(m):
+                    rho_h[3 + k] += ring[b, j, 2, k] * sw - ring[b, j, 3, k] * sp
         lu_solve(hub_lu[b], hub_piv[b], rho_h, nh)   # the hub's rates k_h
         for j in range(Z):
-            k0, k1, k2 = tj[3 * j], tj[3 * j + 1], tj[3 * j + 2]
-            for jj in range(nh):
-                k0 -= xj[b, j, 0, jj] * rho_h[jj]
-                k1 -= xj[b, j, 1, jj] * rho_h[jj]
-                k2 -= xj[b, j, 2, jj] * rho_h[jj]
+            pk = 0.0   # φ·k and ψ·k of the ring
+            sk = 0.0
+            for k in range(mc):
+                pk += ring[b, j, 0, k] * rho_h[3 + k]
+                sk += ring[b, j, 1, k] * rho_h[3 + k]
+            kc0, kc1, kc2 = rho_h[0], rho_h[1], rho_h[2]
+            k0 = (tj[3 * j] - cage[b, j, 1, 0, 0] * kc0 - cage[b, j, 1, 0, 1] * kc1 - cage[b, j, 1, 0, 2] * kc2
+                  - bv[b, j, 1, 0] * pk - bv[b, j, 2, 0] * sk)
+            k1 = (tj[3 * j + 1] - cage[b, j, 1, 1, 0] * kc0 - cage[b, j, 1, 1, 1] * kc1 - cage[b, j, 1, 1, 2] * kc2
+                  - bv[b, j, 1, 1] * pk - bv[b, j, 2, 1] * sk)
+            k2 = (tj[3 * j + 2] - cage[b, j, 1, 2, 0] * kc0 - cage[b, j, 1, 2, 1] * kc1 - cage[b, j, 1, 2, 2] * kc2
+                  - bv[b, j, 1, 2] * pk - bv[b, j, 2, 2] * sk)
             v[o + j] += hg[b, j, 0, 0] * k0 + hg[b, j, 0, 1] * k1 + hg[b, j, 0, 2] * k2
             v[o + Z + j] += hg[b, j, 1, 0] * k0 + hg[b, j, 1, 1] * k1 + hg[b, j, 1, 2] * k2
             v[o + 2 * Z + j] += hg[b, j, 2, 0] * k0 + hg[b, j, 2, 1] * k1 + hg[b, j, 2, 2] * k2

@@ -33,8 +33,10 @@ from rotor_rig.units import RPM
 
 ROOT = Path(__file__).resolve().parents[2]
 # the dataset preset as it was recorded: its ring's centre fixed and the sensor on the ring (the
-# preset has since put each ring in a housing, docs/model.md §7.2)
-RING = {"housing.enabled": False, "simulation.accelerometer_location": "outer_ring"}
+# preset has since put each ring in a housing, docs/model.md §7.2), the balls' normal damping strong
+# (the preset's is now weak, docs/engine.md §2.6)
+RING = {"housing.enabled": False, "simulation.accelerometer_location": "outer_ring",
+        "simulation.contact_normal_damping": "strong"}
 CASES = {
     "dataset_inner": ("dataset.yaml", {**RING, "damage.location": "inner_race"}),
     "dataset_source": ("dataset.yaml", {**RING, "damage.location": "inner_race",
