@@ -3,9 +3,9 @@
 # Kragelsky friction, the cage with its dynamics and pocket play, the inner-race spall), on the
 # inextensional outer ring with bending orders 2-4 (no breathing mode, no extensional roots:
 # docs/model.md §4.3), the second-order ROS2 step at h = 9.77 µs with the balls' normal damping
-# weak, W every 2 steps and the ball at the spall in 4 sub-steps, accelerometers at 25.6 kHz: its
-# fault signal close to the same model's converged one (against h/16: BPFI envelope line 0.90x,
-# accelerometer RMS 0.96x, the line over its floor 0.48-0.54x, slip +2 %, drag +1.3 %;
+# weak and the ball at the spall in 4 sub-steps, accelerometers at 25.6 kHz: its fault signal
+# close to the same model's converged one (against h/16: BPFI envelope line 0.91x, accelerometer
+# RMS 0.96x, the line over its floor 0.46-0.52x, slip +3.3 %, drag +2.6 %;
 # docs/engine.md §2.6, §6), at about 0.37x real time on one core of the 2-vCPU machine of
 # 2026-12-18 (docs/engine.md §6: real time is out of this step's reach). config/paper.yaml is
 # the paper's own model for the main job (rotor-rig run) and its reproduction.
@@ -129,7 +129,7 @@ simulation:                     # integrator and sensor sampling
   speed_decimation: 25          # -> speeds and angles at 1024 Hz
   internals_decimation: 25      # -> internals (forces, cage centres, contact sums) at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
-  jacobian_every: 2              # steps between refactorisations of W = I − hΓJ (with weak normal damping: 4 puts slip +8 %)
+  jacobian_every: 4              # steps between refactorisations of W = I − hΓJ (weak damping without sub-steps: slip +8 %)
   impact_substeps: 4             # ROS2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
   impact_margin: 0.0002          # s, how long before and after the defect a ball is sub-stepped
   contact_normal_damping: weak   # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)

@@ -119,7 +119,7 @@ simulation:                     # integrator and sensor sampling
   speed_decimation: 50          # -> speeds and angles at 1024 Hz
   internals_decimation: 5      # -> internals (forces, cage centres, contact sums) at 10240 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
-  jacobian_every: 4              # steps between refactorisations of W = I − γhJ (balls, cages, rings)
+  jacobian_every: 8              # steps between refactorisations of W = I − hΓJ (every target of benchmarks/accuracy.py holds with 16)
   impact_substeps: 1             # ROS2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
   impact_margin: 0.0002          # s, how long before and after the defect a ball is sub-stepped
   contact_normal_damping: strong # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)

@@ -74,13 +74,15 @@ class RosenbrockState(NamedTuple):
     rank ≤ 2 through its outer contact, as vectors (:func:`bearing_w`): e, c′, d′ (ball rows:
     hΓ_jA_q = eφᵀ, X = c′φᵀ + d′ψᵀ over the ring's columns), a, b, f (ring rows:
     V_hj = (M_r⁻¹w)aᵀ + (M_r⁻¹ψ)bᵀ, hΓ_hA_q = (M_r⁻¹w)fᵀ), and the ring vectors φ, ψ, M_r⁻¹w,
-    M_r⁻¹ψ at the contact. Per hub: hΓ_hA_q of its own positions, hΓ_h (diagonal), the LU factors
-    of its Schur complement S_h = V_hh − Σ_j V_hj X_j."""
+    M_r⁻¹ψ at the contact. Per hub: hΓ_hA_q of its own positions without the contacts (the cage's
+    guidance and pockets, the ring's modal system: block-diagonal; each outer contact's share,
+    −kγ_rh M_r⁻¹w φᵀ, is applied ball by ball), hΓ_h (diagonal), the LU factors of its Schur
+    complement S_h = V_hh − Σ_j V_hj X_j."""
     ball_sinv: Array   # (n_b, Z, 3, 3) V_jj⁻¹
     ball_hg: Array     # (n_b, Z, 3, 3) hΓ_j
     ball_aq: Array     # (n_b, Z, 3, 3) hΓ_j A_q(ball j, ball j)
     ball_cage: Array   # (n_b, Z, 4, 3, 3) hΓ_jA_q(j, cage), X(j, cage), V_hj(cage, j), hΓ_hA_q(cage, j)
-    ball_vec: Array    # (n_b, Z, 6, 3) e, c′, d′, a, b, f
+    ball_vec: Array    # (n_b, Z, 7, 3) e, c′, d′, a, b, f, (−kγ_rh, 0, 0) (the ring held against it)
     ball_ring: Array   # (n_b, Z, 4, m_max) φ, ψ, M_r⁻¹w, M_r⁻¹ψ at its outer contact
     hub_aq: Array      # (n_b, nh, nh) hΓ_h A_q(hub, hub)
     hub_hg: Array      # (n_b, nh) hΓ_h (γ_t h on the cage's, γ_r h on the ring's)
@@ -103,7 +105,7 @@ def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks, m_max: int, n_stat
     nh = 3 + m_max   # a hub's rates: the cage's 3 and its ring's coordinates
     z3 = np.zeros((n_bearings, Z, 3, 3))
     return RosenbrockState(z3, z3.copy(), z3.copy(), np.zeros((n_bearings, Z, 4, 3, 3)),
-                           np.zeros((n_bearings, Z, 6, 3)), np.zeros((n_bearings, Z, 4, max(m_max, 1))),
+                           np.zeros((n_bearings, Z, 7, 3)), np.zeros((n_bearings, Z, 4, max(m_max, 1))),
                            np.zeros((n_bearings, nh, nh)), np.zeros((n_bearings, nh)), np.zeros((n_bearings, nh, nh)),
                            np.zeros((n_bearings, nh), dtype=np.int64),
                            np.zeros((n_bearings, Z, 4, CONTACT_COLS)), np.zeros(1), np.array([GAMMA, gamma_normal]),
@@ -114,7 +116,7 @@ def rosenbrock_state(n_bearings: int, Z: int, rb: RingBlocks, m_max: int, n_stat
 def jacobian_work(m_max: int) -> int:
     """Floats of scratch :func:`bearing_w` needs."""
     nh = 3 + m_max
-    return 256 + 3 * nh * nh + 2 * m_max * m_max + 4 * m_max
+    return 256 + 3 * nh * nh + m_max * m_max + 4 * m_max
 
 
 @nb.njit(cache=True, inline="always")
@@ -275,9 +277,7 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
     o2 += nh_max * nh_max
     S = w[o2:o2 + nh_max * nh_max].reshape((nh_max, nh_max))      # its Schur complement
     o2 += nh_max * nh_max
-    Rs = w[o2:o2 + m_max * m_max].reshape((m_max, m_max))         # Σ over the balls before M_r⁻¹: S's, A_q's
-    o2 += m_max * m_max
-    Rq = w[o2:o2 + m_max * m_max].reshape((m_max, m_max))
+    Rs = w[o2:o2 + m_max * m_max].reshape((m_max, m_max))         # S's ring sums over the balls before M_r⁻¹
     o2 += m_max * m_max
     wv = w[o2:o2 + m_max]
     sinv, hg, aq, cage, bv, ring = st.ball_sinv, st.ball_hg, st.ball_aq, st.ball_cage, st.ball_vec, st.ball_ring
@@ -307,7 +307,6 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
         for i in range(mc):
             for jj in range(mc):
                 Rs[i, jj] = 0.0
-                Rq[i, jj] = 0.0
         # the hub's own J: the cage's guidance (linear), the ring's modal system M⁻¹(−K q − D q̇)
         Aq[0, 0] = Aq[1, 1] = -p.k_g / p.m_c
         Av[0, 0] = Av[1, 1] = -p.c_g / p.m_c
@@ -329,7 +328,7 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
                         aq[b, j, i, jj] = 0.0
                         for k in range(4):
                             cage[b, j, k, i, jj] = 0.0
-                    for k in range(6):
+                    for k in range(7):
                         bv[b, j, k, i] = 0.0
                 for k in range(4):
                     for i in range(m):
@@ -447,7 +446,7 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
                 for k in range(m):
                     S[3 + k, i] -= xa * ring[b, j, 2, k] + xb * ring[b, j, 3, k]
             # ring–ring, before M_r⁻¹: S's A1 wφᵀ + A2 wψᵀ + A3 ψφᵀ + A4 ψψᵀ (the Schur term and
-            # V_hh's contact part), A_q's −kγ_rh wφᵀ
+            # V_hh's contact part); A_q's −kγ_rh wφᵀ is kept as its factor (the solve applies it)
             ac = bv[b, j, 3, 0] * bv[b, j, 1, 0] + bv[b, j, 3, 1] * bv[b, j, 1, 1] + bv[b, j, 3, 2] * bv[b, j, 1, 2]
             ad = bv[b, j, 3, 0] * bv[b, j, 2, 0] + bv[b, j, 3, 1] * bv[b, j, 2, 1] + bv[b, j, 3, 2] * bv[b, j, 2, 2]
             bc = bv[b, j, 4, 0] * bv[b, j, 1, 0] + bv[b, j, 4, 1] * bv[b, j, 1, 1] + bv[b, j, 4, 2] * bv[b, j, 1, 2]
@@ -458,36 +457,29 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
             A4 = -bd + ghr * mun
             K21 = A1 * mu + A3
             K22 = A2 * mu + A4
-            qk = -ghr * kn
+            bv[b, j, 6, 0] = -ghr * kn
             for i in range(mc):
                 phi_i = ring[b, j, 0, i]
                 psi_i = ring[b, j, 1, i]
                 pp = A1 * phi_i + K21 * psi_i
                 ss = A2 * phi_i + K22 * psi_i
-                pq = qk * wv[i]
                 for jj in range(mc):
                     Rs[i, jj] += pp * ring[b, j, 0, jj] + ss * ring[b, j, 1, jj]
-                    Rq[i, jj] += pq * ring[b, j, 0, jj]
         # the ring's contact sums through M_r⁻¹ (its blocks)
         for g in range(rb.count[b]):
             for i in range(rb.size[b, g]):
                 ii = rb.index[b, g, i]
                 for jj in range(mc):
                     acc_s = 0.0
-                    acc_q = 0.0
                     for k in range(rb.size[b, g]):
                         kk = rb.index[b, g, k]
                         if kk < mc:
                             acc_s += rb.m_inv[b, g, i, k] * Rs[kk, jj]
-                            acc_q += rb.m_inv[b, g, i, k] * Rq[kk, jj]
                     S[3 + ii, 3 + jj] += acc_s
-                    hub_aq[b, 3 + ii, 3 + jj] = acc_q
-        # V_hh's own part I − hΓ_h(A_v + A_q hΓ_h), hΓ_hA_q; then S_h's LU
+        # V_hh's own part I − hΓ_h(A_v + A_q hΓ_h), hΓ_hA_q without the contacts; then S_h's LU
         for i in range(nh):
             for jj in range(nh):
-                if not (i >= 3 and 3 <= jj < 3 + mc):   # all but the contact sums just stored
-                    hub_aq[b, i, jj] = 0.0
-                hub_aq[b, i, jj] += hub_hg[b, i] * Aq[i, jj]
+                hub_aq[b, i, jj] = hub_hg[b, i] * Aq[i, jj]
                 S[i, jj] += (1.0 if i == jj else 0.0) - hub_hg[b, i] * (Av[i, jj] + Aq[i, jj] * hub_hg[b, jj])
         lu_factor(S, hub_piv[b], nh)
         for i in range(nh):

@@ -45,6 +45,7 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
     ``w``: scratch of ≥ :func:`solve_work` floats."""
     sinv, hg, aq, cage, bv, ring = st.ball_sinv, st.ball_hg, st.ball_aq, st.ball_cage, st.ball_vec, st.ball_ring
     hub_aq, hub_hg, hub_lu, hub_piv = st.hub_aq, st.hub_hg, st.hub_lu, st.hub_piv
+    rb = model.ring_blocks
     for b in range(len(model.bearings)):
         p = model.bearings[b]
         if p.quasi_static:
@@ -65,11 +66,16 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
         for k in range(m):
             rq_h[3 + k] = v[ro + k]
             rho_h[3 + k] = v[ro + m + k]
-        for i in range(nh):
-            acc = 0.0
-            for jj in range(nh):
-                acc += hub_aq[b, i, jj] * rq_h[jj]
-            rho_h[i] += acc
+        for i in range(3):   # hΓ_hA_q r_q of the hub's own (block-diagonal: the cage, the ring's blocks)
+            rho_h[i] += hub_aq[b, i, 0] * rq_h[0] + hub_aq[b, i, 1] * rq_h[1] + hub_aq[b, i, 2] * rq_h[2]
+        for g in range(rb.count[b]):
+            for i in range(rb.size[b, g]):
+                ii = 3 + rb.index[b, g, i]
+                acc = 0.0
+                for k in range(rb.size[b, g]):
+                    kk = 3 + rb.index[b, g, k]
+                    acc += hub_aq[b, ii, kk] * rq_h[kk]
+                rho_h[ii] += acc
         for j in range(Z):
             q0, q1, q2 = v[o + j], v[o + Z + j], v[o + 2 * Z + j]
             pq = 0.0   # φ·r_q of the ring
@@ -94,9 +100,9 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
             for i in range(3):   # the cage's rows: + hΓ_hC_q q_j − V_hj t_j
                 rho_h[i] += (cage[b, j, 3, i, 0] * q0 + cage[b, j, 3, i, 1] * q1 + cage[b, j, 3, i, 2] * q2
                              - cage[b, j, 2, i, 0] * t0 - cage[b, j, 2, i, 1] * t1 - cage[b, j, 2, i, 2] * t2)
-            if m > 0:   # the ring's: M_r⁻¹w (f·q_j − a·t_j) − M_r⁻¹ψ (b·t_j)
+            if m > 0:   # the ring's: M_r⁻¹w (f·q_j − a·t_j − kγ_rh φ·r_q) − M_r⁻¹ψ (b·t_j)
                 sw = (bv[b, j, 5, 0] * q0 + bv[b, j, 5, 1] * q1 + bv[b, j, 5, 2] * q2
-                      - bv[b, j, 3, 0] * t0 - bv[b, j, 3, 1] * t1 - bv[b, j, 3, 2] * t2)
+                      - bv[b, j, 3, 0] * t0 - bv[b, j, 3, 1] * t1 - bv[b, j, 3, 2] * t2 + bv[b, j, 6, 0] * pq)
                 sp = bv[b, j, 4, 0] * t0 + bv[b, j, 4, 1] * t1 + bv[b, j, 4, 2] * t2
                 for k in range(m):
                     rho_h[3 + k] += ring[b, j, 2, k] * sw - ring[b, j, 3, k] * sp
