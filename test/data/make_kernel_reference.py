@@ -93,15 +93,23 @@ def pit_under_loaded_ball(e: Engine, location: str) -> None:
         y[L.phi.start] = alpha + math.pi - p.dmg_phase - 0.3 * half / p.r_b
 
 
+def spun_up(name: str) -> Engine:
+    """Case ``name``'s engine spun up to 3600 rpm for 30 ms, the defect on and turned under the
+    loaded contact (:func:`pit_under_loaded_ball`)."""
+    file, changes = CASES[name]
+    cfg = with_changes(load_config(ROOT / "config" / file), **changes)
+    e = Engine(cfg)
+    e.set_speed_profile(3600 * RPM, 0.02)
+    e.advance(e.h * round(0.03 / e.h))
+    e.set_damage(True)
+    pit_under_loaded_ball(e, cfg.damage.location)
+    return e
+
+
 def main() -> None:
     out: dict[str, np.ndarray] = {}
-    for name, (file, changes) in CASES.items():
-        cfg = with_changes(load_config(ROOT / "config" / file), **changes)
-        e = Engine(cfg)
-        e.set_speed_profile(3600 * RPM, 0.02)
-        e.advance(e.h * round(0.03 / e.h))
-        e.set_damage(True)
-        pit_under_loaded_ball(e, cfg.damage.location)
+    for name in CASES:
+        e = spun_up(name)
         sysm = e.system
         t = e.t
         dy = sysm.rhs(t, e.y)
@@ -131,13 +139,7 @@ def main() -> None:
 def spun_and_after(name: str) -> tuple[np.ndarray, np.ndarray]:
     """Case ``name``'s state after the spin-up (the defect turned under the loaded contact) and
     40 steps later, with the step as it is now."""
-    file, changes = CASES[name]
-    cfg = with_changes(load_config(ROOT / "config" / file), **changes)
-    e = Engine(cfg)
-    e.set_speed_profile(3600 * RPM, 0.02)
-    e.advance(e.h * round(0.03 / e.h))
-    e.set_damage(True)
-    pit_under_loaded_ball(e, cfg.damage.location)
+    e = spun_up(name)
     spun = e.y.copy()
     e.advance(40 * e.h)
     return spun, e.y.copy()
