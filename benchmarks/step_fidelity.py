@@ -158,7 +158,9 @@ def main() -> int:
     h = 1.0 / (base.simulation.accelerometer_rate * os_preset)
     k = max(1, math.ceil(h / args.reference_step - 1e-9))
     band = tuple(args.band) if args.band else None
-    print(f"{args.config} {' '.join(args.set)}: h = {h * 1e6:.3f} µs against h/{k} = {h / k * 1e6:.3f} µs; "
+    shown = Path(args.config).resolve()
+    shown = shown.relative_to(ROOT) if shown.is_relative_to(ROOT) else shown
+    print(f"{shown} {' '.join(args.set)}: h = {h * 1e6:.3f} µs against h/{k} = {h / k * 1e6:.3f} µs; "
           f"{args.width * 1e3:g} mm × {args.depth * 1e6:g} µm, {args.load:g} N, {args.duration:g} s recorded "
           f"after {args.settle:g} s; envelope band {band or default_band(base)} Hz; "
           f"{time.strftime('%Y-%m-%d %H:%M')}", flush=True)

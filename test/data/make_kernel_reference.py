@@ -43,10 +43,11 @@ CASES = {
                                         "damage.formulation": "velocity_source"}),
     "dataset_outer": ("dataset.yaml", {**RING, "damage.location": "outer_race"}),
     "dataset_ball": ("dataset.yaml", {**RING, "damage.location": "ball"}),
-    "paper_inner": ("paper.yaml", {}),
+    "paper_inner": ("paper.yaml", {"simulation.jacobian_every": 4}),   # the preset as recorded (now W every 8)
     # the first-order step: dynamic balls (the balls' finite-difference Jacobian), and the fast
     # preset's quasi-static bearing
-    "paper_euler": ("paper.yaml", {"simulation.integrator": "linearly_implicit_euler", "simulation.oversampling": 20}),
+    "paper_euler": ("paper.yaml", {"simulation.integrator": "linearly_implicit_euler", "simulation.oversampling": 20,
+                                   "simulation.jacobian_every": 4}),
     "fast_inner": ("fast.yaml", {}),
 }
 
