@@ -320,6 +320,75 @@ def test_speed_controller_pi_limits_and_anti_windup():
         assert ctl.get_parameter("setpoint").value == 100.0
 
 
+def test_foreign_and_non_finite_joint_states_are_skipped_and_counted():
+    """A joint state with positions only (``joint_state_publisher``'s), one without the rotor, one
+    whose rotor speed is NaN: the speed controller and the envelope monitor skip and count each
+    (attribute ``skipped``), no command comes of them, and both answer the next good one."""
+    from rotor_rig.nodes.envelope_monitor import EnvelopeMonitor
+
+    with Harness() as h:
+        ctl = h.add(SpeedController(context=h.ctx))
+        mon = h.add(EnvelopeMonitor(context=h.ctx))
+        heard: list = []
+        h.probe.create_subscription(Float64, "/rotor_rig/motor_torque", heard.append, 100)
+        pub = h.probe.create_publisher(JointState, "/rotor_rig/joint_states", 100)
+        h.spin_until(lambda: ctl.pub.get_subscription_count() > 0 and pub.get_subscription_count() >= 2, 60,
+                     "the nodes' subscriptions")
+        positions = JointState(name=["rotor", "cage_1", "cage_2"], position=[0.1, 0.2, 0.3])
+        other = JointState(name=["shaft"], velocity=[1.0])
+        for m in (positions, other, _joint(0.0, math.nan)):
+            pub.publish(m)
+        h.spin_until(lambda: ctl.skipped == 3 and mon.skipped == 3, 30, "three skipped by each")
+        h.spin_for(0.2)
+        assert heard == [] and ctl.commands == 0
+        pub.publish(_joint(0.01, 100.0))
+        h.spin_until(lambda: heard, 30, "the good one answered")
+        assert ctl.commands == 1 and math.isfinite(heard[0].data)
+
+
+def test_a_controller_limit_beyond_the_rigs_is_held_at_the_rigs():
+    """``torque_limit`` 30 N m against the rig's 20 N m (``scenario.max_motor_torque``), in
+    lockstep: the commands sent before the sim's first /diagnostics are refused yet still answer
+    their instants (the rig runs on, holding its torque), the controller then holds its commands
+    at the rig's limit, the sim refuses no more, and the rotor spins up (before: the first refused
+    command stalled the lockstep rig for ever, and a controller saturated at 30 N m was refused on
+    every command)."""
+    with Harness() as h:
+        rec = Recorder(h)
+        sim = sim_node(h, pacing="lockstep")
+        ctl = h.add(SpeedController(context=h.ctx, parameter_overrides=[
+            Parameter("gains", value="custom"), Parameter("kp", value=1.0), Parameter("ki", value=0.0),
+            Parameter("torque_limit", value=30.0)]))
+        limit = sim.cfg.scenario.max_motor_torque
+        h.spin_until(lambda: ctl.rig_torque_limit == limit and ctl.last_command == limit, 120,
+                     "commands at the rig's limit")
+        refused = sim._rejected
+        start = sim.engine.t
+        h.spin_until(lambda: sim.engine.t > start + 0.1, 120, "0.1 s more simulated")
+        h.spin_until(lambda: rec.msgs["diag"] and float(rec.last_diag()["sim_time_s"]) > start + 0.1, 60)
+        d = rec.last_diag()
+        assert d["rejected_torque_commands"] == str(refused) and d["motor_torque_limit_Nm"] == f"{limit:g}"
+        assert ctl.last_command == pytest.approx(limit)
+        assert rec.msgs["joint"][-1].velocity[0] > 10.0   # spinning up under the rig's full torque
+
+
+def test_a_refused_command_answers_its_lockstep_instant():
+    """Lockstep with a controller whose every command is refused (beyond the motor's limit): each
+    still answers its instant, so the rig runs on at its held torque (0 N m here) and counts them,
+    instead of waiting for ever."""
+    with Harness() as h:
+        sim = sim_node(h, pacing="lockstep")
+        limit = sim.cfg.scenario.max_motor_torque
+        pub = h.probe.create_publisher(Float64, "/rotor_rig/motor_torque", 50)
+
+        def answer(msg):
+            pub.publish(Float64(data=2.0 * limit))
+        h.probe.create_subscription(JointState, "/rotor_rig/joint_states", answer, 50)
+        h.spin_until(lambda: sim.engine.t >= 0.1, 120, "0.1 s simulated on refused commands")
+        assert sim._rejected >= 5 and sim._torque == 0.0
+        assert sim.engine.y[sim.engine.system.rotor.layout.omega] == pytest.approx(0.0, abs=1.0)
+
+
 @pytest.mark.parametrize("damaged", [True, False])
 def test_envelope_monitor_flags_the_damaged_bearing_only(damaged):
     """The example monitor on a short run at 3600 rpm: WARN (inner race) with the spall,
@@ -514,6 +583,10 @@ def test_tachometer_topic_and_load_input_reach_the_engine():
         pub.publish(bad)
         h.spin_for(0.5)
         np.testing.assert_allclose(sim.engine.system.rotor.params.load, [30.0, -40.0, 0.25], atol=1e-12)
+        rec = Recorder(h)   # a rejected load is counted as a load, not as a torque command
+        h.spin_until(lambda: rec.msgs["diag"] and rec.last_diag()["rejected_load_commands"] == "1", 30,
+                     "the load's rejection reported")
+        assert rec.last_diag()["rejected_torque_commands"] == "0"
         drain(h)
         assert block_channels(tach[0]) == [("tachometer", "V")]
         assert block_rate(tach[0]) == pytest.approx(sim.cfg.simulation.accelerometer_rate)

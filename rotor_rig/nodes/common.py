@@ -1,12 +1,13 @@
-"""What every node of the suite shares: the namespace, parameter descriptors with ranges,
-and the ``main()`` that inits, spins and shuts down cleanly on SIGINT and SIGTERM
-(``demo_nodes_py`` style)."""
+"""What every node of the suite shares: the namespace, parameter descriptors with ranges, the
+reading of a joint state's speeds, and the ``main()`` that inits, spins and shuts down cleanly on
+SIGINT and SIGTERM (``demo_nodes_py`` style)."""
 
 from __future__ import annotations
 
+import math
 import re
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import rclpy
@@ -22,7 +23,7 @@ from rclpy.signals import SignalHandlerOptions
 from ..config import ConfigError
 from ..stop_signal import StopSignal, ignore_stop_signals
 
-__all__ = ["NAMESPACE", "QOS_PROFILES", "float_param", "int_param", "qos_parameters", "run_node"]
+__all__ = ["NAMESPACE", "QOS_PROFILES", "float_param", "int_param", "joint_speeds", "qos_parameters", "run_node"]
 
 NAMESPACE = "rotor_rig"
 """The suite's one namespace: every node's default, the prefix of its relative topic names."""
@@ -42,6 +43,32 @@ def int_param(desc: str, lo: int, hi: int, read_only: bool = False) -> Parameter
 
 
 QOS_PROFILES = ("reliable", "best_effort", "sensor_data")
+
+
+def joint_speeds(msg, names: Sequence[str]) -> tuple[float, ...] | None:
+    """The velocities of the joints ``names`` in a ``sensor_msgs/JointState`` (rad/s), or None
+    when the message cannot give them: a joint missing, no velocity per joint name (a
+    publisher of positions only, as ``joint_state_publisher`` sends), or a value not finite.
+
+    Examples
+    --------
+    >>> from sensor_msgs.msg import JointState
+    >>> joint_speeds(JointState(name=["rotor"], position=[1.0]), ["rotor"]) is None
+    True
+    >>> joint_speeds(JointState(name=["rotor", "cage_1"], velocity=[377.0, 144.5]), ["rotor"])
+    (377.0,)
+    """
+    if len(msg.velocity) != len(msg.name):
+        return None
+    out = []
+    for n in names:
+        if n not in msg.name:
+            return None
+        v = float(msg.velocity[msg.name.index(n)])
+        if not math.isfinite(v):
+            return None
+        out.append(v)
+    return tuple(out)
 
 
 def qos_parameters(node: Node, group: str, depth: int, profile: str = "reliable") -> QoSProfile:

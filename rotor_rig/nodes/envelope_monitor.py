@@ -6,7 +6,9 @@ its squared-envelope spectrum (band-passed around the outer ring's resonances). 
 lines come from the *measured* speeds — BPFI = Z (f_shaft − f_cage), BPFO = Z f_cage — so
 cage slip does not smear them. On ``/diagnostics`` (``rotor_rig/envelope_monitor``) it
 reports each line's amplitude over the spectrum's median floor around it; WARN when a line
-exceeds ``threshold`` (inner- or outer-race fault suspected), OK otherwise.
+exceeds ``threshold`` (inner- or outer-race fault suspected), OK otherwise. A joint state
+without finite velocities of the rotor and the cage (another publisher's, positions only) is
+skipped and counted (:attr:`EnvelopeMonitor.skipped`).
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from sensor_msgs.msg import JointState, PointCloud2
 
 from ..analysis.envelope import fault_frequencies, line_to_floor, squared_envelope_spectrum
 from .blocks import block_array, stamp, to_seconds
-from .common import NAMESPACE, float_param, int_param, run_node
+from .common import NAMESPACE, float_param, int_param, joint_speeds, run_node
 
 __all__ = ["EnvelopeMonitor", "main"]
 
@@ -54,13 +56,17 @@ class EnvelopeMonitor(Node):
         self._last_index: int | None = None
         self._rate = 0.0
         self._next_t = 0.0
-        self.last: dict = {}
+        self.last: dict = {}   # the last analysis
+        self.skipped = 0       # joint states skipped: without finite velocities of the rotor and the cage
 
     def _on_joints(self, msg: JointState) -> None:
-        cage = f"cage_{self.get_parameter('bearing').value}"
-        if "rotor" in msg.name and cage in msg.name:
-            self._speeds.append((to_seconds(msg.header.stamp), msg.velocity[msg.name.index("rotor")],
-                                 msg.velocity[msg.name.index(cage)]))
+        speeds = joint_speeds(msg, ("rotor", f"cage_{self.get_parameter('bearing').value}"))
+        if speeds is None:   # another publisher's joint state (positions only, other joints) or a non-finite one
+            self.skipped += 1
+            self.get_logger().warning("joint_states without finite velocities of the rotor and the cage skipped "
+                                      f"({self.skipped} so far)", throttle_duration_sec=5.0)
+            return
+        self._speeds.append((to_seconds(msg.header.stamp), *speeds))
 
     def _on_block(self, msg: PointCloud2) -> None:
         a = block_array(msg)

@@ -136,7 +136,8 @@ class SimNode(Node):
         self._last_joint: JointState | None = None
         self._failures = 0
         self._last_failure = ""
-        self._rejected = 0
+        self._rejected = 0        # torque commands refused (not finite, beyond the motor's limit, malformed)
+        self._rejected_loads = 0  # load messages refused
         self._rtf = RealTimeFactor(time.monotonic(), 0.0)
         self.pacing = Pacing(str(self.get_parameter("pacing").value))   # when the next chunk may run
         self.chunk_listeners: list = []  # in-process consumers of every published chunk
@@ -227,7 +228,7 @@ class SimNode(Node):
                 raise ConfigError("load", [f.x, f.y, tq.z], "must be finite")
             self.engine.set_load(radial_force=magnitude, direction_deg=direction, brake_torque=tq.z)
         except ConfigError as exc:
-            self._rejected += 1
+            self._rejected_loads += 1
             self.get_logger().warning(f"load rejected: {exc}", throttle_duration_sec=1.0)
             return
         self.get_logger().info(f"load: {magnitude:g} N at {direction:g} deg, brake {tq.z:g} N m")
@@ -239,14 +240,16 @@ class SimNode(Node):
             why = "not finite" if not math.isfinite(value) else f"beyond the motor's limit ±{limit:g} N m"
             self.get_logger().warning(f"{source} {value!r} rejected: {why}; holding {self._torque:g} N m",
                                       throttle_duration_sec=1.0)
-            return
-        self._torque = float(value)
-        self._last_cmd_t = self.engine.t
+        else:
+            self._torque = float(value)
+            self._last_cmd_t = self.engine.t   # the torque watchdog counts good commands only
+            if self._timed_out:
+                self.get_logger().info("motor_torque commands resumed")
+            self._timed_out = False
+        # a refused command still answers a lockstep instant: the chunk runs on the held torque (a
+        # drive keeps its last good reference), so that one bad command cannot stall the rig for ever
         if self.pacing.command():
             self._wake()
-        if self._timed_out:
-            self.get_logger().info("motor_torque commands resumed")
-        self._timed_out = False
 
     def _on_set_damage(self, req: SetBool.Request, resp: SetBool.Response) -> SetBool.Response:
         geometry = {k: self.get_parameter(f"damage.{k}").value for k in DAMAGE_KEYS}
@@ -457,6 +460,8 @@ class SimNode(Node):
                                f"{g.phase_deg:g} deg",
             "numerical_failures": str(self._failures),
             "rejected_torque_commands": str(self._rejected),
+            "rejected_load_commands": str(self._rejected_loads),
+            "motor_torque_limit_Nm": f"{self.cfg.scenario.max_motor_torque:g}",
             "started_ns": str(self.guard.started_ns),
             "instance": self.guard.instance,
         }

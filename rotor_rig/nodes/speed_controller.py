@@ -19,6 +19,13 @@ the setpoint over ``ramp_time`` s: a run-up or a coast-down, then held). ``gains
 paper-like proportional set (kp = 0.1 N m s/rad, ki = 0, limit 5 N m: the spin-up is
 torque-limited to ≈ 0.9 s, then proportional, settling ≈ drag/kp below the setpoint — the
 paper's 3585 rpm at 3600 rpm rated); ``gains: custom`` uses ``kp``, ``ki``, ``torque_limit``.
+
+The rig's own motor limit (``scenario.max_motor_torque``: the sim refuses a larger command) is
+read from the sim's ``/diagnostics`` (``motor_torque_limit_Nm``); a ``torque_limit`` above it
+is held at it, with one warning. A joint state the law cannot use — no velocity per joint (a
+publisher of positions only, as ``joint_state_publisher`` sends), no ``rotor`` joint, a value
+not finite — is skipped and counted (:attr:`SpeedController.skipped`, a throttled warning):
+nothing but a finite speed reaches a command.
 """
 
 from __future__ import annotations
@@ -26,6 +33,7 @@ from __future__ import annotations
 import math
 import sys
 
+from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -35,7 +43,7 @@ from std_msgs.msg import Float64
 
 from ..units import RPM
 from .blocks import to_seconds
-from .common import NAMESPACE, float_param, run_node
+from .common import NAMESPACE, float_param, joint_speeds, run_node
 
 __all__ = ["PAPER_GAINS", "PROFILES", "SpeedController", "main"]
 
@@ -69,11 +77,15 @@ class SpeedController(Node):
         self.pub = self.create_publisher(Float64, "motor_torque", QoSProfile(depth=50))
         self.create_subscription(JointState, "joint_states", self._on_joint_states, QoSProfile(depth=500))
         self.create_subscription(Float64, "speed_setpoint", self._on_setpoint, QoSProfile(depth=10))
+        self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, QoSProfile(depth=10))
         self._integral = 0.0
         self._next_k: int | None = None
         self._t_last = -math.inf
-        self.last_command = 0.0
-        self.commands = 0
+        self._warned_limit = False
+        self.last_command = 0.0   # the last torque command (N m)
+        self.commands = 0         # commands published
+        self.skipped = 0          # joint states skipped: no rotor velocity, or one not finite
+        self.rig_torque_limit: float | None = None   # the sim's motor limit (N m), once its diagnostics came
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         for p in params:
@@ -85,10 +97,35 @@ class SpeedController(Node):
         return SetParametersResult(successful=True)
 
     def gains(self) -> tuple[float, float, float]:
+        """(kp, ki, the torque limit in force: ``torque_limit``, or the rig's motor limit if lower)."""
         if self.get_parameter("gains").value == "paper":
-            return PAPER_GAINS["kp"], PAPER_GAINS["ki"], PAPER_GAINS["torque_limit"]
-        return (float(self.get_parameter("kp").value), float(self.get_parameter("ki").value),
-                float(self.get_parameter("torque_limit").value))
+            kp, ki, limit = PAPER_GAINS["kp"], PAPER_GAINS["ki"], PAPER_GAINS["torque_limit"]
+        else:
+            kp, ki, limit = (float(self.get_parameter("kp").value), float(self.get_parameter("ki").value),
+                             float(self.get_parameter("torque_limit").value))
+        rig = self.rig_torque_limit
+        if rig is not None and limit > rig:
+            if not self._warned_limit:
+                self._warned_limit = True
+                self.get_logger().warning(f"torque_limit {limit:g} N m is beyond the rig's motor limit {rig:g} N m "
+                                          "(scenario.max_motor_torque): commands are held at the rig's limit")
+            limit = rig
+        return kp, ki, limit
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        """The rig's motor limit, from its sim's status (``motor_torque_limit_Nm``)."""
+        name = f"{self.get_namespace().strip('/')}/sim".lstrip("/")
+        for st in msg.status:
+            if st.name != name:
+                continue
+            for kv in st.values:
+                if kv.key == "motor_torque_limit_Nm":
+                    try:
+                        v = float(kv.value)
+                    except ValueError:
+                        continue
+                    if math.isfinite(v) and v > 0.0:
+                        self.rig_torque_limit = v
 
     def reference(self, t: float) -> float:
         """The speed reference (rad/s) at simulated time ``t`` (s) under ``profile``."""
@@ -108,11 +145,14 @@ class SpeedController(Node):
         self.set_parameters([Parameter("setpoint", value=float(v))])
 
     def _on_joint_states(self, msg: JointState) -> None:
-        if "rotor" not in msg.name:
+        speeds = joint_speeds(msg, ("rotor",))
+        if speeds is None:
+            self.skipped += 1
+            self.get_logger().warning("joint_states without a finite velocity of joint rotor skipped "
+                                      f"({self.skipped} so far)", throttle_duration_sec=5.0)
             return
-        i = msg.name.index("rotor")
         t = to_seconds(msg.header.stamp)
-        w = msg.velocity[i]
+        w = speeds[0]
         rate = float(self.get_parameter("rate").value)
         if t < self._t_last:   # the sim was reset: start afresh
             self._integral, self._next_k = 0.0, None
