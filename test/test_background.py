@@ -107,6 +107,24 @@ def test_broadband_noise_falls_six_db_per_octave_above_its_corner_at_its_rms():
     assert level(400.0, 600.0) / level(700.0, 900.0) == pytest.approx(roll_off(800) / roll_off(500), rel=0.1)
 
 
+@pytest.mark.parametrize("band", [(0.001, 1000.0), (0.1, 2000.0)])
+def test_a_band_down_to_millihertz_is_scaled_to_its_rms_without_a_buffer_of_its_period(band):
+    """A low edge of 0.001 Hz validates, and the background builds at once and holds its RMS:
+    the noise power is Parseval's integral of |H|², not an impulse response of 200 periods of
+    the low edge (153 GiB at 0.001 Hz before, 1.6 GB at 0.1 Hz). Power in 0.001-0.1 Hz is a
+    10⁻⁴ share, so 2 s hold the RMS; the gain is also checked against the band's own
+    equivalent noise bandwidth (2/f_s)·(f_high − f_low)·π/(2·4·sin(π/8))."""
+    cfg = with_changes(load_config(REPO / "config" / "fast.yaml"),
+                       **{"background.broadband_band": list(band), "background.broadband_rms": 0.5})
+    bg = MachineBackground(cfg.background, RATE, 2, ANGLES, seed=7)
+    lo, hi = band
+    enbw = (hi - lo) * (math.pi / 8) / math.sin(math.pi / 8)    # a Butterworth band-pass, 4 poles per edge
+    assert bg._gain ** -2 == pytest.approx(2.0 / RATE * enbw, rel=0.02)
+    _, angle, speed = steady(int(RATE * 2))
+    x = bg.signal(0, 1.0 / RATE, angle, speed)[int(RATE * 0.05):]
+    np.testing.assert_allclose(np.sqrt(np.mean(x ** 2, axis=0)), 0.5, rtol=0.03)
+
+
 def test_chunking_snapshots_and_seeds():
     bg = background(shaft_harmonics=(0.2,), shaft_harmonic_phases_deg=(10.0,), electrical_amplitude=0.05,
                     broadband_rms=0.4)

@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.signal import butter, sosfilt
+from scipy.signal import butter, sosfilt, sosfreqz
 
 from ..config.schema import BackgroundConfig
 from .streams import ACC_N_PER_SENSOR, ACC_RADIAL, ACC_TANGENTIAL
@@ -110,9 +110,12 @@ class MachineBackground:
 
 
 def _noise_power(sos: Array, rate: float, low: float) -> float:
-    """Σ h[n]², the output variance of the band-pass for unit white input (its impulse
-    response summed until it has decayed: 200 periods of the band's low edge)."""
-    n = max(1024, int(200.0 * rate / low))
-    impulse = np.zeros(n)
-    impulse[0] = 1.0
-    return float(np.sum(sosfilt(sos, impulse) ** 2))
+    """Σ h[n]², the output variance of the filter for unit white input, as Parseval's integral
+    (2/rate) ∫₀^{rate/2} |H(f)|² df over a grid geometric from low/1000 (dense where a low band
+    edge is narrow) joined with a linear one to Nyquist: no buffer of the impulse response
+    (which a low edge of 0.001 Hz would make 10¹¹ samples long)."""
+    nyquist = 0.5 * rate
+    f = np.unique(np.concatenate(([0.0], np.geomspace(min(low, nyquist) * 1e-3, nyquist, 40001),
+                                  np.linspace(0.0, nyquist, 8193))))
+    _, resp = sosfreqz(sos, worN=f, fs=rate)
+    return float(2.0 / rate * np.trapezoid(np.abs(resp) ** 2, f))
