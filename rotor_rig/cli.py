@@ -142,8 +142,14 @@ def _cmd_compile(args: argparse.Namespace) -> int:
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
     import json as _json
+    import os
+    import tempfile
     from pathlib import Path
 
+    import yaml
+
+    from .config import config_to_dict
+    from .engine.kernels import ensure_compiled
     from .jobs.sweep_plan import load_sweep
     from .stop_signal import StopSignal
 
@@ -154,20 +160,63 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if not args.dry_run:
         _writable_folder(out)
-    from .jobs.sweep import run_sweep
+    from .jobs.ray_connect import RayUnreachable, probe_address
+    from .jobs.sweep import FolderInUse, lock_folder, run_sweep
     from .jobs.sweep_estimate import describe, estimate_sweep
 
-    estimate = estimate_sweep(plan, out, args.num_cpus)   # measured on this machine, before anything starts
+    lock = None
+    if not args.dry_run:
+        try:   # a folder in use, or a cluster that is not there, is said at once, before anything compiles
+            lock = lock_folder(out)   # held to the end: one driver per folder
+            if os.environ.get("RAY_ADDRESS"):
+                probe_address(os.environ["RAY_ADDRESS"])
+        except (FolderInUse, RayUnreachable) as exc:
+            raise _BadInput(str(exc)) from None
+
+    def on_disk() -> int:
+        return sum((out / s.file_name).exists() for s in plan.runs)
+
+    def stopped(signum: int) -> int:
+        print(f"rotor-rig: sweep stopped by signal {signum}: {on_disk()} of {len(plan.runs)} runs in {out}; "
+              "the same command resumes", file=sys.stderr, flush=True)
+        return 0
+
+    def stopped_while_connecting(signum: int) -> None:   # from the watchdog thread: the main one is in Ray
+        stopped(signum)
+        os._exit(0)
+
+    # the kernels compiled (or found ready) in a stoppable child first, as `rotor-rig compile` and
+    # the sim do: nothing compiles in this process, and the estimate below times runs, not compiles
+    with tempfile.TemporaryDirectory(prefix="rotor-rig-sweep-") as tmp:
+        kinds: dict[str, str] = {}
+        for spec in plan.runs:
+            name = spec.cfg.simulation.integrator
+            if name not in kinds:
+                kinds[name] = str(Path(tmp) / f"{name}.yaml")
+                Path(kinds[name]).write_text(yaml.safe_dump(config_to_dict(spec.cfg), sort_keys=False))
+        try:
+            ready = ensure_compiled(kinds, lambda line: print(f"rotor-rig sweep: {line}", file=sys.stderr,
+                                                               flush=True), lambda: stop.requested)
+        except RuntimeError as exc:
+            print(f"rotor-rig sweep: {exc}", file=sys.stderr)
+            return 1
+    if not ready or stop.requested:
+        return stopped(stop.signum or 2)
+    estimate = estimate_sweep(plan, out, args.num_cpus, stop=stop)   # measured on this machine, before anything
+    if stop.requested:
+        return stopped(stop.signum)
     print(f"rotor-rig sweep: {describe(estimate)}", file=sys.stderr, flush=True)
     if args.dry_run:
         print(_json.dumps(estimate))
         return 0
-    summary = run_sweep(plan, out, num_cpus=args.num_cpus, progress=not args.no_progress, stop=stop)
+    try:
+        summary = run_sweep(plan, out, num_cpus=args.num_cpus, progress=not args.no_progress, stop=stop,
+                            on_stop=stopped_while_connecting, lock=lock)
+    except (FolderInUse, RayUnreachable) as exc:
+        raise _BadInput(str(exc)) from None
     print(_json.dumps(summary))
     if stop.requested:
-        print(f"rotor-rig: sweep stopped by signal {stop.signum}: {summary['planned'] - summary.get('cancelled', 0)}"
-              f" of {summary['planned']} runs in {out}; the same command resumes", file=sys.stderr)
-        return 0
+        return stopped(stop.signum)
     return 1 if summary["failed"] else 0
 
 

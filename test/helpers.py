@@ -9,11 +9,32 @@ import shlex
 import sys
 from pathlib import Path
 
-__all__ = ["PAPER_YAML", "REPO", "fast_and_reference", "installed_env", "make_config", "power_balance_error",
-           "ros2_run_command"]
+__all__ = ["PAPER_YAML", "REPO", "TAG_VARIABLE", "fast_and_reference", "installed_env", "make_config",
+           "power_balance_error", "ros2_run_command", "tagged_processes"]
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER_YAML = REPO / "config" / "paper.yaml"
+TAG_VARIABLE = "ROTOR_RIG_TEST_TAG"   # set in a test's environment: every process it starts inherits it
+
+
+def tagged_processes(tag: str) -> dict[int, str]:
+    """{pid: command line} of the live (not zombie) processes whose environment holds
+    ``ROTOR_RIG_TEST_TAG=tag``: what one test started, and what those started in turn (Ray's
+    daemons and workers, a sweep's guard in its own session), and nothing of another suite's
+    or a user's sweep on the same machine."""
+    mark = f"{TAG_VARIABLE}={tag}".encode()
+    found = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit() or int(entry) == os.getpid():
+            continue
+        try:
+            state = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()[0]
+            if state != "Z" and mark in Path(f"/proc/{entry}/environ").read_bytes().split(b"\0"):
+                found[int(entry)] = Path(f"/proc/{entry}/cmdline").read_bytes().replace(b"\0", b" ").decode(
+                    errors="replace")[:100]
+        except (OSError, IndexError):
+            continue
+    return found
 
 
 def make_config(data: dict, **edits):

@@ -9,9 +9,12 @@ import json
 import math
 import os
 import signal
+import socket
 import subprocess
 import sys
+import threading
 import time
+import uuid
 from pathlib import Path
 
 import h5py
@@ -19,11 +22,10 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from helpers import REPO
+from helpers import REPO, TAG_VARIABLE, tagged_processes
 
 from rotor_rig.jobs.dataset_export import metadata, read_run
 from rotor_rig.jobs.dataset_run import execute_run
-from rotor_rig.jobs.process_guard import ray_processes as guarded
 from rotor_rig.jobs.sweep_plan import load_sweep, plan_sweep
 
 FAST = str(REPO / "config" / "fast.yaml")
@@ -41,8 +43,28 @@ def sweep_cmd(sweep: Path, out: Path, *extra: str) -> list[str]:
     return [sys.executable, "-m", "rotor_rig", "sweep", str(sweep), "--out", str(out), "--no-progress", *extra]
 
 
-def ray_processes() -> list[str]:
-    return [cmd.decode(errors="replace")[:80] for cmd in guarded(extra=(b"process_guard",)).values()]
+@pytest.fixture(autouse=True)
+def own_processes_tag(monkeypatch):
+    """A tag in this test's environment: what it starts is told apart from another suite's sweep."""
+    monkeypatch.setenv(TAG_VARIABLE, uuid.uuid4().hex)
+
+
+def ray_processes(timeout: float = 30.0) -> list[str]:
+    """This test's processes still alive (Ray's, the guard's, a driver's) after waiting up to
+    ``timeout`` s for them to end."""
+    deadline = time.monotonic() + timeout
+    while (left := tagged_processes(os.environ[TAG_VARIABLE])) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    return list(left.values())
+
+
+def await_task(proc: subprocess.Popen, timeout: float = 200.0) -> None:
+    """Wait (polling) until one of this test's Ray tasks runs."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and proc.poll() is None and not any(
+            "ray::_task" in cmd for cmd in tagged_processes(os.environ[TAG_VARIABLE]).values()):
+        time.sleep(0.2)
+    assert proc.poll() is None, proc.communicate()[1][-3000:]
 
 
 @pytest.mark.parametrize("edit, words", [
@@ -220,18 +242,14 @@ def test_a_stopped_sweep_exits_0_and_leaves_no_partial_file_and_no_process(tmp_p
     doc = {**TINY, "duration": 2.0}
     sweep, out = write(tmp_path, doc), tmp_path / "out"
     proc = subprocess.Popen(sweep_cmd(sweep, out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 200
-    while time.monotonic() < deadline and not any(b"ray::_task" in Path(f"/proc/{e}/cmdline").read_bytes()
-                                                  for e in os.listdir("/proc") if e.isdigit()
-                                                  and Path(f"/proc/{e}/cmdline").exists()):
-        time.sleep(0.2)
-    time.sleep(1.0)
+    await_task(proc)
     proc.send_signal(sig)
     _, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 0, stderr[-3000:]
-    assert "Traceback" not in stderr and "the same command resumes" in stderr
+    assert "Traceback" not in stderr
+    # the stop line counts the run files on disk
+    assert f"{len(list(out.glob('*.h5')))} of 4 runs in {out}; the same command resumes" in stderr, stderr[-2000:]
     assert not list(out.glob(".*partial"))
-    time.sleep(1.0)
     assert not ray_processes()
     for p in out.glob("*.h5"):   # whatever finished is whole
         with h5py.File(p) as f:
@@ -251,3 +269,122 @@ def test_a_ramp_run_records_the_speed_profile(tmp_path):
     assert np.all(np.diff(rpm) >= -1e-6) and meta["profile"] == "ramp" and meta["speed_end_rpm"] == 1800
     with pytest.raises(Exception, match="speed_end_rpm"):
         plan_sweep({**doc, "grid": {"fault": ["healthy"], "speed_rpm": [1200]}}, tmp_path)
+
+
+def stderr_lines(proc: subprocess.Popen) -> list[str]:
+    """A list that a thread fills with ``proc``'s stderr lines as they come."""
+    lines: list[str] = []
+    threading.Thread(target=lambda: lines.extend(iter(proc.stderr.readline, "")), daemon=True).start()
+    return lines
+
+
+def wait_for(condition, timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, f"{what} not within {timeout:g} s"
+        time.sleep(0.1)
+
+
+@pytest.mark.timeout(120)
+def test_a_cluster_address_where_no_cluster_answers_is_one_line_and_exit_2(tmp_path):
+    """``RAY_ADDRESS=127.0.0.1:1`` (nothing listens): one line naming the address, exit 2, at once
+    (before: the driver retried for ever and ignored Ctrl-C)."""
+    sweep, out = write(tmp_path, TINY), tmp_path / "out"
+    proc = subprocess.run(sweep_cmd(sweep, out), capture_output=True, text=True, timeout=100,
+                          env={**os.environ, "RAY_ADDRESS": "127.0.0.1:1"})
+    assert proc.returncode == 2, proc.stderr[-3000:]
+    assert proc.stderr.strip().splitlines() == [proc.stderr.strip()] and "RAY_ADDRESS=127.0.0.1:1" in proc.stderr
+    assert "Traceback" not in proc.stderr and not ray_processes()
+
+
+@pytest.mark.timeout(300)
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_stop_while_ray_connects_to_a_silent_cluster_ends_the_sweep_cleanly(tmp_path, sig):
+    """A port that accepts and never answers (Ray's connect retries inside its C++ core, the main
+    thread there): a stop request ends the driver at once, exit 0, the stop line, no process left."""
+    server = socket.create_server(("127.0.0.1", 0))
+    accepted: list = []
+    threading.Thread(target=lambda: [accepted.append(server.accept()) for _ in range(100)], daemon=True).start()
+    sweep, out = write(tmp_path, TINY), tmp_path / "out"
+    proc = subprocess.Popen(sweep_cmd(sweep, out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "RAY_ADDRESS": f"127.0.0.1:{server.getsockname()[1]}"})
+    err = stderr_lines(proc)
+    try:
+        wait_for(lambda: (any("4 runs (0 finished" in line for line in err) and len(accepted) >= 2)
+                 or proc.poll() is not None, 200, "the driver connecting")
+        assert proc.poll() is None, "".join(err)[-3000:]
+        proc.send_signal(sig)
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        server.close()
+    text = "".join(err)
+    assert proc.returncode == 0 and "Traceback" not in text, text[-3000:]
+    assert "0 of 4 runs in" in text and "the same command resumes" in text
+    assert not ray_processes()
+
+
+@pytest.mark.timeout(300)
+def test_ctrl_c_during_the_first_compile_ends_the_sweep_at_once(tmp_path):
+    """An empty kernel cache (a fresh install): the sweep compiles in a stoppable child, saying so;
+    SIGINT then ends it within seconds, exit 0, no compiling child left (before: the driver
+    compiled in its own process and ignored Ctrl-C for about a minute)."""
+    sweep, out = write(tmp_path, TINY), tmp_path / "out"
+    proc = subprocess.Popen(sweep_cmd(sweep, out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")})
+    err = stderr_lines(proc)
+    wait_for(lambda: any("compiling the linearly_implicit_euler kernels" in line for line in err)
+             or proc.poll() is not None, 200, "the compile's first line")
+    proc.send_signal(signal.SIGINT)
+    tic = time.monotonic()
+    proc.wait(timeout=60)
+    text = "".join(err)
+    assert proc.returncode == 0 and "Traceback" not in text, text[-3000:]
+    assert time.monotonic() - tic < 30 and "0 of 4 runs in" in text
+    assert not ray_processes()
+
+
+def test_two_processes_writing_one_index_never_collide(tmp_path):
+    """Two processes each rewriting ``index.parquet``/``index.csv`` of one folder 150 times (before:
+    fixed temporary names, ≈ a third of the writes failed with FileNotFoundError)."""
+    script = ("import sys; from pathlib import Path; from rotor_rig.jobs.dataset_export import write_index\n"
+              "rows = [{'file': f'{sys.argv[2]}{i}.h5', 'run_id': str(i)} for i in range(20)]\n"
+              "for _ in range(150): write_index(rows, Path(sys.argv[1]))\n")
+    procs = [subprocess.Popen([sys.executable, "-c", script, str(tmp_path), name], stderr=subprocess.PIPE, text=True)
+             for name in ("a", "b")]
+    for p in procs:
+        _, err = p.communicate(timeout=200)
+        assert p.returncode == 0, err[-2000:]
+    index = pd.read_parquet(tmp_path / "index.parquet")
+    assert len(index) == 20 and index["file"].str[0].nunique() == 1            # one writer's whole table
+    assert list(pd.read_csv(tmp_path / "index.csv")["file"]) == list(index["file"])
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".index.lock", "index.csv", "index.parquet"]
+
+
+@pytest.mark.timeout(600)
+def test_a_second_sweep_into_a_folder_indexes_both_and_a_second_driver_is_refused(tmp_path):
+    """A folder holding a first sweep's runs: a second, different sweep keeps them in the index
+    (before: it rewrote the index from its own plan, the first sweep's files left out); a driver
+    started on a folder that another driver writes is refused with one line, exit 2."""
+    out = tmp_path / "out"
+    first = plan_sweep({**TINY, "grid": {"fault": ["healthy"], "speed_rpm": [1200], "radial_load": [0.0, 30.0]}},
+                       tmp_path)
+    out.mkdir()
+    for spec in first.runs:
+        execute_run(spec, out)
+    doc = {**TINY, "duration": 1.0, "grid": {"fault": ["healthy", "inner_race"], "speed_rpm": [1800]}}
+    sweep = write(tmp_path, doc)
+    proc = subprocess.Popen(sweep_cmd(sweep, out, "--num-cpus", "1"), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    await_task(proc)
+    second = subprocess.run(sweep_cmd(sweep, out), capture_output=True, text=True, timeout=200)
+    assert second.returncode == 2 and "another rotor-rig sweep writes there" in second.stderr, second.stderr[-2000:]
+    assert f"pid {proc.pid}" in second.stderr and len(second.stderr.strip().splitlines()) == 1
+    _, err = proc.communicate(timeout=400)
+    assert proc.returncode == 0, err[-3000:]
+    index = pd.read_parquet(out / "index.parquet")
+    expected = sorted([s.file_name for s in first.runs] + [s.file_name for s in load_sweep(sweep).runs])
+    assert sorted(index["file"]) == expected == sorted(p.name for p in out.glob("*.h5"))
+    assert index["sha256"].str.len().eq(64).all()
+    assert not ray_processes()

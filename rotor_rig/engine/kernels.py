@@ -6,8 +6,13 @@ numba's compiler swallows the ``KeyboardInterrupt`` that Ctrl-C raises and carri
 compiling is done by a child process (``python -m rotor_rig.engine.kernels CONFIG``) that
 builds the configured rig and advances it one step, while the caller logs its progress and
 stops it, and itself, on a stop request. A stamp in the cache folder, named by the integrator,
-the package's location and its kernel sources, records a finished compile: with it, a start
-loads the cached kernels in its own process in well under a second.
+the package's location and its kernel sources, records a finished compile and the cache's index
+files then: with it, and those files there and whole, a start loads the cached kernels in its
+own process in well under a second. A cache file cut short, emptied or overwritten (a full
+disk, a killed copy) is found before anything loads it (each file's pickle stream walked to its
+end, nothing unpickled), said, removed, and compiled again in the child. The child runs the
+caller's copy of the package (``python -P``, the caller's package first on ``PYTHONPATH``), never
+one that the working folder happens to hold.
 
 Examples
 --------
@@ -17,6 +22,10 @@ Examples
 from __future__ import annotations
 
 import hashlib
+import io
+import json
+import os
+import pickletools
 import subprocess
 import sys
 import tempfile
@@ -26,25 +35,78 @@ from pathlib import Path
 
 import numba
 
-__all__ = ["compile_kernels", "ensure_compiled", "kernels_ready"]
+__all__ = ["cache_problems", "clear_cache", "compile_kernels", "ensure_compiled", "kernels_ready"]
 
 POLL = 0.1        # s (wall): how often the caller looks at its stop request while a child compiles
 PROGRESS = 15.0   # s (wall): how often it says that the compile is still running
+PACKAGE_MARK = "ROTOR_RIG_COMPILE_PACKAGE"   # the package folder the compiling child must import
+CACHE_SUFFIXES = (".nbi", ".nbc")            # numba's index and data files
+
+
+def _package() -> Path:
+    return Path(__file__).resolve().parents[1]
+
+
+def _cache_dir() -> Path:
+    return Path(numba.config.CACHE_DIR)
+
+
+def _cache_files() -> list[Path]:
+    root = _cache_dir()
+    return sorted(p for p in root.rglob("*") if p.suffix in CACHE_SUFFIXES) if root.is_dir() else []
+
+
+def _walk_pickles(data: bytes, count: int) -> None:
+    """Walk ``count`` pickle streams of ``data`` to their STOP and the bytes to their end,
+    unpickling nothing; raises ValueError on a stream cut short, an unknown opcode or bytes left."""
+    stream = io.BytesIO(data)
+    for _ in range(count):
+        for _ in pickletools.genops(stream):
+            pass
+    if stream.read(1):
+        raise ValueError("bytes after the last pickle")
+
+
+def cache_problems() -> dict[Path, str]:
+    """The damaged files of this version's kernel cache (path → what is wrong): an index
+    (``.nbi``: numba's version, then the source stamp and overloads) or a data file (``.nbc``)
+    whose pickle streams do not read whole."""
+    problems = {}
+    for path in _cache_files():
+        try:
+            _walk_pickles(path.read_bytes(), 2 if path.suffix == ".nbi" else 1)
+        except (OSError, ValueError) as exc:
+            problems[path] = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+    return problems
+
+
+def clear_cache() -> int:
+    """Remove this version's compiled kernels and ready stamps (``rotor-rig compile --force``);
+    returns how many files went."""
+    gone = 0
+    for path in [*_cache_files(), *_cache_dir().glob("ready-*")]:
+        path.unlink(missing_ok=True)
+        gone += 1
+    return gone
 
 
 def _stamp(integrator: str) -> Path:
     """The file that says ``integrator``'s kernels of this package copy are in the cache."""
     from .. import KERNEL_SOURCE_DIGEST
 
-    package = Path(__file__).resolve().parents[1]
-    key = hashlib.sha1(f"{package}\0{KERNEL_SOURCE_DIGEST}".encode()).hexdigest()[:16]
-    return Path(numba.config.CACHE_DIR) / f"ready-{integrator}-{key}"
+    key = hashlib.sha1(f"{_package()}\0{KERNEL_SOURCE_DIGEST}".encode()).hexdigest()[:16]
+    return _cache_dir() / f"ready-{integrator}-{key}"
 
 
 def kernels_ready(integrator: str) -> bool:
     """True once :func:`compile_kernels` has finished for ``integrator`` (``simulation.integrator``)
-    with this package's sources and cache folder."""
-    return _stamp(integrator).is_file()
+    with this package's sources and cache folder, and every index file the compile left is still
+    there (a cache emptied by hand is compiled again in the child, not silently in the caller)."""
+    try:
+        files = json.loads(_stamp(integrator).read_text())["index_files"]
+    except (OSError, ValueError, KeyError, TypeError):   # none, or one of an older layout
+        return False
+    return bool(files) and all((_cache_dir() / f).is_file() for f in files)
 
 
 def compile_kernels(config_path: str) -> tuple[str, float]:
@@ -64,8 +126,34 @@ def compile_kernels(config_path: str) -> tuple[str, float]:
     engine.restore(snap)
     stamp = _stamp(cfg.simulation.integrator)
     stamp.parent.mkdir(parents=True, exist_ok=True)
-    stamp.write_text(f"{config_path}\n")
+    index = [str(p.relative_to(_cache_dir())) for p in _cache_files() if p.suffix == ".nbi"]
+    tmp = stamp.with_name(f".{stamp.name}.{os.getpid()}")
+    tmp.write_text(json.dumps({"config": config_path, "package": str(_package()), "index_files": index}) + "\n")
+    os.replace(tmp, stamp)
     return cfg.simulation.integrator, time.monotonic() - t0
+
+
+def _remove_damaged(log: Callable[[str], None]) -> None:
+    """Say and remove what :func:`cache_problems` finds (and every ready stamp: what they vouched
+    for is gone), so that the child compiles those kernels again."""
+    problems = cache_problems()
+    if not problems:
+        return
+    for path, why in problems.items():
+        log(f"the kernel cache file {path} is damaged ({why}): removed, its kernels are compiled again")
+        path.unlink(missing_ok=True)
+    for stamp in _cache_dir().glob("ready-*"):
+        stamp.unlink(missing_ok=True)
+
+
+def _child_command(path: str) -> tuple[list[str], dict[str, str]]:
+    """The compiling child's command line and environment: this very package copy (``-P``: no
+    working folder on the path; the package's parent folder first on ``PYTHONPATH``)."""
+    package = _package()
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(package.parent), *filter(None, [env.get("PYTHONPATH")])])
+    env[PACKAGE_MARK] = str(package)
+    return [sys.executable, "-P", "-m", __name__, path], env
 
 
 def ensure_compiled(configs: dict[str, str], log: Callable[[str], None],
@@ -76,6 +164,7 @@ def ensure_compiled(configs: dict[str, str], log: Callable[[str], None],
     logging through ``log`` before, every ``PROGRESS`` s and after. Returns False (every child
     stopped, nothing left behind but numba's complete cache files) as soon as
     ``stop_requested()``; raises RuntimeError with a failed child's last line."""
+    _remove_damaged(log)
     todo = {name: path for name, path in configs.items() if not kernels_ready(name)}
     if not todo:
         return True
@@ -87,8 +176,9 @@ def ensure_compiled(configs: dict[str, str], log: Callable[[str], None],
     try:
         for name, path in todo.items():
             err = tempfile.TemporaryFile(mode="w+")
-            children[name] = (subprocess.Popen([sys.executable, "-m", __name__, path], stdin=subprocess.DEVNULL,
-                                               stdout=subprocess.DEVNULL, stderr=err, text=True), err)
+            command, env = _child_command(path)
+            children[name] = (subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                               stderr=err, text=True, env=env), err)
         said = t0
         while any(child.poll() is None for child, _ in children.values()):
             if stop_requested():
@@ -111,7 +201,9 @@ def ensure_compiled(configs: dict[str, str], log: Callable[[str], None],
             text = err.read().strip()
             err.close()
             if child.returncode != 0 or not kernels_ready(name):
-                failures.append(f"{name}: {text.splitlines()[-1] if text else f'exit code {child.returncode}'}")
+                why = (text.splitlines()[-1] if text else f"exit code {child.returncode}" if child.returncode
+                       else f"exit code 0 without its ready stamp {_stamp(name)}")
+                failures.append(f"{name}: {why}")
     if failures and not stop_requested():
         raise RuntimeError("compiling the kernels failed: " + "; ".join(failures))
     log(f"compiled the {names} kernels in {time.monotonic() - t0:.0f} s (cached for later starts)")
@@ -125,6 +217,10 @@ def main(argv: list[str] | None = None) -> int:
     if len(args) != 1:
         print("usage: python -m rotor_rig.engine.kernels CONFIG", file=sys.stderr)
         return 2
+    expected = os.environ.get(PACKAGE_MARK)
+    if expected and Path(expected) != _package():
+        print(f"the compiling child imported {_package()}, not its caller's {expected}", file=sys.stderr)
+        return 3
     compile_kernels(args[0])
     return 0
 

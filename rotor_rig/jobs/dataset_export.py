@@ -238,9 +238,12 @@ def check_run_file(path: Path, run_id: str, recorded: dict[str, Any] | None = No
 
 def write_index(rows: list[dict[str, Any]], out: Path) -> tuple[Path, Path]:
     """``index.parquet`` and ``index.csv`` in ``out`` (rows sorted by file name), each written
-    whole under a temporary name and renamed."""
+    whole under a temporary name of its own and renamed, the pair under an exclusive lock on
+    ``out/.index.lock`` (two writers never mix their pairs nor take each other's temporary file)."""
     import csv
+    import fcntl
     import os
+    import tempfile
 
     import pyarrow as pa
     import pyarrow.parquet as pq
@@ -251,14 +254,25 @@ def write_index(rows: list[dict[str, Any]], out: Path) -> tuple[Path, Path]:
         cols[c] = [None if isinstance(x, float) and math.isnan(x) else x for x in v]
     table = pa.table(cols)
     pq_path, csv_path = out / "index.parquet", out / "index.csv"
-    tmp = out / ".index.parquet.tmp"
-    pq.write_table(table, tmp)
-    os.replace(tmp, pq_path)
-    tmp = out / ".index.csv.tmp"
-    with open(tmp, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(INDEX_COLUMNS))
-        w.writeheader()
-        for r in rows:
-            w.writerow({c: ("" if r.get(c) is None else r.get(c)) for c in INDEX_COLUMNS})
-    os.replace(tmp, csv_path)
+    with open(out / ".index.lock", "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        for final in (pq_path, csv_path):
+            fd, name = tempfile.mkstemp(dir=out, prefix=f".{final.name}.", suffix=".tmp")
+            try:
+                with os.fdopen(fd, "w", newline="") as fh:
+                    if final is pq_path:
+                        fh.close()
+                        pq.write_table(table, name)
+                    else:
+                        w = csv.DictWriter(fh, fieldnames=list(INDEX_COLUMNS))
+                        w.writeheader()
+                        for r in rows:
+                            w.writerow({c: ("" if r.get(c) is None else r.get(c)) for c in INDEX_COLUMNS})
+                umask = os.umask(0)
+                os.umask(umask)
+                os.chmod(name, 0o666 & ~umask)   # as open() would have made it
+                os.replace(name, final)
+            except BaseException:
+                Path(name).unlink(missing_ok=True)
+                raise
     return pq_path, csv_path

@@ -12,26 +12,61 @@ from the files at the end. On a resume every finished file is checked first — 
 checksum against the index, or opened and read whole — and one that fails is moved to
 ``corrupt/``, reported, and made again.
 SIGINT/SIGTERM: the running tasks are cancelled, their partial files removed, Ray shut down,
-exit 0.
+exit 0 — also while Ray connects (:mod:`~rotor_rig.jobs.ray_connect`).
+
+One driver per folder: the driver holds an exclusive lock on ``DIR/.sweep.lock`` while it
+runs, and a second driver on the same folder is refused with one line (exit 2). A folder may
+hold the runs of several sweeps, made one after another: the index describes every run file
+in it — this sweep's rows, the index's rows of the others' files (their size unchanged), or
+the others' metadata.
 """
 
 from __future__ import annotations
 
+import fcntl
 import os
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 from ..stop_signal import StopSignal
 from .dataset_run import PARTIAL_SUFFIX, execute_run
 from .process_guard import start_guard
+from .ray_connect import connect_ray
 from .sweep_plan import RunSpec, SweepPlan
 
-__all__ = ["CORRUPT_DIR", "MAX_RETRIES", "run_sweep", "warm_kernels"]
+__all__ = ["CORRUPT_DIR", "LOCK_NAME", "MAX_RETRIES", "RUN_SUFFIXES", "FolderInUse", "lock_folder", "run_sweep",
+           "warm_kernels"]
 
 MAX_RETRIES = 3
 CORRUPT_DIR = "corrupt"   # where a resumed sweep moves the finished files that fail their check
+LOCK_NAME = ".sweep.lock"   # held (flock) by the one driver writing the folder
+RUN_SUFFIXES = (".h5", ".mat")
+
+
+class FolderInUse(RuntimeError):
+    """Another driver holds the output folder's lock (one line for the user)."""
+
+
+def lock_folder(out: Path) -> IO[str]:
+    """Hold ``out/.sweep.lock`` exclusively (released when the returned file closes or this process
+    ends, however it ends); raise :class:`FolderInUse` naming the holder if another driver has it."""
+    fh = open(out / LOCK_NAME, "a+")
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        fh.seek(0)
+        holder = fh.read().strip() or "another process"
+        fh.close()
+        raise FolderInUse(f"--out {out}: another rotor-rig sweep writes there ({holder}); wait for it to end, "
+                          "or give this one another folder") from None
+    fh.seek(0)
+    fh.truncate()
+    fh.write(f"pid {os.getpid()} on {os.uname().nodename}\n")
+    fh.flush()
+    return fh
 
 
 def warm_kernels(plan: SweepPlan) -> None:
@@ -80,11 +115,28 @@ def _move_aside_corrupt(plan: SweepPlan, out: Path) -> list[dict[str, str]]:
     return moved
 
 
-def _rows_from_files(plan: SweepPlan, out: Path) -> list[dict[str, Any]]:
-    from .dataset_export import index_row, read_metadata
+def _folder_rows(out: Path, known: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """The index rows of every run file in ``out``: ``known``'s (this sweep's) where the size
+    matches, else the index's row of it (another sweep's file, its size unchanged), else one
+    from its metadata; a file that cannot be read is left out, with a line on stderr."""
+    from .dataset_export import index_row, read_index, read_metadata
 
-    return [index_row(read_metadata(out / s.file_name), out / s.file_name) for s in plan.runs
-            if (out / s.file_name).exists()]
+    recorded = read_index(out)
+    rows = {}
+    for path in sorted(out.iterdir()):
+        if path.name.startswith(".") or path.suffix not in RUN_SUFFIXES or not path.is_file():
+            continue
+        size = path.stat().st_size
+        row = known.get(path.name) or recorded.get(path.name)
+        if row is not None and row.get("bytes") == size and row.get("sha256"):
+            rows[path.name] = row
+            continue
+        try:
+            rows[path.name] = index_row(read_metadata(path), path)
+        except Exception as exc:   # whatever h5py or SciPy raise on a file cut short or foreign
+            print(f"rotor-rig: {path.name}: left out of the index, unreadable ({type(exc).__name__})",
+                  file=sys.stderr)
+    return rows
 
 
 def _task(spec: RunSpec, out: str) -> dict[str, Any]:
@@ -93,63 +145,80 @@ def _task(spec: RunSpec, out: str) -> dict[str, Any]:
 
 
 def run_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None, progress: bool = True,
-              stop: StopSignal | None = None) -> dict[str, Any]:
+              stop: StopSignal | None = None, on_stop: Callable[[int], None] | None = None,
+              lock: IO[str] | None = None) -> dict[str, Any]:
     """Run every run of ``plan`` not yet in ``out``; returns a summary (runs planned, skipped,
-    done, failed, wall seconds, the index paths). Ray is started here and shut down on return."""
+    done, failed, wall seconds, the index paths). Ray is started here and shut down on return;
+    ``on_stop(signum)`` ends the process if a stop signal comes while Ray connects; ``lock``: the
+    folder's lock if the caller holds it already (:func:`lock_folder`). Raises
+    :class:`FolderInUse` if another driver writes ``out``, and
+    :class:`~rotor_rig.jobs.ray_connect.RayUnreachable` if no cluster answers at ``RAY_ADDRESS``."""
+    stop = stop or StopSignal()
+    out.mkdir(parents=True, exist_ok=True)
+    own = lock is None
+    lock = lock_folder(out) if lock is None else lock
+    try:
+        return _run_locked(plan, out, num_cpus, progress, stop, on_stop)
+    finally:
+        if own:
+            lock.close()
+
+
+def _run_locked(plan: SweepPlan, out: Path, num_cpus: int | None, progress: bool, stop: StopSignal,
+                on_stop: Callable[[int], None] | None) -> dict[str, Any]:
     import ray
     from tqdm import tqdm
 
     from .dataset_export import write_index
 
-    stop = stop or StopSignal()
-    out.mkdir(parents=True, exist_ok=True)
     _remove_partials(out)   # of a driver or worker killed before
     moved = _move_aside_corrupt(plan, out)
     todo = [s for s in plan.runs if not (out / s.file_name).exists()]
     skipped = len(plan.runs) - len(todo)
-    rows = {r["file"]: r for r in _rows_from_files(plan, out)}   # the index so far, kept in memory
+    rows = _folder_rows(out, {})   # the index so far (this sweep's runs and any other's), kept in memory
     t0 = time.monotonic()
     summary: dict[str, Any] = {"planned": len(plan.runs), "skipped": skipped, "done": 0, "failed": [],
                                "moved_aside": moved}
-    if todo:
+    if todo and not stop.requested:
         warm_kernels(SweepPlan(plan.source, tuple(todo)))
     address = os.environ.get("RAY_ADDRESS")
     if todo and not stop.requested:
-        if not address:   # a local instance: the workers at normal priority (Ray nices them to 15)
-            os.environ.setdefault("RAY_worker_niceness", "0")
         guard = start_guard(out)   # takes Ray's processes down if this driver is killed
-        ray.init(address=address or None, num_cpus=None if address else num_cpus, include_dashboard=False,
-                 log_to_driver=False, configure_logging=True, logging_level="ERROR")
-        stop.install()   # Ray's core worker installs its own SIGTERM handler (it exits 1): ours again
-        remote = ray.remote(num_cpus=1, max_retries=MAX_RETRIES, retry_exceptions=False)(_task)
-        pending = {remote.remote(s, str(out)): s for s in todo}
-        bar = tqdm(total=len(plan.runs), initial=skipped, unit="run", desc="sweep", disable=not progress,
-                   file=sys.stderr, dynamic_ncols=True)
+        pending: dict = {}
         try:
-            while pending and not stop.requested:
-                ready, _ = ray.wait(list(pending), num_returns=1, timeout=0.5)
-                for ref in ready:
-                    spec = pending.pop(ref)
-                    try:
-                        row = ray.get(ref)
-                        rows[row["file"]] = row
-                        summary["done"] += 1
-                    except Exception as exc:   # a run that failed every retry: reported, the sweep goes on
-                        summary["failed"].append({"run_id": spec.run_id, "error": str(exc).splitlines()[-1]})
-                    write_index(list(rows.values()), out)
-                    bar.update(1)
+            connect_ray(address, num_cpus, stop, on_stop or (lambda signum: os._exit(0)))
+            remote = ray.remote(num_cpus=1, max_retries=MAX_RETRIES, retry_exceptions=False)(_task)
+            pending = {remote.remote(s, str(out)): s for s in todo} if not stop.requested else {}
+            bar = tqdm(total=len(plan.runs), initial=skipped, unit="run", desc="sweep",
+                       disable=not progress or stop.requested, file=sys.stderr, dynamic_ncols=True)
+            try:
+                while pending and not stop.requested:
+                    ready, _ = ray.wait(list(pending), num_returns=1, timeout=0.5)
+                    for ref in ready:
+                        spec = pending.pop(ref)
+                        try:
+                            row = ray.get(ref)
+                            rows[row["file"]] = row
+                            summary["done"] += 1
+                        except Exception as exc:   # a run that failed every retry: reported, the sweep goes on
+                            summary["failed"].append({"run_id": spec.run_id, "error": str(exc).splitlines()[-1]})
+                        write_index(list(rows.values()), out)
+                        bar.update(1)
+            finally:
+                bar.close()
         finally:
-            bar.close()
             for ref in pending:
                 ray.cancel(ref, force=True)
-            ray.shutdown()
-            if pending:
+            if ray.is_initialized():
+                ray.shutdown()
+            if pending or stop.requested:
                 _remove_partials(out)
             guard.terminate()
             guard.wait()
         summary["cancelled"] = len(pending)
-    final = _rows_from_files(plan, out)   # from the files once more: what is on disk is the index
-    summary["index"] = [str(p) for p in write_index(final, out)]
-    summary["complete"] = len(final) == len(plan.runs)
+    final = _folder_rows(out, rows)   # from the folder once more: what is on disk is the index
+    summary["index"] = [str(p) for p in write_index(list(final.values()), out)]
+    summary["on_disk"] = sum((out / s.file_name).exists() for s in plan.runs)
+    summary["complete"] = summary["on_disk"] == len(plan.runs)
     summary["wall_s"] = round(time.monotonic() - t0, 2)
     return summary

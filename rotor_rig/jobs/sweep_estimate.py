@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ..stop_signal import StopSignal
 from .sweep_plan import RunSpec, SweepPlan
 
 __all__ = ["PROBE_DURATION", "describe", "estimate_sweep"]
@@ -33,10 +34,12 @@ def _wall_per_simulated_second(spec: RunSpec) -> tuple[float, float]:
     model, at the run's speed."""
     from ..engine.engine import Engine
 
+    warm = Engine(spec.cfg, start="paper")   # the kernels loaded from the cache first: once per worker, not per run
+    warm.advance(warm.h * spec.cfg.simulation.oversampling)
     tic = time.perf_counter()
     e = Engine(spec.cfg, start="static_equilibrium", speed=spec.speed_start)   # as the run starts
     e.set_speed_profile(spec.speed_start, 0.0)
-    e.advance(e.h * spec.cfg.simulation.oversampling)   # compiled (or loaded) first
+    e.advance(e.h * spec.cfg.simulation.oversampling)
     setup = time.perf_counter() - tic
     n = max(1, round(PROBE_DURATION / e.h))
     tic = time.perf_counter()
@@ -57,11 +60,12 @@ def _bytes_per_run(spec: RunSpec) -> float:
     return 8.0 * channels_rate * spec.duration
 
 
-def estimate_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None) -> dict[str, Any]:
+def estimate_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None,
+                   stop: StopSignal | None = None) -> dict[str, Any]:
     """The plan's size and cost: runs planned, finished in ``out``, to make; simulated seconds
     (settle + recording) to make; the measured wall time per simulated second of each model; the
     estimated wall time on ``num_cpus`` (default: this machine's cores; one run per CPU); the disk
-    the files will take."""
+    the files will take. A ``stop`` requested ends the measuring early (the result then partial)."""
     from .dataset_export import check_run_file, read_index
 
     recorded = read_index(out)
@@ -73,12 +77,14 @@ def estimate_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None) -> d
     cost: dict[tuple, tuple[float, float]] = {}
     for spec in todo:
         key = _model_key(spec)
+        if stop is not None and stop.requested:
+            break
         if key not in cost:
             cost[key] = _wall_per_simulated_second(spec)
     simulated = sum(s.settle + s.duration for s in todo)
     # the recording runs past its end by the filters' delay and a margin (dataset_run.simulate_run)
     cpu_s = sum((s.settle + s.duration + RECORD_MARGIN) * cost[_model_key(s)][0] + cost[_model_key(s)][1]
-                for s in todo)
+                for s in todo if _model_key(s) in cost)
     per_file = (sum(p.stat().st_size for p in finished) / len(finished) if finished
                 else sum(_bytes_per_run(s) for s in plan.runs) / max(len(plan.runs), 1))
     return {"planned": len(plan.runs), "finished": len(finished), "to_make": len(todo),

@@ -1,0 +1,116 @@
+"""The sweep driver's connection to Ray (docs/datasets.md §1): a local instance, or the cluster
+at ``RAY_ADDRESS``, with a deadline and a stop request honoured while it connects.
+
+``ray.init`` on an address where no cluster answers retries in Ray's C++ core for ever, with the
+interpreter's main thread inside it, so a signal's Python handler never runs. So the address is
+first probed (a TCP connect of ``PROBE_TIMEOUT`` s: a refused or silent port is one line, exit
+2), and while ``ray.init`` runs a watchdog thread reads the interpreter's signal wake-up socket
+(written by the C-level handler at once, whatever the main thread does): a SIGINT/SIGTERM
+then ends the driver cleanly (its process guard takes down what Ray started), and a cluster
+that has not answered within ``CONNECT_DEADLINE`` s is one line, exit 2.
+"""
+
+from __future__ import annotations
+
+import os
+import select
+import signal
+import socket
+import sys
+import threading
+import time
+from collections.abc import Callable
+
+from ..stop_signal import StopSignal
+
+__all__ = ["CONNECT_DEADLINE", "PROBE_TIMEOUT", "RayUnreachable", "connect_ray", "probe_address"]
+
+PROBE_TIMEOUT = 5.0       # s: the TCP connect to the cluster's address
+CONNECT_DEADLINE = 60.0   # s: ray.init on a cluster address
+EXIT_BAD_INPUT = 2
+
+
+class RayUnreachable(RuntimeError):
+    """No Ray cluster answers at the given address (one line for the user)."""
+
+
+def _host_port(address: str) -> tuple[str, int] | None:
+    """(host, port) of ``host:port`` or ``ray://host:port``; None for ``auto``/``local`` (Ray finds them)."""
+    rest = address.removeprefix("ray://")
+    if rest in ("auto", "local", "") or ":" not in rest:
+        return None
+    host, _, port = rest.rpartition(":")
+    try:
+        return host.strip("[]"), int(port)
+    except ValueError:
+        raise RayUnreachable(f"RAY_ADDRESS={address}: not host:port") from None
+
+
+def probe_address(address: str) -> None:
+    """Raise :class:`RayUnreachable` unless something accepts a TCP connection at ``address``."""
+    target = _host_port(address)
+    if target is None:
+        return
+    try:
+        with socket.create_connection(target, timeout=PROBE_TIMEOUT):
+            pass
+    except OSError as exc:
+        why = "no answer" if isinstance(exc, TimeoutError) else exc.strerror or type(exc).__name__
+        raise RayUnreachable(f"RAY_ADDRESS={address}: no Ray cluster answers there ({why}); start one "
+                             "(`ray start --head`) or unset RAY_ADDRESS for a local instance") from None
+
+
+def connect_ray(address: str | None, num_cpus: int | None, stop: StopSignal,
+                on_stop: Callable[[int], None]) -> None:
+    """``ray.init`` on ``address`` (None: a local instance of ``num_cpus`` CPUs), the stop handler
+    ``stop`` installed again afterwards (Ray's core worker installs its own SIGTERM handler, which
+    exits 1). A stop signal while it connects calls ``on_stop(signum)`` (it must end the process);
+    an address that does not answer raises :class:`RayUnreachable`; the deadline passed ends the
+    process with one line and exit 2."""
+    import ray
+
+    if address:
+        probe_address(address)
+    else:   # a local instance: the workers at normal priority (Ray nices them to 15)
+        os.environ.setdefault("RAY_worker_niceness", "0")
+    wake_read, wake_write = socket.socketpair()
+    wake_write.setblocking(False)
+    on_main = threading.current_thread() is threading.main_thread()
+    previous = signal.set_wakeup_fd(wake_write.fileno(), warn_on_full_buffer=False) if on_main else -1
+    done = threading.Event()
+
+    def watch() -> None:
+        deadline = time.monotonic() + CONNECT_DEADLINE
+        while not done.is_set():
+            ready, _, _ = select.select([wake_read], [], [], 0.2)
+            if done.is_set():
+                return
+            if ready:
+                sigs = [b for b in wake_read.recv(64) if b in (signal.SIGINT, signal.SIGTERM)]
+                if sigs:
+                    on_stop(sigs[0])
+            if address and time.monotonic() > deadline:
+                print(f"rotor-rig: error: RAY_ADDRESS={address}: no Ray cluster answered within "
+                      f"{CONNECT_DEADLINE:g} s", file=sys.stderr, flush=True)
+                os._exit(EXIT_BAD_INPUT)
+
+    watchdog = threading.Thread(target=watch, name="ray-connect-watchdog", daemon=True)
+    watchdog.start()
+    try:
+        ray.init(address=address or None, num_cpus=None if address else num_cpus, include_dashboard=False,
+                 log_to_driver=False, configure_logging=True, logging_level="ERROR")
+    except SystemExit:   # Ray's SIGTERM handler, installed during init, fired before ours was back
+        stop.signum = signal.SIGTERM
+    except (ConnectionError, RuntimeError, ValueError) as exc:
+        done.set()
+        line = " ".join(str(exc).split())[:300]
+        raise RayUnreachable(f"RAY_ADDRESS={address}: {line}" if address else f"a local Ray instance: {line}") \
+            from None
+    finally:
+        done.set()
+        if on_main:
+            signal.set_wakeup_fd(previous)
+        watchdog.join(timeout=1.0)
+        wake_read.close()
+        wake_write.close()
+        stop.install()
