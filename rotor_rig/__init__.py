@@ -9,6 +9,7 @@ from pathlib import Path
 
 KERNEL_PACKAGES = ("model", "engine")   # where the numba kernels live (and all they read at compile time)
 _CHOSEN_MARK = "ROTOR_RIG_NUMBA_CACHE_DIR"   # NUMBA_CACHE_DIR as this package set it
+_FALLBACK_MARK = "ROTOR_RIG_CACHE_FALLBACK"    # the temporary cache folder, once said
 
 
 def _numba_cache_dir() -> str:
@@ -31,26 +32,64 @@ def _numba_cache_dir() -> str:
     chosen = os.environ.get("NUMBA_CACHE_DIR")
     if chosen and chosen != os.environ.get(_CHOSEN_MARK):
         return digest.hexdigest()
-    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "rotor_rig" / "numba"
+    base = _cache_base()
     here = base / digest.hexdigest()[:16]
     os.environ["NUMBA_CACHE_DIR"] = os.environ[_CHOSEN_MARK] = str(here)
     numba = sys.modules.get("numba")
     if numba is not None:   # imported before this package: tell it directly
         numba.config.CACHE_DIR = str(here)
+    try:   # in use now: the newest, whatever pruning another version does
+        here.mkdir(parents=True, exist_ok=True)
+        os.utime(here)
+    except OSError:
+        pass
     _prune(base, keep=here)
     return digest.hexdigest()
 
 
-def _prune(base: Path, keep: Path, versions: int = 4) -> None:
-    """Remove all but the ``versions`` most recently created cache folders (other source versions)."""
+def _cache_base() -> Path:
+    """``$XDG_CACHE_HOME/rotor_rig/numba`` (default ``~/.cache``), or, where there is no home or
+    it cannot be written (an unknown uid, a read-only home), a folder of this user in the system's
+    temporary folder, said once on stderr with how to choose one."""
+    import tempfile
+
+    why = ""
+    try:
+        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "rotor_rig" / "numba"
+        base.mkdir(parents=True, exist_ok=True)
+        if os.access(base, os.W_OK | os.X_OK):
+            return base
+        why = f"{base} is not writable"
+    except (RuntimeError, KeyError) as exc:   # Path.home(): no HOME and no passwd entry
+        why = f"no home folder ({exc})"
+    except OSError as exc:
+        why = f"cannot create the cache folder ({exc.strerror or exc})"
+    fallback = Path(tempfile.gettempdir()) / f"rotor_rig-{os.getuid()}" / "numba"
+    if os.environ.get(_FALLBACK_MARK) != str(fallback):
+        os.environ[_FALLBACK_MARK] = str(fallback)   # said once: the children inherit it
+        print(f"rotor_rig: {why}: the compiled kernels go to {fallback} (set XDG_CACHE_HOME or NUMBA_CACHE_DIR "
+              "to a writable folder to keep them)", file=sys.stderr)
+    return fallback
+
+
+def _prune(base: Path, keep: Path, versions: int = 4, idle_days: float = 7.0) -> None:
+    """Remove the cache folders of other source versions beyond the ``versions`` most recently
+    used, those unused for ``idle_days`` only (each start touches its folder): another checkout's
+    folder in use, or a compile under way in it, is never taken."""
     import shutil
+    import time
 
     try:
         old = sorted((p for p in base.iterdir() if p.is_dir() and p != keep), key=lambda p: p.stat().st_mtime)
     except OSError:
         return
+    cutoff = time.time() - idle_days * 86400.0
     for path in old[:max(0, len(old) - (versions - 1))]:
-        shutil.rmtree(path, ignore_errors=True)
+        try:
+            if path.stat().st_mtime < cutoff:
+                shutil.rmtree(path, ignore_errors=True)
+        except OSError:
+            continue
 
 
 KERNEL_SOURCE_DIGEST = _numba_cache_dir()

@@ -100,6 +100,8 @@ def _build_parser() -> argparse.ArgumentParser:
     c.add_argument("--config", nargs="+", default=None, metavar="CONFIG.yaml",
                    help="scenarios whose integrators to compile (default: config/paper.yaml and config/fast.yaml, "
                         "both integrators)")
+    c.add_argument("--force", action="store_true",
+                   help="remove this version's compiled kernels first and compile them all again")
     c.add_argument("--quiet", action="store_true", help="no progress lines")
     w = sub.add_parser("sweep", help="a sweep of runs (fault × size × speed × load × seed) as Ray tasks: one "
                                      "labelled file per run and an index (docs/datasets.md)")
@@ -117,7 +119,7 @@ def _cmd_compile(args: argparse.Namespace) -> int:
     """Each configured integrator's kernels compiled in a child process (Ctrl-C stops it)."""
     from pathlib import Path
 
-    from .engine.kernels import ensure_compiled
+    from .engine.kernels import clear_cache, ensure_compiled
     from .stop_signal import StopSignal
 
     stop = StopSignal().install()
@@ -131,6 +133,10 @@ def _cmd_compile(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(f"rotor-rig compile: {line}", flush=True)
 
+    if args.force:
+        import numba
+
+        log(f"--force: {clear_cache()} files removed from {numba.config.CACHE_DIR}")
     try:
         done = ensure_compiled(integrators, log, lambda: stop.requested)
     except RuntimeError as exc:
