@@ -389,6 +389,19 @@ def test_a_refused_command_answers_its_lockstep_instant():
         assert sim.engine.y[sim.engine.system.rotor.layout.omega] == pytest.approx(0.0, abs=1.0)
 
 
+def test_two_sims_starting_together_in_one_namespace_leave_exactly_one_running():
+    """Two sims whose start-up windows overlap (each sees the other in the graph): the later
+    started one (its ``started_ns`` on /diagnostics) refuses, the earlier runs (before: each
+    refused on seeing the other, and neither ran)."""
+    with Harness() as h:
+        a, b = (sim_node(h, discovery_wait=1.0) for _ in range(2))
+        assert (a.guard.started_ns, a.guard.instance) < (b.guard.started_ns, b.guard.instance)
+        h.spin_until(lambda: b.refused and not a.guard.checking, 60, "the start-up checks decided")
+        assert a.refused is None and "another sim is already running" in b.refused
+        h.spin_until(lambda: a.engine.t > 0.05, 60, "the earlier sim running")
+        assert b.engine.t == 0.0
+
+
 @pytest.mark.parametrize("damaged", [True, False])
 def test_envelope_monitor_flags_the_damaged_bearing_only(damaged):
     """The example monitor on a short run at 3600 rpm: WARN (inner race) with the spall,

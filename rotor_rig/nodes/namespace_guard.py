@@ -5,7 +5,10 @@ Two sims in one namespace would interleave their streams and both obey every ser
 name in its namespace every 0.25 s for ``discovery_wait`` s (the rig holds at t = 0 meanwhile);
 for as long as the rig runs, a sim of its namespace that started earlier — its
 ``/diagnostics`` carry ``started_ns`` and ``instance`` — makes this one stop, whenever
-discovery brings it in.
+discovery brings it in. Two sims that start at the same instant see each other in the graph
+during their windows: neither refuses on that alone; each waits (up to ``PEER_GRACE`` s past
+its window) for the other's ``/diagnostics``, and the later started of the two (ties: the
+instance name) stops, the other runs. A peer in the graph not heard by then: this one stops.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from rclpy.qos import QoSProfile
 __all__ = ["NamespaceGuard"]
 
 LOOK_EVERY = 0.25   # s (wall) between looks at the graph during the start-up check
+PEER_GRACE = 5.0    # s (wall) past the window to hear a peer's /diagnostics (they come every diagnostics_period)
 
 
 class NamespaceGuard:
@@ -30,14 +34,18 @@ class NamespaceGuard:
     check has found no other sim, ``on_refuse(message)`` when this rig must not run (the
     message says why and what to do)."""
 
+    _made = 0   # guards made in this process
+
     def __init__(self, node: Node, wait: float, on_clear: Callable[[], None],
                  on_refuse: Callable[[str], None]) -> None:
         self._node, self._on_clear, self._on_refuse = node, on_clear, on_refuse
         self.started_ns = time.time_ns()
-        self.instance = f"{os.getpid()}@{socket.gethostname()}"
+        NamespaceGuard._made += 1   # a second sim of this process (a test's) is another instance
+        self.instance = f"{os.getpid()}@{socket.gethostname()}" + (f"#{self._made}" if self._made > 1 else "")
         self.refused: str | None = None
         self.checking = wait > 0.0
         self._until = time.monotonic() + wait
+        self._later_peers: set[str] = set()   # instances of this namespace's sims heard to have started later
         self._timer = node.create_timer(min(wait, LOOK_EVERY), self._look) if self.checking else None
         if wait > 0.0:
             node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, QoSProfile(depth=10))
@@ -51,10 +59,13 @@ class NamespaceGuard:
         node = self._node
         ns = node.get_namespace()
         names = [n for n, s in node.get_node_names_and_namespaces() if n == node.get_name() and s == ns]
-        if len(names) > 1:
-            self._refuse(f"another sim is already running in namespace {ns}")
-        elif time.monotonic() < self._until:
+        now = time.monotonic()
+        if now < self._until or self.refused:
             return
+        if len(names) > 1 and not self._later_peers:
+            if now < self._until + PEER_GRACE:
+                return   # a peer in the graph: which started first, its /diagnostics say
+            self._refuse(f"another sim is already running in namespace {ns}")
         node.destroy_timer(self._timer)
         self._timer = None
         self.checking = False
@@ -79,6 +90,7 @@ class NamespaceGuard:
                 self._refuse(f"another sim is already running in namespace {self._node.get_namespace()} "
                              f"(started earlier, {other[1]})")
             else:
+                self._later_peers.add(other[1])
                 self._node.get_logger().warning(f"a second sim ({other[1]}) appeared in this namespace; it will "
                                                 "stop", throttle_duration_sec=10.0)
 
