@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -387,4 +388,63 @@ def test_a_second_sweep_into_a_folder_indexes_both_and_a_second_driver_is_refuse
     expected = sorted([s.file_name for s in first.runs] + [s.file_name for s in load_sweep(sweep).runs])
     assert sorted(index["file"]) == expected == sorted(p.name for p in out.glob("*.h5"))
     assert index["sha256"].str.len().eq(64).all()
+    assert not ray_processes()
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def end_processes(tag: str) -> None:
+    """SIGTERM, then SIGKILL, every process of this test (a cluster it started with `ray start`)."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        for pid in tagged_processes(tag):
+            try:
+                os.kill(pid, sig)
+            except OSError:
+                pass
+        deadline = time.monotonic() + 15
+        while tagged_processes(tag) and time.monotonic() < deadline:
+            time.sleep(0.2)
+
+
+@pytest.mark.timeout(600)
+def test_a_sweep_on_a_two_node_cluster_with_token_authentication_runs_every_run_once(tmp_path):
+    """The README's cluster line on one machine: ``ray start --head``, a second raylet joining with
+    ``ray start --address=HEAD:PORT``, both and the driver with ``RAY_AUTH_MODE=token`` and the
+    cluster's token (Ray ≥ 2.60 turns token authentication on); a sweep through ``RAY_ADDRESS``
+    runs each run once on the two nodes: 4 of 4, the index complete (before: the workers got the
+    driver's relative ``--out`` and wrote nowhere)."""
+    import tempfile
+
+    ray_cli = str(Path(sys.executable).with_name("ray"))
+    temp = tempfile.mkdtemp(prefix="rr-ray-", dir="/tmp")   # short: Ray's socket paths have a length limit
+    port = free_port()
+    # a home of its own (Ray keeps its token there), this tree's kernel cache named as the user's choice
+    env = {k: v for k, v in os.environ.items() if k != "ROTOR_RIG_NUMBA_CACHE_DIR"}
+    env |= {"HOME": str(tmp_path / "home"), "RAY_AUTH_MODE": "token", "RAY_AUTH_TOKEN": uuid.uuid4().hex}
+    (tmp_path / "home").mkdir()
+    try:
+        for cmd in ([ray_cli, "start", "--head", f"--port={port}", "--num-cpus=1", "--include-dashboard=false",
+                     "--disable-usage-stats", f"--temp-dir={temp}"],
+                    [ray_cli, "start", f"--address=127.0.0.1:{port}", "--num-cpus=1", "--disable-usage-stats"]):
+            started = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
+            assert started.returncode == 0, started.stdout[-2000:] + started.stderr[-2000:]
+        nodes = subprocess.run([sys.executable, "-c", "import ray\nray.init(logging_level='ERROR')\n"
+                                "print(sum(n['Alive'] for n in ray.nodes()))"], capture_output=True, text=True,
+                               env={**env, "RAY_ADDRESS": f"127.0.0.1:{port}"}, timeout=120)
+        assert nodes.stdout.split()[-1:] == ["2"], nodes.stderr[-2000:]
+        sweep = write(tmp_path, TINY)
+        proc = subprocess.run(sweep_cmd(sweep, Path("out")), cwd=tmp_path, capture_output=True, text=True,
+                              env={**env, "RAY_ADDRESS": f"127.0.0.1:{port}"}, timeout=400)
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        summary = json.loads(proc.stdout.strip().splitlines()[-1])
+        assert summary["done"] == 4 and summary["complete"] and not summary["failed"], summary
+        index = pd.read_parquet(tmp_path / "out" / "index.parquet")
+        assert sorted(index["file"]) == sorted(p.name for p in (tmp_path / "out").glob("*.h5")) and len(index) == 4
+    finally:
+        end_processes(os.environ[TAG_VARIABLE])
+        shutil.rmtree(temp, ignore_errors=True)
     assert not ray_processes()

@@ -68,6 +68,7 @@ def connect_ray(address: str | None, num_cpus: int | None, stop: StopSignal,
     an address that does not answer raises :class:`RayUnreachable`; the deadline passed ends the
     process with one line and exit 2."""
     import ray
+    from ray.exceptions import RayError
 
     if address:
         probe_address(address)
@@ -101,9 +102,12 @@ def connect_ray(address: str | None, num_cpus: int | None, stop: StopSignal,
                  log_to_driver=False, configure_logging=True, logging_level="ERROR")
     except SystemExit:   # Ray's SIGTERM handler, installed during init, fired before ours was back
         stop.signum = signal.SIGTERM
-    except (ConnectionError, RuntimeError, ValueError) as exc:
+    except (ConnectionError, RuntimeError, ValueError, RayError) as exc:
         done.set()
         line = " ".join(str(exc).split())[:300]
+        if address and not os.environ.get("RAY_AUTH_MODE"):
+            line += (" (a cluster started with `ray start` asks for its token: set RAY_AUTH_MODE=token and "
+                     "RAY_AUTH_TOKEN to the head's ~/.ray/auth_token; docs/datasets.md §1)")
         raise RayUnreachable(f"RAY_ADDRESS={address}: {line}" if address else f"a local Ray instance: {line}") \
             from None
     finally:

@@ -187,8 +187,9 @@ def _run_locked(plan: SweepPlan, out: Path, num_cpus: int | None, progress: bool
         pending: dict = {}
         try:
             connect_ray(address, num_cpus, stop, on_stop or (lambda signum: os._exit(0)))
+            # a cluster's workers run in folders of their own: the output folder as an absolute path
             remote = ray.remote(num_cpus=1, max_retries=MAX_RETRIES, retry_exceptions=False)(_task)
-            pending = {remote.remote(s, str(out)): s for s in todo} if not stop.requested else {}
+            pending = {remote.remote(s, str(out.resolve())): s for s in todo} if not stop.requested else {}
             bar = tqdm(total=len(plan.runs), initial=skipped, unit="run", desc="sweep",
                        disable=not progress or stop.requested, file=sys.stderr, dynamic_ncols=True)
             try:
