@@ -10,7 +10,8 @@ test/data/make_kernel_reference.py) to round-off.
 Round-off here: the contact table to 1e-14 of its largest entry; dy to 1e-13 of its largest
 entry; the ring accelerations and the sensor values (M⁻¹(Q − Kq − Dq̇), whose terms cancel to
 1e-5 of their size at the extensional roots) to 1e-9; the state after the spin-up and 40 steps
-to 1e-12 (1e-9 for the first-order step with dynamic balls: its finite-difference Jacobian).
+to 1e-12, and 10× that 40 steps through the pit later (1e-9 for the first-order step with
+dynamic balls: its finite-difference Jacobian).
 The ROS2 cases' states after the spin-up and the 40 steps are those of the step with the ring in
 W (docs/engine.md §2.2), re-recorded when it came (``make_kernel_reference.py --states-only``:
 before it they differed by 4.2e-7 (dataset model) and 1.4e-7 (paper model) of the largest
@@ -85,4 +86,7 @@ def test_forty_steps_end_where_the_recorded_ones_did(case):
         else 1e-12
     assert _rel(e.y, REFERENCE[f"{name}/y_spun"]) <= tol
     e.advance(40 * e.h)
-    assert _rel(e.y, REFERENCE[f"{name}/y_after"]) <= tol
+    # the 40 steps through the pit amplify a last-bit difference of the compiled code (another
+    # host of the same CPU family and build gave 1.1e-12 on the dataset inner-race case): 10×
+    # the spin-up's bound, still 4 decades below the smallest real change recorded (4.2e-7)
+    assert _rel(e.y, REFERENCE[f"{name}/y_after"]) <= 10.0 * tol
