@@ -12,6 +12,7 @@ Nothing is clamped and nothing is defaulted.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import typing
 from dataclasses import field
@@ -101,11 +102,18 @@ def _convert(path: str, value: Any, tp: Any, rule: dict[str, Any]) -> Any:
     raise TypeError(f"unsupported config type {tp!r} at {path}")  # pragma: no cover - schema bug
 
 
+@functools.cache
+def _type_hints(cls: type) -> dict[str, Any]:
+    """``typing.get_type_hints`` of a config dataclass, once per class (a sweep of 10 000 runs
+    builds 210 000 sections: evaluating the annotations each time was half its planning time)."""
+    return typing.get_type_hints(cls)
+
+
 def build(path: str, data: Any, cls: type) -> Any:
     names = [f.name for f in dataclasses.fields(cls)]
     if not isinstance(data, dict):
         raise ConfigError(path or "<top level>", data, f"must be a mapping with keys {', '.join(names)}")
-    hints = typing.get_type_hints(cls)
+    hints = _type_hints(cls)
     for key in data:
         if key not in names:
             raise ConfigError(f"{path}.{key}" if path else str(key), data[key],
