@@ -105,7 +105,7 @@ def connect_ray(address: str | None, num_cpus: int | None, stop: StopSignal,
     except (ConnectionError, RuntimeError, ValueError, RayError) as exc:
         done.set()
         line = " ".join(str(exc).split())[:300]
-        if address and not os.environ.get("RAY_AUTH_MODE"):
+        if address and not os.environ.get("RAY_AUTH_MODE") and ("Failed to connect" in line or "uth" in line):
             line += (" (a cluster started with `ray start` asks for its token: set RAY_AUTH_MODE=token and "
                      "RAY_AUTH_TOKEN to the head's ~/.ray/auth_token; docs/datasets.md §1)")
         raise RayUnreachable(f"RAY_ADDRESS={address}: {line}" if address else f"a local Ray instance: {line}") \
