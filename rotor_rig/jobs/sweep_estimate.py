@@ -29,13 +29,16 @@ def _model_key(spec: RunSpec) -> tuple:
             tuple(spec.cfg.outer_ring.orders))
 
 
-def _wall_per_simulated_second(spec: RunSpec) -> tuple[float, float]:
-    """(wall s per simulated s, wall s of the start: the static equilibrium, spun up) of a run's
-    model, at the run's speed."""
+def _wall_per_simulated_second(spec: RunSpec) -> tuple[float, float, float]:
+    """(wall s per simulated s, wall s of the start: the static equilibrium, spun up, wall s of
+    loading the kernels from the cache: once per worker process) of a run's model, at the run's
+    speed."""
     from ..engine.engine import Engine
 
+    tic = time.perf_counter()
     warm = Engine(spec.cfg, start="paper")   # the kernels loaded from the cache first: once per worker, not per run
     warm.advance(warm.h * spec.cfg.simulation.oversampling)
+    load = time.perf_counter() - tic
     tic = time.perf_counter()
     e = Engine(spec.cfg, start="static_equilibrium", speed=spec.speed_start)   # as the run starts
     e.set_speed_profile(spec.speed_start, 0.0)
@@ -45,7 +48,7 @@ def _wall_per_simulated_second(spec: RunSpec) -> tuple[float, float]:
     tic = time.perf_counter()
     e.advance(n * e.h)
     per_second = (time.perf_counter() - tic) / (n * e.h)
-    return per_second, setup
+    return per_second, setup, load
 
 
 def _bytes_per_run(spec: RunSpec) -> float:
@@ -74,7 +77,7 @@ def estimate_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None,
     todo = [s for s in plan.runs if s.file_name not in done]
     finished = [out / name for name in sorted(done)]
     cpus = max(1, num_cpus or os.cpu_count() or 1)
-    cost: dict[tuple, tuple[float, float]] = {}
+    cost: dict[tuple, tuple[float, float, float]] = {}
     for spec in todo:
         key = _model_key(spec)
         if stop is not None and stop.requested:
@@ -90,7 +93,8 @@ def estimate_sweep(plan: SweepPlan, out: Path, num_cpus: int | None = None,
     return {"planned": len(plan.runs), "finished": len(finished), "to_make": len(todo),
             "simulated_s": round(simulated, 3), "cpus": cpus,
             "wall_per_simulated_s": sorted(round(v[0], 3) for v in cost.values()),
-            "estimated_wall_s": round(cpu_s / min(cpus, max(len(todo), 1)), 1),
+            # each worker loads each model's kernels once (from the cache the driver filled)
+            "estimated_wall_s": round(cpu_s / min(cpus, max(len(todo), 1)) + sum(v[2] for v in cost.values()), 1),
             "estimated_bytes": round(per_file * len(todo))}
 
 
