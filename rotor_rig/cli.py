@@ -167,7 +167,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if not args.dry_run:
         _writable_folder(out)
     from .jobs.ray_connect import RayUnreachable, probe_address
-    from .jobs.sweep import FolderInUse, lock_folder, run_sweep
+    from .jobs.sweep import FolderInUse, lock_folder, run_sweep, runs_on_disk
     from .jobs.sweep_estimate import describe, estimate_sweep
 
     lock = None
@@ -179,12 +179,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         except (FolderInUse, RayUnreachable) as exc:
             raise _BadInput(str(exc)) from None
 
-    def on_disk() -> int:
-        return sum((out / s.file_name).exists() for s in plan.runs)
-
     def stopped(signum: int) -> int:
-        print(f"rotor-rig: sweep stopped by signal {signum}: {on_disk()} of {len(plan.runs)} runs in {out}; "
-              "the same command resumes", file=sys.stderr, flush=True)
+        print(f"rotor-rig: sweep stopped by signal {signum}: {runs_on_disk(plan, out)} of {len(plan.runs)} runs "
+              f"in {out}; the same command resumes", file=sys.stderr, flush=True)
         return 0
 
     def stopped_while_connecting(signum: int) -> None:   # from the watchdog thread: the main one is in Ray

@@ -38,7 +38,7 @@ from .ray_connect import connect_ray
 from .sweep_plan import RunSpec, SweepPlan
 
 __all__ = ["CORRUPT_DIR", "LOCK_NAME", "MAX_RETRIES", "RUN_SUFFIXES", "FolderInUse", "lock_folder", "run_sweep",
-           "warm_kernels"]
+           "runs_on_disk", "warm_kernels"]
 
 MAX_RETRIES = 3
 CORRUPT_DIR = "corrupt"   # where a resumed sweep moves the finished files that fail their check
@@ -48,6 +48,11 @@ RUN_SUFFIXES = (".h5", ".mat")
 
 class FolderInUse(RuntimeError):
     """Another driver holds the output folder's lock (one line for the user)."""
+
+
+def runs_on_disk(plan: SweepPlan, out: Path) -> int:
+    """How many of the plan's run files are in ``out`` (what a stopped sweep has made so far)."""
+    return sum((out / s.file_name).exists() for s in plan.runs)
 
 
 def lock_folder(out: Path) -> IO[str]:
@@ -219,7 +224,7 @@ def _run_locked(plan: SweepPlan, out: Path, num_cpus: int | None, progress: bool
         summary["cancelled"] = len(pending)
     final = _folder_rows(out, rows)   # from the folder once more: what is on disk is the index
     summary["index"] = [str(p) for p in write_index(list(final.values()), out)]
-    summary["on_disk"] = sum((out / s.file_name).exists() for s in plan.runs)
+    summary["on_disk"] = runs_on_disk(plan, out)
     summary["complete"] = summary["on_disk"] == len(plan.runs)
     summary["wall_s"] = round(time.monotonic() - t0, 2)
     return summary
