@@ -156,15 +156,19 @@ def test_the_paper_start_preloads_every_state():
                          [("two_lobes", "passing"), ("two_lobes", "rated"), ("one_lobe", "passing"),
                           ("one_lobe", "rated")])
 def test_the_velocity_sources_integral_over_one_passage_at_constant_speed(source_profile, source_speed):
-    """A ball crossing the inner-race spall at a constant passing speed ẋ = r_i α̇, half the
-    rated one (docs/model.md §3.11). Two lobes: ∫v_D dt over the passage is 0 for both readings
-    of ẋ, and what it has taken out of δ at the spall's centre is h_d with the ball's own ẋ
-    (reading i) and h_d ẋ_rated/ẋ = 2 h_d with the rated one (reading ii). One lobe (reading
-    iii): the passage takes out the step A = v_D,rated w_d (1 − r)/|ẋ_rated| with the ball's own
-    ẋ and 2A with the rated one (the flat's |v_D| is then the configured one at any speed),
-    half of it at the centre."""
+    """A ball crossing the inner-race source, spanning Fig. 5(b)'s ±π/64 of passing angle
+    (2 r_i π/64 of race, narrower than the 3 mm spall), at a constant passing speed ẋ = r_i α̇,
+    half the rated one (docs/model.md §3.11). Two lobes: ∫v_D dt over the passage is 0 for both
+    readings of ẋ; what it has taken out of δ at the centre is h_d with the ball's own ẋ
+    (reading i), and with the rated one (reading ii) D_s ẋ_rated/ẋ = 2 D_s, D_s = v_D,rated w_s
+    (1 − r)/(2|ẋ_rated|), the flat's |v_D| the configured one at any speed. One lobe (reading
+    iii): the passage takes out the step A = v_D,rated w_s (1 − r)/|ẋ_rated| with the ball's own
+    ẋ and 2A with the rated one (the flat's |v_D| again the configured one), half of it at the
+    centre."""
+    r_i = load_config(PAPER).bearing.inner_race_radius
     cfg = integrated(**{"damage.formulation": "velocity_source", "damage.source_speed": source_speed,
-                        "damage.source_profile": source_profile, "damage.phase_deg": 0.0})
+                        "damage.source_profile": source_profile, "damage.phase_deg": 0.0,
+                        "damage.source_width": 2.0 * r_i * math.pi / 64})
     bearing = Bearing(cfg, cfg.damage.bearing - 1, gravity=False)
     p = bearing.params
     x_rated = p.r_i * (p.r_i / (p.r_i + p.r_o) - 1.0) * SPEED      # ẋ at the rated speed (m/s, < 0)
@@ -182,12 +186,16 @@ def test_the_velocity_sources_integral_over_one_passage_at_constant_speed(source
     dt = (alphas[1] - alphas[0]) / alpha_dot
     taken = np.concatenate([[0.0], np.cumsum(0.5 * (v_d[1:] + v_d[:-1]) * dt)])
     scale = 1.0 if source_speed == "passing" else 2.0                # ẋ_rated / ẋ
+    assert p.dmg_width == cfg.damage.source_width
+    step = cfg.damage.source_velocity * cfg.damage.source_width * (1.0 - SOURCE_RAMP) / abs(x_rated)
     if source_profile == "two_lobes":
-        depth = p.dmg_depth * scale
+        depth = (cfg.damage.depth if source_speed == "passing" else 0.5 * step) * scale
         assert abs(taken[-1]) < 1e-6 * depth
         assert taken[alphas.size // 2] == pytest.approx(-depth, rel=1e-4)
+        if source_speed == "rated":   # each lobe's flat (a quarter of the span about its middle)
+            lobe = np.abs(np.abs(alphas) - 0.5 * half) < 0.25 * half
+            assert np.abs(v_d[lobe]) == pytest.approx(cfg.damage.source_velocity, rel=1e-9)
     else:
-        step = cfg.damage.source_velocity * cfg.damage.width * (1.0 - SOURCE_RAMP) / abs(x_rated)
         assert p.src_lobe == pytest.approx(step, rel=1e-12)
         assert taken[-1] == pytest.approx(-scale * step, rel=1e-4)
         assert taken[alphas.size // 2] == pytest.approx(-0.5 * scale * step, rel=1e-4)

@@ -69,6 +69,7 @@ contact:
   stiffness_cage: 2.751e9       # N/m^1.5
   damping: 36.0                 # N s/m
   damping_model: paper          # paper (regardless of clearance) | in_contact
+  friction_normal: clipped      # the normal force friction multiplies: clipped, max(N, 0) | paper, eq. 26 unclipped (κδ^1.5 H(δ) + c δ̇)
   causality: integrated         # the study: the paper's C-element contacts (docs/model.md §3.11)
   friction:                     # Kragelsky, paper eq. 25
     a: -0.1                     # -
@@ -87,6 +88,7 @@ damage:
   source_speed: rated           # the study: the lobe a velocity over the passing angle, its flat at source_velocity
   source_profile: one_lobe      # the study: Fig. 5(b) as printed (reading iii)
   source_velocity: 2.1e-6       # the study: m/s, a step of 2.5 nm per passage
+  source_width: 3.0e-3          # m, the velocity source's span on the inner race (Fig. 5(b): ±φ of passing angle is 2 r_i φ)
 
 outer_ring:
   model: flexible               # flexible | rigid

@@ -69,6 +69,7 @@ contact:
   stiffness_cage: 2.751e9       # N/m^1.5
   damping: 36.0                 # N s/m
   damping_model: paper          # paper (regardless of clearance) | in_contact
+  friction_normal: clipped      # the normal force friction multiplies: clipped, max(N, 0) | paper, eq. 26 unclipped (κδ^1.5 H(δ) + c δ̇)
   causality: geometric          # geometric (δ from positions) | integrated (δ a state: the paper's bond graph)
   friction:                     # Kragelsky, paper eq. 25
     a: -0.1                     # -
@@ -86,7 +87,8 @@ damage:
   formulation: velocity_source  # study: the paper's modulated flow source on δ̇ (§3.5)
   source_speed: passing         # velocity_source's ẋ: passing (the ball's own) | rated (nominal at the target speed)
   source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up) | one_lobe (Fig. 5(b) as printed)
-  source_velocity: 0.015        # m/s, one_lobe's |v_D| at the rated speed (Fig. 5(b)'s ordinate)
+  source_velocity: 0.015        # m/s, |v_D| on the profile's flat at the rated speed (source_speed rated or one_lobe; Fig. 5(b)'s ordinate)
+  source_width: 3.0e-3          # m, the velocity source's span on the inner race (Fig. 5(b): ±φ of passing angle is 2 r_i φ)
 
 outer_ring:
   model: flexible               # flexible | rigid

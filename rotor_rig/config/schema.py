@@ -267,6 +267,10 @@ class ContactConfig:
         doc="geometric: each contact's δ from the bodies' positions (docs/model.md §3); integrated: every race "
             "and pocket contact's δ a state, δ̇ integrated from the bodies' velocities (the paper's bond graph, "
             "docs/model.md §3.11)")
+    friction_normal: Literal["clipped", "paper"] = num(
+        doc="the normal force the friction multiplies: clipped, F_t = −μ(s) max(N, 0) (no traction out of contact or "
+            "while the damping pulls); paper, F_t = −μ(s)[κδ^1.5 H(δ) + c δ̇] as eq. 26 writes it, the damping "
+            "included and not clipped at zero (docs/model.md §3.4)")
     friction: FrictionConfig
 
     @property
@@ -307,8 +311,13 @@ class DamageConfig:
             "contact.causality integrated, docs/model.md §3.11)")
     source_velocity: float = num(
         "m/s", gt=0, le=1,
-        doc="one_lobe's |v_D| on its flat at the rated speed (Fig. 5(b)'s ordinate reaches 0.015); the step it takes "
-            "out of δ per passage is source_velocity · width (1 − 0.1) / the rated passing speed")
+        doc="with source_speed rated, or source_profile one_lobe: |v_D| on the profile's flat at the rated speed "
+            "(Fig. 5(b)'s ordinate reaches 0.015); two_lobes then take out source_velocity · source_width (1 − 0.1) "
+            "/ (2 × the rated passing speed) at the centre, one_lobe that twice per passage (docs/model.md §3.11)")
+    source_width: float = num(
+        "m", gt=0, le=0.05,
+        doc="the velocity source's span along the inner race, 2 r_i φ for a profile over the passing angle ±φ "
+            "(Fig. 5(b): ±π/32, ticks at ±π/64; docs/model.md §3.11); pit_geometry ignores it")
 
     def check(self, path: str) -> None:
         if self.formulation == "velocity_source" and self.location != "inner_race":
@@ -561,6 +570,10 @@ class RigConfig:
             raise ConfigError(f"{pre}contact.causality", "integrated",
                               "needs bearing.ball_model dynamic and simulation.integrator rosenbrock_w2 (each "
                               "contact's δ a state of the step)")
+        if brg.ball_model == "quasi_static" and self.contact.friction_normal == "paper":
+            raise ConfigError(f"{pre}contact.friction_normal", "paper",
+                              "needs bearing.ball_model dynamic (massless balls on a kinematic cage have no "
+                              "contact friction)")
         if brg.ball_model == "quasi_static" and self.damage.formulation == "velocity_source":
             raise ConfigError(f"{pre}damage.formulation", self.damage.formulation,
                               "needs bearing.ball_model dynamic (the source acts on each ball's own contact)")

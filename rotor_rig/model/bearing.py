@@ -308,6 +308,11 @@ class Bearing:
         cage_ratio = b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius)   # kinematic cage / shaft
         # ẋ = r_i(α̇ − θ̇) of a ball on the kinematic cage at the rated speed (m/s, < 0)
         rated_passing = b.inner_race_radius * (cage_ratio - 1.0) * cfg.scenario.target_speed_rpm * RPM
+        # the velocity source (docs/model.md §3.5, §3.11) spans damage.source_width; the depth it takes out at
+        # the centre is h_d when it follows the ball's passing speed, else its flat's velocity over that span
+        source = dmg.formulation == "velocity_source"
+        source_depth = (dmg.source_velocity * dmg.source_width * (1.0 - SOURCE_RAMP) / (2.0 * abs(rated_passing))
+                        if dmg.source_speed == "rated" or dmg.source_profile == "one_lobe" else dmg.depth)
         self.index = index
         self.has_damage_site = dmg.bearing_index == index
         self.params = BearingParams(
@@ -319,11 +324,11 @@ class Bearing:
             c_p=b.cage.pocket_clearance, k_g=b.cage.guidance_stiffness, c_g=b.cage.guidance_damping,
             c_r=b.cage.rotational_damping, gx=g[0], gy=g[1],
             dmg_location=DAMAGE_CODES[dmg.location] if self.has_damage_site else DAMAGE_NONE,
-            dmg_depth=dmg.depth, dmg_width=dmg.width, dmg_phase=self.damage_angle(cfg, index),
-            dmg_source=dmg.formulation == "velocity_source",
+            dmg_depth=source_depth if source else dmg.depth, dmg_width=dmg.source_width if source else dmg.width,
+            dmg_phase=self.damage_angle(cfg, index), dmg_source=source,
             src_rate=rated_passing if dmg.source_speed == "rated" else 0.0,
-            src_lobe=(dmg.source_velocity * dmg.width * (1.0 - SOURCE_RAMP) / abs(rated_passing)
-                      if dmg.source_profile == "one_lobe" else 0.0),
+            src_lobe=2.0 * source_depth if dmg.source_profile == "one_lobe" else 0.0,
+            friction_paper=c.friction_normal == "paper",
             ring_speed=cfg.outer_ring.angular_velocity,
             quasi_static=b.ball_model == "quasi_static",
             k_s=k_series,

@@ -149,6 +149,7 @@ class BearingParams(NamedTuple):
     wavy_inner: bool    # the inner race has a waviness profile (docs/model.md §3.10)
     wavy_outer: bool    # the outer race has one
     integrated: bool    # contact.causality integrated: δ (race) and e (pocket) are states (docs/model.md §3.11)
+    friction_paper: bool  # contact.friction_normal paper: F_t = −μ(s) N with N unclipped (eq. 26; docs/model.md §3.4)
 
 
 
@@ -265,20 +266,23 @@ def source_lobe_depth(x: float, step: float, width: float) -> tuple[float, float
 def friction_and_record(p: BearingParams, kappa: float, delta: float, ddelta: float, N: float, s: float,
                         table: Array, b: int, j: int, c: int) -> tuple[float, float]:
     """What every contact does once its δ, δ̇, N and slip s are known: the Kragelsky friction
-    F_t = −μ(s) max(N, 0) (N), the contact's dissipated power |F_t s| + c δ̇² where damping
-    applies (W), and its row ``table[b, j, c]`` of the contact table (δ, N, F_t, s and the
-    linearisation dN/dδ = 1.5κ√δ, c, μ, max(μ′, 0) N⁺; the caller writes the directions).
-    Returns (F_t, dissipation)."""
+    F_t = −μ(s) max(N, 0) (N) — with ``p.friction_paper`` F_t = −μ(s) N, eq. 26's unclipped
+    normal force (negative while the damping pulls) — the contact's dissipated power
+    −F_t s + c δ̇² where damping applies (W), and its row ``table[b, j, c]`` of the contact
+    table (δ, N, F_t, s and the linearisation dN/dδ = 1.5κ√δ, c, μ, max(μ′, 0) N⁺; the caller
+    writes the directions). Returns (F_t, dissipation)."""
     damped = damping_applies(delta, p.damp_in_contact)
-    if N > 0.0:
+    if N > 0.0 or (p.friction_paper and N != 0.0):
         mu = kragelsky(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d)
-        # the falling branch (μ′ < 0 beyond ≈ 10 mm/s) is a physical instability: left out of
-        # the linearisation, so that W = I − γhJ keeps no pole near it (docs/engine.md §2.2)
-        table[b, j, c, OUT_MU_SLOPE] = max(kragelsky_slope(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d), 0.0) * N
+        # the falling branch (μ′ < 0 beyond ≈ 10 mm/s) is a physical instability, and so is the
+        # pull of a negative N: both left out of the linearisation, so that W = I − γhJ keeps no
+        # pole near them (docs/engine.md §2.2)
+        table[b, j, c, OUT_MU_SLOPE] = max(kragelsky_slope(s, p.mu_a, p.mu_b, p.mu_c, p.mu_d), 0.0) * max(N, 0.0)
+        Ft = -mu * N
     else:
         mu = 0.0
         table[b, j, c, OUT_MU_SLOPE] = 0.0
-    Ft = -mu * N if N > 0.0 else 0.0
+        Ft = 0.0
     diss = -Ft * s
     if damped:
         diss += p.c_n * ddelta * ddelta

@@ -1,4 +1,4 @@
-# rotor_rig study variant: config/paper_20sim.yaml with integrated contacts (the paper's C-element Hertz displacements) and the velocity source read at its rated passing speed (reading ii; docs/model.md §3.11, docs/reproduction.md: integrated contacts).
+# rotor_rig study variant: config/paper_20sim.yaml (geometric contacts, the paper's velocity source at the ball's passing speed) with eq. 26's friction, μ(s) times the unclipped normal force κδ^1.5 H(δ) + c δ̇ (docs/model.md §3.4; docs/reproduction.md: the paper's source at the paper's scale).
 # The paper preset (config/paper.yaml) but for the lines marked 'study:' (docs/reproduction.md, the damaged-bearing study).
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is
 # required; derived quantities (masses, inertias, contact radii, preload approach δ0)
@@ -69,7 +69,8 @@ contact:
   stiffness_cage: 2.751e9       # N/m^1.5
   damping: 36.0                 # N s/m
   damping_model: paper          # paper (regardless of clearance) | in_contact
-  causality: integrated         # the study: the paper's C-element contacts (docs/model.md §3.11)
+  friction_normal: paper        # study: eq. 26's tangential force, μ times the unclipped normal force (docs/model.md §3.4)
+  causality: geometric          # geometric (δ from positions) | integrated (δ a state: the paper's bond graph)
   friction:                     # Kragelsky, paper eq. 25
     a: -0.1                     # -
     b: 22.28                    # s/m
@@ -84,9 +85,10 @@ damage:
   width: 3.0e-3                 # m
   phase_deg: 50.0               # deg
   formulation: velocity_source  # study: the paper's modulated flow source on δ̇ (§3.5)
-  source_speed: rated           # the study: the profile at its rated amplitude (reading ii)
+  source_speed: passing         # velocity_source's ẋ: passing (the ball's own) | rated (nominal at the target speed)
   source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up) | one_lobe (Fig. 5(b) as printed)
-  source_velocity: 0.015        # m/s, one_lobe's |v_D| at the rated speed (Fig. 5(b)'s ordinate)
+  source_velocity: 0.015        # m/s, |v_D| on the profile's flat at the rated speed (source_speed rated or one_lobe; Fig. 5(b)'s ordinate)
+  source_width: 3.0e-3          # m, the velocity source's span on the inner race (Fig. 5(b): ±φ of passing angle is 2 r_i φ)
 
 outer_ring:
   model: flexible               # flexible | rigid

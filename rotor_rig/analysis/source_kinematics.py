@@ -1,0 +1,74 @@
+"""What the paper's velocity source leaves in each contact's δ along given ball paths
+(docs/model.md §3.11, reading ii): the kinematic prediction of the integrated contacts' drift.
+
+With v_D a function of the passing angle alone (``damage.source_speed: rated``), a ball that
+crosses the source's two lobes at different passing speeds keeps ∫v_D dt ≠ 0 in its δ. Along
+sampled angles φ(t) = α_ball − θ_ring − θ_D of a ball, that integral is
+
+    Δδ(t) = ∫₀ᵗ v_D(r_i wrap(φ)) dt,   v_D(x) = −D_s′(x) ẋ_rated,
+
+the same v_D the contact kernel puts on δ̇ (:func:`~rotor_rig.model.contact.source_depth`,
+the bearing's ``BearingParams``). φ is interpolated linearly between samples, each interval that
+touches the source subdivided, so the lobes' ramps are resolved at any sampling step short
+of a passage.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from ..model.contact import BearingParams, source_depth, source_lobe_depth, wrap_angle
+
+__all__ = ["source_drift_along"]
+
+Array = np.ndarray
+
+
+@nb.njit(cache=True)
+def _integrate(t: Array, phi: Array, r_i: float, depth: float, width: float, lobe: float, rate: float,
+               sub: int) -> Array:
+    n_t, n_b = phi.shape
+    out = np.zeros((n_t, n_b))
+    reach = 0.5 * width
+    for j in range(n_b):
+        acc = 0.0
+        for k in range(1, n_t):
+            x0 = r_i * wrap_angle(phi[k - 1, j])
+            x1 = r_i * wrap_angle(phi[k, j])
+            if (abs(x0) < reach or abs(x1) < reach or x0 * x1 < 0.0) and abs(x1 - x0) < reach:
+                dt = (t[k] - t[k - 1]) / sub
+                total = 0.0
+                for m in range(sub + 1):
+                    x = r_i * wrap_angle(phi[k - 1, j] + (phi[k, j] - phi[k - 1, j]) * m / sub)
+                    if lobe > 0.0:
+                        _, dD = source_lobe_depth(x, lobe, width)
+                    else:
+                        _, dD = source_depth(x, depth, width)
+                    v = -dD * rate
+                    total += 0.5 * v if m == 0 or m == sub else v
+                acc += total * dt
+            out[k, j] = acc
+    return out
+
+
+def source_drift_along(t: Array, phi: Array, params: BearingParams, substeps: int = 64) -> Array:
+    """Δδ (m) the rated-speed source leaves in each ball's inner contact along its path.
+
+    Parameters
+    ----------
+    t : (n,) sample times (s), increasing; a ball moves less than half the source's span
+        between two samples.
+    phi : (n, Z) each ball's angle from the damage centre, α − θ − θ_D (rad), unwrapped or not.
+    params : the damaged bearing's parameters (``Bearing.params``) with
+        ``src_rate`` ≠ 0: the rated passing speed (m/s) the source's profile is scaled by.
+    substeps : subdivisions of each sampling interval that touches the source.
+
+    Returns
+    -------
+    (n, Z) ∫v_D dt from t[0] (m; negative: preload taken out).
+    """
+    if params.src_rate == 0.0:
+        raise ValueError("the kinematic drift needs damage.source_speed rated (with passing, ∫v_D dt is 0)")
+    return _integrate(np.ascontiguousarray(t, dtype=float), np.ascontiguousarray(phi, dtype=float),
+                      params.r_i, params.dmg_depth, params.dmg_width, params.src_lobe, params.src_rate, substeps)
