@@ -86,7 +86,7 @@ damage:
   phase_deg: 50.0               # deg
   formulation: velocity_source  # study: the paper's modulated flow source on δ̇ (§3.5)
   source_speed: passing         # velocity_source's ẋ: passing (the ball's own) | rated (nominal at the target speed)
-  source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up) | one_lobe (Fig. 5(b) as printed)
+  source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up: Fig. 5(b)) | one_lobe (one sign)
   source_velocity: 0.015        # m/s, |v_D| on the profile's flat at the rated speed (source_speed rated or one_lobe; Fig. 5(b)'s ordinate)
   source_width: 3.0e-3          # m, the velocity source's span on the inner race (Fig. 5(b): ±φ of passing angle is 2 r_i φ)
 

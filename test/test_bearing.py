@@ -28,6 +28,7 @@ from rotor_rig.model.contact import (
     DAMAGE_OUTER,
     OUT_DELTA,
     OUT_FRICTION,
+    OUT_MU,
     OUT_NORMAL,
     OUT_SLIP,
     OUT_SOURCE,
@@ -72,6 +73,62 @@ def test_kragelsky_friction_law(cfg):
     assert mu(0.0) == 0.0
     assert mu(10.0) == pytest.approx(0.1, abs=1e-12)
     assert mu(0.2) == pytest.approx(0.1, abs=1e-4)
+
+
+def with_contact(cfg, **kw):
+    return dc.replace(cfg, contact=dc.replace(cfg.contact, **kw))
+
+
+@pytest.mark.parametrize("approach", [0.5e-6, -2.5e-6])
+def test_eq26_friction_multiplies_the_unclipped_normal_force(cfg, approach):
+    """Eq. 26 (docs/model.md §3.4): with ``friction_normal: paper`` the tangential force is
+    −μ(s)[κδ^1.5 H(δ) + c δ̇], so a contact whose damping pulls harder than its spring pushes
+    (N < 0: the ball leaving the race fast, in contact or, damping regardless of clearance,
+    out of it) has friction of the opposite sign to a loaded one's; ``clipped`` gives it
+    none. A loaded contact is the same in both."""
+    clipped, paper = (Bearing(with_contact(cfg, friction_normal=f), 0) for f in ("clipped", "paper"))
+    p = paper.params
+    a, om = math.radians(30.0), 200.0
+    r = clipped.pitch_radius - approach                      # δ ≈ δ0 + approach
+    bx, by = r * math.cos(a), r * math.sin(a)
+    bw = -om * p.r_i / p.r_b + 0.02 / p.r_b                   # a slip of −0.02 m/s against the turning ring
+    rows = {}
+    for v_out in (0.0, 1.0):                                 # the ball moving out of the race at 1 m/s
+        for name, b in (("clipped", clipped), ("paper", paper)):
+            row = np.zeros(CONTACT_COLS)
+            inner_contact(b, bx, by, v_out * math.cos(a), v_out * math.sin(a), 0, bw, 0, 0, 0, 0, 0.0, om, False, row)
+            rows[name, v_out] = row
+    f = cfg.contact.friction
+    for v_out in (0.0, 1.0):
+        c, q = rows["clipped", v_out], rows["paper", v_out]
+        assert q[OUT_NORMAL] == c[OUT_NORMAL]
+        mu = kragelsky(q[OUT_SLIP], f.a, f.b, f.c, f.d)
+        assert q[OUT_FRICTION] == pytest.approx(-mu * q[OUT_NORMAL], rel=1e-12)
+        if c[OUT_NORMAL] > 0:
+            assert c[OUT_FRICTION] == q[OUT_FRICTION] and c[OUT_MU] == q[OUT_MU]
+        else:
+            assert c[OUT_FRICTION] == 0.0 and c[OUT_MU] == 0.0
+    pulled = rows["paper", 1.0]
+    assert pulled[OUT_NORMAL] < -1.0                          # c δ̇ = −36 N plus at most 15 N of spring
+    assert pulled[OUT_FRICTION] * rows["paper", 0.0][OUT_FRICTION] < 0 or rows["paper", 0.0][OUT_NORMAL] == 0
+
+
+def test_eq26_friction_keeps_the_power_balance(cfg, spun_up_3600):
+    """docs/model.md §3.4, §5.3: with eq. 26's friction and the paper's velocity source, 10 ms
+    at 3600 rpm against Radau: E − E0 = W_in − W_diss to 1e-6 — with contacts whose normal
+    force is negative (damping pulling) carrying friction along the way."""
+    scenario = with_contact(with_damage(cfg, enabled=True, formulation="velocity_source"), friction_normal="paper")
+    rig = BearingRig(scenario, inner_ring_mass=0.5, inner_ring_damping=3000.0, drive=Drive.constant_speed(3600 * RPM))
+    y0 = spun_up_3600.copy()
+    y0[-2:] = 0.0
+    t_eval = np.linspace(0.0, 0.01, 1001)
+    res = radau(rig, y0, 0.01, t_eval=t_eval)
+    assert power_balance_error(rig, y0, res) < 1e-6
+    pulled = 0
+    for i, t in enumerate(t_eval):
+        rows = rig.outputs(t, res.y[:, i])[:, :2]
+        pulled += int(np.sum((rows[..., OUT_NORMAL] < 0) & (rows[..., OUT_FRICTION] != 0)))
+    assert pulled > 0
 
 
 def test_pit_profile_matches_model_numbers(cfg):

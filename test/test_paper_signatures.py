@@ -36,8 +36,8 @@ def synthetic(force, orbit, slip) -> dict:
     f, z = force(t_i), orbit(t_d)
     zeros_i = np.zeros_like(t_i)
     return {
-        "speed": _stream(1024.0, ["rotor_angle", "rotor_speed", "cage1_speed"],
-                         [w * t_i, np.full_like(t_i, w), 0.38 * w + zeros_i], t_i),
+        "speed": _stream(1024.0, ["rotor_angle", "rotor_speed", "cage1_angle", "cage1_speed"],
+                         [w * t_i, np.full_like(t_i, w), 0.38 * w * t_i, 0.38 * w + zeros_i], t_i),
         "internals": _stream(1024.0, ["bearing1_force_x", "bearing1_force_y", "bearing1_max_slip"],
                              [f.real, f.imag, slip(t_i)], t_i),
         "displacement": _stream(10240.0, ["inner_ring1_x", "inner_ring1_y"], [z.real, z.imag], t_d),
@@ -60,14 +60,19 @@ def test_free_vibration_outlasts_the_synchronous_force_until_their_amplitudes_cr
 
 
 def test_whirl_and_force_rotation_count_revolutions_per_shaft_turn():
-    """An orbit about an offset centre turning 1.5× per shaft turn, a force vector at 2×."""
+    """An orbit about an offset centre turning 1.5× per shaft turn, a force vector at 2×, the
+    cage at 0.38×: in axes turning at −Ω the orbit turns 2.5×, relative to the rotor the force
+    1×, and the orbit's direction passes 8 (1.5 − 0.38) = 8.96 balls per shaft turn."""
     w = 2 * math.pi * F_ROT
     s = synthetic(lambda t: 80 * np.exp(2j * w * t), lambda t: 3e-6 + 1e-6j + 2e-6 * np.exp(1.5j * w * t),
                   lambda t: 0 * t)
-    r = whirl_ratios(s, 1)
+    r = whirl_ratios(s, 1, ball_count=8)
     for tt in ("1", "5.4", "10", "25.3"):
         assert r["whirl"][tt] == pytest.approx(1.5, abs=0.01)
         assert r["force_rotation"][tt] == pytest.approx(2.0, abs=0.01)
+        assert r["whirl_minus_omega_frame"][tt] == pytest.approx(2.5, abs=0.01)
+        assert r["force_rotation_rotor_frame"][tt] == pytest.approx(1.0, abs=0.01)
+        assert r["ball_passes_per_turn"][tt] == pytest.approx(8.96, abs=0.05)
 
 
 def test_slip_bursts_are_counted_above_the_spall_level():

@@ -1,4 +1,4 @@
-# rotor_rig study variant: config/paper_20sim.yaml with integrated contacts (the paper's C-element Hertz displacements) and the velocity source read as Fig. 5(b) prints it: one lobe, v_D below zero all through a passage, 0.015 m/s on its flat at any speed (reading iii; docs/model.md §3.11, docs/reproduction.md: integrated contacts).
+# rotor_rig study variant: config/paper_20sim.yaml with integrated contacts (the paper's C-element Hertz displacements) and the velocity source read as one lobe of one sign (a misreading of Fig. 5(b), whose ordinate is symmetric: docs/model.md §3.11), v_D below zero all through a passage, 0.015 m/s on its flat at any speed (reading iii; docs/model.md §3.11, docs/reproduction.md: integrated contacts).
 # The paper preset (config/paper.yaml) but for the lines marked 'study:' (docs/reproduction.md, the damaged-bearing study).
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is
 # required; derived quantities (masses, inertias, contact radii, preload approach δ0)
@@ -86,7 +86,7 @@ damage:
   phase_deg: 50.0               # deg
   formulation: velocity_source  # study: the paper's modulated flow source on δ̇ (§3.5)
   source_speed: rated           # the study: the lobe a velocity over the passing angle, its flat at source_velocity
-  source_profile: one_lobe      # the study: Fig. 5(b) as printed (reading iii)
+  source_profile: one_lobe      # the study: one lobe of one sign (reading iii; not Fig. 5(b), whose profile is symmetric)
   source_velocity: 0.015        # the study: Fig. 5(b)'s ordinate (m/s)
   source_width: 3.0e-3          # m, the velocity source's span on the inner race (Fig. 5(b): ±φ of passing angle is 2 r_i φ)
 

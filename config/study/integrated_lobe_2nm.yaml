@@ -86,7 +86,7 @@ damage:
   phase_deg: 50.0               # deg
   formulation: velocity_source  # study: the paper's modulated flow source on δ̇ (§3.5)
   source_speed: rated           # the study: the lobe a velocity over the passing angle, its flat at source_velocity
-  source_profile: one_lobe      # the study: Fig. 5(b) as printed (reading iii)
+  source_profile: one_lobe      # the study: one lobe of one sign (reading iii; not Fig. 5(b), whose profile is symmetric)
   source_velocity: 2.1e-6       # the study: m/s, a step of 2.5 nm per passage
   source_width: 3.0e-3          # m, the velocity source's span on the inner race (Fig. 5(b): ±φ of passing angle is 2 r_i φ)
 

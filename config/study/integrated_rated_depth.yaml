@@ -86,7 +86,7 @@ damage:
   phase_deg: 50.0               # deg
   formulation: velocity_source  # study: the paper's modulated flow source on δ̇ (§3.5)
   source_speed: rated           # study: v_D a function of the passing angle alone (reading ii)
-  source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up) | one_lobe (Fig. 5(b) as printed)
+  source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up: Fig. 5(b)) | one_lobe (one sign)
   source_velocity: 0.41713      # study: m/s, the depth's slope at the rated passing speed (Table 1's h_d = 0.25 mm over 3 mm; 28× Fig. 5(b))
   source_width: 3.0e-3          # m, Table 1's spall width
 

@@ -86,7 +86,7 @@ damage:
   phase_deg: 50.0               # deg
   formulation: velocity_source  # study: the paper's modulated flow source on δ̇ (§3.5)
   source_speed: rated           # study: v_D a function of the passing angle alone (reading ii)
-  source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up) | one_lobe (Fig. 5(b) as printed)
+  source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up: Fig. 5(b)) | one_lobe (one sign)
   source_velocity: 0.015        # study: m/s, Fig. 5(b)'s amplitude on each lobe's flat
   source_width: 1.8994e-03      # study: m, 2 r_i π/32: the profile over Fig. 5(b)'s whole ±π/32 axis
 

@@ -111,35 +111,60 @@ def free_vibration(streams: dict, b: int, t_passage: float, window: float = 0.5,
             "synchronous_amplitude_N": float(np.median(sync_a)) if sync_a.size else None}
 
 
-def _revolutions(t: Array, x: Array, y: Array, t0: float, span: float, about_mean: bool) -> float:
+def _revolutions(t: Array, x: Array, y: Array, t0: float, span: float, about_mean: bool,
+                 frame: Array | None = None) -> float:
     """Turns of the vector (x, y) over [t0, t0 + span]: its unwrapped angle change / 2π, about
-    the window's mean point (an orbit) or about the origin (a force vector)."""
+    the window's mean point (an orbit) or about the origin (a force vector); with ``frame`` (rad
+    at each sample) in axes turned by that angle, i.e. the angle less ``frame``."""
     m = (t >= t0) & (t <= t0 + span)
     xx, yy = x[m], y[m]
     if about_mean:
         xx, yy = xx - xx.mean(), yy - yy.mean()
     ang = np.unwrap(np.arctan2(yy, xx))
+    if frame is not None:
+        ang = ang - frame[m]
     tt = t[m]
     return float(ang[-1] - ang[0]) / (2 * math.pi) * span / float(tt[-1] - tt[0])   # per sample span
 
 
-def whirl_ratios(streams: dict, b: int, times: tuple[float, ...] = ORBIT_TIMES, turns: float = 2.0) -> dict:
+def whirl_ratios(streams: dict, b: int, times: tuple[float, ...] = ORBIT_TIMES, turns: float = 2.0,
+                 ball_count: int | None = None) -> dict:
     """As the paper reads Figs 10 and 11: the revolutions of the inner ring of bearing b's orbit
     (about the orbit's centre) and of the bearing force vector (about the origin) per shaft
-    revolution, over ``turns`` shaft rotations from each time."""
+    revolution, over ``turns`` shaft rotations from each time (``whirl``, ``force_rotation``:
+    in the fixed axes).
+
+    Beside them the frames the paper's numbers might be in (docs/reproduction.md, the whirl's
+    frame): ``whirl_minus_omega_frame``, the same orbit in axes turning at −Ω (its angle plus
+    the rotor's: ``whirl`` + 1 for a clean orbit), and ``force_rotation_rotor_frame``, the
+    force vector relative to the rotor (``force_rotation`` − 1). ``ball_passes_per_turn``:
+    Z (whirl − ξ), the balls the orbit's direction passes per shaft turn (Z ``ball_count``, given;
+    ξ the measured cage / shaft speed) — the same in every frame, so that a polygonal orbit shows
+    Z (whirl − ξ) / its revolutions per turn vertices in the frame it is plotted in."""
     t_d, ix = col(streams, "displacement", f"inner_ring{b}_x")
     _, iy = col(streams, "displacement", f"inner_ring{b}_y")
     t_i, fx = col(streams, "internals", f"bearing{b}_force_x")
     _, fy = col(streams, "internals", f"bearing{b}_force_y")
     t_s, th = col(streams, "speed", "rotor_angle")
-    out: dict = {"whirl": {}, "force_rotation": {}}
+    cage = col(streams, "speed", f"cage{b}_angle")[1] if ball_count is not None else None
+    out: dict = {"whirl": {}, "force_rotation": {}, "whirl_minus_omega_frame": {}, "force_rotation_rotor_frame": {},
+                 "ball_passes_per_turn": {}}
     for tt in times:
         th0 = float(np.interp(tt, t_s, th))
         t_end = float(np.interp(th0 + turns * 2 * math.pi, th, t_s)) if th[-1] > th0 + turns * 2 * math.pi else None
         if t_end is None or t_end > min(float(t_d[-1]), float(t_i[-1])):
             continue
-        out["whirl"][f"{tt:g}"] = _revolutions(t_d, ix, iy, tt, t_end - tt, True) / turns
-        out["force_rotation"][f"{tt:g}"] = _revolutions(t_i, fx, fy, tt, t_end - tt, False) / turns
+        key, span = f"{tt:g}", t_end - tt
+        w = _revolutions(t_d, ix, iy, tt, span, True) / turns
+        out["whirl"][key] = w
+        out["force_rotation"][key] = _revolutions(t_i, fx, fy, tt, span, False) / turns
+        out["whirl_minus_omega_frame"][key] = _revolutions(t_d, ix, iy, tt, span, True,
+                                                           frame=-np.interp(t_d, t_s, th)) / turns
+        out["force_rotation_rotor_frame"][key] = _revolutions(t_i, fx, fy, tt, span, False,
+                                                              frame=np.interp(t_i, t_s, th)) / turns
+        if cage is not None:
+            xi = (float(np.interp(t_end, t_s, cage)) - float(np.interp(tt, t_s, cage))) / (turns * 2 * math.pi)
+            out["ball_passes_per_turn"][key] = ball_count * (w - xi)
     return out
 
 
@@ -240,7 +265,7 @@ def signatures(cfg: RigConfig, cases: dict[str, dict], summaries: dict[str, dict
     out: dict = {}
     for case, s in cases.items():
         t_c = summaries[case]["critical_passage_s"]
-        row = {"free_vibration": free_vibration(s, b, t_c), **whirl_ratios(s, b),
+        row = {"free_vibration": free_vibration(s, b, t_c), **whirl_ratios(s, b, ball_count=cfg.bearing.ball_count),
                "slip_bursts": slip_bursts(s, b), "cage_to_shaft": summaries[case]["cage_to_shaft_speed"],
                "vibration": vibration_growth(s, b)}
         if case == "damaged":

@@ -306,9 +306,9 @@ class DamageConfig:
             "passing angle alone; needs contact.causality integrated, docs/model.md §3.11)")
     source_profile: Literal["two_lobes", "one_lobe"] = num(
         doc="the velocity source's profile over the spall: two_lobes, v_D down over the half a ball meets first and "
-            "up over the other (the depth's slope: ∫v_D over a passage 0); one_lobe, Fig. 5(b) as printed: v_D below "
-            "zero all through the passage (reading iii: every passage takes a fixed step out of δ; needs "
-            "contact.causality integrated, docs/model.md §3.11)")
+            "up over the other (the depth's slope, Fig. 5(b)'s symmetric profile: ∫v_D over a passage 0 at a steady "
+            "speed); one_lobe, v_D of one sign all through the passage (reading iii, not the paper's: every passage "
+            "takes a fixed step out of δ; needs contact.causality integrated, docs/model.md §3.11)")
     source_velocity: float = num(
         "m/s", gt=0, le=1,
         doc="with source_speed rated, or source_profile one_lobe: |v_D| on the profile's flat at the rated speed "

@@ -1,4 +1,4 @@
-# rotor_rig study variant: config/study/integrated_lobe.yaml with the lobe scaled down to take 5 nm out of δ per passage at the rated speed (reading iii; docs/reproduction.md: integrated contacts).
+# rotor_rig study variant: a preload that leaks — config/paper_20sim.yaml with every Hertz contact's δ an integrated state (the paper's C elements, §5) and a velocity source of one sign (reading iii: one lobe, which Fig. 5(b) does not support — its ordinate is symmetric) taking a step A out of δ at every passage. A = 5 nm is FITTED: chosen to lose the preload in ≈ 5 s, the paper's slip onset (2.5 / 5 / 18 nm give cage/shaft 0.455 / 0.470 / 0.563 at 25.3 s); the paper gives no such parameter (docs/reproduction.md: a preload that leaks; docs/model.md §3.11).
 # The paper preset (config/paper.yaml) but for the lines marked 'study:' (docs/reproduction.md, the damaged-bearing study).
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is
 # required; derived quantities (masses, inertias, contact radii, preload approach δ0)
@@ -70,7 +70,7 @@ contact:
   damping: 36.0                 # N s/m
   damping_model: paper          # paper (regardless of clearance) | in_contact
   friction_normal: clipped      # the normal force friction multiplies: clipped, max(N, 0) | paper, eq. 26 unclipped (κδ^1.5 H(δ) + c δ̇)
-  causality: integrated         # the study: the paper's C-element contacts (docs/model.md §3.11)
+  causality: integrated         # study: the paper's C-element contacts (docs/model.md §3.11)
   friction:                     # Kragelsky, paper eq. 25
     a: -0.1                     # -
     b: 22.28                    # s/m
@@ -85,9 +85,9 @@ damage:
   width: 3.0e-3                 # m
   phase_deg: 50.0               # deg
   formulation: velocity_source  # study: the paper's modulated flow source on δ̇ (§3.5)
-  source_speed: rated           # the study: the lobe a velocity over the passing angle, its flat at source_velocity
-  source_profile: one_lobe      # the study: Fig. 5(b) as printed (reading iii)
-  source_velocity: 4.2e-6       # the study: m/s, a step of 5 nm per passage
+  source_speed: rated           # study: the lobe a velocity over the passing angle, its flat at source_velocity
+  source_profile: one_lobe      # study: one lobe of one sign (reading iii; not Fig. 5(b), whose profile is symmetric)
+  source_velocity: 4.2e-6       # study: FITTED, m/s: a step A = 5 nm per passage at the rated speed (fitted to the paper's slip onset)
   source_width: 3.0e-3          # m, the velocity source's span on the inner race (Fig. 5(b): ±φ of passing angle is 2 r_i φ)
 
 outer_ring:
