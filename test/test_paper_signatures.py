@@ -12,6 +12,7 @@ from helpers import PAPER_YAML
 from rotor_rig.analysis.paper_signatures import (
     free_vibration,
     friction_peak,
+    inner_drift,
     slip_bursts,
     vibration_growth,
     whirl_ratios,
@@ -113,3 +114,18 @@ def test_friction_peak_is_the_kragelsky_maximum():
     mu = np.array([kragelsky(x, f.a, f.b, f.c, f.d) for x in grid])
     assert mu_max == pytest.approx(mu.max(), rel=1e-6)
     assert s_star == pytest.approx(grid[np.argmax(mu)], abs=1e-5)
+
+
+def test_inner_drift_is_the_mean_contact_drift_at_each_time():
+    """A drift falling at 0.2 µm/s from 2 s: −600 nm at 5 s, −4660 nm at 25.3 s, read at the
+    report times (0.1 s means); no drift channel, none reported."""
+    t = np.arange(0, DUR, 1 / 1024.0)
+    d = -0.2e-6 * np.clip(t - 2.0, 0.0, None)
+    s = {"internals": _stream(1024.0, ["bearing1_inner_drift"], [d], t)}
+    r = inner_drift(s, 1)
+    assert r["mean_nm"]["1"] == 0.0
+    assert r["mean_nm"]["5"] == pytest.approx(-600.0, rel=1e-3)
+    assert r["mean_nm"]["25.3"] == pytest.approx(-4660.0, rel=1e-3)
+    assert r["largest_nm"] == pytest.approx(0.2e3 * (t[-1] - 2.0), rel=1e-9)
+    assert "30" not in r["mean_nm"] or r["mean_nm"]["30"] < -5500
+    assert inner_drift({"internals": _stream(1024.0, ["bearing1_force_x"], [d], t)}, 1)["mean_nm"] == {}

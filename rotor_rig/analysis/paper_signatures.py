@@ -29,8 +29,8 @@ from ..config import RigConfig
 from ..model.contact import kragelsky
 from .runup_summary import ORBIT_TIMES, col
 
-__all__ = ["SLIP_BURST_THRESHOLD", "TABLE_HEADER", "free_vibration", "friction_peak", "signatures", "slip_bursts",
-           "table_row", "train_balance", "vibration_growth", "whirl_ratios"]
+__all__ = ["DRIFT_TIMES", "SLIP_BURST_THRESHOLD", "TABLE_HEADER", "free_vibration", "friction_peak", "inner_drift",
+           "signatures", "slip_bursts", "table_row", "train_balance", "vibration_growth", "whirl_ratios"]
 
 Array = NDArray[np.float64]
 SLIP_BURST_THRESHOLD = 0.05   # m/s: 5× the Kragelsky law's peak slip (≈ 0.01 m/s): gross sliding
@@ -195,6 +195,21 @@ def slip_bursts(streams: dict, b: int, after: float = 2.0, factor: float = 2.0,
             "burst_times_s": [float(x) for x in t_rev[hot & ~np.concatenate([[False], hot[:-1]])][:20]]}
 
 
+DRIFT_TIMES = (0.6, 1.0, 2.0, 5.0, 7.5, 10.0, 15.0, 20.0, 25.3, 30.0)
+
+
+def inner_drift(streams: dict, b: int, times: tuple[float, ...] = DRIFT_TIMES, half: float = 0.05) -> dict:
+    """The mean drift δ_state − δ_geometric of bearing b's inner contacts (internals
+    ``bearing{b}_inner_drift``; 0 with geometric contacts; docs/model.md §3.11) over ±``half``
+    s about each time (nm), and its largest magnitude over the run (nm)."""
+    names = [str(n) for n in streams["internals"]["names"]]
+    if f"bearing{b}_inner_drift" not in names:
+        return {"mean_nm": {}, "largest_nm": None}
+    t, d = col(streams, "internals", f"bearing{b}_inner_drift")
+    out = {f"{tt:g}": v * 1e9 for tt in times if (v := _mean_in(t, d, tt, half)) is not None}
+    return {"mean_nm": out, "largest_nm": float(np.max(np.abs(d))) * 1e9 if d.size else None}
+
+
 def vibration_growth(streams: dict, b: int, window: float = 1.0, start: float = 2.0) -> dict:
     """The inner ring of bearing b's vibration level: RMS of its displacement about the
     window's mean orbit centre, in ``window`` s windows from ``start`` s on (µm). Returns the
@@ -267,7 +282,7 @@ def signatures(cfg: RigConfig, cases: dict[str, dict], summaries: dict[str, dict
         t_c = summaries[case]["critical_passage_s"]
         row = {"free_vibration": free_vibration(s, b, t_c), **whirl_ratios(s, b, ball_count=cfg.bearing.ball_count),
                "slip_bursts": slip_bursts(s, b), "cage_to_shaft": summaries[case]["cage_to_shaft_speed"],
-               "vibration": vibration_growth(s, b)}
+               "vibration": vibration_growth(s, b), "inner_drift": inner_drift(s, b)}
         if case == "damaged":
             row["train_balance"] = train_balance(cfg, s, b)
         out[case] = row
