@@ -96,11 +96,13 @@ def summarise(paths: dict, source_file: str) -> dict:
     t, w = paths["t"], paths["omega"]
     rows = []
     for when in REPORT_TIMES:
+        d = _at(paths["drift_t"], paths["drift"], when)
+        if d is not None:   # the prediction at the drift's own sample (a passage moves δ by µm within 0.1 ms)
+            when = float(paths["drift_t"][int(np.searchsorted(paths["drift_t"], when - 1e-12))])
         p = _at(t, pred, when)
         if p is None:
             continue
-        d = _at(paths["drift_t"], paths["drift"], when)
-        rows.append({"t_s": when, "rotor_rpm": float(w[np.searchsorted(t, when - 1e-12)] / RPM),
+        rows.append({"t_s": round(when, 6), "rotor_rpm": float(w[np.searchsorted(t, when - 1e-12)] / RPM),
                      "predicted_nm": [round(v * 1e9, 3) for v in p],
                      "predicted_mean_nm": round(float(np.mean(p)) * 1e9, 3),
                      **({"drift_nm": [round(v * 1e9, 3) for v in d],
