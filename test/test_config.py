@@ -96,6 +96,9 @@ BAD = [
     ("simulation.impact_substeps", 0, "simulation.impact_substeps", "≥ 1"),
     ("simulation.impact_substeps", 65, "simulation.impact_substeps", "≤ 64"),
     ("simulation.impact_margin", -1e-4, "simulation.impact_margin", "≥ 0"),
+    ("contact.friction_normal", "signed", "contact.friction_normal", "clipped"),
+    ("damage.source_width", 0.0, "damage.source_width", "> 0"),
+    ("damage.source_width", 0.2, "damage.source_width", "≤ 0.05"),
 ]
 
 
@@ -134,6 +137,17 @@ def test_impact_substeps_need_the_second_order_step_and_geometric_contacts(confi
         assert err.value.path == "simulation.impact_substeps"
         assert "rosenbrock_w2" in str(err.value) and "geometric" in str(err.value)
     make_config(config_dict, **{"simulation.impact_substeps": 4})
+
+
+def test_eq26_friction_needs_the_dynamic_balls(config_dict):
+    """contact.friction_normal paper acts on each ball's contact friction: massless balls on a
+    kinematic cage have none to change (docs/model.md §3.4)."""
+    config_dict["contact"]["friction_normal"] = "paper"
+    config_from_dict(config_dict)
+    config_dict["bearing"]["ball_model"] = "quasi_static"
+    config_dict["simulation"]["integrator"] = "linearly_implicit_euler"
+    with pytest.raises(ConfigError, match=r"contact\.friction_normal = 'paper': needs bearing\.ball_model dynamic"):
+        config_from_dict(config_dict)
 
 
 def test_velocity_source_damage_rules(config_dict):
