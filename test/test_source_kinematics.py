@@ -30,15 +30,20 @@ def _path(p, speeds: tuple[float, float], dt: float = 2e-6) -> tuple[np.ndarray,
 
 @pytest.mark.parametrize(("entry", "exit_"), [(1.0, 1.0), (0.5, 1.0), (1.0, 0.25)])
 def test_a_passage_leaves_the_rated_depth_times_the_difference_of_the_inverse_speeds(entry, exit_):
-    """Entry half at ẋ₁, exit half at ẋ₂ (fractions of ẋ_rated): ∫v_D dt = D_s ẋ_rated (1/ẋ₂ − 1/ẋ₁),
-    D_s = v w_s (1 − r)/(2|ẋ_rated|) — 0 at a steady speed, −D_s when the ball enters at half speed."""
+    """Entry half at ẋ₁, exit half at ẋ₂ (fractions of ẋ_rated): the drift left is
+    ∫v_D dt = D_s ẋ_rated (1/ẋ₂ − 1/ẋ₁), D_s = v w_s (1 − r)/(2|ẋ_rated|) — 0 at a steady speed,
+    −D_s when the ball enters at half speed — and at the centre D_s (1 − ẋ_rated/ẋ₁)."""
     cfg = load_config(PI64)
     p = Bearing(cfg, cfg.damage.bearing_index).params
     rate = p.src_rate
     t, phi = _path(p, (entry * rate, exit_ * rate))
-    left = source_drift_along(t, phi, p)[-1]
+    drift = source_drift_along(t, phi, p)
+    left = drift[-1]
     expected = p.dmg_depth * rate * (1.0 / (exit_ * rate) - 1.0 / (entry * rate))
     assert left == pytest.approx([expected, expected], abs=1e-3 * p.dmg_depth)
+    # at the centre: −D_s ẋ_rated/ẋ₁ from the entry lobe, less the D_s the geometric δ takes out there
+    centre = int(np.argmin(np.abs(phi[:, 0])))
+    assert drift[centre, 0] == pytest.approx(p.dmg_depth * (1.0 - 1.0 / entry), abs=1e-3 * p.dmg_depth)
     coarse = source_drift_along(t[::20], phi[::20], p)[-1]          # ≈ 40 µs samples, subdivided
     assert coarse == pytest.approx(left, abs=1e-3 * p.dmg_depth)
 

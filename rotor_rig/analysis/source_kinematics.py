@@ -8,9 +8,11 @@ sampled angles φ(t) = α_ball − θ_ring − θ_D of a ball, that integral is
     Δδ(t) = ∫₀ᵗ v_D(r_i wrap(φ)) dt,   v_D(x) = −D_s′(x) ẋ_rated,
 
 the same v_D the contact kernel puts on δ̇ (:func:`~rotor_rig.model.contact.source_depth`,
-the bearing's ``BearingParams``). φ is interpolated linearly between samples, each interval that
-touches the source subdivided, so the lobes' ramps are resolved at any sampling step short
-of a passage.
+the bearing's ``BearingParams``). The contact's drift δ_state − δ_geometric is that plus the
+source depth D_s(x) the geometric δ takes out where the ball is (the two agree between
+passages), which is what :func:`source_drift_along` returns. φ is interpolated linearly
+between samples, each interval that touches the source subdivided, so the lobes' ramps are
+resolved at any sampling step short of a passage.
 """
 
 from __future__ import annotations
@@ -33,6 +35,8 @@ def _integrate(t: Array, phi: Array, r_i: float, depth: float, width: float, lob
     reach = 0.5 * width
     for j in range(n_b):
         acc = 0.0
+        out[0, j] = _depth(r_i * wrap_angle(phi[0, j]), depth, width, lobe)
+        start = out[0, j]
         for k in range(1, n_t):
             x0 = r_i * wrap_angle(phi[k - 1, j])
             x1 = r_i * wrap_angle(phi[k, j])
@@ -48,12 +52,21 @@ def _integrate(t: Array, phi: Array, r_i: float, depth: float, width: float, lob
                     v = -dD * rate
                     total += 0.5 * v if m == 0 or m == sub else v
                 acc += total * dt
-            out[k, j] = acc
+            out[k, j] = acc + _depth(r_i * wrap_angle(phi[k, j]), depth, width, lobe) - start
+        out[0, j] = 0.0
     return out
 
 
+@nb.njit(cache=True)
+def _depth(x: float, depth: float, width: float, lobe: float) -> float:
+    if lobe > 0.0:
+        return source_lobe_depth(x, lobe, width)[0]
+    return source_depth(x, depth, width)[0]
+
+
 def source_drift_along(t: Array, phi: Array, params: BearingParams, substeps: int = 64) -> Array:
-    """Δδ (m) the rated-speed source leaves in each ball's inner contact along its path.
+    """The drift δ_state − δ_geometric (m) the rated-speed source leaves in each ball's inner
+    contact along its path: ∫v_D dt + D_s(x(t)) − D_s(x(t[0])).
 
     Parameters
     ----------
@@ -66,7 +79,7 @@ def source_drift_along(t: Array, phi: Array, params: BearingParams, substeps: in
 
     Returns
     -------
-    (n, Z) ∫v_D dt from t[0] (m; negative: preload taken out).
+    (n, Z) the drift from t[0] (m; negative: preload taken out).
     """
     if params.src_rate == 0.0:
         raise ValueError("the kinematic drift needs damage.source_speed rated (with passing, ∫v_D dt is 0)")
