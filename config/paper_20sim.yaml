@@ -1,4 +1,4 @@
-# rotor_rig scenario: the paper's damaged-bearing run-up, closest to its Figs 9–11 (docs/reproduction.md, the damaged-bearing study): the paper's velocity-source damage (§3.5) and the shaft damping that gives its ≈ 5 s free vibration (ζ_s = 0.013: ζ = 0.0022 on the first system mode).
+# rotor_rig scenario: the paper's damaged-bearing run-up, closest to its Figs 9–11 (docs/reproduction.md, the damaged-bearing study): the paper's velocity-source damage (§3.5) and the shaft damping that gives its ≈ 5 s free vibration — ζ_s = 0.013, FITTED to that result (ζ = 0.0022 on the first system mode; Table 1's 0.1 gives 0.55 s).
 # The paper preset (config/paper.yaml) but for the lines marked 'study:' (docs/reproduction.md, the damaged-bearing study).
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is
 # required; derived quantities (masses, inertias, contact radii, preload approach δ0)
@@ -19,7 +19,7 @@ rotor:
     length: 0.600               # m
     flexible_modes: 5           # free-free flexible modes per plane (N); + 2 rigid
     basis: free_free            # free_free (paper) | free_free_attachment
-    modal_damping: 0.013          # study: calibrated to the paper's ≈ 5 s free vibration (ζ = 0.0022 on the first system mode)
+    modal_damping: 0.013          # study: FITTED to the paper's ≈ 5 s free vibration (ζ = 0.0022 on the first system mode; Table 1 says 0.1)
     modal_damping_reading: ratio  # ratio (ζ on each free-free mode) | mass_normalised_coefficient (1/s)
   bearing_positions: [0.010, 0.590]   # m from the shaft end
   discs:

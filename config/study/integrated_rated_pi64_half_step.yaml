@@ -19,7 +19,7 @@ rotor:
     length: 0.600               # m
     flexible_modes: 5           # free-free flexible modes per plane (N); + 2 rigid
     basis: free_free            # free_free (paper) | free_free_attachment
-    modal_damping: 0.013          # study: calibrated to the paper's ≈ 5 s free vibration (ζ = 0.0022 on the first system mode)
+    modal_damping: 0.013          # study: FITTED to the paper's ≈ 5 s free vibration (ζ = 0.0022 on the first system mode; Table 1 says 0.1)
     modal_damping_reading: ratio  # ratio (ζ on each free-free mode) | mass_normalised_coefficient (1/s)
   bearing_positions: [0.010, 0.590]   # m from the shaft end
   discs:
