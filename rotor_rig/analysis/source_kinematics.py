@@ -35,8 +35,7 @@ def _integrate(t: Array, phi: Array, r_i: float, depth: float, width: float, lob
     reach = 0.5 * width
     for j in range(n_b):
         acc = 0.0
-        out[0, j] = _depth(r_i * wrap_angle(phi[0, j]), depth, width, lobe)
-        start = out[0, j]
+        start = _profile(r_i * wrap_angle(phi[0, j]), depth, width, lobe)[0]
         for k in range(1, n_t):
             x0 = r_i * wrap_angle(phi[k - 1, j])
             x1 = r_i * wrap_angle(phi[k, j])
@@ -45,23 +44,19 @@ def _integrate(t: Array, phi: Array, r_i: float, depth: float, width: float, lob
                 total = 0.0
                 for m in range(sub + 1):
                     x = r_i * wrap_angle(phi[k - 1, j] + (phi[k, j] - phi[k - 1, j]) * m / sub)
-                    if lobe > 0.0:
-                        _, dD = source_lobe_depth(x, lobe, width)
-                    else:
-                        _, dD = source_depth(x, depth, width)
-                    v = -dD * rate
+                    v = -_profile(x, depth, width, lobe)[1] * rate
                     total += 0.5 * v if m == 0 or m == sub else v
                 acc += total * dt
-            out[k, j] = acc + _depth(r_i * wrap_angle(phi[k, j]), depth, width, lobe) - start
-        out[0, j] = 0.0
+            out[k, j] = acc + _profile(r_i * wrap_angle(phi[k, j]), depth, width, lobe)[0] - start
     return out
 
 
 @nb.njit(cache=True)
-def _depth(x: float, depth: float, width: float, lobe: float) -> float:
+def _profile(x: float, depth: float, width: float, lobe: float) -> tuple[float, float]:
+    """The source's depth D_s(x) and dD_s/dx: one lobe taking ``lobe`` per passage, else two."""
     if lobe > 0.0:
-        return source_lobe_depth(x, lobe, width)[0]
-    return source_depth(x, depth, width)[0]
+        return source_lobe_depth(x, lobe, width)
+    return source_depth(x, depth, width)
 
 
 def source_drift_along(t: Array, phi: Array, params: BearingParams, substeps: int = 64) -> Array:

@@ -34,7 +34,6 @@ from ..units import RPM
 __all__ = ["main", "run_up_paths"]
 
 CONTROL_RATE = 100.0               # Hz of simulated time, the speed controller's default
-KP, TORQUE_LIMIT = 0.1, 5.0        # the paper gains (nodes/speed_controller.py, PAPER_GAINS)
 REPORT_TIMES = (0.3, 0.6, 1.0, 1.5, 2.0, 3.0, 5.0, 10.0)
 
 
@@ -44,6 +43,9 @@ def run_up_paths(config_file: str, duration: float, sample_steps: int, stop: Sto
     drift every millisecond (None when SIGINT/SIGTERM stopped it)."""
     from ..engine.engine import Engine  # the kernels load only for a run
     from ..model.contact import CONTACT_INNER
+    from ..nodes.speed_controller import PAPER_GAINS
+
+    kp, limit = PAPER_GAINS["kp"], PAPER_GAINS["torque_limit"]   # proportional only (ki = 0)
 
     cfg = with_changes(load_config(config_file), **{"damage.enabled": True})
     e = Engine(cfg)
@@ -63,7 +65,7 @@ def run_up_paths(config_file: str, duration: float, sample_steps: int, stop: Sto
             return None
         if done % steps_per_control == 0:
             err = w_ref - float(e.y[L.omega])
-            e.set_motor_torque(max(-TORQUE_LIMIT, min(TORQUE_LIMIT, KP * err)))
+            e.set_motor_torque(max(-limit, min(limit, kp * err)))
         n = min(sample_steps, n_steps - done, steps_per_control - done % steps_per_control)
         e.advance(e.h * n)
         done += n
@@ -130,8 +132,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         load_config(a.config)
         for name in a.source:
-            if load_config(name).damage.source_speed != "rated":
-                raise ConfigError(f"{name}: damage.source_speed", load_config(name).damage.source_speed,
+            speed = load_config(name).damage.source_speed
+            if speed != "rated":
+                raise ConfigError(f"{name}: damage.source_speed", speed,
                                   "--source needs rated (with passing, ∫v_D over a passage is 0)")
         if not 0.0 < a.duration <= 60.0 or not 1 <= a.sample_steps <= 64:
             raise ValueError("--duration must lie in (0, 60] s and --sample-steps in 1 … 64")
