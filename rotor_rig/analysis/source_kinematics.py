@@ -7,8 +7,8 @@ sampled angles φ(t) = α_ball − θ_ring − θ_D of a ball, that integral is
 
     Δδ(t) = ∫₀ᵗ v_D(r_i wrap(φ)) dt,   v_D(x) = −D_s′(x) ẋ_rated,
 
-the same v_D the contact kernel puts on δ̇ (:func:`~rotor_rig.model.contact.source_depth`,
-the bearing's ``BearingParams``). The contact's drift δ_state − δ_geometric is that plus the
+the same v_D the contact kernel puts on δ̇ (:func:`~rotor_rig.model.contact.velocity_source_profile`
+of the bearing's ``BearingParams``). The contact's drift δ_state − δ_geometric is that plus the
 source depth D_s(x) the geometric δ takes out where the ball is (the two agree between
 passages), which is what :func:`source_drift_along` returns. φ is interpolated linearly
 between samples, each interval that touches the source subdivided, so the lobes' ramps are
@@ -20,7 +20,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from ..model.contact import BearingParams, source_depth, source_lobe_depth, wrap_angle
+from ..model.contact import BearingParams, velocity_source_profile, wrap_angle
 
 __all__ = ["source_drift_along"]
 
@@ -28,14 +28,14 @@ Array = np.ndarray
 
 
 @nb.njit(cache=True)
-def _integrate(t: Array, phi: Array, r_i: float, depth: float, width: float, lobe: float, rate: float,
-               sub: int) -> Array:
+def _integrate(t: Array, phi: Array, p: BearingParams, sub: int) -> Array:
     n_t, n_b = phi.shape
     out = np.zeros((n_t, n_b))
-    reach = 0.5 * width
+    r_i, rate = p.r_i, p.src_rate
+    reach = 0.5 * p.dmg_width
     for j in range(n_b):
         acc = 0.0
-        start = _profile(r_i * wrap_angle(phi[0, j]), depth, width, lobe)[0]
+        start = velocity_source_profile(r_i * wrap_angle(phi[0, j]), p)[0]
         for k in range(1, n_t):
             x0 = r_i * wrap_angle(phi[k - 1, j])
             x1 = r_i * wrap_angle(phi[k, j])
@@ -44,19 +44,11 @@ def _integrate(t: Array, phi: Array, r_i: float, depth: float, width: float, lob
                 total = 0.0
                 for m in range(sub + 1):
                     x = r_i * wrap_angle(phi[k - 1, j] + (phi[k, j] - phi[k - 1, j]) * m / sub)
-                    v = -_profile(x, depth, width, lobe)[1] * rate
+                    v = -velocity_source_profile(x, p)[1] * rate
                     total += 0.5 * v if m == 0 or m == sub else v
                 acc += total * dt
-            out[k, j] = acc + _profile(r_i * wrap_angle(phi[k, j]), depth, width, lobe)[0] - start
+            out[k, j] = acc + velocity_source_profile(r_i * wrap_angle(phi[k, j]), p)[0] - start
     return out
-
-
-@nb.njit(cache=True)
-def _profile(x: float, depth: float, width: float, lobe: float) -> tuple[float, float]:
-    """The source's depth D_s(x) and dD_s/dx: one lobe taking ``lobe`` per passage, else two."""
-    if lobe > 0.0:
-        return source_lobe_depth(x, lobe, width)
-    return source_depth(x, depth, width)
 
 
 def source_drift_along(t: Array, phi: Array, params: BearingParams, substeps: int = 64) -> Array:
@@ -78,5 +70,4 @@ def source_drift_along(t: Array, phi: Array, params: BearingParams, substeps: in
     """
     if params.src_rate == 0.0:
         raise ValueError("the kinematic drift needs damage.source_speed rated (with passing, ∫v_D dt is 0)")
-    return _integrate(np.ascontiguousarray(t, dtype=float), np.ascontiguousarray(phi, dtype=float),
-                      params.r_i, params.dmg_depth, params.dmg_width, params.src_lobe, params.src_rate, substeps)
+    return _integrate(np.ascontiguousarray(t, dtype=float), np.ascontiguousarray(phi, dtype=float), params, substeps)

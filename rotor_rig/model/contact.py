@@ -70,6 +70,7 @@ __all__ = [
     "pocket_contact_cs",
     "source_depth",
     "source_lobe_depth",
+    "velocity_source_profile",
     "wrap_angle",
 ]
 
@@ -263,6 +264,16 @@ def source_lobe_depth(x: float, step: float, width: float) -> tuple[float, float
 
 
 @nb.njit(cache=True, inline="always")
+def velocity_source_profile(x: float, p: BearingParams) -> tuple[float, float]:
+    """The damage velocity source's depth D_s(x) and dD_s/dx at arc position x from its centre
+    (docs/model.md §3.5, §3.11): one lobe taking ``p.src_lobe`` per passage, else the two lobes
+    of depth ``p.dmg_depth``, over ``p.dmg_width`` (the source's span)."""
+    if p.src_lobe > 0.0:
+        return source_lobe_depth(x, p.src_lobe, p.dmg_width)
+    return source_depth(x, p.dmg_depth, p.dmg_width)
+
+
+@nb.njit(cache=True, inline="always")
 def friction_and_record(p: BearingParams, kappa: float, delta: float, ddelta: float, N: float, s: float,
                         table: Array, b: int, j: int, c: int) -> tuple[float, float]:
     """What every contact does once its δ, δ̇, N and slip s are known: the Kragelsky friction
@@ -360,10 +371,7 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
         alpha = math.atan2(ny, nx)
         if p.dmg_location == DAMAGE_INNER and p.dmg_source:   # the paper's flow source on δ̇
             x = p.r_i * wrap_angle(alpha - th - p.dmg_phase)
-            if p.src_lobe > 0.0:
-                D, dD = source_lobe_depth(x, p.src_lobe, p.dmg_width)
-            else:
-                D, dD = source_depth(x, p.dmg_depth, p.dmg_width)
+            D, dD = velocity_source_profile(x, p)
             v_source = -dD * (p.r_i * (alphad - om) if p.src_rate == 0.0 else p.src_rate)
             rate_t = -dD * p.r_i / rho if p.src_rate == 0.0 else 0.0
             delta -= D
