@@ -103,11 +103,12 @@ def test_the_accelerometer_on_the_housing_reads_its_modes(fast):
         y = system.rolling(y, 300.0)
         rng = np.random.default_rng(3)
         ring = system.rings[0]
-        ro, m = system.ring_offsets[0], ring.size
-        y[ro:ro + m] += 1e-7 * rng.standard_normal(m)      # the housing and ring moving
-        y[ro + m:ro + 2 * m] += 1e-3 * rng.standard_normal(m)
+        q, qd = system.ring_slices(0)
+        m = ring.size
+        y[q] += 1e-7 * rng.standard_normal(m)      # the housing and ring moving
+        y[qd] += 1e-3 * rng.standard_normal(m)
         dy = system.rhs(0.0, y)
-        qdd = dy[ro + m:ro + 2 * m]
+        qdd = dy[qd]
         names = ring.coordinate_names
         if location == "housing":
             gam = cfg.housing.sensor_participation
@@ -129,9 +130,9 @@ def test_power_balance_holds_with_the_housing_in_it(fast):
     e.advance(e.h * e.steps_for(0.1))
     assert abs(e.power_balance_residual()) < 1e-4
     ring = e.system.rings[0]
-    ro, m = e.system.ring_offsets[0], ring.size
+    _, qd = e.system.ring_slices(0)
     housing = [i for i, n in enumerate(ring.coordinate_names) if n.startswith("housing_")]
-    assert np.max(np.abs(e.y[ro + m + np.array(housing)])) > 0   # the housing moves
+    assert np.max(np.abs(e.y[qd][housing])) > 0   # the housing moves
 
 
 @pytest.mark.parametrize(("changes", "key", "words"), [

@@ -222,7 +222,7 @@ def ring_dominated_modes_hz(system, t, y) -> list[tuple[float, float]]:
     # translations in metres: rotor, balls, cages, ring coordinates
     metres = [np.r_[L.qX], np.r_[L.qY], ring]
     for b in system.bearings:
-        metres += [np.r_[b.layout.x], np.r_[b.layout.y], np.arange(b.layout.cage.start, b.layout.cage.start + 2)]
+        metres += [np.r_[b.layout.x], np.r_[b.layout.y], np.r_[b.layout.cage_centre]]
     metres = np.concatenate(metres)
     out = []
     for k in range(lam.size):

@@ -64,6 +64,20 @@ from ..model.contact import (
     wrap_angle,
 )
 from ..model.rotor import section_kinematics
+from ..model.state_layout import (
+    BALL_SPIN,
+    BALL_X,
+    BALL_Y,
+    ball_position,
+    ball_velocity,
+    cage_position,
+    cage_velocity,
+    ring_coordinate,
+    ring_rate,
+    rotor_angle,
+    rotor_rate_of,
+    rotor_speed,
+)
 from ..model.system_model import (
     HELD_CAGE_TORQUE,
     HELD_CAGE_X,
@@ -126,7 +140,7 @@ def select_held(h: float, y: Array, model: SystemModel, d: DriveInputs, margin_t
     defect's half-width plus the distance the contact point passes in ``margin_time`` + 2h of
     its centre (module docstring, step 1); the rest False. Returns True if any is held."""
     n = model.rotor.K.shape[0]
-    th, om = y[2 * n], y[4 * n + 1]
+    th, om = y[rotor_angle(n)], y[rotor_speed(n)]
     margin = margin_time + 2.0 * h
     any_held = False
     for b in range(len(model.bearings)):
@@ -140,14 +154,15 @@ def select_held(h: float, y: Array, model: SystemModel, d: DriveInputs, margin_t
         if loc != DAMAGE_INNER and loc != DAMAGE_OUTER and loc != DAMAGE_BALL:
             continue
         o = model.offsets[b]
-        npos = 3 * Z + 3
         rx, ry, rvx, rvy = section_kinematics(model.section_shapes, b, y)
         half = 0.5 * p.dmg_width
         for j in range(Z):
             if loc == DAMAGE_BALL and j != 0:   # the defect is on ball 1 (docs/model.md §3.5)
                 continue
-            bx, by, bphi = y[o + j], y[o + Z + j], y[o + 2 * Z + j]
-            bvx, bvy, bw = y[o + npos + j], y[o + npos + Z + j], y[o + npos + 2 * Z + j]
+            bx, by, bphi = (y[ball_position(o, Z, BALL_X, j)], y[ball_position(o, Z, BALL_Y, j)],
+                            y[ball_position(o, Z, BALL_SPIN, j)])
+            bvx, bvy, bw = (y[ball_velocity(o, Z, BALL_X, j)], y[ball_velocity(o, Z, BALL_Y, j)],
+                            y[ball_velocity(o, Z, BALL_SPIN, j)])
             dx, dyr = bx - rx, by - ry
             ad_i = (dx * (bvy - rvy) - dyr * (bvx - rvx)) / (dx * dx + dyr * dyr)   # α̇ about the inner ring
             ad_o = (bx * bvy - by * bvx) / (bx * bx + by * by)                      # α̇ about the outer ring
@@ -173,31 +188,32 @@ def _predict(tau: float, y: Array, rate: Array, model: SystemModel, b: int, ys: 
     """``ys`` ← the rotor, bearing ``b``'s cage and ring ``b`` at t + τ along the prediction
     q + τq̇ + ½τ²ā, q̇ + τā (ā: ``rate``'s acceleration rows)."""
     n = model.rotor.K.shape[0]
-    vo = 2 * n + 1
     tt = 0.5 * tau * tau
-    for i in range(vo):   # the rotor's positions (modal, spin angle) and rates
-        ys[i] = y[i] + tau * y[vo + i] + tt * rate[vo + i]
-        ys[vo + i] = y[vo + i] + tau * rate[vo + i]
+    for i in range(rotor_angle(n) + 1):   # the rotor's positions (modal, spin angle) and rates
+        iv = rotor_rate_of(n, i)
+        ys[i] = y[i] + tau * y[iv] + tt * rate[iv]
+        ys[iv] = y[iv] + tau * rate[iv]
     p = model.bearings[b]
     o = model.offsets[b]
-    npos = 3 * p.Z + 3
     for k in range(3):
-        i = o + 3 * p.Z + k
-        ys[i] = y[i] + tau * y[i + npos] + tt * rate[i + npos]
-        ys[i + npos] = y[i + npos] + tau * rate[i + npos]
+        i = cage_position(o, p.Z, k)
+        iv = cage_velocity(o, p.Z, k)
+        ys[i] = y[i] + tau * y[iv] + tt * rate[iv]
+        ys[iv] = y[iv] + tau * rate[iv]
     ro = model.ring_offsets[b]
     m = model.ring_size[b]
     for k in range(m):
-        ys[ro + k] = y[ro + k] + tau * y[ro + m + k] + tt * rate[ro + m + k]
-        ys[ro + m + k] = y[ro + m + k] + tau * rate[ro + m + k]
+        i = ring_coordinate(ro, k)
+        iv = ring_rate(ro, m, k)
+        ys[i] = y[i] + tau * y[iv] + tt * rate[iv]
+        ys[iv] = y[iv] + tau * rate[iv]
 
 
 @nb.njit(cache=True, inline="always")
 def _set_ball(ys: Array, o: int, Z: int, j: int, u: Array) -> None:
-    npos = 3 * Z + 3
     for k in range(3):
-        ys[o + k * Z + j] = u[k]
-        ys[o + npos + k * Z + j] = u[3 + k]
+        ys[ball_position(o, Z, k, j)] = u[k]
+        ys[ball_velocity(o, Z, k, j)] = u[3 + k]
 
 
 @nb.njit(cache=True, inline="always")
@@ -211,7 +227,6 @@ def _evaluate(model: SystemModel, b: int, j: int, t: float, ys: Array, damaged: 
     p = model.bearings[b]
     o = model.offsets[b]
     Z = p.Z
-    npos = 3 * Z + 3
     n = model.rotor.K.shape[0]
     mc = model.race_size[b]
     rf, react, dy = iw.ring_forces, iw.react, iw.dy
@@ -219,11 +234,11 @@ def _evaluate(model: SystemModel, b: int, j: int, t: float, ys: Array, damaged: 
         rf[b, k] = 0.0
     rx, ry, rvx, rvy = section_kinematics(model.section_shapes, b, ys)
     f_irx, f_iry, tq_rotor, diss, p_in, fcx, fcy, tq_c = bearing_dynamics(
-        model, b, t, ys, rx, ry, rvx, rvy, ys[2 * n], ys[4 * n + 1], damaged, j, j + 1, False, iw.none_held,
-        iw.react, dy, table, rf, iw.shapes)
+        model, b, t, ys, rx, ry, rvx, rvy, ys[rotor_angle(n)], ys[rotor_speed(n)], damaged, j, j + 1, False,
+        iw.none_held, iw.react, dy, table, rf, iw.shapes)
     for k in range(3):
-        f[k] = ys[o + npos + k * Z + j]
-        f[3 + k] = dy[o + npos + k * Z + j]
+        f[k] = ys[ball_velocity(o, Z, k, j)]
+        f[3 + k] = dy[ball_velocity(o, Z, k, j)]
     react[s, HELD_FX] = f_irx
     react[s, HELD_FY] = f_iry
     react[s, HELD_TORQUE] = tq_rotor
@@ -326,7 +341,6 @@ def advance_held_balls(h: float, m: int, t: float, y: Array, model: SystemModel,
         p = model.bearings[b]
         Z = p.Z
         o = model.offsets[b]
-        npos = 3 * Z + 3
         mc = model.race_size[b]
         any_held = False
         for j in range(Z):
@@ -339,8 +353,8 @@ def advance_held_balls(h: float, m: int, t: float, y: Array, model: SystemModel,
             if not held[b, j]:
                 continue
             for k in range(3):
-                u[k] = y[o + k * Z + j]
-                u[3 + k] = y[o + npos + k * Z + j]
+                u[k] = y[ball_position(o, Z, k, j)]
+                u[3 + k] = y[ball_velocity(o, Z, k, j)]
                 starts[b, j, k] = u[k]
                 starts[b, j, 3 + k] = u[3 + k]
             for s in range(m):
@@ -392,13 +406,13 @@ def place_held_balls(h: float, y: Array, model: SystemModel, held: NDArray[np.bo
     for b in range(len(model.bearings)):
         Z = model.bearings[b].Z
         o = model.offsets[b]
-        npos = 3 * Z + 3
         for j in range(Z):
             if not held[b, j]:
                 continue
             for k in range(3):
-                i = o + k * Z + j
+                i = ball_position(o, Z, k, j)
+                iv = ball_velocity(o, Z, k, j)
                 y[i] = iw.ends[b, j, k]
-                y[i + npos] = iw.ends[b, j, 3 + k]
+                y[iv] = iw.ends[b, j, 3 + k]
                 acc[i] = (iw.ends[b, j, k] - iw.starts[b, j, k]) / h
-                acc[i + npos] = (iw.ends[b, j, 3 + k] - iw.starts[b, j, 3 + k]) / h
+                acc[iv] = (iw.ends[b, j, 3 + k] - iw.starts[b, j, 3 + k]) / h

@@ -51,6 +51,22 @@ from ..model.contact import CONTACT_COLS
 from ..model.quasi_static_bearing import quasi_static_ring_jacobian
 from ..model.ring import OuterRing
 from ..model.rotor import section_kinematics, smooth_speed_profile
+from ..model.state_layout import (
+    BALL_SPIN,
+    BALL_X,
+    BALL_Y,
+    ball_position,
+    ball_velocity,
+    cage_position,
+    cage_velocity,
+    ring_rate,
+    ring_state,
+    rotor_angle,
+    rotor_rate_of,
+    rotor_speed,
+    work_dissipated_index,
+    work_in_index,
+)
 from ..model.system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
 from .recording import StepRecords, record_step
 from .small_solvers import lu_factor, lu_solve, solve3
@@ -173,51 +189,50 @@ def linearly_implicit_euler_steps(nsteps: int, h: float, t0: float, y: Array, mo
     zb = w.z
     t = t0
     last = y.size
-    vo = 2 * n + 1
     for step in range(nsteps):
         assembly_rhs(t, y, model, d, out)
         record_step(step, y, model, out, d.torque, rec)
         jac_step = (step0 + step) % jac_every == 0
         # -- balls: linearly implicit in their own velocities (before anything moves)
-        th, om = y[2 * n], y[4 * n + 1]
+        th, om = y[rotor_angle(n)], y[rotor_speed(n)]
         for b in range(n_b):
             p = model.bearings[b]
             o = model.offsets[b]
             Z = p.Z
-            npos = 3 * Z + 3
             m = model.ring_size[b]
             ro = model.ring_offsets[b]
             if not p.quasi_static:
                 rx, ry, rvx, rvy = section_kinematics(model.section_shapes, b, y)
                 for j in range(Z):
-                    iv = o + npos + j   # ẋ_j; ẏ_j at iv + Z, φ̇_j at iv + 2Z
-                    a0 = dy[iv]
-                    a1 = dy[iv + Z]
-                    a2 = dy[iv + 2 * Z]
+                    ivx = ball_velocity(o, Z, BALL_X, j)
+                    ivy = ball_velocity(o, Z, BALL_Y, j)
+                    ivw = ball_velocity(o, Z, BALL_SPIN, j)
+                    a0 = dy[ivx]
+                    a1 = dy[ivy]
+                    a2 = dy[ivw]
                     if jac_step:   # J = ∂a_j/∂(ẋ_j, ẏ_j, φ̇_j) of ball j's own contacts, by differences
                         for kk in range(3):
-                            ik = iv + kk * Z
+                            ik = ball_velocity(o, Z, kk, j)
                             v0 = y[ik]
                             e = 1e-7 * max(abs(v0), 1e-2 if kk < 2 else 1.0)
                             y[ik] = v0 + e
                             _probe_ball(model, b, t, y, rx, ry, rvx, rvy, th, om, d.damaged[b], j, probe)
                             y[ik] = v0
-                            ball_mats[b, j, 0, kk] = -h * (probe.dy[iv] - a0) / e
-                            ball_mats[b, j, 1, kk] = -h * (probe.dy[iv + Z] - a1) / e
-                            ball_mats[b, j, 2, kk] = -h * (probe.dy[iv + 2 * Z] - a2) / e
+                            ball_mats[b, j, 0, kk] = -h * (probe.dy[ivx] - a0) / e
+                            ball_mats[b, j, 1, kk] = -h * (probe.dy[ivy] - a1) / e
+                            ball_mats[b, j, 2, kk] = -h * (probe.dy[ivw] - a2) / e
                         for kk in range(3):
                             ball_mats[b, j, kk, kk] += 1.0
                     d0, d1, d2 = solve3(ball_mats[b, j], a0 * h, a1 * h, a2 * h)
-                    y[iv] += d0
-                    y[iv + Z] += d1
-                    y[iv + 2 * Z] += d2
-                    y[o + j] += h * y[iv]
-                    y[o + Z + j] += h * y[iv + Z]
-                    y[o + 2 * Z + j] += h * y[iv + 2 * Z]
-                c0 = o + 3 * Z
+                    y[ivx] += d0
+                    y[ivy] += d1
+                    y[ivw] += d2
+                    y[ball_position(o, Z, BALL_X, j)] += h * y[ivx]
+                    y[ball_position(o, Z, BALL_Y, j)] += h * y[ivy]
+                    y[ball_position(o, Z, BALL_SPIN, j)] += h * y[ivw]
                 for kk in range(3):   # cage: symplectic Euler
-                    y[c0 + npos + kk] += h * dy[c0 + npos + kk]
-                    y[c0 + kk] += h * y[c0 + npos + kk]
+                    y[cage_velocity(o, Z, kk)] += h * dy[cage_velocity(o, Z, kk)]
+                    y[cage_position(o, Z, kk)] += h * y[cage_velocity(o, Z, kk)]
             if m > 0:   # ring: exact over the step, forces linear in time ([q; q̇] is contiguous)
                 m2 = 2 * m
                 Qn = out.ring_forces
@@ -235,44 +250,44 @@ def linearly_implicit_euler_steps(nsteps: int, h: float, t0: float, y: Array, mo
                                 ring_mats[b, i, jj] = a
                         lu_factor(ring_mats[b], ring_piv[b], m2)
                     for i in range(m2):
-                        a = -y[ro + i]
+                        a = -y[ring_state(ro, i)]
                         for jj in range(m2):
-                            a += rs.phi[b, i, jj] * y[ro + jj]
+                            a += rs.phi[b, i, jj] * y[ring_state(ro, jj)]
                         for jj in range(m):
                             a += rs.gamma0[b, i, jj] * Qn[b, jj]
                         zb[i] = a
                     lu_solve(ring_mats[b], ring_piv[b], zb, m2)
                     for i in range(m2):
-                        zb[i] += y[ro + i]
+                        zb[i] += y[ring_state(ro, i)]
                 else:       # slope of the last step (extrapolated first-order hold)
                     for i in range(m2):
                         a = 0.0
                         for jj in range(m2):
-                            a += rs.phi[b, i, jj] * y[ro + jj]
+                            a += rs.phi[b, i, jj] * y[ring_state(ro, jj)]
                         for jj in range(m):
                             a += rs.gamma0[b, i, jj] * Qn[b, jj] + rs.gamma1[b, i, jj] * (Qn[b, jj]
                                                                                         - ring_forces_prev[b, jj])
                         zb[i] = a
                 for i in range(m):
-                    acc[ro + m + i] = (zb[m + i] - y[ro + m + i]) / h
+                    acc[ring_rate(ro, m, i)] = (zb[m + i] - y[ring_rate(ro, m, i)]) / h
                 for i in range(m2):
-                    y[ro + i] = zb[i]
+                    y[ring_state(ro, i)] = zb[i]
                 for jj in range(m):
                     ring_forces_prev[b, jj] = Qn[b, jj]
         record_step_acceleration(step, t, acc, model, rec)
         # -- rotor: symplectic Euler (spin prescribed or free)
-        for i in range(2 * n):
-            y[vo + i] += h * dy[vo + i]
+        for i in range(rotor_angle(n)):   # the modal coordinates' rates
+            y[rotor_rate_of(n, i)] += h * dy[rotor_rate_of(n, i)]
         if d.prescribed:
             w_new, _ = smooth_speed_profile(t0 + (step + 1) * h, d.speed_start, d.speed_end, d.ramp_start,
                                             d.ramp_time)
-            y[4 * n + 1] = w_new
+            y[rotor_speed(n)] = w_new
         else:
-            y[4 * n + 1] += h * dy[4 * n + 1]
-        for i in range(2 * n + 1):
-            y[i] += h * y[vo + i]
-        y[last - 2] += h * dy[last - 2]
-        y[last - 1] += h * dy[last - 1]
+            y[rotor_speed(n)] += h * dy[rotor_speed(n)]
+        for i in range(rotor_angle(n) + 1):
+            y[i] += h * y[rotor_rate_of(n, i)]
+        y[work_in_index(last)] += h * dy[work_in_index(last)]
+        y[work_dissipated_index(last)] += h * dy[work_dissipated_index(last)]
         t = t0 + (step + 1) * h
         for i in range(last):
             if not math.isfinite(y[i]):

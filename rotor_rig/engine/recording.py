@@ -26,6 +26,16 @@ from ..model.contact import (
     OUT_T_CAGE,
 )
 from ..model.rotor import section_kinematics
+from ..model.state_layout import (
+    CAGE_ANGLE,
+    CAGE_X,
+    CAGE_Y,
+    cage_position,
+    cage_velocity,
+    ring_coordinate,
+    rotor_angle,
+    rotor_speed,
+)
 from ..model.system_model import RhsOutputs, SystemModel
 from .streams import (
     ACC_N_PER_SENSOR,
@@ -91,8 +101,8 @@ def record_step(step: int, y: Array, model: SystemModel, out: RhsOutputs, torque
             py += model.probe_shapes[pi, i] * y[n + i]
         rec.disp[step, 2 * pi] = px
         rec.disp[step, 2 * pi + 1] = py
-    th = y[2 * n]
-    om = y[4 * n + 1]
+    th = y[rotor_angle(n)]
+    om = y[rotor_speed(n)]
     rec.speed[step, SPEED_ANGLE] = th
     rec.speed[step, SPEED_SPEED] = om
     rec.speed[step, SPEED_TORQUE] = torque
@@ -108,12 +118,11 @@ def record_step(step: int, y: Array, model: SystemModel, out: RhsOutputs, torque
             rec.speed[step, sp + SPEED_CAGE_SPEED] = p.cage_ratio * om
             guide = p.c_r * (1.0 - p.cage_ratio) * om
         else:
-            c0 = model.offsets[b] + 3 * p.Z
-            npos = 3 * p.Z + 3
-            cx, cy = y[c0], y[c0 + 1]
-            rec.speed[step, sp + SPEED_CAGE_ANGLE] = y[c0 + 2]
-            rec.speed[step, sp + SPEED_CAGE_SPEED] = y[c0 + npos + 2]
-            guide = p.c_r * (om - y[c0 + npos + 2])
+            o = model.offsets[b]
+            cx, cy = y[cage_position(o, p.Z, CAGE_X)], y[cage_position(o, p.Z, CAGE_Y)]
+            rec.speed[step, sp + SPEED_CAGE_ANGLE] = y[cage_position(o, p.Z, CAGE_ANGLE)]
+            rec.speed[step, sp + SPEED_CAGE_SPEED] = y[cage_velocity(o, p.Z, CAGE_ANGLE)]
+            guide = p.c_r * (om - y[cage_velocity(o, p.Z, CAGE_ANGLE)])
             for j in range(p.Z):
                 for k in range(2):
                     c = CONTACT_POCKET_PLUS + k
@@ -145,5 +154,5 @@ def record_step(step: int, y: Array, model: SystemModel, out: RhsOutputs, torque
         m = model.ring_size[b]
         ro = model.ring_offsets[b]
         for kk in range(m):
-            rec.internals[step, ring_int + kk] = y[ro + kk]
+            rec.internals[step, ring_int + kk] = y[ring_coordinate(ro, kk)]
         ring_int += m

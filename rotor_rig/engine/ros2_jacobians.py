@@ -51,6 +51,7 @@ from ..model.contact import (
     OUT_T_CAGE,
 )
 from ..model.ring import RingBlocks, ring_harmonic
+from ..model.state_layout import BALL_X, BALL_Y, ball_position
 from ..model.system_model import SystemModel
 from .small_solvers import inverse3, lu_factor
 
@@ -390,8 +391,8 @@ def bearing_w(t: float, h: float, y: Array, contacts: Array, model: SystemModel,
             cn = contacts[b, j, CONTACT_OUTER, OUT_DAMPING]
             mu = contacts[b, j, CONTACT_OUTER, OUT_MU]
             mun = contacts[b, j, CONTACT_OUTER, OUT_MU_SLOPE]
-            bx = y[o + j]
-            by = y[o + Z + j]
+            bx = y[ball_position(o, Z, BALL_X, j)]
+            by = y[ball_position(o, Z, BALL_Y, j)]
             rho = math.sqrt(bx * bx + by * by)
             c1 = (bx * ca + by * sa) / rho     # material angle α − Ωt of the contact
             s1 = (by * ca - bx * sa) / rho

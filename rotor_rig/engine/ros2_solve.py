@@ -22,6 +22,24 @@ from ..model.contact import (
 )
 from ..model.ring import ring_radial_shapes
 from ..model.rotor import section_kinematics
+from ..model.state_layout import (
+    BALL_SPIN,
+    BALL_X,
+    BALL_Y,
+    CAGE_ANGLE,
+    CAGE_X,
+    CAGE_Y,
+    CONTACT_STATE_INNER,
+    CONTACT_STATE_OUTER,
+    CONTACT_STATE_POCKET,
+    ball_position,
+    ball_velocity,
+    cage_position,
+    cage_velocity,
+    contact_state,
+    ring_coordinate,
+    ring_rate,
+)
 from ..model.system_model import SystemModel
 from .ros2_jacobians import GAMMA_RING, RosenbrockState
 from .small_solvers import lu_solve
@@ -52,7 +70,6 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
             continue
         Z = p.Z
         o = model.offsets[b]
-        npos = 3 * Z + 3
         m = model.ring_size[b]
         mc = model.race_size[b]
         ro = model.ring_offsets[b]
@@ -61,11 +78,11 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
         rho_h = w[nh:2 * nh]
         tj = w[2 * nh:2 * nh + 3 * Z]
         for k in range(3):
-            rq_h[k] = v[o + 3 * Z + k]
-            rho_h[k] = v[o + npos + 3 * Z + k]
+            rq_h[k] = v[cage_position(o, Z, k)]
+            rho_h[k] = v[cage_velocity(o, Z, k)]
         for k in range(m):
-            rq_h[3 + k] = v[ro + k]
-            rho_h[3 + k] = v[ro + m + k]
+            rq_h[3 + k] = v[ring_coordinate(ro, k)]
+            rho_h[3 + k] = v[ring_rate(ro, m, k)]
         for i in range(3):   # hΓ_hA_q r_q of the hub's own (block-diagonal: the cage, the ring's blocks)
             rho_h[i] += hub_aq[b, i, 0] * rq_h[0] + hub_aq[b, i, 1] * rq_h[1] + hub_aq[b, i, 2] * rq_h[2]
         for g in range(rb.count[b]):
@@ -77,18 +94,19 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
                     acc += hub_aq[b, ii, kk] * rq_h[kk]
                 rho_h[ii] += acc
         for j in range(Z):
-            q0, q1, q2 = v[o + j], v[o + Z + j], v[o + 2 * Z + j]
+            q0, q1, q2 = (v[ball_position(o, Z, BALL_X, j)], v[ball_position(o, Z, BALL_Y, j)],
+                          v[ball_position(o, Z, BALL_SPIN, j)])
             pq = 0.0   # φ·r_q of the ring
             for k in range(mc):
                 pq += ring[b, j, 0, k] * rq_h[3 + k]
             c0, c1, c2 = rq_h[0], rq_h[1], rq_h[2]
-            r0 = (v[o + npos + j] + aq[b, j, 0, 0] * q0 + aq[b, j, 0, 1] * q1 + aq[b, j, 0, 2] * q2
+            r0 = (v[ball_velocity(o, Z, BALL_X, j)] + aq[b, j, 0, 0] * q0 + aq[b, j, 0, 1] * q1 + aq[b, j, 0, 2] * q2
                   + cage[b, j, 0, 0, 0] * c0 + cage[b, j, 0, 0, 1] * c1 + cage[b, j, 0, 0, 2] * c2
                   + bv[b, j, 0, 0] * pq)
-            r1 = (v[o + npos + Z + j] + aq[b, j, 1, 0] * q0 + aq[b, j, 1, 1] * q1 + aq[b, j, 1, 2] * q2
+            r1 = (v[ball_velocity(o, Z, BALL_Y, j)] + aq[b, j, 1, 0] * q0 + aq[b, j, 1, 1] * q1 + aq[b, j, 1, 2] * q2
                   + cage[b, j, 0, 1, 0] * c0 + cage[b, j, 0, 1, 1] * c1 + cage[b, j, 0, 1, 2] * c2
                   + bv[b, j, 0, 1] * pq)
-            r2 = (v[o + npos + 2 * Z + j] + aq[b, j, 2, 0] * q0 + aq[b, j, 2, 1] * q1 + aq[b, j, 2, 2] * q2
+            r2 = (v[ball_velocity(o, Z, BALL_SPIN, j)] + aq[b, j, 2, 0] * q0 + aq[b, j, 2, 1] * q1 + aq[b, j, 2, 2] * q2
                   + cage[b, j, 0, 2, 0] * c0 + cage[b, j, 0, 2, 1] * c1 + cage[b, j, 0, 2, 2] * c2
                   + bv[b, j, 0, 2] * pq)
             t0 = sinv[b, j, 0, 0] * r0 + sinv[b, j, 0, 1] * r1 + sinv[b, j, 0, 2] * r2
@@ -120,18 +138,18 @@ def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState,
                   - bv[b, j, 1, 1] * pk - bv[b, j, 2, 1] * sk)
             k2 = (tj[3 * j + 2] - cage[b, j, 1, 2, 0] * kc0 - cage[b, j, 1, 2, 1] * kc1 - cage[b, j, 1, 2, 2] * kc2
                   - bv[b, j, 1, 2] * pk - bv[b, j, 2, 2] * sk)
-            v[o + j] += hg[b, j, 0, 0] * k0 + hg[b, j, 0, 1] * k1 + hg[b, j, 0, 2] * k2
-            v[o + Z + j] += hg[b, j, 1, 0] * k0 + hg[b, j, 1, 1] * k1 + hg[b, j, 1, 2] * k2
-            v[o + 2 * Z + j] += hg[b, j, 2, 0] * k0 + hg[b, j, 2, 1] * k1 + hg[b, j, 2, 2] * k2
-            v[o + npos + j] = k0
-            v[o + npos + Z + j] = k1
-            v[o + npos + 2 * Z + j] = k2
+            v[ball_position(o, Z, BALL_X, j)] += hg[b, j, 0, 0] * k0 + hg[b, j, 0, 1] * k1 + hg[b, j, 0, 2] * k2
+            v[ball_position(o, Z, BALL_Y, j)] += hg[b, j, 1, 0] * k0 + hg[b, j, 1, 1] * k1 + hg[b, j, 1, 2] * k2
+            v[ball_position(o, Z, BALL_SPIN, j)] += hg[b, j, 2, 0] * k0 + hg[b, j, 2, 1] * k1 + hg[b, j, 2, 2] * k2
+            v[ball_velocity(o, Z, BALL_X, j)] = k0
+            v[ball_velocity(o, Z, BALL_Y, j)] = k1
+            v[ball_velocity(o, Z, BALL_SPIN, j)] = k2
         for k in range(3):
-            v[o + 3 * Z + k] = rq_h[k] + hub_hg[b, k] * rho_h[k]
-            v[o + npos + 3 * Z + k] = rho_h[k]
+            v[cage_position(o, Z, k)] = rq_h[k] + hub_hg[b, k] * rho_h[k]
+            v[cage_velocity(o, Z, k)] = rho_h[k]
         for k in range(m):
-            v[ro + k] = rq_h[3 + k] + hub_hg[b, 3 + k] * rho_h[3 + k]
-            v[ro + m + k] = rho_h[3 + k]
+            v[ring_coordinate(ro, k)] = rq_h[3 + k] + hub_hg[b, 3 + k] * rho_h[3 + k]
+            v[ring_rate(ro, m, k)] = rho_h[3 + k]
 
 
 @nb.njit(cache=True, inline="always")
@@ -153,8 +171,6 @@ def apply_contact_rows(h: float, t: float, v: Array, y: Array, model: SystemMode
         p = model.bearings[b]
         Z = p.Z
         o = model.offsets[b]
-        npos = 3 * Z + 3
-        vc = o + npos + 3 * Z          # the cage's rates in v
         mc = model.race_size[b]
         ro = model.ring_offsets[b]
         m = model.ring_size[b]
@@ -163,33 +179,35 @@ def apply_contact_rows(h: float, t: float, v: Array, y: Array, model: SystemMode
         ghr = GAMMA_RING * h
         rx, ry, _, _ = section_kinematics(model.section_shapes, b, y)   # the inner ring's centre
         for j in range(Z):
-            ux, uy, uw = v[o + npos + j], v[o + npos + Z + j], v[o + npos + 2 * Z + j]
+            ux, uy, uw = (v[ball_velocity(o, Z, BALL_X, j)], v[ball_velocity(o, Z, BALL_Y, j)],
+                          v[ball_velocity(o, Z, BALL_SPIN, j)])
             vx = hg[b, j, 0, 0] * ux + hg[b, j, 0, 1] * uy + hg[b, j, 0, 2] * uw   # hΓ q̇ of the ball
             vy = hg[b, j, 1, 0] * ux + hg[b, j, 1, 1] * uy + hg[b, j, 1, 2] * uw
             vw = hg[b, j, 2, 0] * ux + hg[b, j, 2, 1] * uy + hg[b, j, 2, 2] * uw
             ci, co, cp = CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS
-            v[so + j] -= (contacts[b, j, ci, OUT_G] * vx + contacts[b, j, ci, OUT_G + 1] * vy
+            si = contact_state(so, Z, CONTACT_STATE_INNER, j)
+            v[si] -= (contacts[b, j, ci, OUT_G] * vx + contacts[b, j, ci, OUT_G + 1] * vy
                           + contacts[b, j, ci, OUT_G + 2] * vw)
             rt = contacts[b, j, ci, OUT_RATE_T]
             if rt != 0.0:   # the velocity source's v_D through the ball's tangential velocity
-                dx, dyy = y[o + j] - rx, y[o + Z + j] - ry
+                dx, dyy = y[ball_position(o, Z, BALL_X, j)] - rx, y[ball_position(o, Z, BALL_Y, j)] - ry
                 rho = math.sqrt(dx * dx + dyy * dyy)
-                v[so + j] += rt * (-dyy * vx + dx * vy) / rho
+                v[si] += rt * (-dyy * vx + dx * vy) / rho
             acc = (contacts[b, j, co, OUT_G] * vx + contacts[b, j, co, OUT_G + 1] * vy
                    + contacts[b, j, co, OUT_G + 2] * vw)
             ring = 0.0
             if mc > 0:   # δ_o = … − u_R(θ_c): ∂δ̇_o/∂q̇_k = −φ_k(θ_c)
-                bx, by = y[o + j], y[o + Z + j]
+                bx, by = y[ball_position(o, Z, BALL_X, j)], y[ball_position(o, Z, BALL_Y, j)]
                 rho = math.sqrt(bx * bx + by * by)
                 nx, ny = bx / rho, by / rho
                 ring_radial_shapes(nx * ca + ny * sa, ny * ca - nx * sa, model.ring_order, model.ring_coef, b, mc,
                                    shape)
                 for k in range(mc):
-                    ring += shape[k] * v[ro + m + k]
-            v[so + Z + j] -= acc + ghr * ring
+                    ring += shape[k] * v[ring_rate(ro, m, k)]
+            v[contact_state(so, Z, CONTACT_STATE_OUTER, j)] -= acc + ghr * ring
             # the pocket's e: ė = δ̇ of the + wall
-            v[so + 2 * Z + j] -= (contacts[b, j, cp, OUT_G] * vx + contacts[b, j, cp, OUT_G + 1] * vy
-                                  + contacts[b, j, cp, OUT_G + 2] * vw
-                                  + gh * (contacts[b, j, cp, OUT_G_CAGE] * v[vc]
-                                          + contacts[b, j, cp, OUT_G_CAGE + 1] * v[vc + 1]
-                                          + contacts[b, j, cp, OUT_G_CAGE + 2] * v[vc + 2]))
+            v[contact_state(so, Z, CONTACT_STATE_POCKET, j)] -= (
+                contacts[b, j, cp, OUT_G] * vx + contacts[b, j, cp, OUT_G + 1] * vy + contacts[b, j, cp, OUT_G + 2] * vw
+                + gh * (contacts[b, j, cp, OUT_G_CAGE] * v[cage_velocity(o, Z, CAGE_X)]
+                        + contacts[b, j, cp, OUT_G_CAGE + 1] * v[cage_velocity(o, Z, CAGE_Y)]
+                        + contacts[b, j, cp, OUT_G_CAGE + 2] * v[cage_velocity(o, Z, CAGE_ANGLE)]))

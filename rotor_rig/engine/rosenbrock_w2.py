@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 from ..model.assembly import assembly_rhs
 from ..model.contact import CONTACT_COLS
 from ..model.rotor import smooth_speed_profile
+from ..model.state_layout import rotor_speed
 from ..model.system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
 from .impact_substeps import advance_held_balls, impact_work, place_held_balls, select_held
 from .recording import StepRecords, record_step
@@ -123,7 +124,7 @@ def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
     if d.prescribed:   # the spin follows its profile exactly
         n = model.rotor.K.shape[0]
         w_new, _ = smooth_speed_profile(t + hs, d.speed_start, d.speed_end, d.ramp_start, d.ramp_time)
-        y[4 * n + 1] = w_new
+        y[rotor_speed(n)] = w_new
 
 
 @nb.njit(cache=True)

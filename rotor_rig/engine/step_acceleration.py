@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..model.ring import ring_point_values
+from ..model.state_layout import ring_rate
 from ..model.system_model import SystemModel
 from .recording import StepRecords
 from .streams import ACC_N_PER_SENSOR, ACC_RADIAL, ACC_TANGENTIAL
@@ -35,7 +36,7 @@ def record_step_acceleration(step: int, t: float, acc: Array, model: SystemModel
         p = model.bearings[b]
         for s in range(sensor_angles.size):
             a_r, a_t = ring_point_values(ring_order, sensor_coef, b, m, sensor_angles[s] - p.ring_speed * t, acc,
-                                         ro + m)
+                                         ring_rate(ro, m, 0))
             rec.acc[step, k + ACC_RADIAL] = a_r
             rec.acc[step, k + ACC_TANGENTIAL] = a_t
             k += ACC_N_PER_SENSOR

@@ -84,7 +84,7 @@ def mode_table(system: RotorBearingSystem, J: Array, steps: dict[str, tuple[Arra
     Vs = np.abs(V / system.state_scale()[:, None]) ** 2
     ring = np.concatenate([np.arange(s.start, s.stop) for i in range(len(system.rings))
                            for s in system.ring_slices(i)]).astype(int)
-    balls = np.concatenate([np.arange(b.layout.offset, b.layout.offset + b.layout.size) for b in system.bearings])
+    balls = np.concatenate([np.arange(b.layout.states.start, b.layout.states.stop) for b in system.bearings])
     rotor = np.arange(system.rotor.layout.size)
     mus = {name: (np.linalg.eigvals(A).astype(complex), h) for name, (A, h) in steps.items()}
     rows = []

@@ -32,6 +32,19 @@ from .rotor import (
     section_kinematics,
     smooth_speed_profile,
 )
+from .state_layout import (
+    ROTOR_X,
+    ROTOR_Y,
+    ContactStateLayout,
+    RingLayout,
+    bearing_size,
+    ring_rate,
+    rotor_angle,
+    rotor_rate,
+    rotor_speed,
+    work_dissipated_index,
+    work_in_index,
+)
 from .system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
 from .waviness import stacked_tables
 
@@ -63,7 +76,7 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
     damaged = drive.damaged
     load, load_shape, C = rp.load, rp.load_shape, rp.C
     n = rp.K.shape[0]
-    th, om = y[2 * n], y[4 * n + 1]
+    th, om = y[rotor_angle(n)], y[rotor_speed(n)]
     QX, QY = work[0:n], work[n:2 * n]
     rwork = work[2 * n:8 * n]
     ring_shapes = work[8 * n:]   # the ring's shapes at one contact angle
@@ -76,19 +89,18 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
     tq = drive.torque - brake
     p_in = 0.0
     diss = brake * om
-    vo = 2 * n + 1   # the rotor's rates
     if load[0] != 0.0 or load[1] != 0.0:
         for i in range(n):
             QX[i] = load[0] * load_shape[i]
             QY[i] = load[1] * load_shape[i]
-            p_in += QX[i] * y[vo + i] + QY[i] * y[vo + n + i]
+            p_in += QX[i] * y[rotor_rate(n, ROTOR_X, i)] + QY[i] * y[rotor_rate(n, ROTOR_Y, i)]
     for i in range(n):   # shaft modal damping (loops: BLAS calls cost more at this size)
         cx = 0.0
         cy = 0.0
         for j in range(n):
-            cx += C[i, j] * y[vo + j]
-            cy += C[i, j] * y[vo + n + j]
-        diss += y[vo + i] * cx + y[vo + n + i] * cy
+            cx += C[i, j] * y[rotor_rate(n, ROTOR_X, j)]
+            cy += C[i, j] * y[rotor_rate(n, ROTOR_Y, j)]
+        diss += y[rotor_rate(n, ROTOR_X, i)] * cx + y[rotor_rate(n, ROTOR_Y, i)] * cy
     n_sensors = sensors.shape[1]
     for b in range(len(model.bearings)):
         p = model.bearings[b]
@@ -110,7 +122,7 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
         diss += d + ring_accelerations(blocks, b, m, y, ro, ring_forces, dy)
         for k in range(n_sensors):
             a_r, a_t = ring_point_values(ring_order, sensor_coef, b, m, sensor_angles[k] - p.ring_speed * t, dy,
-                                         ro + m)
+                                         ring_rate(ro, m, 0))
             sensors[b, k, 0] = a_r
             sensors[b, k, 1] = a_t
         bearing_out[b, 0] = fx
@@ -119,9 +131,8 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
         bearing_out[b, 3] = d
     extra = rotor_state_derivative(rp, t, y, QX, QY, tq, drive.prescribed, drive.speed_start, drive.speed_end,
                                    drive.ramp_start, drive.ramp_time, dy, rwork)
-    last = y.size
-    dy[last - 2] = (drive.torque + extra) * om + p_in
-    dy[last - 1] = diss
+    dy[work_in_index(y.size)] = (drive.torque + extra) * om + p_in
+    dy[work_dissipated_index(y.size)] = diss
 
 
 def kernel_model(rotor: RotorParams | None, shapes: Array, bearings: list[Bearing], rings: list[OuterRing | None],
@@ -162,8 +173,8 @@ class RotorBearingSystem:
     """The rotor on its two rolling-element bearings with their outer rings (flexible or
     rigid, as configured).
 
-    State: rotor (:class:`~rotor_rig.model.rotor.RotorLayout`), bearing 1, bearing 2
-    (:class:`~rotor_rig.model.bearing.BearingLayout`), ring 1 (q, q̇), ring 2, W_in, W_diss;
+    State: rotor (:class:`~rotor_rig.model.state_layout.RotorLayout`), bearing 1, bearing 2
+    (:class:`~rotor_rig.model.state_layout.BearingLayout`), ring 1 (q, q̇), ring 2, W_in, W_diss;
     ``bearings[0]`` is bearing 1 (docs/model.md §1).
     ``sensor_angles`` (deg, ring frame) are where the outer-ring accelerations are output.
     ``damaged`` (bool per bearing) is the run-time spall switch; the spall sits on bearing
@@ -182,17 +193,19 @@ class RotorBearingSystem:
             self.bearings.append(b)
             off += b.layout.size
         self.rings = [OuterRing(cfg) for _ in self.bearings]
-        self.ring_offsets = np.zeros(len(self.rings), dtype=np.int64)
-        for i, r in enumerate(self.rings):
-            self.ring_offsets[i] = off
-            off += 2 * r.size
+        self.ring_layouts: list[RingLayout] = []
+        for r in self.rings:
+            self.ring_layouts.append(RingLayout(r.size, off))
+            off += self.ring_layouts[-1].size
+        self.ring_offsets = np.array([L.offset for L in self.ring_layouts], dtype=np.int64)
         # integrated causality (docs/model.md §3.11): per dynamic bearing Z inner δ, Z outer δ, Z pocket e
-        self.contact_offsets = np.full(len(self.bearings), -1, dtype=np.int64)
+        self.contact_layouts: list[ContactStateLayout | None] = [None] * len(self.bearings)
         if cfg.contact.causality == "integrated":
             for i, b in enumerate(self.bearings):
-                self.contact_offsets[i] = off
-                off += 3 * b.params.Z
-        self.size = off + 2
+                self.contact_layouts[i] = ContactStateLayout(b.params.Z, off)
+                off += self.contact_layouts[i].size
+        self.contact_offsets = np.array([-1 if L is None else L.offset for L in self.contact_layouts], dtype=np.int64)
+        self.size = off + 2   # W_in, W_diss
         self.sensor_angles = np.radians(np.asarray(sensor_angles, dtype=float))
         self.drive = drive or Drive()
         self.damaged = np.array([b.has_damage_site and cfg.damage.enabled for b in self.bearings], dtype=np.bool_)
@@ -236,8 +249,8 @@ class RotorBearingSystem:
 
     def ring_slices(self, i: int) -> tuple[slice, slice]:
         """(q, q̇) slices of ring i in the state vector."""
-        o, m = int(self.ring_offsets[i]), self.rings[i].size
-        return slice(o, o + m), slice(o + m, o + 2 * m)
+        L = self.ring_layouts[i]
+        return L.q, L.qd
 
     def set_damage(self, on: bool) -> None:
         """Switch the spall on/off (only the bearing that carries the damage site)."""
@@ -261,11 +274,10 @@ class RotorBearingSystem:
     def contact_slices(self, i: int) -> tuple[slice, slice, slice]:
         """(δ_inner, δ_outer, e_pocket) slices of bearing i's contact states (integrated
         causality; raises ValueError without them)."""
-        o = int(self.contact_offsets[i])
-        if o < 0:
+        L = self.contact_layouts[i]
+        if L is None:
             raise ValueError("no contact states: contact.causality is geometric")
-        Z = self.bearings[i].params.Z
-        return slice(o, o + Z), slice(o + Z, o + 2 * Z), slice(o + 2 * Z, o + 3 * Z)
+        return L.inner, L.outer, L.pocket
 
     def contact_drift(self, t: float, y: Array) -> Array:
         """Each contact's drift δ_state − δ_geometric (n_b, Z, 4: inner, outer, pocket +, −; m)
@@ -353,7 +365,7 @@ class RotorBearingSystem:
                 r = b.pitch_radius + u[k:k + Z] * 1e-6
                 y[b.layout.x] = r * c
                 y[b.layout.y] = r * s_
-                y[b.layout.cage.start:b.layout.cage.start + 2] = u[k + Z:k + Z + 2] * 1e-6
+                y[b.layout.cage_centre] = u[k + Z:k + Z + 2] * 1e-6
                 k += Z + 2
             return self.with_geometric_contact_states(0.0, y)
 
@@ -364,8 +376,7 @@ class RotorBearingSystem:
             for b, c, s_ in rad:
                 p = b.params
                 out.append(p.m_b * (dy[b.layout.vx] * c + dy[b.layout.vy] * s_))
-                cv = b.layout.cage_vel
-                out.append(p.m_c * dy[cv.start:cv.start + 2])
+                out.append(p.m_c * dy[b.layout.cage_centre_vel])
             return np.concatenate(out)
 
         # without the static radial load: a load that unloads part of a ball set leaves those
@@ -425,10 +436,10 @@ class RotorBearingSystem:
         return e
 
     def work_in(self, y: Array) -> float:
-        return float(y[-2])
+        return float(y[work_in_index.py_func(y.size)])
 
     def work_dissipated(self, y: Array) -> float:
-        return float(y[-1])
+        return float(y[work_dissipated_index.py_func(y.size)])
 
 
 # --------------------------------------------------------------------------- single bearing rig
@@ -441,7 +452,7 @@ def bearing_rig_rhs(t: float, y: Array, model: SystemModel, m_ir: float, c_ir: f
     inner-ring body (mass m_ir, damper c_ir to ground, external force, gravity) with a
     prescribed spin; ``model``: the one bearing on a rigid outer ring."""
     dy = out.dy
-    o = 6 * model.bearings[0].Z + 6
+    o = bearing_size(model.bearings[0].Z)   # the inner ring's x, y, θ, ẋ, ẏ, θ̇ follow the bearing
     rx, ry, th, rvx, rvy, om = y[o], y[o + 1], y[o + 2], y[o + 3], y[o + 4], y[o + 5]
     fx, fy, tb, d, p_src, _, _, _ = bearing_dynamics(model, 0, t, y, rx, ry, rvx, rvy, th, om, damaged, 0,
                                                      model.bearings[0].Z, True, out.held, out.held_forces, dy,
@@ -454,15 +465,16 @@ def bearing_rig_rhs(t: float, y: Array, model: SystemModel, m_ir: float, c_ir: f
     dy[o + 4] = (fy + fy_ext + m_ir * gy - c_ir * rvy) / m_ir
     dy[o + 5] = alpha
     # the drive holds the prescribed spin against the bearing torque (massless spin)
-    dy[o + 6] = -tb * om + fx_ext * rvx + fy_ext * rvy + p_src   # + the damage velocity source (§3.5)
-    dy[o + 7] = d + c_ir * (rvx * rvx + rvy * rvy)
+    # + the damage velocity source (§3.5)
+    dy[work_in_index(y.size)] = -tb * om + fx_ext * rvx + fy_ext * rvy + p_src
+    dy[work_dissipated_index(y.size)] = d + c_ir * (rvx * rvx + rvy * rvy)
 
 
 class BearingRig:
     """One bearing (rigid outer ring) on a rigid inner-ring body with prescribed spin and a
     constant external load (N) — the bearing's own test stand (docs/model.md §3.9).
 
-    State: bearing (:class:`~rotor_rig.model.bearing.BearingLayout`), inner ring x, y, θ,
+    State: bearing (:class:`~rotor_rig.model.state_layout.BearingLayout`), inner ring x, y, θ,
     ẋ, ẏ, θ̇, W_in, W_diss.
     """
 
@@ -527,7 +539,7 @@ class BearingRig:
 
     def work_in(self, y: Array) -> float:
         """Work of the drive, the external load and the damage velocity source (J)."""
-        return float(y[-2])
+        return float(y[work_in_index.py_func(y.size)])
 
     def work_dissipated(self, y: Array) -> float:
-        return float(y[-1])
+        return float(y[work_dissipated_index.py_func(y.size)])

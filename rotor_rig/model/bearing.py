@@ -14,7 +14,7 @@ derivative of one bearing. :class:`Bearing` owns the parameters and the state la
 either ball model (the massless balls of ``bearing.ball_model: quasi_static`` have their
 kernel in :mod:`rotor_rig.model.quasi_static_bearing`).
 
-Bearing state (flat, per bearing; :class:`BearingLayout`)::
+Bearing state (flat, per bearing; :class:`~rotor_rig.model.state_layout.BearingLayout`)::
 
     [x_1..x_Z, y_1..y_Z, φ_1..φ_Z, x_c, y_c, θ_c,  (positions, 3Z+3)
      ẋ_1..ẋ_Z, ẏ_1..ẏ_Z, φ̇_1..φ̇_Z, ẋ_c, ẏ_c, θ̇_c]  (velocities, 3Z+3)
@@ -23,7 +23,6 @@ Bearing state (flat, per bearing; :class:`BearingLayout`)::
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numba as nb
 import numpy as np
@@ -51,6 +50,25 @@ from .contact import (
     pocket_contact_cs,
 )
 from .ring import ring_deformation_at, ring_load_at
+from .state_layout import (
+    BALL_SPIN,
+    BALL_X,
+    BALL_Y,
+    CAGE_ANGLE,
+    CAGE_X,
+    CAGE_Y,
+    CONTACT_STATE_INNER,
+    CONTACT_STATE_OUTER,
+    CONTACT_STATE_POCKET,
+    BearingLayout,
+    ball_position,
+    ball_velocity,
+    bearing_positions,
+    bearing_rate_of,
+    cage_position,
+    cage_velocity,
+    contact_state,
+)
 from .static_load import load_zone_angle
 from .system_model import (
     HELD_CAGE_TORQUE,
@@ -66,66 +84,9 @@ from .system_model import (
 )
 from .waviness import waviness_at, waviness_table
 
-__all__ = ["Bearing", "BearingLayout", "bearing_dynamics"]
+__all__ = ["Bearing", "bearing_dynamics"]
 
 Array = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class BearingLayout:
-    """Index map of one bearing's states inside a system state vector."""
-    Z: int
-    offset: int = 0
-    dynamic: bool = True   # False: the quasi-static bearing, no states of its own
-
-    @property
-    def npos(self) -> int:
-        return 3 * self.Z + 3 if self.dynamic else 0
-
-    @property
-    def size(self) -> int:
-        return 2 * self.npos
-
-    def _pos(self, k: int) -> slice:
-        return slice(self.offset + k * self.Z, self.offset + (k + 1) * self.Z)
-
-    def _vel(self, k: int) -> slice:
-        return slice(self.offset + self.npos + k * self.Z, self.offset + self.npos + (k + 1) * self.Z)
-
-    @property
-    def x(self) -> slice:
-        return self._pos(0)
-
-    @property
-    def y(self) -> slice:
-        return self._pos(1)
-
-    @property
-    def phi(self) -> slice:
-        return self._pos(2)
-
-    @property
-    def vx(self) -> slice:
-        return self._vel(0)
-
-    @property
-    def vy(self) -> slice:
-        return self._vel(1)
-
-    @property
-    def phid(self) -> slice:
-        return self._vel(2)
-
-    @property
-    def cage(self) -> slice:
-        """x_c, y_c, θ_c."""
-        return slice(self.offset + 3 * self.Z, self.offset + 3 * self.Z + 3)
-
-    @property
-    def cage_vel(self) -> slice:
-        """ẋ_c, ẏ_c, θ̇_c."""
-        return slice(self.offset + self.npos + 3 * self.Z, self.offset + self.npos + 3 * self.Z + 3)
-
 
 
 # --------------------------------------------------------------------------- one bearing
@@ -167,12 +128,12 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     mc = model.race_size[b]
     ro = model.ring_offsets[b]
     Z = p.Z
-    npos = 3 * Z + 3
+    npos = bearing_positions(Z)
     so = model.contact_offsets[b]   # the contact states [δ_i; δ_o; e] (integrated causality), else −1
-    cx, cy, cth = y[o + 3 * Z], y[o + 3 * Z + 1], y[o + 3 * Z + 2]
-    cvx, cvy, cw = y[o + npos + 3 * Z], y[o + npos + 3 * Z + 1], y[o + npos + 3 * Z + 2]
-    for i in range(npos):
-        dy[o + i] = y[o + npos + i]
+    cx, cy, cth = y[cage_position(o, Z, CAGE_X)], y[cage_position(o, Z, CAGE_Y)], y[cage_position(o, Z, CAGE_ANGLE)]
+    cvx, cvy, cw = y[cage_velocity(o, Z, CAGE_X)], y[cage_velocity(o, Z, CAGE_Y)], y[cage_velocity(o, Z, CAGE_ANGLE)]
+    for i in range(o, o + npos):   # the positions' rates are the velocity states
+        dy[i] = y[bearing_rate_of(Z, i)]
     fcx, fcy, tq_c, diss = 0.0, 0.0, 0.0, 0.0
     if with_cage:
         fcx, fcy, tq_c, diss = cage_guidance(p, cx, cy, cvx, cvy, cw, rx, ry, rvx, rvy, om)
@@ -202,12 +163,20 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         if held[b, j]:
             any_held = True
             for k in range(3):
-                dy[o + k * Z + j] = 0.0
-                dy[o + npos + k * Z + j] = 0.0
+                dy[ball_position(o, Z, k, j)] = 0.0
+                dy[ball_velocity(o, Z, k, j)] = 0.0
             continue
-        bx, by, bphi = y[o + j], y[o + Z + j], y[o + 2 * Z + j]
-        bvx, bvy, bw = y[o + npos + j], y[o + npos + Z + j], y[o + npos + 2 * Z + j]
-        s_i, s_o, s_e = (y[so + j], y[so + Z + j], y[so + 2 * Z + j]) if so >= 0 else (0.0, 0.0, 0.0)
+        bx = y[ball_position(o, Z, BALL_X, j)]
+        by = y[ball_position(o, Z, BALL_Y, j)]
+        bphi = y[ball_position(o, Z, BALL_SPIN, j)]
+        bvx = y[ball_velocity(o, Z, BALL_X, j)]
+        bvy = y[ball_velocity(o, Z, BALL_Y, j)]
+        bw = y[ball_velocity(o, Z, BALL_SPIN, j)]
+        s_i, s_o, s_e = 0.0, 0.0, 0.0
+        if so >= 0:   # the contact states
+            s_i = y[contact_state(so, Z, CONTACT_STATE_INNER, j)]
+            s_o = y[contact_state(so, Z, CONTACT_STATE_OUTER, j)]
+            s_e = y[contact_state(so, Z, CONTACT_STATE_POCKET, j)]
         # -- inner race
         W, dW, nx, ny = 0.0, 0.0, 1.0, 0.0
         dx = bx - rx
@@ -262,13 +231,14 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
             fcy -= fy
             tq_c += tq_cage
             diss += d
-        dy[o + npos + j] = fbx / p.m_b
-        dy[o + npos + Z + j] = fby / p.m_b
-        dy[o + npos + 2 * Z + j] = tqb / p.I_b
+        dy[ball_velocity(o, Z, BALL_X, j)] = fbx / p.m_b
+        dy[ball_velocity(o, Z, BALL_Y, j)] = fby / p.m_b
+        dy[ball_velocity(o, Z, BALL_SPIN, j)] = tqb / p.I_b
         if so >= 0:   # δ̇ of each contact state: the rates its contact computed (docs/model.md §3.11)
-            dy[so + j] = contacts[b, j, CONTACT_INNER, OUT_RATE]
-            dy[so + Z + j] = contacts[b, j, CONTACT_OUTER, OUT_RATE]
-            dy[so + 2 * Z + j] = contacts[b, j, CONTACT_POCKET_PLUS, OUT_RATE]   # ė (the + wall's δ̇)
+            dy[contact_state(so, Z, CONTACT_STATE_INNER, j)] = contacts[b, j, CONTACT_INNER, OUT_RATE]
+            dy[contact_state(so, Z, CONTACT_STATE_OUTER, j)] = contacts[b, j, CONTACT_OUTER, OUT_RATE]
+            # ė (the + wall's δ̇)
+            dy[contact_state(so, Z, CONTACT_STATE_POCKET, j)] = contacts[b, j, CONTACT_POCKET_PLUS, OUT_RATE]
     if any_held:
         f_irx += held_forces[b, HELD_FX]
         f_iry += held_forces[b, HELD_FY]
@@ -280,9 +250,9 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         p_ring += held_forces[b, HELD_POWER]
         for k in range(mc):
             ring_forces[b, k] += held_forces[b, HELD_RING + k]
-    dy[o + npos + 3 * Z] = fcx / p.m_c
-    dy[o + npos + 3 * Z + 1] = fcy / p.m_c
-    dy[o + npos + 3 * Z + 2] = tq_c / p.I_c
+    dy[cage_velocity(o, Z, CAGE_X)] = fcx / p.m_c
+    dy[cage_velocity(o, Z, CAGE_Y)] = fcy / p.m_c
+    dy[cage_velocity(o, Z, CAGE_ANGLE)] = tq_c / p.I_c
     return f_irx, f_iry, tq_rotor, diss, p_ring, fcx, fcy, tq_c
 
 

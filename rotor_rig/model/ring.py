@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..config import RigConfig
+from .state_layout import ring_coordinate, ring_rate
 
 __all__ = ["OuterRing", "RingBlocks", "RingParams", "order_matrices", "ring_accelerations", "ring_blocks",
            "ring_deformation", "ring_deformation_at", "ring_harmonic", "ring_load", "ring_load_at", "ring_point_values",
@@ -88,8 +89,8 @@ def ring_deformation_at(c1: float, s1: float, orders: NDArray[np.int64], coefs: 
         c1k = coefs[b, k, 1]
         rad = c0 * c + c1k * s
         tan = coefs[b, k, 2] * c + coefs[b, k, 3] * s
-        q = y[ro + k]
-        qd = y[ro + m + k]
+        q = y[ring_coordinate(ro, k)]
+        qd = y[ring_rate(ro, m, k)]
         uR += rad * q
         duR += n * (c1k * c - c0 * s) * q
         uRd += rad * qd
@@ -205,7 +206,7 @@ def ring_accelerations(rb: RingBlocks, b: int, m: int, y: Array, ro: int, Q: Arr
     diss = 0.0
     count, sizes, index, m_inv, mk, md, dmat = rb.count, rb.size, rb.index, rb.m_inv, rb.mk, rb.md, rb.d
     for k in range(m):
-        dy[ro + k] = y[ro + m + k]
+        dy[ring_coordinate(ro, k)] = y[ring_rate(ro, m, k)]
     for g in range(count[b]):
         size = sizes[b, g]
         for i in range(size):
@@ -214,11 +215,12 @@ def ring_accelerations(rb: RingBlocks, b: int, m: int, y: Array, ro: int, Q: Arr
             dq = 0.0
             for jj in range(size):
                 kk = index[b, g, jj]
-                qd = y[ro + m + kk]
-                acc += m_inv[b, g, i, jj] * Q[b, kk] - mk[b, g, i, jj] * y[ro + kk] - md[b, g, i, jj] * qd
+                qd = y[ring_rate(ro, m, kk)]
+                acc += (m_inv[b, g, i, jj] * Q[b, kk] - mk[b, g, i, jj] * y[ring_coordinate(ro, kk)]
+                        - md[b, g, i, jj] * qd)
                 dq += dmat[b, g, i, jj] * qd
-            dy[ro + m + ii] = acc
-            diss += y[ro + m + ii] * dq
+            dy[ring_rate(ro, m, ii)] = acc
+            diss += y[ring_rate(ro, m, ii)] * dq
     return diss
 
 

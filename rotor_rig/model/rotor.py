@@ -1,6 +1,6 @@
 """The rotor: shaft + discs + imbalances + spin, assembled (docs/model.md §2, paper §2, Fig. 2).
 
-State of the rotor (flat float64 array, see :class:`RotorLayout`)::
+State of the rotor (flat float64 array, see :class:`~rotor_rig.model.state_layout.RotorLayout`)::
 
     [q_X (n), q_Y (n), θ, q̇_X (n), q̇_Y (n), θ̇]
 
@@ -36,10 +36,19 @@ from numpy.typing import NDArray
 
 from ..config import RigConfig
 from .shaft import DiscElement, ElementMatrices, ImbalanceElement, ShaftBasis, ShaftElement
+from .state_layout import (
+    ROTOR_X,
+    ROTOR_Y,
+    RotorLayout,
+    rotor_angle,
+    rotor_coordinate,
+    rotor_rate,
+    rotor_rate_of,
+    rotor_speed,
+)
 
 __all__ = [
     "Rotor",
-    "RotorLayout",
     "RotorParams",
     "add_section_force",
     "rotor_accelerations",
@@ -66,41 +75,6 @@ class RotorParams(NamedTuple):
     imb_exact: bool     # point mass in T (True) or the paper's force-only eq. 11 (False)
     load: Array         # (3,) static radial load F_X, F_Y (N) and brake torque T_b (N m): set at run time
     load_shape: Array   # (n,) Y(z_load), the section the radial load acts on
-
-
-@dataclass(frozen=True)
-class RotorLayout:
-    """Index map of the rotor's states inside a (possibly larger) state vector."""
-    n: int              # coordinates per plane
-    offset: int = 0
-
-    @property
-    def size(self) -> int:
-        return 4 * self.n + 2
-
-    @property
-    def qX(self) -> slice:
-        return slice(self.offset, self.offset + self.n)
-
-    @property
-    def qY(self) -> slice:
-        return slice(self.offset + self.n, self.offset + 2 * self.n)
-
-    @property
-    def theta(self) -> int:
-        return self.offset + 2 * self.n
-
-    @property
-    def vX(self) -> slice:
-        return slice(self.offset + 2 * self.n + 1, self.offset + 3 * self.n + 1)
-
-    @property
-    def vY(self) -> slice:
-        return slice(self.offset + 3 * self.n + 1, self.offset + 4 * self.n + 1)
-
-    @property
-    def omega(self) -> int:
-        return self.offset + 4 * self.n + 1
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -161,17 +135,16 @@ def section_kinematics(shapes: Array, b: int, y: Array) -> tuple[float, float, f
     ``shapes[b]``, from the rotor's states at the start of the system state ``y`` (read by
     offset: no views, docs/engine.md §8)."""
     n = shapes.shape[1]
-    vo = 2 * n + 1
     x = 0.0
     yy = 0.0
     vx = 0.0
     vy = 0.0
     for i in range(n):
         sh = shapes[b, i]
-        x += sh * y[i]
-        yy += sh * y[n + i]
-        vx += sh * y[vo + i]
-        vy += sh * y[vo + n + i]
+        x += sh * y[rotor_coordinate(n, ROTOR_X, i)]
+        yy += sh * y[rotor_coordinate(n, ROTOR_Y, i)]
+        vx += sh * y[rotor_rate(n, ROTOR_X, i)]
+        vy += sh * y[rotor_rate(n, ROTOR_Y, i)]
     return x, yy, vx, vy
 
 
@@ -282,11 +255,14 @@ def rotor_state_derivative(p: RotorParams, t: float, y: Array, QX: Array, QY: Ar
     alpha_p = 0.0
     if prescribed:
         _, alpha_p = smooth_speed_profile(t, speed_start, speed_end, ramp_start, ramp_time)
-    alpha, extra = rotor_accelerations(p, y[0:n], y[n:2 * n], y[2 * n], y[2 * n + 1:3 * n + 1],
-                                       y[3 * n + 1:4 * n + 1], y[4 * n + 1], QX, QY, torque, prescribed, alpha_p,
-                                       dy[2 * n + 1:3 * n + 1], dy[3 * n + 1:4 * n + 1], work)
-    dy[0:2 * n + 1] = y[2 * n + 1:4 * n + 2]
-    dy[4 * n + 1] = alpha
+    x0, y0 = rotor_coordinate(n, ROTOR_X, 0), rotor_coordinate(n, ROTOR_Y, 0)
+    vx0, vy0 = rotor_rate(n, ROTOR_X, 0), rotor_rate(n, ROTOR_Y, 0)
+    alpha, extra = rotor_accelerations(p, y[x0:x0 + n], y[y0:y0 + n], y[rotor_angle(n)], y[vx0:vx0 + n],
+                                       y[vy0:vy0 + n], y[rotor_speed(n)], QX, QY, torque, prescribed, alpha_p,
+                                       dy[vx0:vx0 + n], dy[vy0:vy0 + n], work)
+    for i in range(rotor_angle(n) + 1):   # the positions' rates are the velocity states
+        dy[i] = y[rotor_rate_of(n, i)]
+    dy[rotor_speed(n)] = alpha
     return extra
 
 

@@ -22,6 +22,7 @@ from .rotor import (
     rotor_state_derivative,
     section_kinematics,
 )
+from .state_layout import ROTOR_X, ROTOR_Y, rotor_rate, rotor_speed, work_dissipated_index, work_in_index
 
 __all__ = ["Drive", "LinearSupports", "RotorOnSupports", "rotor_on_supports_rhs"]  # Drive re-exported
 
@@ -42,7 +43,8 @@ def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: 
     """dy/dt of [rotor states, W_in, W_diss]: W_in = ∫ drive torque·θ̇ dt,
     W_diss = ∫ (q̇ᵀCq̇ + Σ c|v_b|²) dt (J)."""
     n = p.K.shape[0]
-    vX, vY = y[2 * n + 1:3 * n + 1], y[3 * n + 1:4 * n + 1]
+    vx0, vy0 = rotor_rate(n, ROTOR_X, 0), rotor_rate(n, ROTOR_Y, 0)
+    vX, vY = y[vx0:vx0 + n], y[vy0:vy0 + n]
     QX = np.zeros(n)
     QY = np.zeros(n)
     diss = 0.0
@@ -52,8 +54,8 @@ def rotor_on_supports_rhs(t: float, y: Array, p: RotorParams, shapes: Array, k: 
         diss += c * (vx * vx + vy * vy)
     extra = rotor_state_derivative(p, t, y, QX, QY, torque, prescribed, speed_start, speed_end, ramp_start,
                                    ramp_time, dy, np.empty(6 * n))
-    dy[4 * n + 2] = (torque + extra) * y[4 * n + 1]
-    dy[4 * n + 3] = diss + np.dot(vX, np.dot(p.C, vX)) + np.dot(vY, np.dot(p.C, vY))
+    dy[work_in_index(y.size)] = (torque + extra) * y[rotor_speed(n)]
+    dy[work_dissipated_index(y.size)] = diss + np.dot(vX, np.dot(p.C, vX)) + np.dot(vY, np.dot(p.C, vY))
 
 
 class RotorOnSupports:
@@ -89,7 +91,7 @@ class RotorOnSupports:
         return r.kinetic_energy(y) + r.potential_energy(y) + 0.5 * k * float(u[0] @ u[0] + u[1] @ u[1])
 
     def work_in(self, y: Array) -> float:
-        return float(y[self.rotor.layout.size])
+        return float(y[work_in_index.py_func(self.size)])
 
     def work_dissipated(self, y: Array) -> float:
-        return float(y[self.rotor.layout.size + 1])
+        return float(y[work_dissipated_index.py_func(self.size)])
