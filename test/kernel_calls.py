@@ -22,6 +22,7 @@ from rotor_rig.model.contact import (
     outer_race_contact,
     pocket_contact,
 )
+from rotor_rig.model.faults import fault_table
 from rotor_rig.model.quasi_static_bearing import quasi_static_bearing
 from rotor_rig.model.ring import OuterRing, RingParams, ring_accelerations, ring_blocks, ring_deformation_at
 from rotor_rig.model.ring import ring_point_values as _point_values
@@ -34,13 +35,15 @@ def inner_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy
     """The ball–inner race contact with the race's profile at the contact; its row into ``out``."""
     p = bearing.params
     W = dW = 0.0
+    ct, st = math.cos(th), math.sin(th)
     if p.wavy_inner:
         rho = math.hypot(bx - rx, by - ry)
         nx, ny = (bx - rx) / rho, (by - ry) / rho
-        ct, st = math.cos(th), math.sin(th)
         W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, bearing.wav_inner[None], 0)
+    faults, count = fault_table([bearing.faults])
     table = np.zeros((1, 1, 4, CONTACT_COLS))
-    res = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, damaged, W, dW, table, 0, 0, 0.0)
+    res = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, ct, st, faults,
+                             int(count[0]) if damaged else 0, W, dW, table, 0, 0, 0.0)
     out[:] = table[0, 0, CONTACT_INNER]
     return res
 
@@ -63,8 +66,10 @@ def outer_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, damaged, order, 
         W, dW = waviness_at(c_th, s_th, bearing.wav_outer[None], 0)
         uR += W
         duR += dW
+    faults, count = fault_table([bearing.faults])
     table = np.zeros((1, 1, 4, CONTACT_COLS))
-    fx, fy, tq, diss, p_ring, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, damaged, uR, duR, uRd, uthd,
+    fx, fy, tq, diss, p_ring, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, faults,
+                                                         int(count[0]) if damaged else 0, uR, duR, uRd, uthd,
                                                          table, 0, 0, 0.0)
     for k in range(m):
         Q[k] += shapes[2 * k] * N - shapes[2 * k + 1] * Ft

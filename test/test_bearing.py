@@ -23,21 +23,16 @@ from rotor_rig.model.contact import (
     CONTACT_OUTER,
     CONTACT_POCKET_MINUS,
     CONTACT_POCKET_PLUS,
-    DAMAGE_BALL,
-    DAMAGE_INNER,
-    DAMAGE_OUTER,
     OUT_DELTA,
     OUT_FRICTION,
     OUT_MU,
     OUT_NORMAL,
     OUT_SLIP,
     OUT_SOURCE,
-    SOURCE_RAMP,
     kragelsky,
-    pit_depth,
-    source_depth,
 )
 from rotor_rig.model.ring import ring_deformation
+from rotor_rig.model.surface_defects import SOURCE_RAMP, pit_depth, source_depth
 from rotor_rig.units import RPM
 
 
@@ -165,20 +160,19 @@ def _grad(fun, x, h):
     return g
 
 
-@pytest.mark.parametrize("location", [0, DAMAGE_INNER, DAMAGE_BALL])
+@pytest.mark.parametrize("location", [None, "inner_race", "ball"])
 def test_inner_contact_force_is_gradient_of_its_potential(cfg, location):
     """At rest (no damping, no friction) the kernel's forces and torques equal −∂V/∂(P_ball, P_ring, θ, φ)
     with V = (2/5) κ δ^2.5: the damage's tangential components included."""
-    b = Bearing(with_damage(cfg, enabled=True, location={0: "inner_race", DAMAGE_INNER: "inner_race",
-                                                          DAMAGE_BALL: "ball"}[location]), 0)
-    p = b.params
+    b = Bearing(with_damage(cfg, enabled=True, location=location or "inner_race"), 0)
+    p, f = b.params, b.faults[0]
     a = math.radians(40.0)
     # ball at 40° on the pit's slope 1.2 mm from its centre (pit on the ring) or on the
     # ball defect's slope; then moved radially so that δ = +1 µm
-    th = a - p.dmg_phase + 1.2e-3 / p.r_i
-    bphi = a + math.pi - p.dmg_phase - 0.9e-3 / p.r_b
+    th = a - f.phase + 1.2e-3 / p.r_i
+    bphi = a + math.pi - f.phase - 0.9e-3 / p.r_b
     ring = np.array([2e-6, -1e-6])
-    damaged = location != 0
+    damaged = location is not None
     out = np.zeros(CONTACT_COLS)
 
     def contact(x):
@@ -196,19 +190,18 @@ def test_inner_contact_force_is_gradient_of_its_potential(cfg, location):
     assert out[OUT_DELTA] == pytest.approx(1e-6, rel=1e-6)
     g = _grad(V, x0, np.array([1e-9, 1e-9, 1e-9, 1e-9, 1e-7, 1e-7]))
     np.testing.assert_allclose([fx, fy, -fx, -fy, tq_rotor, tq_ball], -g, rtol=2e-5, atol=1e-6)
-    if location == DAMAGE_INNER:
+    if location == "inner_race":
         assert abs(tq_rotor) > 1e-3  # the tangential damage force the paper drops is really there
 
 
-@pytest.mark.parametrize("location", [0, DAMAGE_OUTER, DAMAGE_BALL])
+@pytest.mark.parametrize("location", [None, "outer_race", "ball"])
 def test_outer_contact_with_ring_deformation_is_gradient_of_its_potential(cfg, location):
     """Ball–outer race with a deformed ring (orders 0, 2, 3; radial and circumferential
     coordinates): force on the ball = −∂V/∂P (the moving-load term ∂u_R/∂α included) and
     the ring's generalized forces = −∂V/∂q."""
-    b = Bearing(with_damage(cfg, enabled=True, location={0: "outer_race", DAMAGE_OUTER: "outer_race",
-                                                          DAMAGE_BALL: "ball"}[location],
+    b = Bearing(with_damage(cfg, enabled=True, location=location or "outer_race",
                             # the outer race's angle counts from the load-zone centre (−90° here)
-                            phase_deg=38.0 + (90.0 if location == DAMAGE_OUTER else 0.0)), 0)
+                            phase_deg=38.0 + (90.0 if location == "outer_race" else 0.0)), 0)
     p = b.params
     order = np.array([0, 2, 2, 2, 2, 3, 3], dtype=np.int64)
     kind = np.array([0, 0, 1, 2, 3, 0, 1])
@@ -216,7 +209,7 @@ def test_outer_contact_with_ring_deformation_is_gradient_of_its_potential(cfg, l
     q = np.array([0.4e-6, 0.8e-6, -0.5e-6, 0.3e-6, 0.2e-6, -0.3e-6, 0.6e-6])
     a = math.radians(40.0)   # ball 0.55 mm from the pit centre (38°), on its slope
     bphi = a - math.radians(38.0) - 0.9e-3 / p.r_b
-    damaged = location != 0
+    damaged = location is not None
     out = np.zeros(CONTACT_COLS)
 
     def contact(x, Q):
@@ -489,19 +482,19 @@ def test_velocity_source_contact_is_radial_and_puts_in_n_times_v(cfg):
     v_D = −(dD/dx) r_i (α̇ − θ̇)."""
     b = Bearing(with_damage(cfg, enabled=True, formulation="velocity_source"), 0)
     healthy = Bearing(cfg, 0)
-    p = b.params
+    p, f = b.params, b.faults[0]
     a = math.radians(40.0)
     om = 300.0
-    th = a - p.dmg_phase + 0.9e-3 / p.r_i   # 0.9 mm from the centre: on a lobe's flat slope
+    th = a - f.phase + 0.9e-3 / p.r_i   # 0.9 mm from the centre: on a lobe's flat slope
     r = b.pitch_radius - 2e-6
     bx, by = r * math.cos(a), r * math.sin(a)
     bw = -om * p.r_i / p.r_b             # rolling spin: no slip against the turning ring
     out, ref = np.zeros(CONTACT_COLS), np.zeros(CONTACT_COLS)
     fx, fy, _, tq_rotor, _ = inner_contact(b, bx, by, 0, 0, 0, bw, 0, 0, 0, 0, th, om, True, out)
     inner_contact(healthy, bx, by, 0, 0, 0, bw, 0, 0, 0, 0, th, om, False, ref)
-    x = p.r_i * (a - th - p.dmg_phase)
-    D, dD = source_depth(x, p.dmg_depth, p.dmg_width)
-    assert D > 0.3 * p.dmg_depth
+    x = p.r_i * (a - th - f.phase)
+    D, dD = source_depth(x, f.depth, f.width)
+    assert D > 0.3 * f.depth
     assert out[OUT_DELTA] == pytest.approx(ref[OUT_DELTA] - D, rel=1e-9)
     assert abs(fx * math.sin(a) - fy * math.cos(a)) < 1e-9 * math.hypot(fx, fy)   # along n
     assert tq_rotor == pytest.approx(-p.r_i * out[OUT_FRICTION], abs=1e-12)

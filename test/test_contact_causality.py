@@ -26,8 +26,8 @@ from rotor_rig.model.contact import (
     OUT_DELTA,
     OUT_DRIFT,
     OUT_RATE,
-    SOURCE_RAMP,
 )
+from rotor_rig.model.surface_defects import SOURCE_RAMP
 from rotor_rig.units import RPM
 
 PAPER = REPO / "config" / "paper.yaml"
@@ -170,11 +170,11 @@ def test_the_velocity_sources_integral_over_one_passage_at_constant_speed(source
                         "damage.source_profile": source_profile, "damage.phase_deg": 0.0,
                         "damage.source_width": 2.0 * r_i * math.pi / 64})
     bearing = Bearing(cfg, cfg.damage.bearing - 1, gravity=False)
-    p = bearing.params
+    p, f = bearing.params, bearing.faults[0]
     x_rated = p.r_i * (p.r_i / (p.r_i + p.r_o) - 1.0) * SPEED      # ẋ at the rated speed (m/s, < 0)
     alpha_dot = 0.5 * x_rated / p.r_i                                # the ball's angular speed, ring at rest
     rho = p.r_i + p.r_b                                              # ball centre on the race
-    half = 0.5 * p.dmg_width / p.r_i
+    half = 0.5 * f.width / p.r_i
     alphas = np.linspace(half * 1.02, -half * 1.02, 40001)           # the ball meets the spall's + edge first
     row = np.zeros(CONTACT_COLS)
     v_d = np.empty(alphas.size)
@@ -186,7 +186,7 @@ def test_the_velocity_sources_integral_over_one_passage_at_constant_speed(source
     dt = (alphas[1] - alphas[0]) / alpha_dot
     taken = np.concatenate([[0.0], np.cumsum(0.5 * (v_d[1:] + v_d[:-1]) * dt)])
     scale = 1.0 if source_speed == "passing" else 2.0                # ẋ_rated / ẋ
-    assert p.dmg_width == cfg.damage.source_width
+    assert f.width == cfg.damage.source_width
     step = cfg.damage.source_velocity * cfg.damage.source_width * (1.0 - SOURCE_RAMP) / abs(x_rated)
     if source_profile == "two_lobes":
         depth = (cfg.damage.depth if source_speed == "passing" else 0.5 * step) * scale
@@ -196,7 +196,7 @@ def test_the_velocity_sources_integral_over_one_passage_at_constant_speed(source
             lobe = np.abs(np.abs(alphas) - 0.5 * half) < 0.25 * half
             assert np.abs(v_d[lobe]) == pytest.approx(cfg.damage.source_velocity, rel=1e-9)
     else:
-        assert p.src_lobe == pytest.approx(step, rel=1e-12)
+        assert f.source_lobe == pytest.approx(step, rel=1e-12)
         assert taken[-1] == pytest.approx(-scale * step, rel=1e-4)
         assert taken[alphas.size // 2] == pytest.approx(-0.5 * scale * step, rel=1e-4)
         flat = np.abs(v_d[np.abs(alphas) < 0.5 * half])

@@ -590,12 +590,12 @@ def test_tachometer_topic_and_load_input_reach_the_engine():
         pub.publish(msg)
         h.spin_until(lambda: sim.engine.load_config.load.radial_force == pytest.approx(50.0), 30, "load taken")
         assert sim.engine.load_config.load.direction_deg == pytest.approx(math.degrees(math.atan2(-40, 30)))
-        np.testing.assert_allclose(sim.engine.system.rotor.params.load, [30.0, -40.0, 0.25], atol=1e-12)
+        np.testing.assert_allclose(sim.engine.system.operating_load, [30.0, -40.0, 0.25], atol=1e-12)
         bad = WrenchStamped()
         bad.wrench.force.z = 5.0
         pub.publish(bad)
         h.spin_for(0.5)
-        np.testing.assert_allclose(sim.engine.system.rotor.params.load, [30.0, -40.0, 0.25], atol=1e-12)
+        np.testing.assert_allclose(sim.engine.system.operating_load, [30.0, -40.0, 0.25], atol=1e-12)
         rec = Recorder(h)   # a rejected load is counted as a load, not as a torque command
         h.spin_until(lambda: rec.msgs["diag"] and rec.last_diag()["rejected_load_commands"] == "1", 30,
                      "the load's rejection reported")

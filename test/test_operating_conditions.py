@@ -186,9 +186,9 @@ def test_outer_race_spall_angle_counts_from_the_load_zone(fast_cfg):
         cfg = with_changes(fast_cfg, **{"damage.location": "outer_race", "damage.phase_deg": 0.0,
                                          "load.radial_force": 200.0, "load.direction_deg": direction})
         (fx, fy), _ = static_bearing_loads(cfg)
-        assert Bearing(cfg, 0).params.dmg_phase == pytest.approx(math.atan2(fy, fx), abs=1e-12)
+        assert Bearing(cfg, 0).faults[0].phase == pytest.approx(math.atan2(fy, fx), abs=1e-12)
     cfg = with_changes(fast_cfg, **{"damage.location": "inner_race", "damage.phase_deg": 30.0})
-    assert Bearing(cfg, 0).params.dmg_phase == pytest.approx(math.radians(30.0))   # body angle, as before
+    assert Bearing(cfg, 0).faults[0].phase == pytest.approx(math.radians(30.0))   # body angle, as before
 
 
 def test_rolling_start_has_no_slip(dataset_cfg):

@@ -251,15 +251,15 @@ def test_spall_rings_the_outer_ring_at_ball_pass_rate(cfg):
                               atol=1e-8 * sc, scale=sc)
     b = c.damage.bearing_index
     brg = system.bearings[b]
-    p = brg.params
+    p, f = brg.params, brg.faults[0]
     L = system.rotor.layout
     acc = np.array([system.ring_accelerations_at_sensors(t0 + t, res.y[:, i])[b, 0, 0] for i, t in enumerate(t_eval)])
     # pit exits from the geometry: x_j = r_i wrap(α_j − θ − θ_D) crosses −w_d/2
     ir = system.rotor.bearing_shapes[b]
     alpha = np.arctan2(res.y[brg.layout.y] - ir @ res.y[L.qY], res.y[brg.layout.x] - ir @ res.y[L.qX])
-    rel = (alpha - res.y[L.theta] - p.dmg_phase + math.pi) % (2 * math.pi) - math.pi
+    rel = (alpha - res.y[L.theta] - f.phase + math.pi) % (2 * math.pi) - math.pi
     x = p.r_i * rel
-    crossed = (x[:, 1:] < -p.dmg_width / 2) & (x[:, :-1] >= -p.dmg_width / 2) & (np.abs(x[:, :-1]) < 0.01)
+    crossed = (x[:, 1:] < -f.width / 2) & (x[:, :-1] >= -f.width / 2) & (np.abs(x[:, :-1]) < 0.01)
     exits = np.sort(t_eval[1:][np.nonzero(crossed)[1]])
     omega_cage = res.y[brg.layout.cage_vel][2].mean()
     period = 2 * math.pi / (c.bearing.ball_count * (w - omega_cage))

@@ -172,7 +172,8 @@ def test_the_linearisation_columns_are_the_contact_derivatives():
     out = np.zeros(CONTACT_COLS)
     probe = np.zeros(CONTACT_COLS)
     # ball j at the pit's flank (damage phase), rolling; inner ring centred, spinning
-    a = p.dmg_phase + (0.5 * p.dmg_width - 4e-5) / p.r_i   # 40 µm inside the pit edge: still loaded
+    f = bearing.faults[0]
+    a = f.phase + (0.5 * f.width - 4e-5) / p.r_i   # 40 µm inside the pit edge: still loaded
     ball = np.array([r * np.cos(a), r * np.sin(a), 0.0, -2.0 * np.sin(a), 2.0 * np.cos(a), -600.0])
 
     def inner(u):

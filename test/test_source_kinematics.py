@@ -17,15 +17,16 @@ from rotor_rig.model.bearing import Bearing
 PI64 = REPO / "config" / "study" / "integrated_rated_pi64.yaml"
 
 
-def _path(p, speeds: tuple[float, float], dt: float = 2e-6) -> tuple[np.ndarray, np.ndarray]:
+def _path(source, speeds: tuple[float, float], dt: float = 2e-6) -> tuple[np.ndarray, np.ndarray]:
     """A ball's angle from the damage centre, crossing the source from its + edge at passing
     speed speeds[0] (m/s, < 0) to the centre and on at speeds[1]."""
-    half = 0.6 * p.dmg_width
+    half = 0.6 * source.width
     t1, t2 = half / abs(speeds[0]), half / abs(speeds[1])
     n1, n2 = (20 * math.ceil(tt / dt / 20) for tt in (t1, t2))   # the speed changes on a 20th sample
     t = np.concatenate([np.linspace(0.0, t1, n1 + 1), t1 + np.linspace(0.0, t2, n2 + 1)[1:]])
     x = np.where(t <= t1, half + speeds[0] * t, speeds[1] * (t - t1))
-    return t, np.column_stack([x / p.r_i, x / p.r_i + 2 * math.pi])   # one ball, and one a whole turn on
+    r_i = source.race_radius
+    return t, np.column_stack([x / r_i, x / r_i + 2 * math.pi])   # one ball, and one a whole turn on
 
 
 @pytest.mark.parametrize(("entry", "exit_"), [(1.0, 1.0), (0.5, 1.0), (1.0, 0.25)])
@@ -34,18 +35,18 @@ def test_a_passage_leaves_the_rated_depth_times_the_difference_of_the_inverse_sp
     ∫v_D dt = D_s ẋ_rated (1/ẋ₂ − 1/ẋ₁), D_s = v w_s (1 − r)/(2|ẋ_rated|) — 0 at a steady speed,
     −D_s when the ball enters at half speed — and at the centre D_s (1 − ẋ_rated/ẋ₁)."""
     cfg = load_config(PI64)
-    p = Bearing(cfg, cfg.damage.bearing_index).params
-    rate = p.src_rate
+    p = Bearing(cfg, cfg.damage.bearing_index).faults[0]
+    rate = p.source_rate
     t, phi = _path(p, (entry * rate, exit_ * rate))
     drift = source_drift_along(t, phi, p)
     left = drift[-1]
-    expected = p.dmg_depth * rate * (1.0 / (exit_ * rate) - 1.0 / (entry * rate))
-    assert left == pytest.approx([expected, expected], abs=1e-3 * p.dmg_depth)
+    expected = p.depth * rate * (1.0 / (exit_ * rate) - 1.0 / (entry * rate))
+    assert left == pytest.approx([expected, expected], abs=1e-3 * p.depth)
     # at the centre: −D_s ẋ_rated/ẋ₁ from the entry lobe, less the D_s the geometric δ takes out there
     centre = int(np.argmin(np.abs(phi[:, 0])))
-    assert drift[centre, 0] == pytest.approx(p.dmg_depth * (1.0 - 1.0 / entry), abs=1e-3 * p.dmg_depth)
+    assert drift[centre, 0] == pytest.approx(p.depth * (1.0 - 1.0 / entry), abs=1e-3 * p.depth)
     coarse = source_drift_along(t[::20], phi[::20], p)[-1]          # ≈ 40 µs samples, subdivided
-    assert coarse == pytest.approx(left, abs=1e-3 * p.dmg_depth)
+    assert coarse == pytest.approx(left, abs=1e-3 * p.depth)
 
 
 def test_the_job_refuses_a_source_that_follows_the_ball(tmp_path, capsys):

@@ -289,7 +289,9 @@ class DamageConfig:
     enabled: bool = num(doc="spall present at t = 0 (a service toggles it at run time)")
     bearing: int = num("-", ge=1, le=2, doc="bearing number: 1 at rotor.bearing_positions[0], 2 at [1]",
                        hint=BEARING_NUMBERING)
-    location: Literal["inner_race", "outer_race", "ball"] = num()
+    location: Literal["inner_race", "outer_race", "ball", "inner_and_outer_race"] = num(
+        doc="the fault type (rotor_rig/model/faults/): a spall on the inner or the outer race, a defect on ball 1, or "
+            "both races (a spall of this size on each)")
     depth: float = num("m", gt=0)
     width: float = num("m", gt=0)
     phase_deg: float = num("deg", ge=-360, le=360,

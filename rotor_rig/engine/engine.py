@@ -50,7 +50,7 @@ class EngineSnapshot:
     rng_state: dict
     decimators: list = field(default_factory=list)
     resonance: Array | None = None
-    load: Array | None = None
+    load: tuple[float, float, float] | None = None
     background: tuple | None = None
 
 
@@ -129,7 +129,7 @@ class Engine:
         self.stepper.reset()
         self.system.drive = Drive()
         self.load_config = self.cfg
-        self.system.rotor.set_load(self.cfg.load.force, self.cfg.load.brake_torque)
+        self.system.set_load(self.cfg.load.force, self.cfg.load.brake_torque)
         self.system.set_damage(self.cfg.damage.enabled)
         self.y = self.system.with_geometric_contact_states(0.0, self.y)   # the spall's geometry included
         self._e0 = self.system.energy(0.0, self.y)
@@ -158,7 +158,7 @@ class Engine:
         return EngineSnapshot(self.y.copy(), self.step, self.stepper.state(), self.system.drive,
                               self.system.damaged.copy(), self._e_offset, copy.deepcopy(self._rng.bit_generator.state),
                               [chain.state() for chain in self._dec.values()],
-                              self._resonance.state(), self.system.rotor.params.load.copy(),
+                              self._resonance.state(), self.system.operating_load,
                               None if self._background is None else self._background.state())
 
     def restore(self, snap: EngineSnapshot) -> None:
@@ -174,7 +174,7 @@ class Engine:
         if snap.resonance is not None:
             self._resonance.set_state(snap.resonance)
         if snap.load is not None:
-            self.system.rotor.params.load[:] = snap.load
+            self.system.operating_load = snap.load
         if self._background is not None and snap.background is not None:
             self._background.set_state(snap.background)
 
@@ -201,7 +201,7 @@ class Engine:
         changes = {k: v for k, v in (("radial_force", radial_force), ("direction_deg", direction_deg),
                                      ("brake_torque", brake_torque)) if v is not None}
         new = with_changes(self.load_config, **{f"load.{k}": v for k, v in changes.items()})
-        self.system.rotor.set_load(new.load.force, new.load.brake_torque)
+        self.system.set_load(new.load.force, new.load.brake_torque)
         self.load_config = new
         return new
 

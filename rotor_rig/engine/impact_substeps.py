@@ -49,9 +49,6 @@ from ..model.contact import (
     CONTACT_COLS,
     CONTACT_INNER,
     CONTACT_OUTER,
-    DAMAGE_BALL,
-    DAMAGE_INNER,
-    DAMAGE_OUTER,
     OUT_DAMPING,
     OUT_G,
     OUT_G_CAGE,
@@ -61,7 +58,6 @@ from ..model.contact import (
     OUT_STIFFNESS,
     OUT_T,
     OUT_T_CAGE,
-    wrap_angle,
 )
 from ..model.rotor import section_kinematics
 from ..model.state_layout import (
@@ -77,6 +73,15 @@ from ..model.state_layout import (
     rotor_angle,
     rotor_rate_of,
     rotor_speed,
+)
+from ..model.surface_defects import (
+    FAULT_BALL,
+    FAULT_PHASE,
+    FAULT_SURFACE,
+    FAULT_WIDTH,
+    SURFACE_INNER_RACE,
+    SURFACE_OUTER_RACE,
+    wrap_angle,
 )
 from ..model.system_model import (
     HELD_CAGE_TORQUE,
@@ -142,23 +147,19 @@ def select_held(h: float, y: Array, model: SystemModel, d: DriveInputs, margin_t
     n = model.rotor.K.shape[0]
     th, om = y[rotor_angle(n)], y[rotor_speed(n)]
     margin = margin_time + 2.0 * h
+    faults = model.faults
     any_held = False
     for b in range(len(model.bearings)):
         p = model.bearings[b]
         Z = p.Z
         for j in range(Z):
             held[b, j] = False
-        if p.quasi_static or not d.damaged[b]:
-            continue
-        loc = p.dmg_location
-        if loc != DAMAGE_INNER and loc != DAMAGE_OUTER and loc != DAMAGE_BALL:
+        n_faults = model.fault_count[b]
+        if p.quasi_static or not d.damaged[b] or n_faults == 0:
             continue
         o = model.offsets[b]
         rx, ry, rvx, rvy = section_kinematics(model.section_shapes, b, y)
-        half = 0.5 * p.dmg_width
         for j in range(Z):
-            if loc == DAMAGE_BALL and j != 0:   # the defect is on ball 1 (docs/model.md §3.5)
-                continue
             bx, by, bphi = (y[ball_position(o, Z, BALL_X, j)], y[ball_position(o, Z, BALL_Y, j)],
                             y[ball_position(o, Z, BALL_SPIN, j)])
             bvx, bvy, bw = (y[ball_velocity(o, Z, BALL_X, j)], y[ball_velocity(o, Z, BALL_Y, j)],
@@ -166,17 +167,22 @@ def select_held(h: float, y: Array, model: SystemModel, d: DriveInputs, margin_t
             dx, dyr = bx - rx, by - ry
             ad_i = (dx * (bvy - rvy) - dyr * (bvx - rvx)) / (dx * dx + dyr * dyr)   # α̇ about the inner ring
             ad_o = (bx * bvy - by * bvx) / (bx * bx + by * by)                      # α̇ about the outer ring
-            if loc == DAMAGE_INNER:
-                x = p.r_i * wrap_angle(math.atan2(dyr, dx) - th - p.dmg_phase)
-                near = _within(x, p.r_i * abs(ad_i - om), half, margin)
-            elif loc == DAMAGE_OUTER:
-                x = p.r_o * wrap_angle(math.atan2(by, bx) - p.dmg_phase)
-                near = _within(x, p.r_o * abs(ad_o), half, margin)
-            else:   # on the ball: at the inner contact (−n) or the outer one (+n)
-                x = p.r_b * wrap_angle(math.atan2(dyr, dx) + math.pi - bphi - p.dmg_phase)
-                near = _within(x, p.r_b * abs(ad_i - bw), half, margin)
-                x = p.r_b * wrap_angle(math.atan2(by, bx) - bphi - p.dmg_phase)
-                near = near or _within(x, p.r_b * abs(ad_o - bw), half, margin)
+            near = False
+            for k in range(n_faults):
+                surface = faults[b, k, FAULT_SURFACE]
+                phase = faults[b, k, FAULT_PHASE]
+                half = 0.5 * faults[b, k, FAULT_WIDTH]
+                if surface == SURFACE_INNER_RACE:
+                    x = p.r_i * wrap_angle(math.atan2(dyr, dx) - th - phase)
+                    near = near or _within(x, p.r_i * abs(ad_i - om), half, margin)
+                elif surface == SURFACE_OUTER_RACE:
+                    x = p.r_o * wrap_angle(math.atan2(by, bx) - phase)
+                    near = near or _within(x, p.r_o * abs(ad_o), half, margin)
+                elif j == int(faults[b, k, FAULT_BALL]):   # on the ball: at the inner contact (−n) or the outer (+n)
+                    x = p.r_b * wrap_angle(math.atan2(dyr, dx) + math.pi - bphi - phase)
+                    near = near or _within(x, p.r_b * abs(ad_i - bw), half, margin)
+                    x = p.r_b * wrap_angle(math.atan2(by, bx) - bphi - phase)
+                    near = near or _within(x, p.r_b * abs(ad_o - bw), half, margin)
             if near:
                 held[b, j] = True
                 any_held = True

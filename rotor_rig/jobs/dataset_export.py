@@ -26,6 +26,7 @@ import yaml
 from ..analysis.bearing_frequencies import defect_orders, waviness_orders
 from ..config import config_to_dict
 from ..config.schema import BackgroundConfig
+from ..model.faults import FAULT_TYPES
 from .sweep_plan import RunSpec
 
 __all__ = ["INDEX_COLUMNS", "check_run_file", "file_sha256", "index_row", "read_index", "read_metadata", "read_run",
@@ -78,8 +79,7 @@ def metadata(spec: RunSpec, rate: float) -> dict[str, Any]:
         "fault_width": 0.0 if healthy else float(lab["fault_width"]),
         "fault_depth": 0.0 if healthy else float(lab["fault_depth"]),
         "fault_angle_deg": float("nan") if healthy else float(lab["fault_angle_deg"]),
-        "fault_angle_reference": {"inner_race": "body angle on the inner ring", "ball": "body angle on the ball",
-                                  "outer_race": "from the load-zone centre", "healthy": ""}[lab["fault"]],
+        "fault_angle_reference": "" if healthy else FAULT_TYPES[lab["fault"]].ANGLE_REFERENCE,
         "speed_rpm": float(lab["speed_rpm"]),
         "speed_end_rpm": float(lab["speed_end_rpm"] if spec.profile == "ramp" else lab["speed_rpm"]),
         "profile": spec.profile, "radial_load": float(lab["radial_load"]),

@@ -53,7 +53,7 @@ def run_up_paths(config_file: str, duration: float, sample_steps: int, stop: Sto
     b = cfg.damage.bearing_index
     bearing = s.bearings[b]
     lay, L = bearing.layout, s.rotor.layout
-    phase = bearing.params.dmg_phase
+    phase = bearing.faults[0].phase
     w_ref = cfg.scenario.target_speed_rpm * RPM
     steps_per_control = max(1, round(1.0 / (CONTROL_RATE * e.h)))
     steps_per_drift = max(1, round(1e-3 / e.h))
@@ -93,8 +93,8 @@ def summarise(paths: dict, source_file: str) -> dict:
     from ..model.bearing import Bearing
 
     src_cfg = load_config(source_file)
-    params = Bearing(src_cfg, src_cfg.damage.bearing_index).params
-    pred = source_drift_along(paths["t"], paths["phi"], params)
+    source = Bearing(src_cfg, src_cfg.damage.bearing_index).faults[0]
+    pred = source_drift_along(paths["t"], paths["phi"], source)
     t, w = paths["t"], paths["omega"]
     rows = []
     for when in REPORT_TIMES:
@@ -114,7 +114,7 @@ def summarise(paths: dict, source_file: str) -> dict:
     passages = np.abs(paths["phi"][last][-1] - paths["phi"][last][0]) / (2 * math.pi)
     per_passage = (pred[last][-1] - pred[last][0]) / np.maximum(passages, 1e-9)
     return {"source": {"file": source_file, "velocity_m_s": src_cfg.damage.source_velocity,
-                       "width_m": src_cfg.damage.source_width, "depth_at_rated_m": params.dmg_depth},
+                       "width_m": src_cfg.damage.source_width, "depth_at_rated_m": source.depth},
             "rows": rows,
             "last_second": {"passages_per_ball": [round(float(v), 2) for v in passages],
                             "predicted_per_passage_nm": [round(float(v) * 1e9, 4) for v in per_passage]}}

@@ -20,12 +20,13 @@ from typing import Any
 
 from ..config import ConfigError, RigConfig, config_to_dict, read_yaml, with_changes
 from ..config.schema import MAX_RADIAL_LOAD
+from ..model.faults import FAULT_TYPES
 from ..units import RPM
 
 __all__ = ["AXES", "FAULTS", "ExportOptions", "RunSpec", "SweepPlan", "load_sweep", "plan_sweep"]
 
-FAULTS = ("healthy", "inner_race", "outer_race", "ball")
-FAULT_CODES = {"healthy": "H", "inner_race": "IR", "outer_race": "OR", "ball": "B"}
+FAULTS = ("healthy", *FAULT_TYPES)   # the fault axis: no fault, or a registered fault type (model/faults/)
+FAULT_CODES = {"healthy": "H"} | {name: m.CODE for name, m in FAULT_TYPES.items()}
 SAMPLE_RATES = ("native", 12000, 25600, 48000)
 PROFILES = ("constant", "ramp")
 TOP_KEYS = ("base", "settle", "duration", "profile", "grid", "runs", "set", "export")

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from ..config import RigConfig
 from .bearing import Bearing, bearing_dynamics
 from .contact import CONTACT_COLS, CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS, OUT_DRIFT
+from .faults import fault_table
 from .quasi_static_bearing import quasi_static_bearing
 from .ring import OuterRing, ring_accelerations, ring_blocks, ring_point_values
 from .rotor import (
@@ -74,7 +75,7 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
         model.ring_blocks, model.sensor_angles)
     held, held_forces = out.held, out.held_forces
     damaged = drive.damaged
-    load, load_shape, C = rp.load, rp.load_shape, rp.C
+    load_shape, C = rp.load_shape, rp.C
     n = rp.K.shape[0]
     th, om = y[rotor_angle(n)], y[rotor_speed(n)]
     QX, QY = work[0:n], work[n:2 * n]
@@ -85,14 +86,14 @@ def assembly_rhs(t: float, y: Array, model: SystemModel, drive: DriveInputs, out
         QY[i] = 0.0
     # operating load (docs/model.md §2.5): the static radial force's work is external (W_in),
     # the brake's T_b tanh(θ̇/ω_b) is dissipated
-    brake = load[2] * math.tanh(om / BRAKE_SPEED)
+    brake = drive.brake_torque * math.tanh(om / BRAKE_SPEED)
     tq = drive.torque - brake
     p_in = 0.0
     diss = brake * om
-    if load[0] != 0.0 or load[1] != 0.0:
+    if drive.load_x != 0.0 or drive.load_y != 0.0:
         for i in range(n):
-            QX[i] = load[0] * load_shape[i]
-            QY[i] = load[1] * load_shape[i]
+            QX[i] = drive.load_x * load_shape[i]
+            QY[i] = drive.load_y * load_shape[i]
             p_in += QX[i] * y[rotor_rate(n, ROTOR_X, i)] + QY[i] * y[rotor_rate(n, ROTOR_Y, i)]
     for i in range(n):   # shaft modal damping (loops: BLAS calls cost more at this size)
         cx = 0.0
@@ -166,7 +167,7 @@ def kernel_model(rotor: RotorParams | None, shapes: Array, bearings: list[Bearin
                        np.array([0 if r is None else r.size for r in rings], dtype=np.int64),
                        np.array([0 if r is None else r.race_size for r in rings], dtype=np.int64),
                        order, coef, sensor_coef, ring_blocks(rings), np.ascontiguousarray(sensor_angles, dtype=float),
-                       np.ascontiguousarray(probe_shapes, dtype=float))
+                       np.ascontiguousarray(probe_shapes, dtype=float), *fault_table([br.faults for br in bearings]))
 
 
 class RotorBearingSystem:
@@ -208,6 +209,9 @@ class RotorBearingSystem:
         self.size = off + 2   # W_in, W_diss
         self.sensor_angles = np.radians(np.asarray(sensor_angles, dtype=float))
         self.drive = drive or Drive()
+        # the operating load in force (docs/model.md §2.5): static radial force F_X, F_Y (N) at the
+        # load section, brake torque T_b (N m); the scenario's from the start, changed at run time
+        self.operating_load: tuple[float, float, float] = (*cfg.load.force, cfg.load.brake_torque)
         self.damaged = np.array([b.has_damage_site and cfg.damage.enabled for b in self.bearings], dtype=np.bool_)
         self._model: SystemModel | None = None
         self.buffers = self.rhs_buffers()
@@ -231,10 +235,10 @@ class RotorBearingSystem:
 
     def kernel_drive(self) -> DriveInputs:
         """The inputs in force (:class:`~rotor_rig.model.system_model.DriveInputs`): the spall
-        switch and :attr:`drive`."""
-        d = self.drive
+        switch, :attr:`drive` and :attr:`operating_load`."""
+        d, load = self.drive, self.operating_load
         return DriveInputs(self.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start,
-                           d.ramp_time)
+                           d.ramp_time, load[0], load[1], load[2])
 
     def rhs_buffers(self) -> RhsOutputs:
         """Fresh output buffers for :func:`assembly_rhs`, with the accelerometer values at the
@@ -251,6 +255,11 @@ class RotorBearingSystem:
         """(q, q̇) slices of ring i in the state vector."""
         L = self.ring_layouts[i]
         return L.q, L.qd
+
+    def set_load(self, force: tuple[float, float], brake_torque: float) -> None:
+        """Static radial load (F_X, F_Y) in N at the load section and the brake's torque T_b
+        (N m, opposing the spin) from now on (:attr:`operating_load`)."""
+        self.operating_load = (float(force[0]), float(force[1]), float(brake_torque))
 
     def set_damage(self, on: bool) -> None:
         """Switch the spall on/off (only the bearing that carries the damage site)."""
@@ -382,14 +391,14 @@ class RotorBearingSystem:
         # without the static radial load: a load that unloads part of a ball set leaves those
         # balls free in their clearance (no unique equilibrium); a run takes the load on
         # gradually from this state (docs/datasets.md §2)
-        load = self.rotor.params.load.copy()
-        self.rotor.params.load[:2] = 0.0
+        load = self.operating_load
+        self.operating_load = (0.0, 0.0, load[2])
         try:
             sol = root(residual, np.zeros(2 * n + nb_ * (Z + 2)), method="hybr", tol=tol)
             if not sol.success or np.abs(residual(sol.x)).max() > 1e-6:
                 raise RuntimeError(f"static equilibrium not found: {sol.message}")
         finally:
-            self.rotor.params.load[:] = load
+            self.operating_load = load
         return unpack(sol.x)
 
     def rhs(self, t: float, y: Array) -> Array:

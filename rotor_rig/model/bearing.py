@@ -29,26 +29,20 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..config import RaceWavinessConfig, RigConfig
-from ..units import RPM
 from .contact import (
     CONTACT_INNER,
     CONTACT_OUTER,
     CONTACT_POCKET_PLUS,
-    DAMAGE_BALL,
-    DAMAGE_CODES,
-    DAMAGE_INNER,
-    DAMAGE_NONE,
-    DAMAGE_OUTER,
     OUT_DELTA,
     OUT_RATE,
     OUT_SOURCE,
-    SOURCE_RAMP,
     BearingParams,
     cage_guidance,
     inner_race_contact,
     outer_race_contact,
     pocket_contact_cs,
 )
+from .faults import SurfaceDefect, defects_of
 from .ring import ring_deformation_at, ring_load_at
 from .state_layout import (
     BALL_SPIN,
@@ -69,7 +63,6 @@ from .state_layout import (
     cage_velocity,
     contact_state,
 )
-from .static_load import load_zone_angle
 from .system_model import (
     HELD_CAGE_TORQUE,
     HELD_CAGE_X,
@@ -114,15 +107,15 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     (docs/model.md §3.5), and the force and torque on the cage (F_x, F_y, τ).
 
     The per-ball code reads every table by index and calls only scalar helpers, so no
-    reference counting happens inside the ball loop (docs/engine.md §8). A race pit is tested
-    against a contact by a dot product with the pit centre's direction before the contact's
-    own angle is computed; a ball defect is on ball 1 only (docs/model.md §3.5).
+    reference counting happens inside the ball loop (docs/engine.md §8). ``damaged``: the
+    bearing's defects (its rows of ``model.faults``) are in force; each race contact asks
+    them for its drop and slope (:func:`~rotor_rig.model.surface_defects.defects_at_contact`).
     """
     p = model.bearings[b]
     o = model.offsets[b]
     # the tables, taken out of the model once (an array read from a record inside the loop
     # costs a reference-count pair per read)
-    pockets, wav_inner, wav_outer = model.pockets, model.wav_inner, model.wav_outer
+    pockets, wav_inner, wav_outer, faults = model.pockets, model.wav_inner, model.wav_outer, model.faults
     ring_order, ring_coef = model.ring_order, model.ring_coef
     m = model.ring_size[b]
     mc = model.race_size[b]
@@ -147,17 +140,8 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     c_cage, s_cage = math.cos(cth), math.sin(cth)
     ring_angle = p.ring_speed * t
     c_ring, s_ring = (1.0, 0.0) if ring_angle == 0.0 else (math.cos(ring_angle), math.sin(ring_angle))
-    ct, st = (math.cos(th), math.sin(th)) if p.wavy_inner else (1.0, 0.0)
-    # the pit's centre direction and the cosine of its half-angle (with a margin): a contact
-    # whose normal is farther from it cannot touch the pit
-    loc = p.dmg_location if damaged else DAMAGE_NONE
-    pit_c, pit_s, pit_cos = 1.0, 0.0, -2.0
-    if loc == DAMAGE_INNER or loc == DAMAGE_OUTER:
-        r_race = p.r_i if loc == DAMAGE_INNER else p.r_o
-        centre = p.dmg_phase + (th if loc == DAMAGE_INNER else 0.0)
-        pit_c, pit_s = math.cos(centre), math.sin(centre)
-        half = 0.5 * p.dmg_width / r_race * 1.01 + 1e-6
-        pit_cos = math.cos(half) if half < math.pi else -2.0
+    n_faults = model.fault_count[b] if damaged else 0   # the defects in force (docs/model.md §3.5)
+    ct, st = (math.cos(th), math.sin(th)) if p.wavy_inner or n_faults > 0 else (1.0, 0.0)
     any_held = False
     for j in range(j_first, j_last):
         if held[b, j]:
@@ -178,18 +162,16 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
             s_o = y[contact_state(so, Z, CONTACT_STATE_OUTER, j)]
             s_e = y[contact_state(so, Z, CONTACT_STATE_POCKET, j)]
         # -- inner race
-        W, dW, nx, ny = 0.0, 0.0, 1.0, 0.0
-        dx = bx - rx
-        dyr = by - ry
-        if p.wavy_inner or loc == DAMAGE_INNER:
+        W, dW = 0.0, 0.0
+        if p.wavy_inner:   # W(α − θ) of the profile turning with the shaft
+            dx = bx - rx
+            dyr = by - ry
             rho = math.sqrt(dx * dx + dyr * dyr)
             nx = dx / rho
             ny = dyr / rho
-            if p.wavy_inner:   # W(α − θ) of the profile turning with the shaft
-                W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, wav_inner, b)
-        near = (loc == DAMAGE_BALL and j == 0) or (loc == DAMAGE_INNER and nx * pit_c + ny * pit_s > pit_cos)
-        fx, fy, tqb, tq_r, d = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, near, W,
-                                                  dW, contacts, b, j, s_i)
+            W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, wav_inner, b)
+        fx, fy, tqb, tq_r, d = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, ct, st,
+                                                  faults, n_faults, W, dW, contacts, b, j, s_i)
         f_irx -= fx
         f_iry -= fy
         tq_rotor += tq_r
@@ -208,9 +190,8 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
             W, dW = waviness_at(c_th, s_th, wav_outer, b)
             uR += W
             duR += dW
-        near = (loc == DAMAGE_BALL and j == 0) or (loc == DAMAGE_OUTER and nx * pit_c + ny * pit_s > pit_cos)
-        fx, fy, tq_b, d, pr, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, near, uR, duR, uRd, uthd,
-                                                        contacts, b, j, s_o)
+        fx, fy, tq_b, d, pr, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, faults, n_faults, uR, duR, uRd,
+                                                        uthd, contacts, b, j, s_o)
         ring_load_at(ring_shapes, mc, N, -Ft, ring_forces, b)
         fbx += fx
         fby += fy
@@ -270,21 +251,16 @@ class Bearing:
     """
 
     def __init__(self, cfg: RigConfig, index: int, gravity: bool = True, offset: int = 0) -> None:
-        b, c, dmg = cfg.bearing, cfg.contact, cfg.damage
+        b, c = cfg.bearing, cfg.contact
         rho = cfg.material.density
         k_series = (c.stiffness_inner ** (-2.0 / 3.0) + c.stiffness_outer ** (-2.0 / 3.0)) ** -1.5
         g = cfg.gravity.vector if gravity else (0.0, 0.0)
         Z = b.ball_count
         cage_ratio = b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius)   # kinematic cage / shaft
-        # ẋ = r_i(α̇ − θ̇) of a ball on the kinematic cage at the rated speed (m/s, < 0)
-        rated_passing = b.inner_race_radius * (cage_ratio - 1.0) * cfg.scenario.target_speed_rpm * RPM
-        # the velocity source (docs/model.md §3.5, §3.11) spans damage.source_width; the depth it takes out at
-        # the centre is h_d when it follows the ball's passing speed, else its flat's velocity over that span
-        source = dmg.formulation == "velocity_source"
-        source_depth = (dmg.source_velocity * dmg.source_width * (1.0 - SOURCE_RAMP) / (2.0 * abs(rated_passing))
-                        if dmg.source_speed == "rated" or dmg.source_profile == "one_lobe" else dmg.depth)
         self.index = index
-        self.has_damage_site = dmg.bearing_index == index
+        # the defects on this bearing's surfaces (rows of the kernels' fault table, model/faults/)
+        self.faults: list[SurfaceDefect] = defects_of(cfg, index)
+        self.has_damage_site = bool(self.faults)
         self.params = BearingParams(
             Z=Z, m_b=b.ball_mass(rho), I_b=b.ball_inertia(rho), r_b=b.ball_radius, r_i=b.inner_race_radius,
             r_o=b.outer_race_radius, d0_i=c.preload_approach_inner, d0_o=c.preload_approach_outer,
@@ -293,11 +269,6 @@ class Bearing:
             mu_c=c.friction.c, mu_d=c.friction.d, m_c=b.cage.mass, I_c=b.cage.moment_of_inertia,
             c_p=b.cage.pocket_clearance, k_g=b.cage.guidance_stiffness, c_g=b.cage.guidance_damping,
             c_r=b.cage.rotational_damping, gx=g[0], gy=g[1],
-            dmg_location=DAMAGE_CODES[dmg.location] if self.has_damage_site else DAMAGE_NONE,
-            dmg_depth=source_depth if source else dmg.depth, dmg_width=dmg.source_width if source else dmg.width,
-            dmg_phase=self.damage_angle(cfg, index), dmg_source=source,
-            src_rate=rated_passing if dmg.source_speed == "rated" else 0.0,
-            src_lobe=2.0 * source_depth if dmg.source_profile == "one_lobe" else 0.0,
             friction_paper=c.friction_normal == "paper",
             ring_speed=cfg.outer_ring.angular_velocity,
             quasi_static=b.ball_model == "quasi_static",
@@ -312,16 +283,6 @@ class Bearing:
         self.wav_outer = waviness_table(*_race(b.waviness.outer))
         self.quasi_static = self.params.quasi_static
         self.layout = BearingLayout(Z, offset, dynamic=not self.quasi_static)
-
-    @staticmethod
-    def damage_angle(cfg: RigConfig, index: int) -> float:
-        """θ_D (rad) of the kernels: ``damage.phase_deg`` as the body angle on the inner ring or
-        the ball; for the outer race the fixed angle, ``phase_deg`` from the load-zone centre of
-        bearing ``index`` (docs/model.md §3.5)."""
-        phase = math.radians(cfg.damage.phase_deg)
-        if cfg.damage.location == "outer_race":
-            return load_zone_angle(cfg, index) + phase
-        return phase
 
     @property
     def pitch_radius(self) -> float:

@@ -2,7 +2,8 @@
 
 Planar, inertial frame, origin O at the outer-ring centre (fixed).  Constitutive laws:
 :func:`kragelsky` (friction, paper eq. 25), :func:`normal_force` (Hertz with damping, paper
-eq. 26), :func:`pit_depth` (the spall's drop, docs/model.md §3.5).  Contacts (one kernel per
+eq. 26); the defects on the races and balls are rows of a fault table that every race contact
+reads through one hook (:mod:`~rotor_rig.model.surface_defects`).  Contacts (one kernel per
 kind; each returns the force on both bodies and writes δ, N, F_t, s into a row of the
 contact table, columns ``OUT_*``):
 
@@ -16,8 +17,8 @@ and the ring deformation u_R(α), both functions of the contact angle α, give t
 tangential components (the paper's MTF "moving load"); the potential of a contact is
 (2/5) κ δ^2.5 H(δ) and power balances with no source terms (docs/model.md §3.6, §5.3) —
 but for the paper's damage formulation (``damage.formulation: velocity_source``,
-:func:`source_depth`): its velocity on δ̇ is a flow source whose power N v_D each damaged
-inner-race contact writes into its ``OUT_SOURCE`` column (docs/model.md §3.5).
+:func:`~rotor_rig.model.surface_defects.source_depth`): its velocity on δ̇ is a flow source whose
+power N v_D each damaged inner-race contact writes into its ``OUT_SOURCE`` column (docs/model.md §3.5).
 """
 
 from __future__ import annotations
@@ -29,17 +30,14 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
+from .surface_defects import defects_at_contact
+
 __all__ = [
     "CONTACT_COLS",
     "CONTACT_INNER",
     "CONTACT_OUTER",
     "CONTACT_POCKET_MINUS",
     "CONTACT_POCKET_PLUS",
-    "DAMAGE_BALL",
-    "DAMAGE_CODES",
-    "DAMAGE_INNER",
-    "DAMAGE_NONE",
-    "DAMAGE_OUTER",
     "OUT_DAMPING",
     "OUT_DELTA",
     "OUT_DRIFT",
@@ -65,19 +63,12 @@ __all__ = [
     "kragelsky_slope",
     "normal_force",
     "outer_race_contact",
-    "pit_depth",
     "pocket_contact",
     "pocket_contact_cs",
-    "source_depth",
-    "source_lobe_depth",
-    "velocity_source_profile",
-    "wrap_angle",
 ]
 
 Array = NDArray[np.float64]
 
-DAMAGE_NONE, DAMAGE_INNER, DAMAGE_OUTER, DAMAGE_BALL = 0, 1, 2, 3
-DAMAGE_CODES = {"inner_race": DAMAGE_INNER, "outer_race": DAMAGE_OUTER, "ball": DAMAGE_BALL}
 # contact index and quantity index of the per-contact output table (Z, 4, CONTACT_COLS)
 CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS, CONTACT_POCKET_MINUS = 0, 1, 2, 3
 OUT_DELTA, OUT_NORMAL, OUT_FRICTION, OUT_SLIP = 0, 1, 2, 3
@@ -134,13 +125,6 @@ class BearingParams(NamedTuple):
     c_r: float          # cage rotational damping (N m s)
     gx: float           # gravity (m/s²)
     gy: float
-    dmg_location: int   # DAMAGE_* code
-    dmg_depth: float    # h_d (m)
-    dmg_width: float    # w_d (m)
-    dmg_phase: float    # θ_D (rad): body angle on the inner ring / ball, fixed angle for the outer race
-    dmg_source: bool    # the paper's velocity source on δ̇ (inner race) instead of the pit geometry
-    src_rate: float     # its ẋ = r_i(α̇ − θ̇) fixed at the rated speed (m/s; reading ii), 0: the ball's own
-    src_lobe: float     # one lobe (reading iii): the depth it takes out of δ per passage (m); 0: two lobes
     ring_speed: float   # Ω of the outer ring (rad/s)
     quasi_static: bool  # massless balls on a kinematic cage (:func:`quasi_static_bearing`)
     k_s: float          # κ of the inner and outer contact in series (N/m^1.5)
@@ -184,93 +168,6 @@ def normal_force(delta: float, ddelta: float, kappa: float, c: float, in_contact
 @nb.njit(cache=True, inline="always")
 def damping_applies(delta: float, in_contact: bool) -> bool:
     return delta > 0.0 or not in_contact
-
-
-@nb.njit(cache=True, inline="always")
-def wrap_angle(a: float) -> float:
-    """Angle wrapped to [−π, π)."""
-    return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
-
-
-@nb.njit(cache=True, inline="always")
-def pit_depth(x: float, radius: float, depth: float, width: float) -> tuple[float, float]:
-    """Drop D(x) of a body of radius ``radius`` into a pit, and dD/dx (docs/model.md §3.5).
-
-    D = min(h_d, R − √(R² − u²)), u = w_d/2 − |x| for |x| < w_d/2, else 0; x is the arc
-    length from the pit centre.
-    """
-    half = 0.5 * width
-    ax = abs(x)
-    if ax >= half:
-        return 0.0, 0.0
-    u = half - ax
-    root = math.sqrt(radius * radius - u * u)
-    sag = radius - root
-    if sag >= depth:
-        return depth, 0.0
-    slope = u / root  # dD/du
-    return sag, (-slope if x > 0.0 else slope)
-
-
-SOURCE_RAMP = 0.1   # rise and fall of each trapezoidal lobe, as a fraction of the lobe's length
-
-
-@nb.njit(cache=True, inline="always")
-def _trapezoid(u: float) -> tuple[float, float]:
-    """A unit trapezoid g(u) over u ∈ [0, 1] with ramps of ``SOURCE_RAMP``, and its integral
-    f(u) = ∫₀ᵘ g (f(1) = 1 − ``SOURCE_RAMP``)."""
-    r = SOURCE_RAMP
-    if u <= r:
-        return 0.5 * u * u / r, u / r
-    if u <= 1.0 - r:
-        return u - 0.5 * r, 1.0
-    return (1.0 - r) - 0.5 * (1.0 - u) * (1.0 - u) / r, (1.0 - u) / r
-
-
-@nb.njit(cache=True, inline="always")
-def source_depth(x: float, depth: float, width: float) -> tuple[float, float]:
-    """Depth D(x) the paper's damage velocity source has taken out of δ at arc position x
-    from the damage centre, and dD/dx (docs/model.md §3.5, paper §3.5, Fig. 5).
-
-    The source's velocity is v_D = −(dD/dx) ẋ: two trapezoidal lobes, down over the half of
-    the spall the ball meets first and up over the other, each with a rise and fall of
-    ``SOURCE_RAMP`` of its length; their height makes D reach h_d at the centre, so δ is back
-    where it was when the ball leaves (for any passing speed).
-    """
-    half = 0.5 * width
-    ax = abs(x)
-    if ax >= half:
-        return 0.0, 0.0
-    f, g = _trapezoid((half - ax) / half)        # u: 0 at the edge, 1 at the centre
-    slope = depth / (half * (1.0 - SOURCE_RAMP))
-    return slope * half * f, (-slope * g if x > 0.0 else slope * g)
-
-
-@nb.njit(cache=True, inline="always")
-def source_lobe_depth(x: float, step: float, width: float) -> tuple[float, float]:
-    """The single-lobe reading of the paper's source (Fig. 5(b) as printed: v_D below zero
-    all through the passage; docs/model.md §3.11, reading iii): the depth D(x) it has taken
-    out of δ at arc position x, and dD/dx — one trapezoidal slope over the whole spall
-    (ramps of ``SOURCE_RAMP`` of it), D rising from 0 at the edge a ball meets first (x =
-    +w_d/2, the ring turning faster than the train) to ``step`` (m) at the other, where it
-    stays in an integrated δ: the source removes ``step`` at every passage.
-    """
-    half = 0.5 * width
-    if abs(x) >= half:
-        return 0.0, 0.0
-    f, g = _trapezoid((half - x) / width)         # u: 0 at x = +w_d/2, 1 at −w_d/2
-    slope = step / (width * (1.0 - SOURCE_RAMP))
-    return slope * width * f, -slope * g
-
-
-@nb.njit(cache=True, inline="always")
-def velocity_source_profile(x: float, p: BearingParams) -> tuple[float, float]:
-    """The damage velocity source's depth D_s(x) and dD_s/dx at arc position x from its centre
-    (docs/model.md §3.5, §3.11): one lobe taking ``p.src_lobe`` per passage, else the two lobes
-    of depth ``p.dmg_depth``, over ``p.dmg_width`` (the source's span)."""
-    if p.src_lobe > 0.0:
-        return source_lobe_depth(x, p.src_lobe, p.dmg_width)
-    return source_depth(x, p.dmg_depth, p.dmg_width)
 
 
 @nb.njit(cache=True, inline="always")
@@ -333,13 +230,14 @@ def _directions(table: Array, b: int, j: int, c: int, gx: float, gy: float, gw: 
 
 @nb.njit(cache=True, inline="always")
 def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
-                       rx: float, ry: float, rvx: float, rvy: float, th: float, om: float, damaged: bool,
-                       W: float, dW: float, table: Array, b: int, j: int, d_state: float
-                       ) -> tuple[float, float, float, float, float]:
+                       rx: float, ry: float, rvx: float, rvy: float, th: float, om: float, ct: float, st: float,
+                       faults: Array, n_faults: int, W: float, dW: float, table: Array, b: int, j: int,
+                       d_state: float) -> tuple[float, float, float, float, float]:
     """Ball–inner race. Ball (centre, velocity, spin angle/speed), inner ring (centre, velocity,
-    spin angle/speed); ``W``, ``dW``: the race's waviness W(α − θ) and dW/dφ at the contact
-    (m, m/rad; :func:`~rotor_rig.model.waviness.waviness_at`, 0 for a round race); ``damaged``:
-    the defect (spall or ball defect) may touch this contact; ``d_state``: the contact's δ state
+    spin angle/speed, and ``ct``, ``st`` = cos θ, sin θ); ``W``, ``dW``: the race's waviness W(α − θ)
+    and dW/dφ at the contact (m, m/rad; :func:`~rotor_rig.model.waviness.waviness_at`, 0 for a round
+    race); ``faults``, ``n_faults``: the fault table and how many of bearing ``b``'s rows are in force
+    (:func:`~rotor_rig.model.surface_defects.defects_at_contact`; 0: none); ``d_state``: the contact's δ state
     (m), which replaces the geometric δ in the force when ``p.integrated`` (docs/model.md §3.11;
     ignored otherwise). Returns (F_x, F_y on the ball, torque on the ball, torque on the rotor,
     dissipated power); the inner ring gets −F. Writes the contact's row
@@ -367,29 +265,14 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
         ddelta += dW * (alphad - om)
         g_t -= dW / rho
         dmg_ring += dW
-    if damaged and (p.dmg_location == DAMAGE_INNER or p.dmg_location == DAMAGE_BALL):
-        alpha = math.atan2(ny, nx)
-        if p.dmg_location == DAMAGE_INNER and p.dmg_source:   # the paper's flow source on δ̇
-            x = p.r_i * wrap_angle(alpha - th - p.dmg_phase)
-            D, dD = velocity_source_profile(x, p)
-            v_source = -dD * (p.r_i * (alphad - om) if p.src_rate == 0.0 else p.src_rate)
-            rate_t = -dD * p.r_i / rho if p.src_rate == 0.0 else 0.0
-            delta -= D
-            ddelta += v_source
-        elif p.dmg_location == DAMAGE_INNER:   # pit on the inner race, moving with the shaft
-            x = p.r_i * wrap_angle(alpha - th - p.dmg_phase)
-            D, dD = pit_depth(x, p.r_b, p.dmg_depth, p.dmg_width)
-            delta -= D
-            ddelta -= dD * p.r_i * (alphad - om)
-            g_t += dD * p.r_i / rho
-            dmg_ring -= dD * p.r_i
-        else:                                 # defect on the ball, touching at −n
-            x = p.r_b * wrap_angle(alpha + math.pi - bphi - p.dmg_phase)
-            D, dD = pit_depth(x, p.r_i, p.dmg_depth, p.dmg_width)
-            delta -= D
-            ddelta -= dD * p.r_b * (alphad - bw)
-            g_t += dD * p.r_b / rho
-            dmg_ball = -dD * p.r_b
+    if n_faults > 0:   # the defects on the inner race and the ball (docs/model.md §3.5)
+        D, dd, gt, arm_ring, arm_ball, v_source, rate_t = defects_at_contact(
+            faults, n_faults, b, j, False, p, nx, ny, rho, ct, st, th, bphi, alphad, om, bw)
+        delta -= D
+        ddelta += dd + v_source
+        g_t += gt
+        dmg_ring += arm_ring
+        dmg_ball += arm_ball
     drift = 0.0
     if p.integrated:
         drift = d_state - delta
@@ -410,14 +293,14 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
 
 @nb.njit(cache=True, inline="always")
 def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
-                       damaged: bool, uR: float, duR: float, uRd: float, uthd: float, table: Array, b: int, j: int,
-                       d_state: float) -> tuple[float, float, float, float, float, float, float]:
+                       faults: Array, n_faults: int, uR: float, duR: float, uRd: float, uthd: float, table: Array,
+                       b: int, j: int, d_state: float) -> tuple[float, float, float, float, float, float, float]:
     """Ball–outer race (ring centre fixed at O, ring turned by Ωt).
 
     ``uR``, ``duR``, ``uRd``, ``uthd``: the race's radial displacement, ∂u_R/∂θ, ∂u_R/∂t and
     ∂u_θ/∂t at the contact's material angle θ_c = α − Ωt — the ring's deformation
     (:func:`~rotor_rig.model.ring.ring_deformation`) plus the race's waviness (docs/model.md
-    §3.2, §3.10, §4.2); ``damaged``: the defect may touch this contact. Returns (F_x, F_y,
+    §3.2, §3.10, §4.2); ``faults``, ``n_faults``: as in :func:`inner_race_contact`. Returns (F_x, F_y,
     torque on the ball, dissipated power, ring-drive power, N, F_t); the ring's reaction is
     N outward and −F_t along +θ (the caller loads the ring coordinates). The ring-drive power
     Ω (N ∂u_R/∂θ + F_t r_o) is what keeps a loaded ring turning at Ω (0 for Ω = 0). Writes
@@ -434,19 +317,13 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     ddelta = (bvx * nx + bvy * ny) - uRd - duR * (alphad - p.ring_speed)
     g_t = duR / rho   # the moving-load term (paper MTF2)
     dmg_ball = 0.0
-    if damaged and p.dmg_location == DAMAGE_OUTER:   # pit fixed in the outer race
-        x = p.r_o * wrap_angle(math.atan2(ny, nx) - p.dmg_phase)
-        D, dD = pit_depth(x, p.r_b, p.dmg_depth, p.dmg_width)
+    if n_faults > 0:   # the defects on the outer race and the ball (docs/model.md §3.5)
+        D, dd, gt, _, arm_ball, _, _ = defects_at_contact(faults, n_faults, b, j, True, p, nx, ny, rho, 1.0, 0.0, 0.0,
+                                                          bphi, alphad, 0.0, bw)
         delta -= D
-        ddelta -= dD * p.r_o * alphad
-        g_t += dD * p.r_o / rho
-    elif damaged and p.dmg_location == DAMAGE_BALL:  # defect on the ball, touching at +n
-        x = p.r_b * wrap_angle(math.atan2(ny, nx) - bphi - p.dmg_phase)
-        D, dD = pit_depth(x, p.r_o, p.dmg_depth, p.dmg_width)
-        delta -= D
-        ddelta -= dD * p.r_b * (alphad - bw)
-        g_t += dD * p.r_b / rho
-        dmg_ball = -dD * p.r_b
+        ddelta += dd
+        g_t += gt
+        dmg_ball += arm_ball
     drift = 0.0
     if p.integrated:
         drift = d_state - delta

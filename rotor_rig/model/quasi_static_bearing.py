@@ -10,17 +10,16 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from .contact import (
-    CONTACT_INNER,
-    CONTACT_OUTER,
-    DAMAGE_INNER,
-    DAMAGE_OUTER,
-    OUT_DELTA,
-    OUT_NORMAL,
-    pit_depth,
+from .contact import CONTACT_INNER, CONTACT_OUTER, OUT_DELTA, OUT_NORMAL
+from .ring import ring_deformation_at, ring_load_at, ring_radial_shapes
+from .surface_defects import (
+    FAULT_PHASE,
+    FAULT_SURFACE,
+    SURFACE_INNER_RACE,
+    SURFACE_OUTER_RACE,
+    defect_profile,
     wrap_angle,
 )
-from .ring import ring_deformation_at, ring_load_at, ring_radial_shapes
 from .system_model import SystemModel
 from .waviness import waviness_at
 
@@ -65,6 +64,8 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
     mc = model.race_size[b]
     ro = model.ring_offsets[b]
     ring_order, ring_coef, wav_inner, wav_outer = model.ring_order, model.ring_coef, model.wav_inner, model.wav_outer
+    faults = model.faults
+    n_faults = model.fault_count[b] if damaged else 0
     ring_angle = p.ring_speed * t
     xi = p.cage_ratio
     psi_c = xi * th
@@ -102,15 +103,16 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
             delta += W
             d_psi += dW
             d_th -= dW
-        if damaged and p.dmg_location == DAMAGE_INNER:     # pit turning with the shaft
-            D, dD = pit_depth(p.r_i * wrap_angle(psi - th - p.dmg_phase), p.r_b, p.dmg_depth, p.dmg_width)
-            delta -= D
-            d_psi -= dD * p.r_i
-            d_th += dD * p.r_i
-        elif damaged and p.dmg_location == DAMAGE_OUTER:   # pit fixed in the outer race
-            D, dD = pit_depth(p.r_o * wrap_angle(psi - p.dmg_phase), p.r_b, p.dmg_depth, p.dmg_width)
-            delta -= D
-            d_psi -= dD * p.r_o
+        for k in range(n_faults):   # pits on the races (docs/model.md §3.5; no ball defect on massless balls)
+            if faults[b, k, FAULT_SURFACE] == SURFACE_INNER_RACE:     # turning with the shaft
+                D, dD = defect_profile(faults, b, k, p.r_i * wrap_angle(psi - th - faults[b, k, FAULT_PHASE]), p.r_b)
+                delta -= D
+                d_psi -= dD * p.r_i
+                d_th += dD * p.r_i
+            elif faults[b, k, FAULT_SURFACE] == SURFACE_OUTER_RACE:   # fixed in the outer race
+                D, dD = defect_profile(faults, b, k, p.r_o * wrap_angle(psi - faults[b, k, FAULT_PHASE]), p.r_b)
+                delta -= D
+                d_psi -= dD * p.r_o
         dd_th = xi * d_psi + d_th   # dδ/dθ along the kinematic cage
         ddelta = rvx * c + rvy * s - uRd + dd_th * om + duR * p.ring_speed
         for k in range(4):

@@ -73,7 +73,6 @@ class RotorParams(NamedTuple):
     imb_radius: Array   # (k,) m
     imb_phase: Array    # (k,) rad
     imb_exact: bool     # point mass in T (True) or the paper's force-only eq. 11 (False)
-    load: Array         # (3,) static radial load F_X, F_Y (N) and brake torque T_b (N m): set at run time
     load_shape: Array   # (n,) Y(z_load), the section the radial load acts on
 
 
@@ -306,13 +305,8 @@ class Rotor:
             imb_mass=np.array([u.mass for u in imbalances], dtype=float),
             imb_radius=np.array([u.radius for u in imbalances], dtype=float),
             imb_phase=np.array([u.phase for u in imbalances], dtype=float),
-            imb_exact=self.imbalance_exact, load=np.zeros(3),
+            imb_exact=self.imbalance_exact,
             load_shape=np.ascontiguousarray(basis.shapes(np.array([load_position]) / basis.length)[0]))
-
-    def set_load(self, force: tuple[float, float], brake_torque: float) -> None:
-        """Static radial load (F_X, F_Y) in N at the load section and the brake's torque T_b
-        (N m, opposing the spin) from now on; the kernels read them from ``params.load``."""
-        self.params.load[:] = (force[0], force[1], brake_torque)
 
     @classmethod
     def from_config(cls, cfg: RigConfig, flexible_modes: int | None = None, basis: str | None = None,
@@ -336,7 +330,6 @@ class Rotor:
         g = cfg.gravity.vector if gravity else (0.0, 0.0)
         rotor = cls(shaft_basis, shaft, tuple(discs), imbs, r.imbalance_model, g, r.bearing_positions,
                     cfg.load.position)
-        rotor.set_load(cfg.load.force, cfg.load.brake_torque)
         return rotor
 
     @property

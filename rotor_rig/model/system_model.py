@@ -2,8 +2,8 @@
 
 - :class:`SystemModel` — the assembled rig's constants: the rotor's parameters, each
   bearing's scalar parameters and the bearings' tables stacked by bearing (pocket angles,
-  waviness profiles), the rings' coordinate tables and order blocks, the state layout and
-  the sensors' places. Built once by
+  waviness profiles, the fault table), the rings' coordinate tables and order blocks, the
+  state layout and the sensors' places. Built once by
   :meth:`~rotor_rig.model.assembly.RotorBearingSystem.kernel_model`.
 - :class:`DriveInputs` — what may change between chunks: the spall switch and the drive.
 - :class:`RhsOutputs` — the right-hand side's outputs and scratch.
@@ -51,11 +51,15 @@ class SystemModel(NamedTuple):
     ring_blocks: RingBlocks         # the ring matrices by order block
     sensor_angles: Array            # (n_s,) accelerometer angles, rad (ring frame)
     probe_shapes: Array             # (n_p, n) shape rows of the displacement probes
+    faults: Array                   # (n_b, F, FAULT_COLS) the defects on the bearings (model/surface_defects.py)
+    fault_count: NDArray[np.int64]  # (n_b,) rows of each bearing's in ``faults``
 
 
 class DriveInputs(NamedTuple):
-    """The inputs in force for a chunk (docs/engine.md §1): the spall switch per bearing, and
-    the drive — a motor torque (N m) or a prescribed spin speed profile (rad/s, s)."""
+    """What may change between chunks (docs/engine.md §1): the spall switch per bearing, the
+    drive — a motor torque (N m) or a prescribed spin speed profile (rad/s, s) — and the
+    operating load: the static radial force at the load section (N) and the brake's torque
+    (N m, docs/model.md §2.5)."""
     damaged: NDArray[np.bool_]
     prescribed: bool
     torque: float
@@ -63,6 +67,9 @@ class DriveInputs(NamedTuple):
     speed_end: float
     ramp_start: float
     ramp_time: float
+    load_x: float
+    load_y: float
+    brake_torque: float
 
 
 # columns of :attr:`RhsOutputs.held_forces`: what the balls a step advances apart exert on

@@ -58,14 +58,14 @@ def pit_under_loaded_ball(e: Engine, location: str) -> None:
     slope inside the contact)."""
     sysm = e.system
     b = sysm.bearings[e.cfg.damage.bearing - 1]
-    L, p = b.layout, b.params
+    L, p, f = b.layout, b.params, b.faults[0]
     y = e.y
     if b.quasi_static:   # balls at ψ_j = ξθ + 2πj/Z: the θ that puts the pit under the lowest ball
         r = sysm.rotor.layout
         best = None
         for j in range(p.Z):
             for turn in range(-3, 4):
-                th = (p.dmg_phase + 0.3 * 0.5 * p.dmg_width / p.r_i - 2 * math.pi * j / p.Z + 2 * math.pi * turn) \
+                th = (f.phase + 0.3 * 0.5 * f.width / p.r_i - 2 * math.pi * j / p.Z + 2 * math.pi * turn) \
                     / (p.cage_ratio - 1.0)
                 psi = p.cage_ratio * th + 2 * math.pi * j / p.Z
                 off = abs(math.remainder(psi + math.pi / 2, 2 * math.pi))
@@ -77,12 +77,12 @@ def pit_under_loaded_ball(e: Engine, location: str) -> None:
     k = CONTACT_INNER if location in ("inner_race", "ball") else CONTACT_OUTER
     j = 0 if location == "ball" else int(np.argmax(contacts[b.index, :, k, OUT_NORMAL]))
     alpha = math.atan2(y[L.y][j] - 0.0, y[L.x][j])
-    half = 0.5 * p.dmg_width
+    half = 0.5 * f.width
     if location == "inner_race":
         r = sysm.rotor.layout
-        y[r.theta] = alpha - p.dmg_phase - 0.3 * half / p.r_i
+        y[r.theta] = alpha - f.phase - 0.3 * half / p.r_i
     elif location == "outer_race":
-        turn = p.dmg_phase + 0.3 * half / p.r_o - alpha
+        turn = f.phase + 0.3 * half / p.r_o - alpha
         c, s = math.cos(turn), math.sin(turn)
         x, yy = y[L.x].copy(), y[L.y].copy()
         vx, vy = y[L.vx].copy(), y[L.vy].copy()
@@ -91,7 +91,7 @@ def pit_under_loaded_ball(e: Engine, location: str) -> None:
         cage = L.cage.start
         y[cage + 2] += turn
     else:   # ball defect facing the inner race at −n
-        y[L.phi.start] = alpha + math.pi - p.dmg_phase - 0.3 * half / p.r_b
+        y[L.phi.start] = alpha + math.pi - f.phase - 0.3 * half / p.r_b
 
 
 def spun_up(name: str) -> Engine:
