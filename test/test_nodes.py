@@ -124,10 +124,10 @@ def test_closed_loop_reaches_the_setpoint_in_lockstep():
         t99 = t[np.argmax(w >= 0.99 * sp)] if np.any(w >= 0.99 * sp) else math.inf
         final = w[t > t[-1] - 0.1].mean()
         print(f"\n99 % of {sp / RPM:.0f} rpm at t = {t99:.3f} s; final {final / RPM:.1f} rpm; "
-              f"{ctl.commands} commands for {sim._chunks} chunks")
+              f"{ctl.commands} commands for {sim.chunks_run} chunks")
         assert 0.7 < t99 < 1.3
         assert 0.99 * sp < final < sp
-        assert ctl.commands >= sim._chunks - 1   # one command per control period
+        assert ctl.commands >= sim.chunks_run - 1   # one command per control period
 
 
 def test_lockstep_closed_loop_is_deterministic():
@@ -192,11 +192,11 @@ def test_bad_requests_are_rejected_and_the_simulation_continues():
         pub = h.probe.create_publisher(Float64, "/rotor_rig/motor_torque", 10)
         h.spin_until(lambda: pub.get_subscription_count() > 0, 10)
         pub.publish(Float64(data=0.2))
-        h.spin_until(lambda: sim._torque == 0.2, 10, "torque 0.2")
+        h.spin_until(lambda: sim.applied_torque == 0.2, 10, "torque 0.2")
         for bad in (math.nan, math.inf):
             pub.publish(Float64(data=bad))
-        h.spin_until(lambda: sim._rejected == 2, 10, "two rejections")
-        assert sim._torque == 0.2
+        h.spin_until(lambda: sim.rejected_torque_commands == 2, 10, "two rejections")
+        assert sim.applied_torque == 0.2
         t = sim.engine.t
         h.spin_until(lambda: sim.engine.t > t + 0.05, 60, "the simulation going on")
         client = h.probe.create_client(SetBool, "/rotor_rig/set_damage")
@@ -213,11 +213,11 @@ def test_torque_timeout_sets_zero_and_warns():
         pub = h.probe.create_publisher(Float64, "/rotor_rig/motor_torque", 10)
         h.spin_until(lambda: pub.get_subscription_count() > 0, 10)
         pub.publish(Float64(data=0.5))
-        h.spin_until(lambda: sim._torque == 0.5, 10, "torque applied")
-        t_cmd = sim._last_cmd_t
+        h.spin_until(lambda: sim.applied_torque == 0.5, 10, "torque applied")
+        t_cmd = sim.last_command_time
         h.spin_until(lambda: sim.engine.t > t_cmd + 0.1, 60)
         drain(h)
-        assert sim._torque == 0.0
+        assert sim.applied_torque == 0.0
         after = [m.effort[0] for m in rec.msgs["joint"] if to_seconds(m.header.stamp) > t_cmd + 0.07]
         assert after and max(after) == 0.0
         d = rec.last_diag()
@@ -232,7 +232,7 @@ def test_numerical_failure_is_never_published_and_reset_recovers():
         sim = sim_node(h)
         h.spin_until(lambda: sim.engine.t >= 0.05, 60)
         sim.engine.y[sim.engine.system.rotor.layout.omega] = 1e300   # poison the state
-        h.spin_until(lambda: sim._failures == 1, 30, "the failure")
+        h.spin_until(lambda: sim.numerical_failures == 1, 30, "the failure")
         t_fail = sim.engine.t
         h.spin_for(0.3)   # what was published before the failure arrives
         n_acc = len(rec.msgs["acc"])
@@ -303,20 +303,20 @@ def test_speed_controller_pi_limits_and_anti_windup():
         h.spin_until(lambda: ctl.pub.get_subscription_count() > 0, 60, "a subscriber of motor_torque")
         sp = ctl.get_parameter("setpoint").value
         for i in range(200):                         # 1 kHz samples, far below the setpoint: saturated
-            ctl._on_joint_states(_joint(i / 1000, 0.0))
+            ctl.on_joint_state(_joint(i / 1000, 0.0))
         assert ctl.commands == 20 and ctl.last_command == 2.0
-        assert ctl._integral == 0.0                  # frozen while saturated: no windup
+        assert ctl.integral == 0.0                   # frozen while saturated: no windup
         for i in range(200, 4000):                   # at the setpoint less 1 rad/s: the integral grows
-            ctl._on_joint_states(_joint(i / 1000, sp - 1.0))
-        assert ctl.last_command == pytest.approx(0.05 + 0.5 * ctl._integral)
-        assert ctl._integral == pytest.approx(3.8, rel=0.02)
-        ctl._on_joint_states(_joint(0.0, 0.0))       # time went back (sim reset): start afresh
-        assert ctl._integral == 0.0
+            ctl.on_joint_state(_joint(i / 1000, sp - 1.0))
+        assert ctl.last_command == pytest.approx(0.05 + 0.5 * ctl.integral)
+        assert ctl.integral == pytest.approx(3.8, rel=0.02)
+        ctl.on_joint_state(_joint(0.0, 0.0))         # time went back (sim reset): start afresh
+        assert ctl.integral == 0.0
         assert not ctl.set_parameters([Parameter("gains", value="fuzzy")])[0].successful
         assert not ctl.set_parameters([Parameter("kp", value=-1.0)])[0].successful
-        ctl._on_setpoint(Float64(data=math.nan))
+        ctl.on_speed_setpoint(Float64(data=math.nan))
         assert ctl.get_parameter("setpoint").value == sp
-        ctl._on_setpoint(Float64(data=100.0))
+        ctl.on_speed_setpoint(Float64(data=100.0))
         assert ctl.get_parameter("setpoint").value == 100.0
 
 
@@ -362,7 +362,7 @@ def test_a_controller_limit_beyond_the_rigs_is_held_at_the_rigs():
         limit = sim.cfg.scenario.max_motor_torque
         h.spin_until(lambda: ctl.rig_torque_limit == limit and ctl.last_command == limit, 120,
                      "commands at the rig's limit")
-        refused = sim._rejected
+        refused = sim.rejected_torque_commands
         start = sim.engine.t
         h.spin_until(lambda: sim.engine.t > start + 0.1, 120, "0.1 s more simulated")
         h.spin_until(lambda: rec.msgs["diag"] and float(rec.last_diag()["sim_time_s"]) > start + 0.1, 60)
@@ -385,7 +385,7 @@ def test_a_refused_command_answers_its_lockstep_instant():
             pub.publish(Float64(data=2.0 * limit))
         h.probe.create_subscription(JointState, "/rotor_rig/joint_states", answer, 50)
         h.spin_until(lambda: sim.engine.t >= 0.1, 120, "0.1 s simulated on refused commands")
-        assert sim._rejected >= 5 and sim._torque == 0.0
+        assert sim.rejected_torque_commands >= 5 and sim.applied_torque == 0.0
         assert sim.engine.y[sim.engine.system.rotor.layout.omega] == pytest.approx(0.0, abs=1.0)
 
 
@@ -440,7 +440,7 @@ def test_diagnostics_say_what_is_true_now():
         pause = h.probe.create_client(SetBool, "/rotor_rig/pause")
         h.spin_until(lambda: sim.engine.t >= 0.05, 60)
         sim.engine.y[sim.engine.system.rotor.layout.omega] = 1e300   # poison the state
-        h.spin_until(lambda: sim._failures == 1, 30, "the failure")
+        h.spin_until(lambda: sim.numerical_failures == 1, 30, "the failure")
         h.spin_until(lambda: rec.msgs["diag"] and rec.last_diag()["level"] == DiagnosticStatus.ERROR, 10)
         assert h.call(h.probe.create_client(Trigger, "/rotor_rig/reset"), Trigger.Request()).success
         h.spin_until(lambda: sim.engine.t >= 0.05, 60, "running again")
@@ -480,10 +480,10 @@ def test_torque_beyond_the_motors_limit_is_rejected_and_reset_keeps_a_pause():
         for value in (1e308, -1e308, 1.01 * limit):
             pub.publish(Float64(data=value))
         pub.publish(Float64(data=0.25))
-        h.spin_until(lambda: sim._torque == 0.25, 10, "the good command")
+        h.spin_until(lambda: sim.applied_torque == 0.25, 10, "the good command")
         t = sim.engine.t
         h.spin_until(lambda: sim.engine.t > t + 0.05, 30, "running on")
-        assert sim._rejected == 3 and sim._failures == 0
+        assert sim.rejected_torque_commands == 3 and sim.numerical_failures == 0
         h.spin_until(lambda: rec.msgs["diag"] and rec.last_diag()["rejected_torque_commands"] == "3", 10)
         pause = h.probe.create_client(SetBool, "/rotor_rig/pause")
         assert h.call(pause, SetBool.Request(data=True)).success
@@ -548,14 +548,14 @@ def test_ros2_control_effort_commands_drive_the_rotor():
         pub = h.probe.create_publisher(JointState, "/rotor_rig/joint_commands", 10)
         h.spin_until(lambda: pub.get_subscription_count() > 0, 10)
         pub.publish(JointState(name=["cage_1", "rotor"], effort=[0.0, 0.4]))
-        h.spin_until(lambda: sim._torque == 0.4, 10, "the effort applied")
+        h.spin_until(lambda: sim.applied_torque == 0.4, 10, "the effort applied")
         pub.publish(JointState(name=["rotor"], effort=[1e9]))
-        h.spin_until(lambda: sim._rejected == 1, 10, "the absurd effort rejected")
-        assert sim._torque == 0.4
+        h.spin_until(lambda: sim.rejected_torque_commands == 1, 10, "the absurd effort rejected")
+        assert sim.applied_torque == 0.4
         pub.publish(JointState(name=["rotor"], effort=[0.3, 0.9]))      # efforts and names that do not pair
         pub.publish(JointState(name=["rotor", "cage_1"], effort=[0.3]))
-        h.spin_until(lambda: sim._rejected == 3, 10, "the mismatched commands rejected")
-        assert sim._torque == 0.4
+        h.spin_until(lambda: sim.rejected_torque_commands == 3, 10, "the mismatched commands rejected")
+        assert sim.applied_torque == 0.4
 
 
 def test_control_surface_off_is_a_read_only_rig():
@@ -616,15 +616,15 @@ def test_the_controller_answers_an_instant_only_once_a_command_can_be_heard():
     with Harness() as h:
         ctl = h.add(SpeedController(context=h.ctx))
         assert ctl.pub.get_subscription_count() == 0
-        ctl._on_joint_states(_joint(0.5, 0.0))          # the sim's last joint state, nobody listening yet
+        ctl.on_joint_state(_joint(0.5, 0.0))            # the sim's last joint state, nobody listening yet
         assert ctl.commands == 0
         heard: list = []
         h.probe.create_subscription(Float64, "/rotor_rig/motor_torque", heard.append, 100)
         h.spin_until(lambda: ctl.pub.get_subscription_count() > 0, 60, "a subscriber of motor_torque")
-        ctl._on_joint_states(_joint(0.5, 0.0))          # its re-send (the sim's heartbeat)
+        ctl.on_joint_state(_joint(0.5, 0.0))            # its re-send (the sim's heartbeat)
         h.spin_until(lambda: heard, 30, "the command")
         assert ctl.commands == 1 and heard[0].data == ctl.last_command > 0
-        ctl._on_joint_states(_joint(0.5, 0.0))          # another re-send of the same instant
+        ctl.on_joint_state(_joint(0.5, 0.0))            # another re-send of the same instant
         h.spin_for(0.5)
         assert ctl.commands == 1 and len(heard) == 1
 

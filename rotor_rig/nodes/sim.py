@@ -54,7 +54,11 @@ SERVICE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 
 class SimNode(Node):
     """The simulation node (module docstring). ``config_file`` overrides the parameter's
-    default; further keyword arguments go to :class:`rclpy.node.Node`."""
+    default; further keyword arguments go to :class:`rclpy.node.Node`.
+
+    In-process, its state is read through read-only properties (:attr:`applied_torque`,
+    :attr:`last_command_time`, :attr:`rejected_torque_commands`, :attr:`numerical_failures`,
+    :attr:`chunks_run`), besides the attributes ``engine``, ``cfg``, ``pacing`` and ``guard``."""
 
     def __init__(self, config_file: str | None = None, **kwargs) -> None:
         kwargs.setdefault("namespace", NAMESPACE)
@@ -290,6 +294,37 @@ class SimNode(Node):
         resp.success = True
         resp.message = f"{'paused' if req.data else 'running'} at t = {self.engine.t:.6f} s"
         return resp
+
+    # -- state (read-only) ------------------------------------------------------------------
+    @property
+    def applied_torque(self) -> float:
+        """The motor torque (N m) the rig holds: the last good command; 0 at the start, after a
+        reset, and from the first chunk after ``torque_timeout`` simulated seconds without one."""
+        return self._torque
+
+    @property
+    def last_command_time(self) -> float:
+        """Simulated time (s) at which the last good torque command arrived (0 before any, and
+        after a reset); the torque watchdog counts from it."""
+        return self._last_cmd_t
+
+    @property
+    def rejected_torque_commands(self) -> int:
+        """Torque commands refused (``motor_torque`` or ``joint_commands``: not finite, beyond the
+        motor's limit, efforts that do not pair with the joint names); /diagnostics'
+        ``rejected_torque_commands``."""
+        return self._rejected
+
+    @property
+    def numerical_failures(self) -> int:
+        """Chunks that ended in a numerical failure (each pauses the rig); /diagnostics'
+        ``numerical_failures``."""
+        return self._failures
+
+    @property
+    def chunks_run(self) -> int:
+        """Chunks (``chunk`` simulated seconds each) run since the start or the last reset."""
+        return self._chunks
 
     # -- orchestration -----------------------------------------------------------------------
     def hold(self) -> None:

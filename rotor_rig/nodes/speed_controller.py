@@ -54,7 +54,11 @@ MAX_SPEED = 60000 * RPM   # rad/s (60 000 rpm: the config's limit)
 
 
 class SpeedController(Node):
-    """PI speed controller (module docstring); keyword arguments go to :class:`rclpy.node.Node`."""
+    """PI speed controller (module docstring); keyword arguments go to :class:`rclpy.node.Node`.
+
+    In-process, ``last_command``, ``commands``, ``skipped``, ``rig_torque_limit`` and
+    :attr:`integral` say what it did; :meth:`on_joint_state` and :meth:`on_speed_setpoint` are
+    its subscriptions' callbacks."""
 
     def __init__(self, **kwargs) -> None:
         kwargs.setdefault("namespace", NAMESPACE)
@@ -75,8 +79,8 @@ class SpeedController(Node):
         self.declare_parameter("ramp_time", 10.0, float_param("ramp's duration (s)", 1e-3, 1e6))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.pub = self.create_publisher(Float64, "motor_torque", QoSProfile(depth=50))
-        self.create_subscription(JointState, "joint_states", self._on_joint_states, QoSProfile(depth=500))
-        self.create_subscription(Float64, "speed_setpoint", self._on_setpoint, QoSProfile(depth=10))
+        self.create_subscription(JointState, "joint_states", self.on_joint_state, QoSProfile(depth=500))
+        self.create_subscription(Float64, "speed_setpoint", self.on_speed_setpoint, QoSProfile(depth=10))
         self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, QoSProfile(depth=10))
         self._integral = 0.0
         self._next_k: int | None = None
@@ -137,14 +141,39 @@ class SpeedController(Node):
         x = min(max((t - t0) / float(self.get_parameter("ramp_time").value), 0.0), 1.0)
         return w0 + (target - w0) * x
 
-    def _on_setpoint(self, msg: Float64) -> None:
+    @property
+    def integral(self) -> float:
+        """The PI law's integral of the speed error, ∫e dt (rad): frozen while the output is
+        saturated and the error would drive it further, 0 again when the sim's time goes back."""
+        return self._integral
+
+    def on_speed_setpoint(self, msg: Float64) -> None:
+        """Take a setpoint (rad/s) as the ``setpoint`` parameter: the ``speed_setpoint``
+        subscription's callback. One not finite or outside 0 … 60 000 rpm is rejected with a
+        warning, the setpoint unchanged.
+
+        Parameters
+        ----------
+        msg : std_msgs.msg.Float64
+            The setpoint, rad/s.
+        """
         v = msg.data
         if not (math.isfinite(v) and 0.0 <= v <= MAX_SPEED):
             self.get_logger().warning(f"speed_setpoint {v!r} rejected: must be finite, 0 … {MAX_SPEED:.0f} rad/s")
             return
         self.set_parameters([Parameter("setpoint", value=float(v))])
 
-    def _on_joint_states(self, msg: JointState) -> None:
+    def on_joint_state(self, msg: JointState) -> None:
+        """Act on one joint state: the ``joint_states`` subscription's callback (an in-process
+        driver may call it directly). At the first sample at or after each control instant
+        k/rate of its stamp, and while ``motor_torque`` has a subscriber, publish one command;
+        skip and count (:attr:`skipped`) one without a finite rotor speed.
+
+        Parameters
+        ----------
+        msg : sensor_msgs.msg.JointState
+            Stamped in simulated time, with a velocity for joint ``rotor``.
+        """
         speeds = joint_speeds(msg, ("rotor",))
         if speeds is None:
             self.skipped += 1
