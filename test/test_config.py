@@ -27,6 +27,28 @@ def test_bearing_kinematic_frequencies():
     assert (1 - ratio**2) / (2 * ratio) == pytest.approx(2.0073, abs=5e-5)
 
 
+def test_every_public_config_name_is_exported_by_the_package():
+    """Every public class the schema defines (each section of a scenario file) and every public
+    function of the loader is importable from ``rotor_rig.config``, as the object its module
+    defines, and listed in its ``__all__`` once; every listed name resolves."""
+    import inspect
+
+    import rotor_rig.config as package
+    from rotor_rig.config import loader, schema
+
+    defined = {name: obj for mod in (schema, loader)
+               for name, obj in inspect.getmembers(mod, lambda o: inspect.isclass(o) or inspect.isfunction(o))
+               if obj.__module__ == mod.__name__ and not name.startswith("_")}
+    assert {"RigConfig", "HousingConfig", "BackgroundConfig", "load_config"} <= defined.keys()
+    missing = sorted(defined.keys() - set(package.__all__))
+    assert not missing, f"not exported by rotor_rig.config: {missing}"
+    assert all(getattr(package, name) is obj for name, obj in defined.items())
+    assert len(package.__all__) == len(set(package.__all__))
+    star: dict = {}
+    exec("from rotor_rig.config import *", star)
+    assert set(package.__all__) <= star.keys()
+
+
 def test_paper_config_loads_with_derived_quantities():
     cfg = load_config(PAPER_YAML)
     b, c = cfg.bearing, cfg.contact

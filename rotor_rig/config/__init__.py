@@ -1,68 +1,15 @@
 """Scenario configuration (one YAML file per scenario in ``config/``): the schema
 (:mod:`.schema`), its generic validator (:mod:`.validation`) and the file loading
 (:mod:`.loader`). Import the public names from here.
+
+The package exports what :mod:`.schema` and :mod:`.loader` export (their own ``__all__``, kept
+beside the definitions) and :class:`~.validation.ConfigError`: a name added to either module's
+``__all__`` is exported here without a second list to keep.
 """
 
-from .loader import (
-    config_from_dict,
-    config_to_dict,
-    default_config_path,
-    load_config,
-    parse_changes,
-    read_yaml,
-    with_changes,
-)
-from .schema import (
-    BEARING_NUMBERING,
-    MAX_STEP,
-    BearingConfig,
-    CageConfig,
-    ContactConfig,
-    DamageConfig,
-    DiscConfig,
-    FrictionConfig,
-    GravityConfig,
-    ImbalanceConfig,
-    LoadConfig,
-    MaterialConfig,
-    OuterRingConfig,
-    RaceWavinessConfig,
-    RigConfig,
-    RotorConfig,
-    ScenarioConfig,
-    ShaftConfig,
-    SimulationConfig,
-    WavinessConfig,
-)
+from . import loader, schema
+from .loader import *  # noqa: F403  (its __all__)
+from .schema import *  # noqa: F403  (its __all__)
 from .validation import ConfigError
 
-__all__ = [
-    "BEARING_NUMBERING",
-    "MAX_STEP",
-    "BearingConfig",
-    "CageConfig",
-    "ConfigError",
-    "ContactConfig",
-    "DamageConfig",
-    "DiscConfig",
-    "FrictionConfig",
-    "GravityConfig",
-    "ImbalanceConfig",
-    "LoadConfig",
-    "MaterialConfig",
-    "OuterRingConfig",
-    "RaceWavinessConfig",
-    "RigConfig",
-    "RotorConfig",
-    "ScenarioConfig",
-    "ShaftConfig",
-    "SimulationConfig",
-    "WavinessConfig",
-    "config_from_dict",
-    "config_to_dict",
-    "default_config_path",
-    "load_config",
-    "parse_changes",
-    "read_yaml",
-    "with_changes",
-]
+__all__ = ["ConfigError", *schema.__all__, *loader.__all__]

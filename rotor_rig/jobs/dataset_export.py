@@ -24,8 +24,7 @@ import numpy as np
 import yaml
 
 from ..analysis.bearing_frequencies import defect_orders, waviness_orders
-from ..config import config_to_dict
-from ..config.schema import BackgroundConfig
+from ..config import BackgroundConfig, config_to_dict
 from .sweep_plan import RunSpec
 
 __all__ = ["INDEX_COLUMNS", "check_run_file", "file_sha256", "index_row", "read_index", "read_metadata", "read_run",
