@@ -4,13 +4,14 @@ ROS 2 command lines of an installed package (docs/ros2.md §2)."""
 from __future__ import annotations
 
 import copy
+import dataclasses as dc
 import os
 import shlex
 import sys
 from pathlib import Path
 
 __all__ = ["PAPER_YAML", "REPO", "TAG_VARIABLE", "fast_and_reference", "installed_env", "make_config",
-           "power_balance_error", "ros2_run_command", "tagged_processes"]
+           "power_balance_error", "radau", "ros2_run_command", "tagged_processes", "with_damage"]
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER_YAML = REPO / "config" / "paper.yaml"
@@ -51,6 +52,11 @@ def make_config(data: dict, **edits):
     return config_from_dict(data)
 
 
+def with_damage(cfg, **changes):
+    """``cfg`` with fields of its ``damage`` section changed, e.g. ``with_damage(cfg, enabled=True)``."""
+    return dc.replace(cfg, damage=dc.replace(cfg.damage, **changes))
+
+
 def installed_env(install: Path) -> dict[str, str]:
     """Environment for ``bash -c 'source install/setup.bash && …'``: the venv's ROS 2 as the
     underlay (AMENT_PREFIX_PATH = venv), without the source tree on the path."""
@@ -77,6 +83,17 @@ def power_balance_error(system, y0, res) -> float:
         w_in, w_d = system.work_in(y), system.work_dissipated(y)
         worst = max(worst, abs(system.energy(res.t[i], y) - e0 - (w_in - w_d)) / max(w_in, w_d))
     return worst
+
+
+def radau(system, y0, t_end: float, t_eval=None, rtol: float = 1e-8):
+    """The stiff reference: SciPy Radau on ``system.rhs`` from ``y0`` at t = 0 to ``t_end``
+    (samples at ``t_eval``, default the solver's steps), relative tolerance ``rtol``, absolute
+    1e-8 of each state's scale (``system.state_scale()``)."""
+    from rotor_rig.engine.reference import integrate_reference
+
+    sc = system.state_scale()
+    return integrate_reference(system.rhs, y0, t_end, t_eval=t_eval, method="Radau", rtol=rtol,
+                               atol=1e-8 * sc, scale=sc)
 
 
 def fast_and_reference(engine, window: float, n_out: int = 40):

@@ -9,12 +9,11 @@ import math
 
 import numpy as np
 import pytest
-from helpers import PAPER_YAML, power_balance_error
+from helpers import PAPER_YAML, power_balance_error, radau, with_damage
 from kernel_calls import inner_contact, outer_contact, pocket
 from scipy.optimize import brentq, minimize_scalar
 
 from rotor_rig.config import load_config
-from rotor_rig.engine.reference import integrate_reference
 from rotor_rig.model.assembly import BearingRig, Drive, RotorBearingSystem
 from rotor_rig.model.bearing import Bearing
 from rotor_rig.model.contact import (
@@ -46,16 +45,6 @@ def cfg():
     """The paper's bearing with rigid outer rings (the flexible ring is tested on its own)."""
     c = load_config(PAPER_YAML)
     return dc.replace(c, outer_ring=dc.replace(c.outer_ring, model="rigid"))
-
-
-def with_damage(cfg, **kw):
-    return dc.replace(cfg, damage=dc.replace(cfg.damage, **kw))
-
-
-def radau(system, y0, t_end, t_eval=None, rtol=1e-8):
-    sc = system.state_scale()
-    return integrate_reference(system.rhs, y0, t_end, t_eval=t_eval, method="Radau", rtol=rtol,
-                               atol=1e-8 * sc, scale=sc)
 
 
 # --------------------------------------------------------------------------- laws

@@ -10,12 +10,11 @@ import math
 
 import numpy as np
 import pytest
-from helpers import REPO, power_balance_error
+from helpers import REPO, power_balance_error, radau
 from kernel_calls import inner_contact, outer_contact
 
 from rotor_rig.config import load_config, with_changes
 from rotor_rig.engine.engine import Engine
-from rotor_rig.engine.reference import integrate_reference
 from rotor_rig.engine.sensors import SensorResonance
 from rotor_rig.model.assembly import Drive, RotorBearingSystem
 from rotor_rig.model.bearing import Bearing
@@ -32,13 +31,6 @@ from rotor_rig.units import RPM
 
 FAST = REPO / "config" / "fast.yaml"
 DATASET = REPO / "config" / "dataset.yaml"
-
-
-def radau(system, y0, t_end, t_eval):
-    """The stiff reference (Radau, rtol 1e-8, atol scaled to the states)."""
-    sc = system.state_scale()
-    return integrate_reference(system.rhs, y0, t_end, t_eval=t_eval, method="Radau", rtol=1e-8, atol=1e-8 * sc,
-                               scale=sc)
 
 
 def wavy(cfg, inner=((5, 0.3e-6, 20.0), (7, 0.2e-6, -60.0)), outer=((3, 0.4e-6, 10.0), (6, 0.2e-6, 75.0))):

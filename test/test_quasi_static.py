@@ -10,12 +10,11 @@ import math
 
 import numpy as np
 import pytest
-from helpers import PAPER_YAML, REPO, fast_and_reference, power_balance_error
+from helpers import PAPER_YAML, REPO, fast_and_reference, power_balance_error, radau, with_damage
 from kernel_calls import quasi_static_call
 
 from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine
-from rotor_rig.engine.reference import integrate_reference
 from rotor_rig.model.assembly import Drive, RotorBearingSystem
 from rotor_rig.model.bearing import Bearing
 from rotor_rig.model.contact import CONTACT_INNER, OUT_DELTA
@@ -32,16 +31,6 @@ def fast_cfg():
 
 def quasi_static(cfg):
     return dc.replace(cfg, bearing=dc.replace(cfg.bearing, ball_model="quasi_static"))
-
-
-def with_damage(cfg, **kw):
-    return dc.replace(cfg, damage=dc.replace(cfg.damage, **kw))
-
-
-def radau(system, y0, t_end, t_eval=None, rtol=1e-8):
-    sc = system.state_scale()
-    return integrate_reference(system.rhs, y0, t_end, t_eval=t_eval, method="Radau", rtol=rtol,
-                               atol=1e-8 * sc, scale=sc)
 
 
 @pytest.mark.parametrize("location", ["inner_race", "outer_race"])

@@ -8,12 +8,12 @@ import math
 
 import numpy as np
 import pytest
-from helpers import PAPER_YAML, power_balance_error
+from helpers import PAPER_YAML, power_balance_error, radau, with_damage
 from kernel_calls import outer_contact, ring_qdd, ring_values
 from scipy.integrate import solve_ivp
 
 from rotor_rig.config import load_config
-from rotor_rig.engine.reference import integrate_reference, scaled_fd_jacobian
+from rotor_rig.engine.reference import scaled_fd_jacobian
 from rotor_rig.model.assembly import Drive, RotorBearingSystem
 from rotor_rig.model.bearing import Bearing
 from rotor_rig.model.contact import CONTACT_COLS, OUT_NORMAL
@@ -180,12 +180,9 @@ def test_moving_load_power_balance_needs_the_coupling(cfg):
 @pytest.fixture(scope="module")
 def flexible_run(cfg):
     """Rotor + 2 bearings + 2 flexible rings, everything on, 50 ms."""
-    system = RotorBearingSystem(dc.replace(cfg, damage=dc.replace(cfg.damage, enabled=True)), drive=Drive(torque=0.3))
+    system = RotorBearingSystem(with_damage(cfg, enabled=True), drive=Drive(torque=0.3))
     y0 = system.paper_start(omega=1200 * RPM)
-    sc = system.state_scale()
-    t_eval = np.linspace(0.0, 0.05, 11)
-    res = integrate_reference(system.rhs, y0, 0.05, t_eval=t_eval, method="Radau", rtol=1e-8, atol=1e-8 * sc,
-                              scale=sc)
+    res = radau(system, y0, 0.05, np.linspace(0.0, 0.05, 11))
     return system, y0, res
 
 
@@ -238,17 +235,15 @@ def test_spall_rings_the_outer_ring_at_ball_pass_rate(cfg):
     a burst after each ball's exit from the pit (every 1/BPFI), ringing at a resonance of the
     ring on its balls (a ring-dominated mode of the linearised assembled model)."""
     w = 3600 * RPM
-    c = dc.replace(cfg, damage=dc.replace(cfg.damage, enabled=True), gravity=dc.replace(cfg.gravity, magnitude=0.0))
+    c = dc.replace(with_damage(cfg, enabled=True), gravity=dc.replace(cfg.gravity, magnitude=0.0))
     system = RotorBearingSystem(c, drive=Drive(mode="speed", speed_end=w, ramp_time=0.01), gravity=False,
                                 sensor_angles=(270.0,))
-    sc = system.state_scale()
     y0 = system.paper_start()
-    warm = integrate_reference(system.rhs, y0, 0.02, method="Radau", rtol=1e-7, atol=1e-8 * sc, scale=sc)
+    warm = radau(system, y0, 0.02, rtol=1e-7)
     t0, dt = 0.02, 5e-6
     t_eval = np.arange(0, 0.02, dt)
     system.drive = Drive.constant_speed(w)
-    res = integrate_reference(system.rhs, warm.y[:, -1], t_eval[-1], t_eval=t_eval, method="Radau", rtol=1e-7,
-                              atol=1e-8 * sc, scale=sc)
+    res = radau(system, warm.y[:, -1], t_eval[-1], t_eval, rtol=1e-7)
     b = c.damage.bearing_index
     brg = system.bearings[b]
     p = brg.params
