@@ -22,7 +22,9 @@ Per preset (``paper``, ``live``, ``dataset``, ``fast``; 3600 rpm with the spall 
 re-runs itself, one variant and one repeat per subprocess, alternating the trees (ABBA order,
 ``--repeats`` rounds), each subprocess with its own F, and prints both side by side (medians
 over rounds). The tree measured is ``ROTOR_RIG_ROOT`` (default: the one holding this script):
-its ``rotor_rig`` package and its ``config/`` folder.
+its ``rotor_rig`` package and its ``config/`` folder; either tree has this one's API (the engine's
+``stepper``, the system's ``kernel_model``, ``rotor_rig.engine.KERNELS``, the four presets'
+files).
 
     .venv/bin/python benchmarks/realtime.py --floor FLOOR_SCRIPT [--seconds 1.0] [--repeats 3]
     .venv/bin/python benchmarks/realtime.py --floor FLOOR_SCRIPT --only dataset fast --json out.json
@@ -62,12 +64,11 @@ ROOT = Path(os.environ.get("ROTOR_RIG_ROOT") or SCRIPT.parents[1]).resolve()
 sys.path.insert(0, str(ROOT))
 
 import numba as nb  # noqa: E402
-import numpy as np  # noqa: E402
 from numba.core.runtime import _nrt_python, rtsys  # noqa: E402
 
 import rotor_rig  # noqa: E402
-import rotor_rig.engine.engine as engine_module  # noqa: E402
 from rotor_rig.config import RigConfig, load_config, with_changes  # noqa: E402
+from rotor_rig.engine import KERNELS  # noqa: E402
 from rotor_rig.engine.engine import Engine  # noqa: E402
 from rotor_rig.model.assembly import assembly_rhs  # noqa: E402
 from rotor_rig.units import RPM  # noqa: E402
@@ -82,12 +83,7 @@ CHUNK = 0.01             # s simulated per advance
 VARIANTS = ("paper", "live", "dataset", "fast", "dataset_ring")
 OPT_IN = ("dataset_ring",)   # run only when named in --only: the dataset preset without its housing
 RING_CHANGES: dict[str, Any] = {"housing.enabled": False, "simulation.accelerometer_location": "outer_ring"}
-LIVE_CHANGES: dict[str, Any] = {
-    "simulation.integrator": "rosenbrock_w2", "outer_ring.variant": "inextensional", "outer_ring.orders": [2, 3, 4],
-    "outer_ring.breathing_mode": False, "simulation.accelerometer_rate": 25600.0, "simulation.oversampling": 4,
-    "simulation.speed_decimation": 25}
-BASELINE_KERNELS = ("rotor_rig.model.assembly:assembly_rhs", "rotor_rig.engine.rosenbrock:rosenbrock_steps",
-                    "rotor_rig.engine.fast:fast_steps")
+RHS_API = "assembly_rhs(t, y, model, drive, out)"   # the right-hand side as rhs_cost calls it
 
 
 # --------------------------------------------------------------------------- configs
@@ -95,13 +91,9 @@ BASELINE_KERNELS = ("rotor_rig.model.assembly:assembly_rhs", "rotor_rig.engine.r
 def variant_config(name: str) -> tuple[RigConfig, str]:
     """The preset's config from the measured tree's config/ folder, and where it came from."""
     folder = ROOT / "config"
-    if name == "live":
-        if (folder / "live.yaml").exists():
-            return load_config(folder / "live.yaml"), "config/live.yaml"
-        return with_changes(load_config(folder / "paper.yaml"), **LIVE_CHANGES), "config/paper.yaml + live changes"
-    if name == "dataset_ring":   # a tree from before the housing has no housing: its preset as it is
+    if name == "dataset_ring":
         cfg = load_config(folder / "dataset.yaml")
-        if getattr(getattr(cfg, "housing", None), "enabled", False):
+        if cfg.housing.enabled:
             cfg = with_changes(cfg, **RING_CHANGES)
         return cfg, "config/dataset.yaml without the housing (the sensor on the ring)"
     return load_config(folder / f"{name}.yaml"), f"config/{name}.yaml"
@@ -179,24 +171,15 @@ TIMER = KernelTimer()
 
 
 def instrument(e: Engine) -> str:
-    """Route the engine's kernel calls through ``TIMER``: the new tree's ``e.stepper.run``, or the
-    baseline's module-level ``rosenbrock_steps`` / ``fast_steps`` that ``Engine.advance`` calls."""
-    if hasattr(e, "stepper"):
-        stepper = e.stepper
-        if getattr(stepper.run, "_kernel_timer", None) is TIMER:
-            return "stepper.run"
+    """Route the engine's kernel calls (its stepper's ``run``, which ``Engine.advance`` calls)
+    through ``TIMER``; returns what is timed."""
+    stepper = e.stepper
+    if getattr(stepper.run, "_kernel_timer", None) is not TIMER:
         try:
             stepper.run = TIMER.wrap(stepper.run)
         except (AttributeError, TypeError):
             e.stepper = _TimedStepper(stepper, TIMER.wrap(stepper.run))
-        return "stepper.run"
-    names = [n for n in ("rosenbrock_steps", "fast_steps") if hasattr(engine_module, n)]
-    if not names:
-        raise SystemExit("cannot time the kernel: the Engine has no stepper and rotor_rig.engine.engine "
-                         "no rosenbrock_steps / fast_steps")
-    for n in names:
-        setattr(engine_module, n, TIMER.wrap(getattr(engine_module, n)))
-    return " / ".join(f"engine.{n}" for n in names)
+    return "stepper.run"
 
 
 # --------------------------------------------------------------------------- the measurements
@@ -245,38 +228,20 @@ def _median(xs: Any) -> float | None:
 
 
 @nb.njit(cache=False)   # not cached: the same file is compiled against either tree's assembly_rhs
-def _rhs_loop(n: int, y: Any, rp: Any, shapes: Any, bearings: Any, offsets: Any, rings: Any, ring_offsets: Any,
-              damaged: Any, sa: Any, dy: Any, c: Any, bo: Any, s: Any, rf: Any, work: Any) -> None:
-    for _ in range(n):
-        assembly_rhs(0.0, y, rp, shapes, bearings, offsets, rings, ring_offsets, damaged, False, 0.0, 0.0, 0.0,
-                     0.0, 0.0, sa, dy, c, bo, s, rf, work)
-
-
-@nb.njit(cache=False)
 def _rhs_loop_model(n: int, y: Any, model: Any, drive: Any, out: Any) -> None:
     for _ in range(n):
         assembly_rhs(0.0, y, model, drive, out)
 
 
-def rhs_cost(e: Engine, batches: int = 5, batch_s: float = 0.05) -> tuple[list[float], str]:
-    """µs per right-hand-side evaluation at the engine's state, ``batches`` timings of about
-    ``batch_s`` each, and which kernel API was called."""
+def rhs_cost(e: Engine, batches: int = 5, batch_s: float = 0.05) -> list[float]:
+    """µs per right-hand-side evaluation (:data:`RHS_API`) at the engine's state, ``batches``
+    timings of about ``batch_s`` each."""
     sy = e.system
     y = e.y.copy()
-    if hasattr(sy, "kernel_model"):
-        model, drive, out = sy.kernel_model(), sy.kernel_drive(), sy.rhs_buffers()
+    model, drive, out = sy.kernel_model(), sy.kernel_drive(), sy.rhs_buffers()
 
-        def loop(n: int) -> None:
-            _rhs_loop_model(n, y, model, drive, out)
-        api = "assembly_rhs(t, y, model, drive, out)"
-    else:
-        dy = np.empty_like(y)
-        args = (y, sy.rotor.params, sy._shapes, sy._bparams, sy._offsets, sy._rparams, sy.ring_offsets,
-                sy.damaged, sy.sensor_angles, dy, sy.contacts, sy.bearing_out, sy.sensors, sy.ring_forces, sy.work)
-
-        def loop(n: int) -> None:
-            _rhs_loop(n, *args)
-        api = "assembly_rhs (22 arguments)"
+    def loop(n: int) -> None:
+        _rhs_loop_model(n, y, model, drive, out)
     loop(1)
     tic = time.perf_counter()
     loop(200)
@@ -287,7 +252,7 @@ def rhs_cost(e: Engine, batches: int = 5, batch_s: float = 0.05) -> tuple[list[f
         tic = time.perf_counter()
         loop(n)
         out_us.append((time.perf_counter() - tic) / n * 1e6)
-    return out_us, api
+    return out_us
 
 
 def allocations(e: Engine) -> dict[str, float]:
@@ -315,14 +280,14 @@ def allocations(e: Engine) -> dict[str, float]:
 def measure_variant(name: str, seconds: float, repeats: int) -> dict[str, Any]:
     cfg, source = variant_config(name)
     runs, e, hook = timed_runs(cfg, seconds, repeats)
-    rhs_us, api = rhs_cost(e)
+    rhs_us = rhs_cost(e)
     alloc = allocations(e)
     med = {k: _median(r[k] for r in runs)
            for k in ("rtf", "advance_us_per_step", "kernel_us_per_step", "overhead_us_per_step")}
     sim = cfg.simulation
     return {"config": source, "integrator": sim.integrator, "h_s": sim.step,
             "accelerometer_rate_hz": sim.accelerometer_rate, "steps_per_chunk": round(CHUNK / sim.step),
-            "kernel_hook": hook, "rhs_api": api, "runs": runs, "rhs_us_batches": rhs_us, "alloc": alloc,
+            "kernel_hook": hook, "rhs_api": RHS_API, "runs": runs, "rhs_us_batches": rhs_us, "alloc": alloc,
             "summary": {"rhs_us": statistics.median(rhs_us), **med, "alloc_per_chunk": alloc["alloc"],
                         "alloc_per_step": alloc["alloc_per_step"], "mi_alloc_per_chunk": alloc["mi_alloc"]}}
 
@@ -452,14 +417,6 @@ def count_refcount_sites(ir: str) -> tuple[int, collections.Counter[str]]:
     return total, by_line
 
 
-def kernel_names() -> list[str]:
-    try:
-        names = importlib.import_module("rotor_rig.engine").KERNELS
-    except AttributeError:
-        return list(BASELINE_KERNELS)
-    return list(names)
-
-
 def nrt_worker(variant: str, out_path: str) -> None:
     """(In a subprocess with a fresh NUMBA_CACHE_DIR and NUMBA_DEBUGINFO=1.) Compile the preset's
     kernels by advancing its engine one short chunk, then count each kernel's sites."""
@@ -469,7 +426,7 @@ def nrt_worker(variant: str, out_path: str) -> None:
     e.set_damage(True)
     e.advance(e.h * round(0.001 / e.h))
     result: dict[str, Any] = {}
-    for name in kernel_names():
+    for name in KERNELS:
         mod, fn = name.split(":")
         try:
             disp = getattr(importlib.import_module(mod), fn)
