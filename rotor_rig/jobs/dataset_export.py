@@ -24,8 +24,7 @@ import numpy as np
 import yaml
 
 from ..analysis.bearing_frequencies import defect_orders, waviness_orders
-from ..config import config_to_dict
-from ..config.schema import BackgroundConfig
+from ..config import BackgroundConfig, config_to_dict
 from ..model.faults import FAULT_TYPES
 from .sweep_plan import RunSpec
 
