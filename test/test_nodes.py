@@ -187,7 +187,7 @@ def test_bad_requests_are_rejected_and_the_simulation_continues():
         assert sim.get_parameter("damage.bearing").value == 1
         # a geometry change is accepted now and applied at the next toggle
         assert sim.set_parameters([Parameter("damage.depth", value=1e-4)])[0].successful
-        assert sim.engine.damage_config.damage.depth == 0.25e-3
+        assert sim.engine.config.damage.depth == 0.25e-3
         # non-finite torque commands are rejected, the last good one held
         pub = h.probe.create_publisher(Float64, "/rotor_rig/motor_torque", 10)
         h.spin_until(lambda: pub.get_subscription_count() > 0, 10)
@@ -201,7 +201,7 @@ def test_bad_requests_are_rejected_and_the_simulation_continues():
         h.spin_until(lambda: sim.engine.t > t + 0.05, 60, "the simulation going on")
         client = h.probe.create_client(SetBool, "/rotor_rig/set_damage")
         assert h.call(client, SetBool.Request(data=True)).success
-        assert sim.engine.damage_config.damage.depth == 1e-4
+        assert sim.engine.config.damage.depth == 1e-4
         h.spin_for(0.2)
         assert rec.last_diag()["rejected_torque_commands"] == "2"
 
@@ -588,8 +588,8 @@ def test_tachometer_topic_and_load_input_reach_the_engine():
         msg.wrench.force.x, msg.wrench.force.y, msg.wrench.torque.z = 30.0, -40.0, 0.25
         h.spin_until(lambda: pub.get_subscription_count() > 0, 10, "load subscription")
         pub.publish(msg)
-        h.spin_until(lambda: sim.engine.load_config.load.radial_force == pytest.approx(50.0), 30, "load taken")
-        assert sim.engine.load_config.load.direction_deg == pytest.approx(math.degrees(math.atan2(-40, 30)))
+        h.spin_until(lambda: sim.engine.config.load.radial_force == pytest.approx(50.0), 30, "load taken")
+        assert sim.engine.config.load.direction_deg == pytest.approx(math.degrees(math.atan2(-40, 30)))
         np.testing.assert_allclose(sim.engine.system.operating_load, [30.0, -40.0, 0.25], atol=1e-12)
         bad = WrenchStamped()
         bad.wrench.force.z = 5.0

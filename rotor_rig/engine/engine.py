@@ -13,6 +13,7 @@ chunk.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -74,9 +75,8 @@ class Engine:
     def __init__(self, cfg: RigConfig, start: str | None = None, speed: float = 0.0) -> None:
         """``start``: ``paper`` | ``static_equilibrium`` (default ``scenario.start``); ``speed``
         (rad/s): that start rolling at this shaft speed (:meth:`RotorBearingSystem.rolling`)."""
-        self.cfg = cfg
-        self.damage_config = cfg   # the config whose damage section is in force
-        self.load_config = cfg     # the config whose load section is in force
+        self.cfg = cfg        # the scenario the engine was built from (what :meth:`reset` returns to)
+        self.config = cfg     # the config in force: the scenario with the run-time load and spall geometry
         sim = cfg.simulation
         self.system = RotorBearingSystem(cfg, drive=Drive(), sensor_angles=sim.sensor_angles_deg)
         self.h = sim.step
@@ -128,7 +128,7 @@ class Engine:
         self.step = 0
         self.stepper.reset()
         self.system.drive = Drive()
-        self.load_config = self.cfg
+        self.config = dataclasses.replace(self.config, load=self.cfg.load)   # the spall's geometry stays
         self.system.set_load(self.cfg.load.force, self.cfg.load.brake_torque)
         self.system.set_damage(self.cfg.damage.enabled)
         self.y = self.system.with_geometric_contact_states(0.0, self.y)   # the spall's geometry included
@@ -196,13 +196,13 @@ class Engine:
                  brake_torque: float | None = None) -> RigConfig:
         """Operating load from now on (``load.*`` keys: the static radial force in N, its direction
         in deg, the brake torque in N m; the axial position stays as configured), validated like
-        the config file (ConfigError naming the key, nothing changed). Returns the load config
-        now in force. The radial load's work is external (W_in), so no energy offset."""
+        the config file (ConfigError naming the key, nothing changed). Returns the config now
+        in force (:attr:`config`). The radial load's work is external (W_in), so no energy offset."""
         changes = {k: v for k, v in (("radial_force", radial_force), ("direction_deg", direction_deg),
                                      ("brake_torque", brake_torque)) if v is not None}
-        new = with_changes(self.load_config, **{f"load.{k}": v for k, v in changes.items()})
+        new = with_changes(self.config, **{f"load.{k}": v for k, v in changes.items()})
         self.system.set_load(new.load.force, new.load.brake_torque)
-        self.load_config = new
+        self.config = new
         return new
 
     def set_damage(self, on: bool) -> None:
@@ -223,10 +223,11 @@ class Engine:
     def set_damage_geometry(self, **changes: object) -> RigConfig:
         """New spall geometry from ``damage.*`` keys (``bearing``, ``location``, ``depth``,
         ``width``, ``phase_deg``), validated like the config file (ConfigError naming the key,
-        nothing changed); the switch stays as it is. Returns the config now in force."""
+        nothing changed); the switch stays as it is. Returns the config now in force
+        (:attr:`config`; an outer-race spall counts from the load zone of the load in force)."""
         new = self.damage_geometry(**changes)
         self._change_geometry(lambda: self.system.set_damage_site(new))
-        self.damage_config = new
+        self.config = new
         return new
 
     def damage_geometry(self, **changes: object) -> RigConfig:
@@ -235,7 +236,7 @@ class Engine:
         bad = [k for k in changes if k not in ("bearing", "location", "depth", "width", "phase_deg")]
         if bad:
             raise ConfigError(f"damage.{bad[0]}", changes[bad[0]], "not a run-time damage key")
-        return with_changes(self.damage_config, **{f"damage.{k}": v for k, v in changes.items()})
+        return with_changes(self.config, **{f"damage.{k}": v for k, v in changes.items()})
 
     # -- health --------------------------------------------------------------------------
     def energy(self) -> float:

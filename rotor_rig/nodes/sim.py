@@ -35,6 +35,7 @@ from ..analysis.features import FEATURES, block_features
 from ..config import ConfigError, RigConfig, default_config_path, load_config, with_changes
 from ..engine.engine import Engine, NumericalFailure
 from ..engine.kernels import ensure_compiled
+from ..model.faults import FAULT_TYPES
 from ..stop_signal import StopSignal
 from .blocks import block_message, stamp
 from .common import NAMESPACE, float_param, int_param, qos_parameters, run_node
@@ -94,7 +95,7 @@ class SimNode(Node):
         self.declare_parameter("damage.bearing", d.bearing, int_param(
             "bearing carrying the spall, 1 or 2 (1 at rotor.bearing_positions[0]); next set_damage", 1, 2))
         self.declare_parameter("damage.location", d.location, ParameterDescriptor(
-            description="inner_race | outer_race | ball; takes effect at the next set_damage"))
+            description=f"{' | '.join(FAULT_TYPES)}; takes effect at the next set_damage"))
         self.declare_parameter("damage.depth", d.depth, float_param("spall depth (m); next set_damage", 1e-6,
                                                                cfg.bearing.ball_radius))
         self.declare_parameter("damage.width", d.width, float_param("spall width (m); next set_damage", 1e-5,
@@ -188,7 +189,7 @@ class SimNode(Node):
         if not self.control:
             return SetParametersResult(successful=False, reason="the control surface is off (control_surface:=false)")
         try:
-            self._validate(params, self.engine.damage_config)
+            self._validate(params, self.engine.config)
         except ConfigError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         for p in params:
@@ -223,7 +224,7 @@ class SimNode(Node):
         next chunk on; validated like the config's ``load.*`` (a bad one is rejected, logged)."""
         f, tq = msg.wrench.force, msg.wrench.torque
         magnitude = math.hypot(f.x, f.y)
-        direction = math.degrees(math.atan2(f.y, f.x)) if magnitude > 0 else self.engine.load_config.load.direction_deg
+        direction = math.degrees(math.atan2(f.y, f.x)) if magnitude > 0 else self.engine.config.load.direction_deg
         try:
             if f.z != 0.0 or tq.x != 0.0 or tq.y != 0.0:
                 raise ConfigError("load", [f.z, tq.x, tq.y], "force.z, torque.x and torque.y must be 0 "
@@ -263,7 +264,7 @@ class SimNode(Node):
             resp.success, resp.message = False, f"rejected, damage unchanged: {exc}"
             return resp
         self.engine.set_damage(bool(req.data))
-        g = self.engine.damage_config.damage
+        g = self.engine.config.damage
         state = "on" if self.engine.damaged else "off"
         resp.success = True
         resp.message = (f"spall {state} at t = {self.engine.t:.6f} s: bearing {g.bearing}, {g.location}, "
@@ -466,7 +467,7 @@ class SimNode(Node):
         e = self.engine
         now = time.monotonic()
         rtf = self._rtf.read(now, e.t)
-        g = e.damage_config.damage
+        g = e.config.damage
         holds = self.pacing.holds
         problems = []   # (level, text)
         if "numerical failure" in holds:
