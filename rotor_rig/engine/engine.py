@@ -12,10 +12,9 @@ chunk.
 
 from __future__ import annotations
 
-import copy
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,11 +23,11 @@ from ..config import ConfigError, RigConfig, with_changes
 from ..model.assembly import RotorBearingSystem
 from ..model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_SLIP
 from ..model.rotor import Drive
-from .background import MachineBackground
 from .recording import StepRecords, record_step
-from .sensors import DecimationChain, SampleBlock, SensorResonance, tachometer_pulses
+from .sensors import DecimationChain, SampleBlock
 from .steppers import stepper_for
-from .streams import SPEED_ANGLE, SPEED_SPEED, stream_layout
+from .stream_steps import STEPS, ChunkRecords, StreamStep
+from .streams import STREAMS, Stream, stream_layout
 
 __all__ = ["Chunk", "Engine", "EngineSnapshot", "NumericalFailure"]
 
@@ -47,11 +46,9 @@ class EngineSnapshot:
     drive: Drive
     damaged: Array
     energy_offset: float
-    rng_state: dict
-    decimators: list = field(default_factory=list)
-    resonance: Array | None = None
-    load: Array | None = None
-    background: tuple | None = None
+    load: Array
+    decimators: list          # each stream's decimation chain's state, in the order of STREAMS
+    steps: list               # each stream step's state (:mod:`~rotor_rig.engine.stream_steps`), in order
 
 
 @dataclass(frozen=True)
@@ -64,11 +61,9 @@ class Chunk:
 class Engine:
     """Assembled rig (rotor + 2 bearings + outer rings) on the configured integrator (``stepper``).
 
-    Streams: ``accelerometer`` (each bearing, each sensor angle, radial and circumferential,
-    m/s², ``simulation.accelerometer_rate``), ``displacement`` (disc and both inner rings, x
-    and y, m), ``speed`` (rotor angle, speed, applied torque; each cage angle and speed),
-    ``internals`` at the internals rate (what a real rig cannot measure: each bearing's force on
-    the shaft, cage centre, largest race slip, the train's contact sums; the outer rings' modal coordinates).
+    Its streams are those of :data:`~rotor_rig.engine.streams.STREAMS` (docs/engine.md §4):
+    each chunk has a sample block of every row, its raw record through the row's steps and
+    decimation chain; ``streams`` holds their (names, units) by name.
     """
 
     def __init__(self, cfg: RigConfig, start: str | None = None, speed: float = 0.0) -> None:
@@ -99,26 +94,17 @@ class Engine:
         self.stepper = stepper_for(sim.integrator, self.system, self.h, sim.jacobian_every)
         self.streams = stream_layout(len(self.system.bearings), sim.sensor_angles_deg,
                                      [ring.coordinate_names for ring in self.system.rings])
-        acc_names = self.streams["accelerometer"][0]
-        disp_names = self.streams["displacement"][0]
-        speed_names = self.streams["speed"][0]
-        int_names = self.streams["internals"][0]
-        k = sim.oversampling
-        self._dec = {
-            "accelerometer": DecimationChain(self.rate_internal, (k,), len(acc_names)),
-            "displacement": DecimationChain(self.rate_internal, (k, sim.displacement_decimation), len(disp_names)),
-            "speed": DecimationChain(self.rate_internal, (k, sim.speed_decimation), len(speed_names),
-                                     window="bartlett"),
-            "internals": DecimationChain(self.rate_internal, (k, sim.internals_decimation), len(int_names)),
-            # the rotor angle at the accelerometer rate (interval-averaged: exact for a steady spin)
-            "tachometer": DecimationChain(self.rate_internal, (k,), 1, window="bartlett"),
-        }
-        self._resonance = SensorResonance(self.rate_internal, sim.accelerometer_resonance,
-                                          sim.accelerometer_resonance_damping, len(acc_names))
-        self._background = (MachineBackground(cfg.background, self.rate_internal, len(self.system.bearings),
-                                              sim.sensor_angles_deg, sim.noise_seed)
-                            if cfg.background.enabled else None)
-        self._tach_width = math.radians(sim.tachometer_pulse_deg)
+        # each raw record's width: the channels of the stream that is the whole record
+        self._widths = {row.record: len(self.streams[row.name][0]) for row in STREAMS if row.columns is None}
+        self._dec: dict[str, DecimationChain] = {}
+        self._before: dict[str, list[StreamStep]] = {}
+        self._after: dict[str, list[StreamStep]] = {}
+        for row in STREAMS:
+            channels = len(self.streams[row.name][0])
+            chain = DecimationChain(self.rate_internal, row.factors(sim), channels, window=row.window)
+            self._dec[row.name] = chain
+            self._before[row.name] = _steps(row.before, cfg, self.rate_internal, channels)
+            self._after[row.name] = _steps(row.after, cfg, chain.rate_out, channels)
         self.reset()
 
     # -- state ---------------------------------------------------------------------------
@@ -134,13 +120,11 @@ class Engine:
         self.y = self.system.with_geometric_contact_states(0.0, self.y)   # the spall's geometry included
         self._e0 = self.system.energy(0.0, self.y)
         self._e_offset = 0.0   # energy put in by switching the spall (the potential jumps)
-        self._rng = np.random.default_rng(self.cfg.simulation.noise_seed)   # accelerometer noise
         first = self._record_now()
-        self._resonance.reset(first["accelerometer"])
-        if self._background is not None:
-            self._background.reset()
-        for name, chain in self._dec.items():
-            chain.reset(first[name])
+        for row in STREAMS:
+            for step in self._before[row.name] + self._after[row.name]:
+                step.reset(first[row.name])
+            self._dec[row.name].reset(first[row.name])
 
     @property
     def output_delay(self) -> float:
@@ -154,12 +138,15 @@ class Engine:
         """Simulated time (s)."""
         return self.step * self.h
 
+    def _steps(self) -> list[StreamStep]:
+        """Every stream's steps, in the order of STREAMS (before, then after, each)."""
+        return [step for row in STREAMS for step in self._before[row.name] + self._after[row.name]]
+
     def snapshot(self) -> EngineSnapshot:
         return EngineSnapshot(self.y.copy(), self.step, self.stepper.state(), self.system.drive,
-                              self.system.damaged.copy(), self._e_offset, copy.deepcopy(self._rng.bit_generator.state),
+                              self.system.damaged.copy(), self._e_offset, self.system.rotor.params.load.copy(),
                               [chain.state() for chain in self._dec.values()],
-                              self._resonance.state(), self.system.rotor.params.load.copy(),
-                              None if self._background is None else self._background.state())
+                              [step.state() for step in self._steps()])
 
     def restore(self, snap: EngineSnapshot) -> None:
         self.y = snap.y.copy()
@@ -168,15 +155,11 @@ class Engine:
         self.system.drive = snap.drive
         self.system.damaged[:] = snap.damaged
         self._e_offset = snap.energy_offset
-        self._rng.bit_generator.state = copy.deepcopy(snap.rng_state)
+        self.system.rotor.params.load[:] = snap.load
         for chain, state in zip(self._dec.values(), snap.decimators, strict=True):
             chain.set_state(state)
-        if snap.resonance is not None:
-            self._resonance.set_state(snap.resonance)
-        if snap.load is not None:
-            self.system.rotor.params.load[:] = snap.load
-        if self._background is not None and snap.background is not None:
-            self._background.set_state(snap.background)
+        for step, state in zip(self._steps(), snap.steps, strict=True):
+            step.set_state(state)
 
     # -- inputs --------------------------------------------------------------------------
     def set_motor_torque(self, torque: float) -> None:
@@ -270,45 +253,50 @@ class Engine:
         n = self.steps_for(duration)
         snap = self.snapshot()
         sysm = self.system
-        nacc = len(self.streams["accelerometer"][0])
-        rec_acc = np.empty((n, nacc))
-        rec_disp = np.empty((n, 2 * self._probes.shape[0]))
-        rec_speed = np.empty((n, len(self.streams["speed"][0])))
-        rec_int = np.empty((n, len(self.streams["internals"][0])))
-        ok = self.stepper.run(n, self.t, self.y, sysm.kernel_model(self._probes), sysm.kernel_drive(),
-                              StepRecords(rec_acc, rec_disp, rec_speed, rec_int), self.step)
-        if not ok or not np.all(np.isfinite(rec_acc)):
+        records = self._records(n)
+        ok = self.stepper.run(n, self.t, self.y, sysm.kernel_model(self._probes), sysm.kernel_drive(), records,
+                              self.step)
+        if not ok or not np.all(np.isfinite(records.acc)):
             self.restore(snap)
             raise NumericalFailure(f"non-finite state within [{self.t:.6f}, {self.t + duration:.6f}] s; "
                                    "rolled back to the start of the chunk")
-        if self._background is not None:   # the machine's own vibration, sensed with the ring's
-            rec_acc += self._background.signal(self.step, self.h, rec_speed[:, SPEED_ANGLE],
-                                               rec_speed[:, SPEED_SPEED])
+        chunk = ChunkRecords(records, self.step, self.h)
         self.step += n
         blocks = {}
-        rec_acc = self._resonance.apply(rec_acc)
-        for name, rec in (("accelerometer", rec_acc), ("displacement", rec_disp), ("speed", rec_speed),
-                          ("internals", rec_int), ("tachometer", rec_speed[:, SPEED_ANGLE:SPEED_ANGLE + 1])):
-            first, data = self._dec[name].push(rec)
-            rate = self._dec[name].rate_out
-            names, units = self.streams[name]
-            if name == "accelerometer" and self.cfg.simulation.accelerometer_noise > 0:
-                # the sensor's own noise floor, white at the output rate, drawn sample by sample
-                # in order (so chunking changes nothing)
-                data = data + self.cfg.simulation.accelerometer_noise * self._rng.standard_normal(data.shape)
-            if name == "tachometer":
-                data = tachometer_pulses(data, self._tach_width)
-            blocks[name] = SampleBlock(first / rate, rate, names, units, data, first)
+        for row in STREAMS:
+            x = _columns(records, row)
+            for step in self._before[row.name]:
+                x = step.apply(x, chunk)
+            chain = self._dec[row.name]
+            first, data = chain.push(x)
+            for step in self._after[row.name]:
+                data = step.apply(data, chunk)
+            names, units = self.streams[row.name]
+            blocks[row.name] = SampleBlock(first / chain.rate_out, chain.rate_out, names, units, data, first)
         return Chunk(self.t, blocks)
 
+    def _records(self, n: int) -> StepRecords:
+        """Empty raw records for ``n`` steps."""
+        return StepRecords(*(np.empty((n, self._widths[f])) for f in StepRecords._fields))
+
     def _record_now(self) -> dict[str, Array]:
-        """Sensor values at the present state (to prime the filters): one row of the recording
-        kernel from f(t, y)'s outputs."""
+        """Each stream's raw row at the present state (to prime the filters): one row of the
+        recording kernel from f(t, y)'s outputs."""
         sysm = self.system
         sysm.rhs(self.t, self.y)
-        rows = StepRecords(*(np.empty((1, len(self.streams[name][0])))
-                             for name in ("accelerometer", "displacement", "speed", "internals")))
+        rows = self._records(1)
         record_step(0, self.y, sysm.kernel_model(self._probes), sysm.buffers, sysm.drive.torque, rows)
-        first = dict(zip(("accelerometer", "displacement", "speed", "internals"), (r[0] for r in rows), strict=True))
-        first["tachometer"] = first["speed"][SPEED_ANGLE:SPEED_ANGLE + 1]
-        return first
+        return {row.name: _columns(rows, row)[0] for row in STREAMS}
+
+
+def _columns(records: StepRecords, row: Stream) -> Array:
+    """The rows of ``records`` that stream ``row`` is produced from."""
+    record = getattr(records, row.record)
+    return record if row.columns is None else record[:, row.columns]
+
+
+def _steps(names: tuple[str, ...], cfg: RigConfig, rate: float, channels: int) -> list[StreamStep]:
+    """The steps ``names`` (:data:`~rotor_rig.engine.stream_steps.STEPS`) that ``cfg`` has, for a
+    stream of ``channels`` channels at ``rate`` Hz."""
+    built = (STEPS[name](cfg, rate, channels) for name in names)
+    return [step for step in built if step is not None]
