@@ -1,12 +1,14 @@
 """Run files and the sweep's index (docs/datasets.md §2–3).
 
-One file per run, HDF5 (h5py) or MATLAB ``.mat`` (SciPy): the accelerometer channels, the
-tachometer, speeds and angles, displacements, each with its sample rate, channel names and
-units; the metadata as root attributes (HDF5) or the ``metadata`` struct (.mat): labels,
-bearing geometry, the defect frequencies per shaft hertz, the run id (a hash of its config),
-the software version and the resolved config itself. Optional resampling of the
-accelerometer and tachometer to 12, 25.6 or 48 kHz (polyphase, the tachometer re-sampled as
-the acquisition card would: the level at each new instant). The index (Parquet and CSV) is
+One file per run, HDF5 (h5py) or MATLAB ``.mat`` (SciPy): the streams that
+:data:`~rotor_rig.engine.streams.STREAMS` marks for a run file (``run_file``) — the accelerometer
+channels, the tachometer, speeds and angles, displacements — each with its sample rate, channel
+names and units (a one-channel stream as a vector); the metadata as root attributes (HDF5) or
+the ``metadata`` struct (.mat): labels, bearing geometry, the defect frequencies per shaft
+hertz, the run id (a hash of its config), the software version and the resolved config itself.
+Optional resampling to 12, 25.6 or 48 kHz of the streams whose row says how (the accelerometer
+by polyphase filtering, the tachometer re-sampled as the acquisition card would: the level at
+each new instant). The index (Parquet and CSV) is
 one row per run, read back from the files.
 """
 
@@ -25,6 +27,7 @@ import yaml
 
 from ..analysis.bearing_frequencies import defect_orders, waviness_orders
 from ..config import BackgroundConfig, config_to_dict
+from ..engine.streams import STREAMS
 from .sweep_plan import RunSpec
 
 __all__ = ["INDEX_COLUMNS", "check_run_file", "file_sha256", "index_row", "read_index", "read_metadata", "read_run",
@@ -43,19 +46,35 @@ def software_version() -> str:
         return "unknown"
 
 
+RUN_FILE_STREAMS = tuple(row for row in STREAMS if row.run_file is not None)
+"""The streams a run file holds (docs/datasets.md §2), in the order of the table."""
+
+
 def _resample(streams: dict, rate: float) -> dict:
+    """The streams at ``rate`` Hz, each as its row's ``run_file`` says: polyphase filtering, the
+    level at each new instant (``hold``), or kept at its own rate (``native``)."""
     from scipy.signal import resample_poly
 
     out = dict(streams)
-    acc = streams["accelerometer"]
-    ratio = Fraction(rate / float(acc["rate"])).limit_denominator(1000)
-    data = resample_poly(acc["data"], ratio.numerator, ratio.denominator, axis=0)
-    out["accelerometer"] = {**acc, "data": data, "rate": np.array(rate), "t": np.arange(data.shape[0]) / rate}
-    tach = streams["tachometer"]
-    n = data.shape[0]
-    idx = np.minimum(np.floor(np.arange(n) / rate * float(tach["rate"]) + 1e-9).astype(int), tach["data"].shape[0] - 1)
-    out["tachometer"] = {**tach, "data": tach["data"][idx], "rate": np.array(rate), "t": np.arange(n) / rate}
+    for row in RUN_FILE_STREAMS:
+        s = streams[row.name]
+        if row.run_file == "native":
+            continue
+        ratio = Fraction(rate / float(s["rate"])).limit_denominator(1000)
+        if row.run_file == "polyphase":
+            data = resample_poly(s["data"], ratio.numerator, ratio.denominator, axis=0)
+        else:   # hold, as an acquisition card samples the level: as many samples as resample_poly gives
+            n = -(-s["data"].shape[0] * ratio.numerator // ratio.denominator)
+            idx = np.minimum(np.floor(np.arange(n) / rate * float(s["rate"]) + 1e-9).astype(int),
+                             s["data"].shape[0] - 1)
+            data = s["data"][idx]
+        out[row.name] = {**s, "data": data, "rate": np.array(rate), "t": np.arange(data.shape[0]) / rate}
     return out
+
+
+def _file_data(s: dict) -> np.ndarray:
+    """A stream's array as a run file holds it: (samples, channels), one channel as a vector."""
+    return s["data"][:, 0] if len(s["names"]) == 1 else s["data"]
 
 
 def background_rms(bg: BackgroundConfig, speed_rpm: float) -> float:
@@ -105,7 +124,9 @@ def write_run(path: Path, spec: RunSpec, streams: dict, compute_s: float = float
     ``compute_s``: the simulation's wall time (s), for the metadata."""
     if spec.export.sample_rate != "native":
         streams = _resample(streams, float(spec.export.sample_rate))
-    meta = metadata(spec, float(streams["accelerometer"]["rate"]))
+    # the run's sample rate: that of the streams an export resamples (the same for all of them)
+    meta = metadata(spec, next(float(streams[row.name]["rate"]) for row in RUN_FILE_STREAMS
+                               if row.run_file != "native"))
     meta["compute_s"] = float(compute_s)
     if spec.export.format == "hdf5":
         import h5py
@@ -114,8 +135,7 @@ def write_run(path: Path, spec: RunSpec, streams: dict, compute_s: float = float
             for k, v in meta.items():
                 f.attrs[k] = np.array(v) if isinstance(v, list) else v
             for name, s in streams.items():
-                data = s["data"][:, 0] if name == "tachometer" else s["data"]
-                ds = f.create_dataset(name, data=data)
+                ds = f.create_dataset(name, data=_file_data(s))
                 ds.attrs["sample_rate"] = float(s["rate"])
                 ds.attrs["t0"] = float(s["t"][0]) if s["t"].size else 0.0
                 ds.attrs["channels"] = [str(n) for n in s["names"]]
@@ -125,7 +145,7 @@ def write_run(path: Path, spec: RunSpec, streams: dict, compute_s: float = float
 
         doc: dict[str, Any] = {"metadata": {k: ("" if v is None else v) for k, v in meta.items()}}
         for name, s in streams.items():
-            doc[name] = s["data"][:, 0] if name == "tachometer" else s["data"]
+            doc[name] = _file_data(s)
             doc[f"{name}_channels"] = np.array([str(n) for n in s["names"]], dtype=object)
             doc[f"{name}_units"] = np.array([str(u) for u in s["units"]], dtype=object)
             doc[f"{name}_sample_rate"] = float(s["rate"])
@@ -156,16 +176,16 @@ def read_run(path: Path) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
         import h5py
 
         with h5py.File(path, "r") as f:
-            for name in ("accelerometer", "tachometer", "speed", "displacement"):
-                ds = f[name]
-                streams[name] = {"data": ds[()], "rate": float(ds.attrs["sample_rate"]),
+            for row in RUN_FILE_STREAMS:
+                ds = f[row.name]
+                streams[row.name] = {"data": ds[()], "rate": float(ds.attrs["sample_rate"]),
                                  "channels": [str(c) for c in ds.attrs["channels"]],
                                  "units": [str(u) for u in ds.attrs["units"]]}
     else:
         from scipy.io import loadmat
 
         m = loadmat(path, squeeze_me=True, simplify_cells=True)
-        for name in ("accelerometer", "tachometer", "speed", "displacement"):
+        for name in (row.name for row in RUN_FILE_STREAMS):
             ch = m[f"{name}_channels"]
             streams[name] = {"data": m[name], "rate": float(m[f"{name}_sample_rate"]),
                              "channels": [str(c) for c in np.atleast_1d(ch)],

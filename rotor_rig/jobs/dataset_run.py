@@ -18,6 +18,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from ..engine.streams import STREAMS
 from .dataset_export import write_run
 from .runup_job import concat_blocks
 from .sweep_plan import RunSpec
@@ -33,7 +34,8 @@ CHUNK_MARGIN = 1e-3   # s
 def simulate_run(spec: RunSpec, observe: Callable[[Any], None] | None = None,
                  chunk: float = CHUNK) -> dict[str, dict[str, Any]]:
     """The run's recorded streams ({stream: {t, data, names, units, rate}}, t from the start
-    of the recording); ``observe`` (if given) is called with the engine after every chunk of
+    of the recording): those of :data:`~rotor_rig.engine.streams.STREAMS` that a run file holds.
+    ``observe`` (if given) is called with the engine after every chunk of
     ``chunk`` seconds of the recording (a benchmark's look at the state)."""
     from ..engine.engine import Engine
 
@@ -73,10 +75,12 @@ def simulate_run(spec: RunSpec, observe: Callable[[Any], None] | None = None,
     # past the recording by the filters' delay, so that every stream has its samples to its end
     chunks = advance(spec.duration + e.output_delay + 2 * CHUNK_MARGIN, observe)
     streams = {}
-    for name in ("accelerometer", "tachometer", "speed", "displacement"):
-        s = concat_blocks(chunks, name)
+    for row in STREAMS:
+        if row.run_file is None:
+            continue
+        s = concat_blocks(chunks, row.name)
         keep = (s["t"] >= t_rec - 1e-9) & (s["t"] < t_rec + spec.duration - 1e-9)
-        streams[name] = {**s, "t": s["t"][keep] - t_rec, "data": s["data"][keep]}
+        streams[row.name] = {**s, "t": s["t"][keep] - t_rec, "data": s["data"][keep]}
     return streams
 
 

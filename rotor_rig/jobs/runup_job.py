@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..engine.streams import STREAMS
 from ..stop_signal import StopSignal, ignore_stop_signals
 from ..units import RPM
 
@@ -122,8 +123,7 @@ def run_case(config_file: str, case: str, duration: float, out: str | Path, doma
                 print(f"[{case}] interrupted at t = {sim.engine.t:g} s: {sum(rec.counts.values())} messages kept "
                       f"in {rec.path}", flush=True)
             return None
-        streams = {name: concat_blocks(chunks, name)
-                   for name in ("accelerometer", "displacement", "speed", "internals")}
+        streams = {row.name: concat_blocks(chunks, row.name) for row in STREAMS if row.runup_file}
         np.savez_compressed(out / f"{case}_streams.npz",
                             **{f"{s}_{k}": v for s, d in streams.items() for k, v in d.items()})
         if not quiet:

@@ -4,7 +4,8 @@ The wall time is measured, not guessed: each distinct model of the runs still to
 model, integrator, step, rates) is stepped for ``PROBE_DURATION`` simulated seconds in this
 process once its kernels are compiled (the driver compiles them before the fan-out anyway), and
 the runs' settle + recording times are spread over the CPUs. The disk is that of the finished
-files, or, before any, the streams' samples × 8 bytes (float64, uncompressed).
+files, or, before any, the run file's samples × 8 bytes (float64, uncompressed): each stream a
+run file holds (:data:`~rotor_rig.engine.streams.STREAMS`) at its rate.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ..engine.streams import STREAMS, stream_layout
 from ..stop_signal import StopSignal
 from .sweep_plan import RunSpec, SweepPlan
 
@@ -52,14 +54,15 @@ def _wall_per_simulated_second(spec: RunSpec) -> tuple[float, float, float]:
 
 
 def _bytes_per_run(spec: RunSpec) -> float:
-    """Samples × 8 bytes of a run's exported streams (accelerometer and tachometer at the export
-    rate, speeds and displacements at theirs)."""
+    """Samples × 8 bytes of a run's file: each stream it holds at its rate, or at the export's
+    where the export resamples it."""
     s = spec.cfg.simulation
-    rate = spec.export.sample_rate if isinstance(spec.export.sample_rate, int | float) else s.accelerometer_rate
-    n_bearings, n_angles = 2, len(s.sensor_angles_deg)
-    channels_rate = (rate * (2 * n_bearings * n_angles + 1)
-                     + s.accelerometer_rate / s.speed_decimation * (3 + 2 * n_bearings)
-                     + s.accelerometer_rate / s.displacement_decimation * 6)
+    export = spec.export.sample_rate if isinstance(spec.export.sample_rate, int | float) else None
+    n_bearings = len(spec.cfg.rotor.bearing_positions)
+    # no outer-ring coordinates: they are the internals' alone, which no run file holds
+    layout = stream_layout(n_bearings, s.sensor_angles_deg, [()] * n_bearings)
+    channels_rate = sum((row.rate(s) if export is None or row.run_file == "native" else export)
+                        * len(layout[row.name][0]) for row in STREAMS if row.run_file is not None)
     return 8.0 * channels_rate * spec.duration
 
 
