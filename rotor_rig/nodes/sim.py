@@ -18,6 +18,7 @@ import math
 import sys
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -27,20 +28,21 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool, Trigger
 
 from ..analysis.features import FEATURES, block_features
 from ..config import ConfigError, RigConfig, default_config_path, load_config, with_changes
-from ..engine.engine import Engine, NumericalFailure
+from ..engine.engine import Chunk, Engine, NumericalFailure
 from ..engine.kernels import ensure_compiled
+from ..engine.sensors import SampleBlock
 from ..stop_signal import StopSignal
 from .blocks import block_message, stamp
 from .common import NAMESPACE, float_param, int_param, qos_parameters, run_node
 from .namespace_guard import NamespaceGuard
 from .pacing import PACING, PACING_RULE, Pacing
-from .rig_topics import SIM_INPUTS, SIM_OUTPUTS
+from .rig_topics import SIM_INPUTS, SIM_OUTPUTS, Topic
 from .sim_diagnostics import RealTimeFactor, sim_status
 
 __all__ = ["PACING", "SimNode", "main"]
@@ -109,9 +111,11 @@ class SimNode(Node):
             raise KeyboardInterrupt   # stopped while the kernels compiled: a clean exit (run_node)
         self.engine = Engine(cfg)
         self.chunk = self.engine.h * max(1, round(self.get_parameter("chunk_duration").value / self.engine.h))
-        acc_names = self.engine.streams["accelerometer"][0]
         keep_t = bool(self.get_parameter("tangential_accelerometers").value)
-        self._acc_cols = [i for i, n in enumerate(acc_names) if keep_t or n.endswith("_radial")]
+        # each stream's channels on its topics: the circumferential accelerations (the
+        # accelerometer's "…_tangential" channels, engine/streams.py) only on request
+        self._columns = {name: [i for i, n in enumerate(names) if keep_t or not n.endswith("_tangential")]
+                         for name, (names, _) in self.engine.streams.items()}
 
         qos = {"blocks": qos_parameters(self, "blocks", 200),          # ≈ 2 s of blocks
                "features": qos_parameters(self, "features", 200),
@@ -126,12 +130,15 @@ class SimNode(Node):
         for t in SIM_INPUTS:
             if t.switch is None or switched_on[t.switch]:
                 self.create_subscription(t.message, t.name, inputs[t.name], QoSProfile(depth=50))
+        # how each stream topic's messages are made of a chunk's block: a PointCloud2 block, but for these
+        messages = {"features": self._feature_messages, "joint_states": self._joint_state_messages}
+        self._stream_topics = [(t, messages.get(t.name, self._block_messages))
+                               for t in SIM_OUTPUTS if t.stream is not None and t.name in self.pubs]
         if self.control:
             # a deep request queue: a burst of calls is answered, not dropped (the default keeps 10)
             self.create_service(SetBool, "set_damage", self._on_set_damage, qos_profile=SERVICE_QOS)
             self.create_service(Trigger, "reset", self._on_reset, qos_profile=SERVICE_QOS)
             self.create_service(SetBool, "pause", self._on_pause, qos_profile=SERVICE_QOS)
-        self._feature_names = [f"{acc_names[i]}/{f}" for f in FEATURES for i in self._acc_cols]
 
         self._torque = 0.0
         self._chunks = 0
@@ -422,45 +429,59 @@ class SimNode(Node):
         self.pacing.chunk_done()
         self._publish(chunk)
 
-    def _publish(self, chunk) -> None:
-        pubs = self.pubs
-        published = 0
-        acc = chunk.blocks["accelerometer"]
-        cols = self._acc_cols
-        if acc.data.shape[0]:
-            block = acc.data[:, cols]
-            pubs["accelerometer"].publish(block_message(f"{NAMESPACE}/accelerometer", acc.t0, acc.rate,
-                                                        acc.first_index, [acc.names[i] for i in cols],
-                                                        [acc.units[i] for i in cols], block))
-            feat = JointState()
-            feat.header.stamp = stamp(acc.t0)
-            feat.name = self._feature_names
-            feat.position = block_features(block).ravel().tolist()
-            pubs["features"].publish(feat)
-            published += 2
-        for name in ("tachometer", "displacement", "internals"):
-            b = chunk.blocks[name]
-            if name in pubs and b.data.shape[0]:
-                pubs[name].publish(block_message(f"{NAMESPACE}/{name}", b.t0, b.rate, b.first_index, b.names,
-                                                 b.units, b.data))
-                published += 1
-        sp = chunk.blocks["speed"]
-        ix = {n: i for i, n in enumerate(sp.names)}
+    def _publish(self, chunk: Chunk) -> None:
+        """Every stream topic's messages of ``chunk`` (in the table's order), then ``/clock``."""
+        for topic, messages in self._stream_topics:
+            for msg in messages(topic, self._published_channels(chunk.blocks[topic.stream], topic.stream)):
+                self.pubs[topic.name].publish(msg)
+                self.published += 1
+        self.pubs["/clock"].publish(Clock(clock=stamp(chunk.t_end)))
+        self.published += 1
+        for listener in self.chunk_listeners:
+            listener(chunk)
+
+    def _published_channels(self, block: SampleBlock, stream: str) -> SampleBlock:
+        """``block`` of ``stream`` with the channels its topics carry (a copy of those columns)."""
+        cols = self._columns[stream]
+        return replace(block, names=tuple(block.names[i] for i in cols), units=tuple(block.units[i] for i in cols),
+                       data=block.data[:, cols])
+
+    def _block_messages(self, topic: Topic, block: SampleBlock) -> list[PointCloud2]:
+        """The block as one PointCloud2 (none for an empty block)."""
+        if not block.data.shape[0]:
+            return []
+        return [block_message(f"{NAMESPACE}/{topic.name}", block.t0, block.rate, block.first_index, block.names,
+                              block.units, block.data)]
+
+    def _feature_messages(self, topic: Topic, block: SampleBlock) -> list[JointState]:
+        """The block's features (:func:`~rotor_rig.analysis.features.block_features`) per channel,
+        as one JointState: ``<channel>/<feature>`` in ``name``, the values in ``position``."""
+        if not block.data.shape[0]:
+            return []
+        feat = JointState()
+        feat.header.stamp = stamp(block.t0)
+        feat.name = [f"{n}/{f}" for f in FEATURES for n in block.names]
+        feat.position = block_features(block.data).ravel().tolist()
+        return [feat]
+
+    def _joint_state_messages(self, topic: Topic, block: SampleBlock) -> list[JointState]:
+        """One JointState per sample of the speed stream: ``rotor`` (angle, speed, effort = motor
+        torque) and each cage (angle, speed); the last one is kept for the lockstep heartbeat."""
+        ix = {n: i for i, n in enumerate(block.names)}
         nb = len(self.engine.system.bearings)
-        names = ["rotor"] + [f"cage_{b + 1}" for b in range(nb)]
-        for r, row in enumerate(sp.data):
+        joints = ["rotor"] + [f"cage_{b + 1}" for b in range(nb)]
+        msgs = []
+        for r, row in enumerate(block.data):
             msg = JointState()
-            msg.header.stamp = stamp(sp.t0 + r / sp.rate)
-            msg.name = names
+            msg.header.stamp = stamp(block.t0 + r / block.rate)
+            msg.name = joints
             msg.position = [row[ix["rotor_angle"]]] + [row[ix[f"cage{b + 1}_angle"]] for b in range(nb)]
             msg.velocity = [row[ix["rotor_speed"]]] + [row[ix[f"cage{b + 1}_speed"]] for b in range(nb)]
             msg.effort = [row[ix["motor_torque"]]] + [0.0] * nb
-            pubs["joint_states"].publish(msg)
-            self._last_joint = msg
-        pubs["/clock"].publish(Clock(clock=stamp(chunk.t_end)))
-        self.published += published + sp.data.shape[0] + 1
-        for listener in self.chunk_listeners:
-            listener(chunk)
+            msgs.append(msg)
+        if msgs:
+            self._last_joint = msgs[-1]
+        return msgs
 
     def _publish_diagnostics(self) -> None:
         e = self.engine
