@@ -1,5 +1,6 @@
 """The sim node's parts on their own: pacing (when a chunk may run, and why not), the
-diagnostics status, and the topic table against the README (no ROS graph needed)."""
+diagnostics status, and the topic table against the README and the engine's streams (no ROS
+graph needed)."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 from helpers import REPO
 
+from rotor_rig.engine.streams import STREAMS
 from rotor_rig.nodes.pacing import Pacing, Wait
 from rotor_rig.nodes.rig_topics import SIM_INPUTS, SIM_OUTPUTS
 from rotor_rig.nodes.sim_diagnostics import RealTimeFactor, sim_status
@@ -125,3 +127,9 @@ def test_the_readme_lists_the_sim_topics_of_the_table_with_their_types():
     expected = {t.name: (type_name(t.message), False) for t in SIM_OUTPUTS} | \
         {t.name: (type_name(t.message), True) for t in SIM_INPUTS}
     assert readme_topics() == expected
+
+
+def test_every_engine_stream_is_carried_by_a_topic_and_every_topic_stream_is_one_of_the_table():
+    carried = {t.stream for t in SIM_OUTPUTS if t.stream is not None}
+    assert carried == {row.name for row in STREAMS}
+    assert all(t.stream is None for t in SIM_INPUTS)
