@@ -1,9 +1,9 @@
-"""Benchmark: how the ROS2 step damps and detunes each of the rig's modes (docs/engine.md §2.6).
+"""Benchmark: how the rosenbrock_w2 step damps and detunes each of the rig's modes (docs/engine.md §2.6).
 
 The rig linearised about healthy rolling (the config, prescribed speed, spun up for ``--spinup``
 s; :mod:`rotor_rig.engine.step_modes`): each oscillating mode in ``--band`` with a ring share of
 at least ``--min-ring`` — its frequency, damping ratio and the bodies' shares — and, per step h
-and normal damping asked for, the engine's ROS2 step's decay and frequency of that mode as
+and normal damping asked for, the engine's rosenbrock_w2 step's decay and frequency of that mode as
 ratios to the model's (decay 2: damped at twice the model's rate; frequency 0.9: 10 % low).
 
     .venv/bin/python benchmarks/step_modes.py [--config config/live.yaml] [--set KEY=VALUE ...]

@@ -1,6 +1,6 @@
 # rotor_rig 'dataset' preset: the fastest model that carries every fault of the catalogue —
 # the paper's rig (Table 1) with dynamic balls (every ball a body: inner race, outer race and
-# ball defects), the inextensional outer ring with orders 2-4, the second-order ROS2 step at
+# ball defects), the inextensional outer ring with orders 2-4, the second-order Rosenbrock-W step at
 # h = 7.81 µs with the balls' normal damping weak (docs/engine.md §2.6: accelerometer RMS within
 # 10 % of the same model at h/8 for every fault type, the resonance band's defect line 0.67-0.78x
 # of it), accelerometers at 64 kHz with a mounted resonance at 25 kHz, race waviness,
@@ -123,7 +123,7 @@ scenario:                       # the paper's run-up (§5)
   max_motor_torque: 20.0        # N m, the motor's limit (larger commands are rejected)
 
 simulation:                     # integrator and sensor sampling
-  integrator: rosenbrock_w2      # second-order ROS2 step (docs/engine.md §2) | linearly_implicit_euler
+  integrator: rosenbrock_w2      # second-order Rosenbrock-W step (docs/engine.md §2) | linearly_implicit_euler
   accelerometer_rate: 64000.0   # Hz
   oversampling: 2               # integrator steps per accelerometer sample (h = 7.81 µs)
   displacement_decimation: 8    # -> shaft displacements at 8 kHz
@@ -131,9 +131,9 @@ simulation:                     # integrator and sensor sampling
   internals_decimation: 64      # -> internals at 1 kHz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
   jacobian_every: 4              # steps between refactorisations of W = I − γhJ
-  impact_substeps: 1             # ROS2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
+  impact_substeps: 1             # rosenbrock_w2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
   impact_margin: 0.0002          # s, how long before and after the defect a ball is sub-stepped
-  contact_normal_damping: weak   # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
+  contact_normal_damping: weak   # rosenbrock_w2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
   accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)
   noise_seed: 1                 # sensor noise seed (same seed, same noise)
   accelerometer_resonance: 25000.0  # Hz, mounted resonance of each accelerometer (0 = an ideal sensor)

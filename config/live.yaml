@@ -2,7 +2,7 @@
 # with all of its bearing physics (every ball a body with its tangential and spin dynamics and
 # Kragelsky friction, the cage with its dynamics and pocket play, the inner-race spall), on the
 # inextensional outer ring with bending orders 2-4 (no breathing mode, no extensional roots:
-# docs/model.md §4.3), the second-order ROS2 step at h = 9.77 µs with the balls' normal damping
+# docs/model.md §4.3), the second-order Rosenbrock-W step at h = 9.77 µs with the balls' normal damping
 # weak and the ball at the spall in 4 sub-steps, accelerometers at 25.6 kHz: its fault signal
 # close to the same model's converged one (against h/16: BPFI envelope line 0.91x, accelerometer
 # RMS 0.96x, the line over its floor 0.46-0.52x, slip +3.3 %, drag +2.6 %;
@@ -124,7 +124,7 @@ scenario:                       # the paper's run-up (§5)
   max_motor_torque: 20.0        # N m, the motor's limit (larger commands are rejected)
 
 simulation:                     # integrator and sensor sampling
-  integrator: rosenbrock_w2      # second-order ROS2 step (docs/engine.md §2) | linearly_implicit_euler (first order)
+  integrator: rosenbrock_w2      # second-order Rosenbrock-W step (docs/engine.md §2) | linearly_implicit_euler (first order)
   accelerometer_rate: 25600.0   # Hz
   oversampling: 4               # integrator steps per accelerometer sample (h = 9.77 µs)
   displacement_decimation: 5    # -> shaft displacements at 5120 Hz
@@ -132,9 +132,9 @@ simulation:                     # integrator and sensor sampling
   internals_decimation: 25      # -> internals (forces, cage centres, contact sums) at 1024 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
   jacobian_every: 4              # steps between refactorisations of W = I − hΓJ (weak damping without sub-steps: slip +8 %)
-  impact_substeps: 4             # ROS2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
+  impact_substeps: 4             # rosenbrock_w2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
   impact_margin: 0.0002          # s, how long before and after the defect a ball is sub-stepped
-  contact_normal_damping: weak   # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
+  contact_normal_damping: weak   # rosenbrock_w2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
   accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)
   noise_seed: 1                 # sensor noise seed (same seed, same noise)
   accelerometer_resonance: 0.0   # Hz, mounted resonance of each accelerometer (0 = an ideal sensor)

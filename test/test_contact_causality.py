@@ -3,7 +3,7 @@ state whose rate is the contact's δ̇ — the paper's bond graph, whose Hertz c
 elements. Checks: that rate is the time derivative of the geometric δ; a healthy rig's steady
 rolling is the geometric one's and its contacts do not drift; the power balance holds with the
 states' energy; switching the spall keeps each contact's drift; the causality needs the dynamic
-balls and the ROS2 step."""
+balls and the rosenbrock_w2 step."""
 
 from __future__ import annotations
 
@@ -120,7 +120,7 @@ def test_switching_the_spall_keeps_every_contacts_drift_and_the_internals_carry_
                                      {"bearing.ball_model": "quasi_static",
                                       "simulation.integrator": "linearly_implicit_euler",
                                       "simulation.oversampling": 20}])
-def test_integrated_contacts_need_dynamic_balls_and_the_ros2_step(changes):
+def test_integrated_contacts_need_dynamic_balls_and_the_rosenbrock_w2_step(changes):
     with pytest.raises(ConfigError) as err:
         integrated(**changes)
     assert err.value.path.endswith("contact.causality")

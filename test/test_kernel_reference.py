@@ -1,7 +1,7 @@
 """The lean kernels compute what the kernels before them computed (docs/engine.md §8): on seven
 recorded states with a defect inside a loaded contact — inner-race pit, velocity source,
-outer-race pit, ball defect on the dataset model (waviness, inextensional ring, ROS2), the
-inner-race pit on the paper model (rotating ring, breathing mode) with ROS2 and with the
+outer-race pit, ball defect on the dataset model (waviness, inextensional ring, rosenbrock_w2), the
+inner-race pit on the paper model (rotating ring, breathing mode) with rosenbrock_w2 and with the
 first-order step, and on the fast preset (quasi-static bearing) — the right-hand side, its
 contact table, bearing outputs, sensor values and ring forces, and the state 40 steps later,
 equal the recorded ones (test/data/kernel_reference.npz, written by
@@ -12,7 +12,7 @@ entry; the ring accelerations and the sensor values (M⁻¹(Q − Kq − Dq̇), 
 1e-5 of their size at the extensional roots) to 1e-9; the state after the spin-up and 40 steps
 to 1e-12, and 10× that 40 steps through the pit later (1e-9 for the first-order step with
 dynamic balls: its finite-difference Jacobian).
-The ROS2 cases' states after the spin-up and the 40 steps are those of the step with the ring in
+The rosenbrock_w2 cases' states after the spin-up and the 40 steps are those of the step with the ring in
 W (docs/engine.md §2.2), re-recorded when it came (``make_kernel_reference.py --states-only``:
 before it they differed by 4.2e-7 (dataset model) and 1.4e-7 (paper model) of the largest
 entry; the right-hand side and its recorded state are unchanged).

@@ -35,7 +35,7 @@ PAPER = REPO / "config" / "paper.yaml"
 
 
 def ros2(oversampling: int = 5, **changes):
-    """The paper model on ROS2 at h = 1/(51.2 kHz × ``oversampling``), W every 4 steps (the
+    """The paper model on rosenbrock_w2 at h = 1/(51.2 kHz × ``oversampling``), W every 4 steps (the
     preset's own 8 is for its h = 1.30 µs)."""
     return with_changes(load_config(PAPER), **{"simulation.integrator": "rosenbrock_w2",
                                                "simulation.oversampling": oversampling,

@@ -1,8 +1,8 @@
-"""The ROS2 step rings the rig's ring modes as the model does (docs/engine.md §2.6).
+"""The rosenbrock_w2 step rings the rig's ring modes as the model does (docs/engine.md §2.6).
 
 The live rig linearised about healthy rolling at 3600 rpm: its ring-dominated modes below 15 kHz
 (the 7.2–7.4 kHz and 13.3–13.4 kHz pairs, where the balls take part by 3–11 %) against the
-engine's own ROS2 step at the live preset's h (rotor_rig.engine.step_modes: W as the engine
+engine's own rosenbrock_w2 step at the live preset's h (rotor_rig.engine.step_modes: W as the engine
 factors it, applied column by column). With the balls' normal damping weak and the ball–ring
 coupling in W, each decays within 10 % of its own rate and rings within 3 % of its frequency;
 with the normal damping strong at least one of them decays 30 % too fast (the check tells the

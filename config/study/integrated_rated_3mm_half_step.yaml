@@ -115,7 +115,7 @@ scenario:                       # the paper's run-up (§5)
   max_motor_torque: 20.0        # N m, the motor's limit (larger commands are rejected)
 
 simulation:                     # integrator and sensor sampling
-  integrator: rosenbrock_w2      # second-order ROS2 step (docs/engine.md §2) | linearly_implicit_euler (first order)
+  integrator: rosenbrock_w2      # second-order Rosenbrock-W step (docs/engine.md §2) | linearly_implicit_euler (first order)
   accelerometer_rate: 51200.0   # Hz
   oversampling: 30              # study: integrator steps per accelerometer sample (h = 0.651 µs, half the preset's)
   displacement_decimation: 5    # -> shaft displacements at 10240 Hz
@@ -123,9 +123,9 @@ simulation:                     # integrator and sensor sampling
   internals_decimation: 5      # -> internals (forces, cage centres, contact sums) at 10240 Hz
   sensor_angles_deg: [0.0, 90.0]  # deg, radial+circumferential accelerometers on each outer ring
   jacobian_every: 4              # steps between refactorisations of W = I − γhJ (balls, cages, rings)
-  impact_substeps: 1             # ROS2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
+  impact_substeps: 1             # rosenbrock_w2: sub-steps for the balls at a defect (1: none, docs/engine.md §2.7)
   impact_margin: 0.0002          # s, how long before and after the defect a ball is sub-stepped
-  contact_normal_damping: strong # ROS2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
+  contact_normal_damping: strong # rosenbrock_w2: strong | weak, the step's damping along each ball's contact normal (docs/engine.md §2.6)
   accelerometer_noise: 0.02      # m/s^2 RMS per channel: a MEMS vibration sensor's floor (≈ 2 mg)
   noise_seed: 1                 # sensor noise seed (same seed, same noise)
   accelerometer_resonance: 0.0   # Hz, mounted resonance of each accelerometer (0 = an ideal sensor)

@@ -457,7 +457,7 @@ class ScenarioConfig:
 class SimulationConfig:
     """Integrator and sensor sampling (docs/engine.md)."""
     integrator: Literal["rosenbrock_w2", "linearly_implicit_euler"] = num(
-        doc="rosenbrock_w2: second-order ROS2 step (dynamic balls, docs/engine.md §2); "
+        doc="rosenbrock_w2: second-order Rosenbrock-W step (dynamic balls, docs/engine.md §2); "
             "linearly_implicit_euler: the first-order step (either ball model, docs/engine.md §3)")
     accelerometer_rate: float = num("Hz", ge=1000, le=200000, doc="outer-ring accelerometer sample rate")
     oversampling: int = num("-", ge=2, le=64, doc="integrator steps per accelerometer sample: h = 1/(rate·this)")
@@ -466,14 +466,15 @@ class SimulationConfig:
     internals_decimation: int = num("-", ge=1, le=10000,
                                     doc="accelerometer samples per internals sample (forces, cage centres, sums)")
     sensor_angles_deg: tuple[float, ...] = num("deg", ge=-360, le=360, doc="accelerometer angles on each ring")
-    jacobian_every: int = num("-", ge=1, le=100, doc="steps between rebuilds of the implicit matrices (balls; ROS2: W)")
+    jacobian_every: int = num("-", ge=1, le=100,
+                              doc="steps between rebuilds of the implicit matrices (balls; rosenbrock_w2: W)")
     impact_substeps: int = num("-", ge=1, le=64,
-                               doc="ROS2: sub-steps of each step for the balls at a defect (1: none), "
+                               doc="rosenbrock_w2: sub-steps of each step for the balls at a defect (1: none), "
                                    "docs/engine.md §2.7")
     impact_margin: float = num("s", ge=0, le=0.01,
                                doc="how long before and after its contact with a defect a ball is sub-stepped")
     contact_normal_damping: Literal["strong", "weak"] = num(
-        doc="ROS2: the step's damping along each ball's contact normal — strong: γ = 1 + 1/√2 (the ring modes "
+        doc="rosenbrock_w2: the step's damping along each ball's contact normal — strong: γ = 1 + 1/√2 (the ring modes "
             "the balls take part in damped 2–3× their own damping at ωh ≈ 0.4); weak: γ = 1 − 1/√2 "
             "(oscillations below ωh ≈ 2 barely damped); docs/engine.md §2.6")
     accelerometer_noise: float = num("m/s^2", ge=0, le=1000,

@@ -1,4 +1,4 @@
-"""Impact sub-steps: the balls at a defect advanced in m steps of h/m inside one ROS2 step, the
+"""Impact sub-steps: the balls at a defect advanced in m steps of h/m inside one rosenbrock_w2 step, the
 rest of the rig in one (docs/engine.md §2.6).
 
 The spall is a few millimetres of the race: most of the time one ball of the damaged bearing
@@ -10,12 +10,12 @@ transients that a step of several µs damps away. Each step:
    ``simulation.impact_margin`` seconds and two steps — of the defect's centre
    (:func:`select_held`): the inner-race pit turning with the shaft, the outer-race pit, the
    ball defect at either race.
-2. **The held ball alone, m sub-steps of ROS2** (:func:`advance_held_balls`) over its own
+2. **The held ball alone, m sub-steps of rosenbrock_w2** (:func:`advance_held_balls`) over its own
    (x, y, φ; ẋ, ẏ, φ̇), its W from its own four contacts (rebuilt every sub-step, and again
    when a contact stiffens within it), everything it touches — inner ring, outer ring, cage —
    moving along the prediction q(τ) = q + τq̇ + ½τ²ā, q̇(τ) = q̇ + τā with ā the previous
    step's mean acceleration Δq̇/h (which carries that ball's own forces).
-3. **Its forces, handed over exactly.** A ROS2 step advances the ball's velocity by
+3. **Its forces, handed over exactly.** A rosenbrock_w2 step advances the ball's velocity by
    (h/2)[(f₁ + γhJk₁) + (f₂ + γhJk₂)]: the trapezoid of each stage's force plus its implicit
    part. Each contact's share of that — its N and F_t at the stage plus dN = k dδ + c dδ̇ and
    dF_t = −μ dN − μ′N ds over the implicit increment γh k — is reacted on the body it touches
@@ -26,7 +26,7 @@ transients that a step of several µs damps away. Each step:
    is the held force the global step applies to the rest
    (:attr:`~rotor_rig.model.system_model.RhsOutputs.held_forces`), with the dissipation and
    input power of the ball's contacts (trapezoid per sub-step) into the power accounts.
-4. **The rest, one ROS2 step**, with the held balls out of its J and its right-hand sides
+4. **The rest, one rosenbrock_w2 step**, with the held balls out of its J and its right-hand sides
    (:func:`~rotor_rig.model.bearing.bearing_dynamics`); the held balls then take their
    sub-stepped end states (:func:`place_held_balls`).
 
@@ -97,7 +97,7 @@ from ..model.system_model import (
     RhsOutputs,
     SystemModel,
 )
-from .ros2_jacobians import ball_block, ball_linearisation_jumped, merge_ball_linearisation
+from .rosenbrock_w2_jacobians import ball_block, ball_linearisation_jumped, merge_ball_linearisation
 from .small_solvers import inverse3
 
 __all__ = ["ImpactWork", "advance_held_balls", "impact_work", "place_held_balls", "select_held"]
@@ -328,7 +328,7 @@ def _solve_ball(gh: float, jac: Array, r: Array, k: Array) -> None:
 @nb.njit(cache=True)
 def advance_held_balls(h: float, m: int, t: float, y: Array, model: SystemModel, d: DriveInputs, rate: Array,
                        held: NDArray[np.bool_], stage1: RhsOutputs, iw: ImpactWork, gamma: float) -> None:
-    """Advance each ``held`` ball m ROS2 sub-steps of h/m over [t, t + h] (module docstring,
+    """Advance each ``held`` ball m rosenbrock_w2 sub-steps of h/m over [t, t + h] (module docstring,
     steps 2–3), the bodies it touches along the prediction from ``y`` with the mean rate
     ``rate``: its end state into ``iw.ends`` (its start into ``iw.starts``), its contact rows
     at t into ``stage1.contacts``, and per bearing the mean force the held balls exert on the

@@ -1,4 +1,4 @@
-"""The second-order step for dynamic balls: the Rosenbrock-W method ROS2 (docs/engine.md §2).
+"""The second-order step for dynamic balls: the Rosenbrock-W method rosenbrock_w2 (docs/engine.md §2).
 
 Verwer, Spee, Blom & Hundsdorfer (SIAM J. Sci. Comput. 20, 1999): with W = I − hΓJ for *any*
 approximation J of ∂f/∂y (and any Γ),
@@ -12,10 +12,10 @@ L-stable for the part J captures. If f(y*) = 0 then k1 = k2 = 0: a fixed point o
 is a fixed point of the step, so steady slip and drag torque are the model's, not the step's
 (docs/model.md §6.1).
 
-J and W: :mod:`~rotor_rig.engine.ros2_jacobians`; the solves: :mod:`~rotor_rig.engine.ros2_solve`.
+J and W: :mod:`~rotor_rig.engine.rosenbrock_w2_jacobians`; the solves: :mod:`~rotor_rig.engine.rosenbrock_w2_solve`.
 A contact that stiffens within the step (closing, the damping spike at a pit's corner)
 rebuilds W from the stiffer of the two linearisations and redoes the stages
-(:func:`ros2_stages`). The step's accelerometer sample is its mean ring acceleration
+(:func:`rosenbrock_w2_stages`). The step's accelerometer sample is its mean ring acceleration
 (:func:`~rotor_rig.engine.step_acceleration.record_step_acceleration`).
 """
 
@@ -35,7 +35,7 @@ from ..model.state_layout import rotor_speed
 from ..model.system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
 from .impact_substeps import advance_held_balls, impact_work, place_held_balls, select_held
 from .recording import StepRecords, record_step
-from .ros2_jacobians import (
+from .rosenbrock_w2_jacobians import (
     RosenbrockState,
     bearing_w,
     build_w,
@@ -44,7 +44,7 @@ from .ros2_jacobians import (
     linearisation_jumped,
     merge_linearisation,
 )
-from .ros2_solve import apply_contact_rows, apply_w_inverse, solve_work
+from .rosenbrock_w2_solve import apply_contact_rows, apply_w_inverse, solve_work
 from .step_acceleration import record_step_acceleration
 
 __all__ = ["StepWork", "rosenbrock_w2_steps", "step_work"]
@@ -53,13 +53,13 @@ Array = NDArray[np.float64]
 
 
 class StepWork(NamedTuple):
-    """Scratch of one ROS2 step (allocated once per chunk by :func:`step_work`)."""
+    """Scratch of one rosenbrock_w2 step (allocated once per chunk by :func:`step_work`)."""
     k1: Array
     y2: Array           # the stage-2 state y_n + h k1
     acc: Array          # the step's mean Δẏ/h
     stage1: RhsOutputs  # f(t_n, y_n) and its outputs (no sensor values: the step records its own)
     stage2: RhsOutputs  # f(t_n + h, y2) — its dy becomes k2
-    jac: Array          # W's scratch (:func:`~rotor_rig.engine.ros2_jacobians.jacobian_work`)
+    jac: Array          # W's scratch (:func:`~rotor_rig.engine.rosenbrock_w2_jacobians.jacobian_work`)
     solve: Array        # the solves' scratch
     shape: Array        # a ring's shapes at one contact (m_max)
 
@@ -80,11 +80,11 @@ def step_work(y: Array, model: SystemModel) -> StepWork:
 
 
 @nb.njit(cache=True, inline="always")
-def ros2_stages(hs: float, t: float, y: Array, model: SystemModel, d: DriveInputs, st: RosenbrockState,
+def rosenbrock_w2_stages(hs: float, t: float, y: Array, model: SystemModel, d: DriveInputs, st: RosenbrockState,
                 w: StepWork) -> None:
     """k1 = W⁻¹ f1, y2 = y + hs k1, f(t + hs, y2) into ``w.stage2``; when a contact stiffens
     within the step (closing, a pit edge's damping) W is rebuilt from the stiffer of the two
-    linearisations and the stages redone (W only changes: still ROS2)."""
+    linearisations and the stages redone (W only changes: still rosenbrock_w2)."""
     last = y.size
     k1 = w.k1
     y2 = w.y2
@@ -105,7 +105,7 @@ def ros2_stages(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
 
 
 @nb.njit(cache=True, inline="always")
-def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInputs, st: RosenbrockState,
+def rosenbrock_w2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInputs, st: RosenbrockState,
                 w: StepWork) -> None:
     """k2 = W⁻¹(f2 − 2k1), y ← y + hs(3/2 k1 + 1/2 k2), w.acc ← 3/2 k1 + 1/2 k2 (the step's
     mean Δẏ/h); a prescribed spin is set to its profile at t + hs."""
@@ -131,7 +131,7 @@ def ros2_finish(hs: float, t: float, y: Array, model: SystemModel, d: DriveInput
 def rosenbrock_w2_steps(nsteps: int, h: float, t0: float, y: Array, model: SystemModel, inputs: DriveInputs,
                         st: RosenbrockState, rec: StepRecords, step0: int, jac_every: int, substeps: int,
                         margin: float) -> bool:
-    """Advance ``y`` in place by ``nsteps`` ROS2 steps of h from t0 (module docstring);
+    """Advance ``y`` in place by ``nsteps`` rosenbrock_w2 steps of h from t0 (module docstring);
     records every step's start values into ``rec`` (:func:`~rotor_rig.engine.recording.record_step`,
     :func:`~rotor_rig.engine.step_acceleration.record_step_acceleration`). W is refactored when
     the global step index ``step0`` + step is a multiple of ``jac_every`` (or was last built
@@ -160,8 +160,8 @@ def rosenbrock_w2_steps(nsteps: int, h: float, t0: float, y: Array, model: Syste
         record_step(step, y, model, w.stage1, d.torque, rec)
         if (step0 + step) % jac_every == 0 or st.jac_h[0] != h or held_changed(st, held):
             build_w(h, t, y, w.stage1.contacts, model, st, w.jac, held)
-        ros2_stages(h, t, y, model, d, st, w)
-        ros2_finish(h, t, y, model, d, st, w)
+        rosenbrock_w2_stages(h, t, y, model, d, st, w)
+        rosenbrock_w2_finish(h, t, y, model, d, st, w)
         if any_held:
             place_held_balls(h, y, model, held, iw, w.acc)
         record_step_acceleration(step, t, w.acc, model, rec)

@@ -1,13 +1,13 @@
-"""How the ROS2 step damps and detunes each mode of the linearised rig (docs/engine.md §2.6).
+"""How the rosenbrock_w2 step damps and detunes each mode of the linearised rig (docs/engine.md §2.6).
 
 About a state y of the rig, J = ∂f/∂y (central differences of the right-hand side) has the
-rig's modes as its eigenvalues λ. The ROS2 step applied to ẏ = J y is y ← A y with
+rig's modes as its eigenvalues λ. The rosenbrock_w2 step applied to ẏ = J y is y ← A y with
 
     K1 = W⁻¹J,  K2 = W⁻¹(J(I + hK1) − 2K1),  A = I + h(3/2 K1 + 1/2 K2),
 
-W the engine's own (factored by :func:`~rotor_rig.engine.ros2_jacobians.build_w` from the
+W the engine's own (factored by :func:`~rotor_rig.engine.rosenbrock_w2_jacobians.build_w` from the
 contact table at y, its inverse applied column by column by
-:func:`~rotor_rig.engine.ros2_solve.apply_w_inverse`). Each mode's numerical eigenvalue μ of
+:func:`~rotor_rig.engine.rosenbrock_w2_solve.apply_w_inverse`). Each mode's numerical eigenvalue μ of
 A (the one nearest e^{λh}) gives its decay rate −Re ln μ / h and frequency Im ln μ / h, as
 ratios to the model's: a decay ratio of 2 is a mode the step damps at twice the model's own
 rate, a frequency ratio of 0.9 one it rings 10 % low.
@@ -19,8 +19,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..model.assembly import RotorBearingSystem
-from .ros2_jacobians import build_w, jacobian_work, rosenbrock_state
-from .ros2_solve import apply_w_inverse, solve_work
+from .rosenbrock_w2_jacobians import build_w, jacobian_work, rosenbrock_state
+from .rosenbrock_w2_solve import apply_w_inverse, solve_work
 from .steppers import NORMAL_GAMMA
 
 __all__ = ["linearised", "mode_table", "step_amplification", "w_inverse"]
@@ -46,7 +46,7 @@ def linearised(system: RotorBearingSystem, t: float, y: Array) -> Array:
 
 
 def w_inverse(system: RotorBearingSystem, t: float, y: Array, h: float, normal_damping: str) -> Array:
-    """W⁻¹ of the engine's ROS2 step of h at (t, y), ``simulation.contact_normal_damping``
+    """W⁻¹ of the engine's rosenbrock_w2 step of h at (t, y), ``simulation.contact_normal_damping``
     ``normal_damping``, no ball held, as a dense matrix."""
     model = system.kernel_model()
     cfg = system.cfg
@@ -67,7 +67,7 @@ def w_inverse(system: RotorBearingSystem, t: float, y: Array, h: float, normal_d
 
 
 def step_amplification(J: Array, Wi: Array, h: float) -> Array:
-    """A of the ROS2 step y ← A y for ẏ = J y with W⁻¹ = ``Wi`` (module docstring)."""
+    """A of the rosenbrock_w2 step y ← A y for ẏ = J y with W⁻¹ = ``Wi`` (module docstring)."""
     n = J.shape[0]
     K1 = Wi @ J
     K2 = Wi @ (J @ (np.eye(n) + h * K1) - 2 * K1)

@@ -20,12 +20,12 @@ from ..model.assembly import RotorBearingSystem, assembly_rhs
 from ..model.system_model import DriveInputs, SystemModel
 from .linearly_implicit_euler import linearly_implicit_euler_steps, ring_steps
 from .recording import StepRecords
-from .ros2_jacobians import GAMMA, GAMMA_RING, rosenbrock_state
 from .rosenbrock_w2 import rosenbrock_w2_steps
+from .rosenbrock_w2_jacobians import GAMMA, GAMMA_RING, rosenbrock_state
 
 __all__ = ["NORMAL_GAMMA", "LinearlyImplicitEuler", "RosenbrockW2", "Stepper", "stepper_for"]
 
-# simulation.contact_normal_damping → the ROS2 step's γ along each ball's contact normal
+# simulation.contact_normal_damping → the rosenbrock_w2 step's γ along each ball's contact normal
 # (docs/engine.md §2.6): both roots of the L-stable family
 NORMAL_GAMMA = {"strong": GAMMA, "weak": GAMMA_RING}
 
@@ -58,7 +58,7 @@ def _copied(arrays: tuple) -> tuple:
 
 
 class RosenbrockW2:
-    """The second-order Rosenbrock-W step ROS2 (docs/engine.md §2) with W rebuilt every
+    """The second-order Rosenbrock-W step rosenbrock_w2 (docs/engine.md §2) with W rebuilt every
     ``jac_every`` steps, the balls' γ along their contact normal from
     ``simulation.contact_normal_damping`` (docs/engine.md §2.6), and the balls at a defect in
     ``simulation.impact_substeps`` sub-steps (docs/engine.md §2.7)."""

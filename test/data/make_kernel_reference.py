@@ -13,8 +13,8 @@ new state's largest difference relative to its largest entry.
 
 Cases (one pit inside a loaded contact each, rig spun up to 3600 rpm for 30 ms): inner-race pit,
 inner-race velocity source, outer-race pit, ball defect — on the dataset model (dynamic balls,
-waviness, inextensional ring, ROS2) — the inner-race pit on the paper model (rotating ring with
-the breathing mode) with ROS2 and with the first-order step, and on the fast preset
+waviness, inextensional ring, rosenbrock_w2) — the inner-race pit on the paper model (rotating ring with
+the breathing mode) with rosenbrock_w2 and with the first-order step, and on the fast preset
 (quasi-static bearing, first-order step). Per case: the state, and f(t, y) with its contact
 table, bearing outputs, sensor values and ring forces; then the state after 40 steps.
 """

@@ -1,4 +1,4 @@
-"""v ← W⁻¹ v with the factored blocks of :class:`~rotor_rig.engine.ros2_jacobians.RosenbrockState`
+"""v ← W⁻¹ v with the factored blocks of :class:`~rotor_rig.engine.rosenbrock_w2_jacobians.RosenbrockState`
 (docs/engine.md §2.2): per bearing the balls' arrowhead through the Schur complement of its
 hub (the cage and the outer ring), in velocity form; the parts with J = 0 (rotor, accounting)
 are unchanged; the integrated contacts' δ rows (docs/model.md §3.11) by
@@ -41,7 +41,7 @@ from ..model.state_layout import (
     ring_rate,
 )
 from ..model.system_model import SystemModel
-from .ros2_jacobians import GAMMA_RING, RosenbrockState
+from .rosenbrock_w2_jacobians import GAMMA_RING, RosenbrockState
 from .small_solvers import lu_solve
 
 __all__ = ["apply_contact_rows", "apply_w_inverse", "solve_work"]
@@ -57,7 +57,7 @@ def solve_work(Z: int, m_max: int) -> int:
 @nb.njit(cache=True, inline="always")
 def apply_w_inverse(h: float, v: Array, model: SystemModel, st: RosenbrockState, w: Array) -> None:
     """v ← W⁻¹ v, in place, bearing by bearing in velocity form (module docstring of
-    :mod:`~rotor_rig.engine.ros2_jacobians`): ρ = r_v + hΓA_q r_q for the balls and the hub,
+    :mod:`~rotor_rig.engine.rosenbrock_w2_jacobians`): ρ = r_v + hΓA_q r_q for the balls and the hub,
     t_j = V_jj⁻¹ρ_j, the hub's S_h k_h = ρ_h − Σ_j V_hj t_j, then k_j = t_j − X_j k_h and every
     k_q = r_q + hΓk_v — each ball's coupling to the ring through its vectors (rank ≤ 2).
     ``w``: scratch of ≥ :func:`solve_work` floats."""

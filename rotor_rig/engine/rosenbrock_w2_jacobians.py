@@ -1,4 +1,4 @@
-"""The ROS2 step's W = I − hΓJ: built, factored and kept (docs/engine.md §2.2).
+"""The rosenbrock_w2 step's W = I − hΓJ: built, factored and kept (docs/engine.md §2.2).
 
 J is block-diagonal, one block per bearing with its outer ring — what makes the bearing stiff
 and what the ring's modes are made of:
@@ -21,7 +21,7 @@ A W-method keeps order 2 with any J and any Γ.
 W is solved in velocity form: every q row reads k_q − hΓk_v = r_q, so k_q = r_q + hΓk_v and the
 q̇ rows become V k_v = ρ with V = I − hΓ(A_v + A_q hΓ) and ρ = r_v + hΓA_q r_q — per bearing an
 arrowhead of 3×3 ball blocks around the hub (3 cage rates + m ring rates), eliminated through
-the hub's Schur complement (:mod:`~rotor_rig.engine.ros2_solve`).
+the hub's Schur complement (:mod:`~rotor_rig.engine.rosenbrock_w2_solve`).
 
 A contact that stiffens within the step (closing, the damping spike at a pit's corner) is
 caught by :func:`linearisation_jumped`; W is then rebuilt from the stiffer of the two
