@@ -119,7 +119,7 @@ def test_a_band_down_to_millihertz_is_scaled_to_its_rms_without_a_buffer_of_its_
     bg = MachineBackground(cfg.background, RATE, 2, ANGLES, seed=7)
     lo, hi = band
     enbw = (hi - lo) * (math.pi / 8) / math.sin(math.pi / 8)    # a Butterworth band-pass, 4 poles per edge
-    assert bg._gain ** -2 == pytest.approx(2.0 / RATE * enbw, rel=0.02)
+    assert bg.broadband_gain ** -2 == pytest.approx(2.0 / RATE * enbw, rel=0.02)
     _, angle, speed = steady(int(RATE * 2))
     x = bg.signal(0, 1.0 / RATE, angle, speed)[int(RATE * 0.05):]
     np.testing.assert_allclose(np.sqrt(np.mean(x ** 2, axis=0)), 0.5, rtol=0.03)

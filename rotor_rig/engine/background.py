@@ -69,6 +69,12 @@ class MachineBackground:
         self._gain = 1.0 / math.sqrt(_noise_power(self._sos, self.rate, config.broadband_band[0]))
         self.reset()
 
+    @property
+    def broadband_gain(self) -> float:
+        """The white noise's scale (per unit RMS) that makes the band-passed broadband floor
+        ``broadband_rms`` at the reference speed: 1/√(the filter's noise power gain)."""
+        return self._gain
+
     def reset(self) -> None:
         """Back to the start of a run (the same noise again)."""
         self._rng = np.random.default_rng(np.random.SeedSequence([self.seed, RNG_STREAM]))
