@@ -1,7 +1,8 @@
 """One contact or one bearing of the kernels called from Python with plain arguments, for the
 tests that probe a single contact (gradients of its potential, its linearisation columns):
-the kernels themselves take the race profiles and ring values their callers compute, and write
-into the system's contact table (docs/engine.md §8)."""
+the race at the contact from the bearing's own helpers (``inner_race_surface``,
+``outer_race_surface``), the defects from its fault rows, the row of the contact table out
+(docs/engine.md §8)."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import weakref
 import numpy as np
 
 from rotor_rig.model.assembly import kernel_model
-from rotor_rig.model.bearing import Bearing
+from rotor_rig.model.bearing import Bearing, inner_race_surface, outer_race_surface
 from rotor_rig.model.contact import (
     CONTACT_COLS,
     CONTACT_INNER,
@@ -24,9 +25,8 @@ from rotor_rig.model.contact import (
 )
 from rotor_rig.model.faults import fault_table
 from rotor_rig.model.quasi_static_bearing import quasi_static_bearing
-from rotor_rig.model.ring import OuterRing, RingParams, ring_accelerations, ring_blocks, ring_deformation_at
+from rotor_rig.model.ring import OuterRing, RingParams, ring_accelerations, ring_blocks
 from rotor_rig.model.ring import ring_point_values as _point_values
-from rotor_rig.model.waviness import waviness_at
 
 __all__ = ["inner_contact", "outer_contact", "pocket", "quasi_static_call", "ring_qdd", "ring_values"]
 
@@ -34,12 +34,8 @@ __all__ = ["inner_contact", "outer_contact", "pocket", "quasi_static_call", "rin
 def inner_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, damaged, out):
     """The ball–inner race contact with the race's profile at the contact; its row into ``out``."""
     p = bearing.params
-    W = dW = 0.0
     ct, st = math.cos(th), math.sin(th)
-    if p.wavy_inner:
-        rho = math.hypot(bx - rx, by - ry)
-        nx, ny = (bx - rx) / rho, (by - ry) / rho
-        W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, bearing.wav_inner[None], 0)
+    W, dW = inner_race_surface(p, bearing.wav_inner[None], 0, bx, by, rx, ry, ct, st)
     faults, count = fault_table([bearing.faults])
     table = np.zeros((1, 1, 4, CONTACT_COLS))
     res = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, ct, st, faults,
@@ -55,17 +51,11 @@ def outer_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, damaged, order, 
     generalized forces to ``Q``; the row into ``out``."""
     p = bearing.params
     m = len(q)
-    rho = math.hypot(bx, by)
-    nx, ny = bx / rho, by / rho
-    c_th, s_th = nx * ring_cos + ny * ring_sin, ny * ring_cos - nx * ring_sin
     shapes = np.zeros(2 * max(m, 1))
-    y = np.concatenate([np.asarray(q, float), np.asarray(qd, float)])
-    uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, np.asarray(order, np.int64).reshape(1, m),
-                                             np.ascontiguousarray(coef, float).reshape(1, m, 4), 0, m, m, y, 0, shapes)
-    if p.wavy_outer:
-        W, dW = waviness_at(c_th, s_th, bearing.wav_outer[None], 0)
-        uR += W
-        duR += dW
+    uR, duR, uRd, uthd = outer_race_surface(p, np.asarray(order, np.int64).reshape(1, m),
+                                            np.ascontiguousarray(coef, float).reshape(1, m, 4), bearing.wav_outer[None],
+                                            0, m, m, np.concatenate([np.asarray(q, float), np.asarray(qd, float)]), 0,
+                                            bx, by, ring_cos, ring_sin, shapes)
     faults, count = fault_table([bearing.faults])
     table = np.zeros((1, 1, 4, CONTACT_COLS))
     fx, fy, tq, diss, p_ring, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, faults,

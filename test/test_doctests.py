@@ -42,10 +42,7 @@ def test_the_scan_finds_the_packages_examples():
 
 # examples known to fail, in code this suite's author may not change; strict: the day one is
 # fixed, its XPASS says to drop it here
-KNOWN_FAILURES = {
-    "rotor_rig.model.waviness": "waviness_table's example expects 1e-06 where NumPy 2 prints np.float64(1e-06) "
-                                "(the example wants a float(...) round the element)",
-}
+KNOWN_FAILURES: dict[str, str] = {}   # module: why its examples are expected to fail (strict xfail)
 
 
 @pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.xfail(reason=KNOWN_FAILURES[n], strict=True))

@@ -77,9 +77,49 @@ from .system_model import (
 )
 from .waviness import waviness_at, waviness_table
 
-__all__ = ["Bearing", "bearing_dynamics"]
+__all__ = ["Bearing", "bearing_dynamics", "inner_race_surface", "outer_race_surface"]
 
 Array = NDArray[np.float64]
+
+
+# --------------------------------------------------------------------------- the races at a contact
+
+@nb.njit(cache=True, inline="always")
+def inner_race_surface(p: BearingParams, wav_inner: Array, b: int, bx: float, by: float, rx: float, ry: float,
+                       ct: float, st: float) -> tuple[float, float]:
+    """The inner race's waviness W(α − θ) (m) and dW/dφ (m/rad) at the contact of the ball at
+    (``bx``, ``by``), the inner ring centred at (``rx``, ``ry``) and turned by θ (``ct``, ``st`` =
+    cos θ, sin θ; docs/model.md §3.10); (0, 0) for a round race."""
+    if not p.wavy_inner:
+        return 0.0, 0.0
+    dx = bx - rx
+    dyr = by - ry
+    rho = math.sqrt(dx * dx + dyr * dyr)
+    nx = dx / rho
+    ny = dyr / rho
+    return waviness_at(nx * ct + ny * st, ny * ct - nx * st, wav_inner, b)
+
+
+@nb.njit(cache=True, inline="always")
+def outer_race_surface(p: BearingParams, ring_order: NDArray[np.int64], ring_coef: Array, wav_outer: Array, b: int,
+                       m: int, mc: int, y: Array, ro: int, bx: float, by: float, c_ring: float, s_ring: float,
+                       ring_shapes: Array) -> tuple[float, float, float, float]:
+    """The outer race at the contact of the ball at (``bx``, ``by``): u_R, ∂u_R/∂θ, ∂u_R/∂t, ∂u_θ/∂t
+    at the contact's material angle θ_c = α − Ωt (``c_ring``, ``s_ring`` = cos Ωt, sin Ωt) — ring
+    ``b``'s deformation (its ``m`` coordinates at ``ro`` in ``y``, the first ``mc`` moving the race)
+    plus the race's waviness (docs/model.md §3.2, §3.10, §4.2); the ring's shapes there are kept in
+    ``ring_shapes`` for its load (:func:`~rotor_rig.model.ring.ring_load_at`)."""
+    rho = math.sqrt(bx * bx + by * by)
+    nx = bx / rho
+    ny = by / rho
+    c_th = nx * c_ring + ny * s_ring
+    s_th = ny * c_ring - nx * s_ring
+    uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, ring_order, ring_coef, b, m, mc, y, ro, ring_shapes)
+    if p.wavy_outer:
+        W, dW = waviness_at(c_th, s_th, wav_outer, b)
+        uR += W
+        duR += dW
+    return uR, duR, uRd, uthd
 
 
 # --------------------------------------------------------------------------- one bearing
@@ -162,14 +202,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
             s_o = y[contact_state(so, Z, CONTACT_STATE_OUTER, j)]
             s_e = y[contact_state(so, Z, CONTACT_STATE_POCKET, j)]
         # -- inner race
-        W, dW = 0.0, 0.0
-        if p.wavy_inner:   # W(α − θ) of the profile turning with the shaft
-            dx = bx - rx
-            dyr = by - ry
-            rho = math.sqrt(dx * dx + dyr * dyr)
-            nx = dx / rho
-            ny = dyr / rho
-            W, dW = waviness_at(nx * ct + ny * st, ny * ct - nx * st, wav_inner, b)
+        W, dW = inner_race_surface(p, wav_inner, b, bx, by, rx, ry, ct, st)
         fx, fy, tqb, tq_r, d = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, ct, st,
                                                   faults, n_faults, W, dW, contacts, b, j, s_i)
         f_irx -= fx
@@ -178,18 +211,9 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         diss += d
         fbx = fx + p.m_b * p.gx
         fby = fy + p.m_b * p.gy
-        # -- outer race: the ring's deformation and the race's waviness at the contact's
-        # material angle θ_c = α − Ωt, the ring's shapes there kept for its load
-        rho = math.sqrt(bx * bx + by * by)
-        nx = bx / rho
-        ny = by / rho
-        c_th = nx * c_ring + ny * s_ring
-        s_th = ny * c_ring - nx * s_ring
-        uR, duR, uRd, uthd = ring_deformation_at(c_th, s_th, ring_order, ring_coef, b, m, mc, y, ro, ring_shapes)
-        if p.wavy_outer:
-            W, dW = waviness_at(c_th, s_th, wav_outer, b)
-            uR += W
-            duR += dW
+        # -- outer race: the ring's deformation and the race's waviness at the contact
+        uR, duR, uRd, uthd = outer_race_surface(p, ring_order, ring_coef, wav_outer, b, m, mc, y, ro, bx, by, c_ring,
+                                                s_ring, ring_shapes)
         fx, fy, tq_b, d, pr, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, faults, n_faults, uR, duR, uRd,
                                                         uthd, contacts, b, j, s_o)
         ring_load_at(ring_shapes, mc, N, -Ft, ring_forces, b)

@@ -62,7 +62,7 @@ def waviness_table(orders: tuple[int, ...], amplitudes: tuple[float, ...], phase
     Examples
     --------
     >>> t = waviness_table((3,), (1e-6,), (0.0,))
-    >>> t.shape, t[0, 3]
+    >>> t.shape, float(t[0, 3])
     ((2, 4), 1e-06)
     """
     if not orders:
