@@ -63,6 +63,7 @@ from .state_layout import (
     cage_velocity,
     contact_state,
 )
+from .surface_defects import FAULT_SURFACE, SURFACE_INNER_RACE, SURFACE_OUTER_RACE
 from .system_model import (
     HELD_CAGE_TORQUE,
     HELD_CAGE_X,
@@ -180,8 +181,15 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     c_cage, s_cage = math.cos(cth), math.sin(cth)
     ring_angle = p.ring_speed * t
     c_ring, s_ring = (1.0, 0.0) if ring_angle == 0.0 else (math.cos(ring_angle), math.sin(ring_angle))
-    n_faults = model.fault_count[b] if damaged else 0   # the defects in force (docs/model.md §3.5)
-    ct, st = (math.cos(th), math.sin(th)) if p.wavy_inner or n_faults > 0 else (1.0, 0.0)
+    # the defects in force (docs/model.md §3.5), handed to the race contacts whose surfaces they are on
+    n_faults = model.fault_count[b] if damaged else 0
+    n_inner, n_outer = 0, 0
+    for k in range(n_faults):
+        if faults[b, k, FAULT_SURFACE] != SURFACE_OUTER_RACE:   # the inner race or a ball
+            n_inner = n_faults
+        if faults[b, k, FAULT_SURFACE] != SURFACE_INNER_RACE:   # the outer race or a ball
+            n_outer = n_faults
+    ct, st = (math.cos(th), math.sin(th)) if p.wavy_inner or n_inner > 0 else (1.0, 0.0)
     any_held = False
     for j in range(j_first, j_last):
         if held[b, j]:
@@ -204,7 +212,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         # -- inner race
         W, dW = inner_race_surface(p, wav_inner, b, bx, by, rx, ry, ct, st)
         fx, fy, tqb, tq_r, d = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, ct, st,
-                                                  faults, n_faults, W, dW, contacts, b, j, s_i)
+                                                  faults, n_inner, W, dW, contacts, b, j, s_i)
         f_irx -= fx
         f_iry -= fy
         tq_rotor += tq_r
@@ -214,7 +222,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         # -- outer race: the ring's deformation and the race's waviness at the contact
         uR, duR, uRd, uthd = outer_race_surface(p, ring_order, ring_coef, wav_outer, b, m, mc, y, ro, bx, by, c_ring,
                                                 s_ring, ring_shapes)
-        fx, fy, tq_b, d, pr, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, faults, n_faults, uR, duR, uRd,
+        fx, fy, tq_b, d, pr, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, faults, n_outer, uR, duR, uRd,
                                                         uthd, contacts, b, j, s_o)
         ring_load_at(ring_shapes, mc, N, -Ft, ring_forces, b)
         fbx += fx
