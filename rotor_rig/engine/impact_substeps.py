@@ -74,15 +74,7 @@ from ..model.state_layout import (
     rotor_rate_of,
     rotor_speed,
 )
-from ..model.surface_defects import (
-    FAULT_BALL,
-    FAULT_PHASE,
-    FAULT_SURFACE,
-    FAULT_WIDTH,
-    SURFACE_INNER_RACE,
-    SURFACE_OUTER_RACE,
-    wrap_angle,
-)
+from ..model.surface_defects import FAULT_WIDTH, defect_coordinate, defect_kinematics
 from ..model.system_model import (
     HELD_CAGE_TORQUE,
     HELD_CAGE_X,
@@ -168,21 +160,15 @@ def select_held(h: float, y: Array, model: SystemModel, d: DriveInputs, margin_t
             ad_i = (dx * (bvy - rvy) - dyr * (bvx - rvx)) / (dx * dx + dyr * dyr)   # α̇ about the inner ring
             ad_o = (bx * bvy - by * bvx) / (bx * bx + by * by)                      # α̇ about the outer ring
             near = False
-            for k in range(n_faults):
-                surface = faults[b, k, FAULT_SURFACE]
-                phase = faults[b, k, FAULT_PHASE]
+            for k in range(n_faults):   # each row at the inner contact (about the ring) and the outer
                 half = 0.5 * faults[b, k, FAULT_WIDTH]
-                if surface == SURFACE_INNER_RACE:
-                    x = p.r_i * wrap_angle(math.atan2(dyr, dx) - th - phase)
-                    near = near or _within(x, p.r_i * abs(ad_i - om), half, margin)
-                elif surface == SURFACE_OUTER_RACE:
-                    x = p.r_o * wrap_angle(math.atan2(by, bx) - phase)
-                    near = near or _within(x, p.r_o * abs(ad_o), half, margin)
-                elif j == int(faults[b, k, FAULT_BALL]):   # on the ball: at the inner contact (−n) or the outer (+n)
-                    x = p.r_b * wrap_angle(math.atan2(dyr, dx) + math.pi - bphi - phase)
-                    near = near or _within(x, p.r_b * abs(ad_i - bw), half, margin)
-                    x = p.r_b * wrap_angle(math.atan2(by, bx) - bphi - phase)
-                    near = near or _within(x, p.r_b * abs(ad_o - bw), half, margin)
+                for outer in (False, True):
+                    on, arm, _, body, rate, offset = defect_kinematics(faults, b, k, j, outer, p, th, bphi,
+                                                                       ad_o if outer else ad_i, om, bw)
+                    if on:
+                        alpha = math.atan2(by, bx) if outer else math.atan2(dyr, dx)
+                        near = near or _within(defect_coordinate(faults, b, k, alpha, arm, body, offset),
+                                               arm * abs(rate), half, margin)
             if near:
                 held[b, j] = True
                 any_held = True

@@ -12,14 +12,7 @@ from numpy.typing import NDArray
 
 from .contact import CONTACT_INNER, CONTACT_OUTER, OUT_DELTA, OUT_NORMAL
 from .ring import ring_deformation_at, ring_load_at, ring_radial_shapes
-from .surface_defects import (
-    FAULT_PHASE,
-    FAULT_SURFACE,
-    SURFACE_INNER_RACE,
-    SURFACE_OUTER_RACE,
-    defect_profile,
-    wrap_angle,
-)
+from .surface_defects import defect_coordinate, defect_kinematics, defect_profile
 from .system_model import SystemModel
 from .waviness import waviness_at
 
@@ -104,15 +97,15 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
             d_psi += dW
             d_th -= dW
         for k in range(n_faults):   # pits on the races (docs/model.md §3.5; no ball defect on massless balls)
-            if faults[b, k, FAULT_SURFACE] == SURFACE_INNER_RACE:     # turning with the shaft
-                D, dD = defect_profile(faults, b, k, p.r_i * wrap_angle(psi - th - faults[b, k, FAULT_PHASE]), p.r_b)
+            for outer in (False, True):   # the inner race's turns with the shaft, the outer race's is fixed
+                on, arm, radius, body, _, offset = defect_kinematics(faults, b, k, j, outer, p, th, 0.0, 0.0, 0.0, 0.0)
+                if not on:
+                    continue
+                D, dD = defect_profile(faults, b, k, defect_coordinate(faults, b, k, psi, arm, body, offset), radius)
                 delta -= D
-                d_psi -= dD * p.r_i
-                d_th += dD * p.r_i
-            elif faults[b, k, FAULT_SURFACE] == SURFACE_OUTER_RACE:   # fixed in the outer race
-                D, dD = defect_profile(faults, b, k, p.r_o * wrap_angle(psi - faults[b, k, FAULT_PHASE]), p.r_b)
-                delta -= D
-                d_psi -= dD * p.r_o
+                d_psi -= dD * arm
+                if not outer:
+                    d_th += dD * arm
         dd_th = xi * d_psi + d_th   # dδ/dθ along the kinematic cage
         ddelta = rvx * c + rvy * s - uRd + dd_th * om + duR * p.ring_speed
         for k in range(4):

@@ -41,6 +41,8 @@ __all__ = [
     "SURFACE_BALL",
     "SURFACE_INNER_RACE",
     "SURFACE_OUTER_RACE",
+    "defect_coordinate",
+    "defect_kinematics",
     "defect_profile",
     "defects_at_contact",
     "pit_depth",
@@ -163,6 +165,39 @@ def defect_profile(faults: Array, b: int, k: int, x: float, radius: float) -> tu
 
 
 @nb.njit(cache=True, inline="always")
+def defect_kinematics(faults: Array, b: int, k: int, j: int, outer: bool, p: BearingParams, th: float, bphi: float,
+                      alphad: float, om: float, bw: float) -> tuple[bool, float, float, float, float, float]:
+    """How ball ``j``'s race contact (``outer``: the outer race's, else the inner's) sees row ``k``
+    of bearing ``b``: whether the row is on one of the contact's two surfaces, the surface's
+    radius a (m), the radius of the body that falls into it (m), the angle β of the body the
+    surface turns with (rad; the inner ring at ``th``, the ball at ``bphi``, 0 for the outer
+    race), the contact point's rate α̇ − β̇ over it (rad/s; ``alphad`` the contact angle's rate,
+    ``om``, ``bw`` the ring's and the ball's spin), and π_c (π for a ball defect at its inner
+    contact, −n; else 0) — so that the contact is at x = a wrap(α + π_c − β − θ_D) on it."""
+    surface = faults[b, k, FAULT_SURFACE]
+    if surface == SURFACE_BALL:
+        if j != int(faults[b, k, FAULT_BALL]):
+            return False, 0.0, 0.0, 0.0, 0.0, 0.0
+        if outer:
+            return True, p.r_b, p.r_o, bphi, alphad - bw, 0.0
+        return True, p.r_b, p.r_i, bphi, alphad - bw, math.pi
+    if surface == SURFACE_INNER_RACE:
+        if outer:
+            return False, 0.0, 0.0, 0.0, 0.0, 0.0
+        return True, p.r_i, p.r_b, th, alphad - om, 0.0
+    if not outer:
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0
+    return True, p.r_o, p.r_b, 0.0, alphad, 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def defect_coordinate(faults: Array, b: int, k: int, alpha: float, arm: float, body: float, offset: float) -> float:
+    """The arc position x = a wrap(α + π_c − β − θ_D) (m) of a contact at angle ``alpha`` on row
+    ``k``'s surface, from the row's centre (``arm``, ``body``, ``offset``: :func:`defect_kinematics`)."""
+    return arm * wrap_angle(alpha + offset - body - faults[b, k, FAULT_PHASE])
+
+
+@nb.njit(cache=True, inline="always")
 def defects_at_contact(faults: Array, n_faults: int, b: int, j: int, outer: bool, p: BearingParams, nx: float,
                        ny: float, rho: float, ct: float, st: float, th: float, bphi: float, alphad: float, om: float,
                        bw: float) -> tuple[float, float, float, float, float, float, float]:
@@ -175,9 +210,10 @@ def defects_at_contact(faults: Array, n_faults: int, b: int, j: int, outer: bool
     geometry's share of δ̇ (m/s); the tangential share of the normal force over ρ; the inner
     ring's and the ball's torque arms per unit N (m); the velocity source's v_D (m/s) and its
     derivative over the ball's tangential velocity (docs/model.md §3.5, §3.11). A pit's drop D(x)
-    on a surface turning with a body at angle β is read at x = a wrap(α + π_c − β − θ_D) (arm a:
-    the surface's radius; π_c = π for a ball defect at its inner contact, −n), its slope enters
-    δ̇ with a(α̇ − β̇) and turns the normal force by dD/dx·a/ρ (docs/model.md §3.5).
+    at the contact's place on it (:func:`defect_kinematics`, :func:`defect_coordinate`) enters δ̇
+    with its slope times a(α̇ − β̇) and turns the normal force by dD/dx·a/ρ (docs/model.md §3.5).
+    A race's row is passed over without the contact angle's atan2 where the normal is farther
+    from its centre than it reaches.
     """
     D = 0.0
     dd = 0.0
@@ -189,30 +225,21 @@ def defects_at_contact(faults: Array, n_faults: int, b: int, j: int, outer: bool
     alpha = 0.0
     have_alpha = False
     for k in range(n_faults):
+        on, arm, radius, body, rate, offset = defect_kinematics(faults, b, k, j, outer, p, th, bphi, alphad, om, bw)
+        if not on:
+            continue
         surface = faults[b, k, FAULT_SURFACE]
-        if surface == SURFACE_BALL:
-            if j != int(faults[b, k, FAULT_BALL]):
-                continue
-            arm, radius, body, rate = p.r_b, (p.r_o if outer else p.r_i), bphi, alphad - bw
-            offset = 0.0 if outer else math.pi   # the defect touches the inner race at −n
-        elif surface == SURFACE_INNER_RACE:
-            if outer:
-                continue
+        if surface == SURFACE_INNER_RACE:   # its centre turned by θ
             c, s = faults[b, k, FAULT_COS], faults[b, k, FAULT_SIN]
             if nx * (ct * c - st * s) + ny * (st * c + ct * s) <= faults[b, k, FAULT_REACH]:
-                continue   # the normal is farther from the centre than the defect reaches
-            arm, radius, body, rate, offset = p.r_i, p.r_b, th, alphad - om, 0.0
-        else:
-            if not outer:
                 continue
+        elif surface == SURFACE_OUTER_RACE:
             if nx * faults[b, k, FAULT_COS] + ny * faults[b, k, FAULT_SIN] <= faults[b, k, FAULT_REACH]:
                 continue
-            arm, radius, body, rate, offset = p.r_o, p.r_b, 0.0, alphad, 0.0
         if not have_alpha:
             alpha = math.atan2(ny, nx)
             have_alpha = True
-        x = arm * wrap_angle(alpha + offset - body - faults[b, k, FAULT_PHASE])
-        d, slope = defect_profile(faults, b, k, x, radius)
+        d, slope = defect_profile(faults, b, k, defect_coordinate(faults, b, k, alpha, arm, body, offset), radius)
         D += d
         if faults[b, k, FAULT_PROFILE] == PROFILE_PIT:
             sa = slope * arm
