@@ -117,8 +117,7 @@ def summarize(cfg: RigConfig, streams: dict) -> dict:
                                    for tt in (1.0, 5.0, 10.0, 25.0) if tt + 0.1 <= dur}
     out["cage_to_shaft_speed"] = {f"{tt:g}": float(wc[_window(t_s, tt, 0.05)].mean() / w[_window(t_s, tt, 0.05)].mean())
                                   for tt in ORBIT_TIMES if tt + 0.05 <= dur}
-    out["kinematic_cage_ratio"] = cfg.bearing.inner_race_radius / (cfg.bearing.inner_race_radius
-                                                                   + cfg.bearing.outer_race_radius)
+    out["kinematic_cage_ratio"] = cfg.bearing.cage_ratio
     t_slip, slip = col(streams, "internals", f"bearing{b}_max_slip")
     k = int(np.argmax(slip))
     out["peak_slip_m_s"], out["peak_slip_at_s"] = float(slip[k]), float(t_slip[k])

@@ -238,6 +238,12 @@ class BearingConfig:
     def pitch_diameter(self) -> float:
         return (self.inner_race_contact_diameter + self.outer_race_contact_diameter) / 2
 
+    @property
+    def cage_ratio(self) -> float:
+        """ξ = r_i/(r_i + r_o): the kinematic cage's speed over the shaft's (rolling without slip,
+        outer ring still; docs/model.md §3.8)."""
+        return self.inner_race_radius / (self.inner_race_radius + self.outer_race_radius)
+
     def ball_mass(self, density: float) -> float:
         return density * math.pi / 6 * self.ball_diameter**3
 

@@ -288,7 +288,6 @@ class Bearing:
         k_series = (c.stiffness_inner ** (-2.0 / 3.0) + c.stiffness_outer ** (-2.0 / 3.0)) ** -1.5
         g = cfg.gravity.vector if gravity else (0.0, 0.0)
         Z = b.ball_count
-        cage_ratio = b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius)   # kinematic cage / shaft
         self.index = index
         # the defects on this bearing's surfaces (rows of the kernels' fault table, model/faults/)
         self.faults: list[SurfaceDefect] = defects_of(cfg, index)
@@ -307,7 +306,7 @@ class Bearing:
             k_s=k_series,
             c_s=0.5 * c.damping,
             qs_split=(k_series / c.stiffness_inner) ** (2.0 / 3.0),
-            cage_ratio=cage_ratio,
+            cage_ratio=b.cage_ratio,
             wavy_inner=bool(b.waviness.inner.orders), wavy_outer=bool(b.waviness.outer.orders),
             integrated=c.causality == "integrated")
         self.pocket_angle = 2 * np.pi * np.arange(Z) / Z   # ψ_j − θ_c of each pocket (rad)

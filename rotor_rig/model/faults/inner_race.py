@@ -20,8 +20,7 @@ ANGLE_REFERENCE = "body angle on the inner ring"   # what damage.phase_deg count
 def rated_passing_speed(cfg: RigConfig) -> float:
     """ẋ = r_i(α̇ − θ̇) of a ball on the kinematic cage at the rated speed (m/s, < 0)."""
     b = cfg.bearing
-    cage_ratio = b.inner_race_radius / (b.inner_race_radius + b.outer_race_radius)
-    return b.inner_race_radius * (cage_ratio - 1.0) * cfg.scenario.target_speed_rpm * RPM
+    return b.inner_race_radius * (b.cage_ratio - 1.0) * cfg.scenario.target_speed_rpm * RPM
 
 
 def defects(cfg: RigConfig, index: int) -> list[SurfaceDefect]:
