@@ -44,6 +44,7 @@ bearing:
   outer_race_contact_diameter: 0.031253 # m
   inner_groove_radius: 0.0030465        # m
   outer_groove_radius: 0.0032165        # m
+  clearance: 0.0                        # m, diametral radial clearance P_d (0: none, the paper)
   ball_model: dynamic                # dynamic (paper: every ball a rigid body) | quasi_static
   cage:
     mass: 0.014                 # kg

@@ -188,6 +188,11 @@ class BearingConfig:
     outer_race_contact_diameter: float = num("m", gt=0)
     inner_groove_radius: float = num("m", gt=0)
     outer_groove_radius: float = num("m", gt=0)
+    clearance: float = num(
+        "m", ge=0, le=1e-4,
+        doc="diametral radial clearance P_d = d_o − d_i − 2D of the unmounted bearing (docs/model.md §3.12); 0: none, "
+            "the paper's preloaded bearing. A 6202's ISO 5753-1 groups (bore 10–18 mm): C2 0–9 µm, CN 3–18 µm, "
+            "C3 11–25 µm, C4 18–33 µm. With P_d > 0 every race contact starts P_d/4 open (contact.preload must be 0)")
     ball_model: Literal["dynamic", "quasi_static"] = num(
         doc="dynamic: every ball a planar rigid body (the paper); quasi_static: massless balls on a "
             "kinematic cage, one Hertz contact pair in series per ball (the fast preset)")
@@ -536,6 +541,13 @@ class RigConfig:
         if ring.mean_radius + ring.thickness / 2 > brg.outer_diameter / 2 * (1 + 1e-9):
             raise ConfigError(f"{pre}outer_ring.thickness", ring.thickness,
                               f"ring outer surface a + h/2 must be ≤ outer_diameter/2 = {brg.outer_diameter / 2:.6g} m")
+        if brg.clearance > 0.0 and self.contact.preload > 0.0:
+            raise ConfigError(f"{pre}bearing.clearance", brg.clearance,
+                              f"a bearing has a clearance or a preload: contact.preload must be 0 with a clearance "
+                              f"(it is {self.contact.preload} N)")
+        if brg.clearance > 0.0 and self.contact.damping_model != "in_contact":
+            raise ConfigError(f"{pre}bearing.clearance", brg.clearance,
+                              "needs contact.damping_model in_contact (the paper's damping acts across an open gap)")
         if self.damage.depth >= brg.ball_radius:
             raise ConfigError(f"{pre}damage.depth", self.damage.depth,
                               f"must be < ball radius ({brg.ball_radius:.6g} m)")

@@ -294,7 +294,8 @@ class Bearing:
         self.has_damage_site = bool(self.faults)
         self.params = BearingParams(
             Z=Z, m_b=b.ball_mass(rho), I_b=b.ball_inertia(rho), r_b=b.ball_radius, r_i=b.inner_race_radius,
-            r_o=b.outer_race_radius, d0_i=c.preload_approach_inner, d0_o=c.preload_approach_outer,
+            r_o=b.outer_race_radius, d0_i=c.preload_approach_inner - 0.25 * b.clearance,
+            d0_o=c.preload_approach_outer - 0.25 * b.clearance,
             k_i=c.stiffness_inner, k_o=c.stiffness_outer, k_c=c.stiffness_cage, c_n=c.damping,
             damp_in_contact=c.damping_model == "in_contact", mu_a=c.friction.a, mu_b=c.friction.b,
             mu_c=c.friction.c, mu_d=c.friction.d, m_c=b.cage.mass, I_c=b.cage.moment_of_inertia,

@@ -106,8 +106,8 @@ class BearingParams(NamedTuple):
     r_b: float          # ball radius (m)
     r_i: float          # inner race contact radius (m)
     r_o: float          # outer race contact radius (m)
-    d0_i: float         # preload approach, inner (m)
-    d0_o: float         # preload approach, outer (m)
+    d0_i: float         # approach at the centred start, inner (m): the preload δ0, or −P_d/4 with a clearance
+    d0_o: float         # approach at the centred start, outer (m): as d0_i
     k_i: float          # Hertz κ, inner (N/m^1.5)
     k_o: float          # Hertz κ, outer
     k_c: float          # Hertz κ, cage pocket
