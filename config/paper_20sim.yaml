@@ -91,6 +91,16 @@ damage:
   source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up: Fig. 5(b)) | one_lobe (one sign)
   source_velocity: 0.015        # m/s, |v_D| on the profile's flat at the rated speed (source_speed rated or one_lobe; Fig. 5(b)'s ordinate)
   source_width: 3.0e-3          # m, the velocity source's span on the inner race (Fig. 5(b): ±φ of passing angle is 2 r_i φ)
+  growth:                       # the defect's growth over running time (docs/model.md §3.14), read by a run-to-failure series
+    law: none                   # none | exponential | paris | table
+    onset: 0.0                  # s of running time before the defect initiates (healthy until then)
+    initial_width: 0.1e-3       # m, its width at initiation
+    rate: 0.0                   # 1/s, exponential: dw/dt = rate·w
+    paris_coefficient: 0.0      # m per over-rolling cycle at initial_width under reference_load (paris)
+    paris_exponent: 3.0         # -, paris: the exponent on the stress-intensity range
+    reference_load: 100.0       # N, paris: the bearing's radial load at which paris_coefficient holds
+    table_time: []              # s, table: running times, increasing
+    table_width: []             # m, table: the width at each (0: healthy), non-decreasing
 
 outer_ring:
   model: flexible               # flexible | rigid

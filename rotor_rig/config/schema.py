@@ -29,6 +29,7 @@ __all__ = [
     "DiscConfig",
     "FrictionConfig",
     "GravityConfig",
+    "GrowthConfig",
     "HousingConfig",
     "ImbalanceConfig",
     "LoadConfig",
@@ -306,6 +307,52 @@ class ContactConfig:
         return (self.stiffness_inner ** (-2.0 / 3.0) + self.stiffness_outer ** (-2.0 / 3.0)) ** -1.5
 
 
+GROWTH_LAWS = ("none", "exponential", "paris", "table")
+
+
+@dataclass(frozen=True)
+class GrowthConfig:
+    """How the defect's width grows with running time (docs/model.md §3.14,
+    ``rotor_rig/model/damage_growth.py``): healthy until ``onset``, then a defect of
+    ``initial_width`` that grows by ``law``; read by a run-to-failure series (docs/datasets.md §6),
+    not by a single run (its defect is ``damage.width``)."""
+    law: Literal["none", "exponential", "paris", "table"] = num(
+        doc="none: no growth; exponential: dw/dt = rate·w (the spall length's exponential growth in run-to-failure "
+            "tests); paris: dw/dN = paris_coefficient (w/initial_width)^(m/2) (F/reference_load)^(m/3), N the "
+            "defect's over-rolling cycles, F the bearing's radial load, m paris_exponent (a Paris law on the "
+            "stress-intensity range Δσ√(πw), Δσ ∝ the Hertz pressure ∝ F^(1/3)); table: the width at the running "
+            "times of table_time, linear between them")
+    onset: float = num("s", ge=0, le=1e9, doc="running time at which the defect initiates (healthy before; not used "
+                                                "by table)")
+    initial_width: float = num("m", gt=0, le=5e-3, doc="the defect's width at initiation (exponential, paris)")
+    rate: float = num("1/s", ge=0, le=1.0, doc="exponential: the growth rate λ, w = initial_width·e^(λ(t − onset))")
+    paris_coefficient: float = num("m", ge=0, le=1e-3,
+                                   doc="paris: dw/dN at initial_width under reference_load, m per over-rolling cycle")
+    paris_exponent: float = num("-", ge=0.5, le=10, doc="paris: the exponent m on the stress-intensity range "
+                                                        "(2–4 for bearing steels)")
+    reference_load: float = num("N", gt=0, le=1e5,
+                                doc="paris: the bearing's radial load at which paris_coefficient holds")
+    table_time: tuple[float, ...] = num("s", ge=0, le=1e9, doc="table: running times, increasing")
+    table_width: tuple[float, ...] = num("m", ge=0, le=5e-3, doc="table: the width at each time (0: healthy), "
+                                                                 "non-decreasing")
+
+    def check(self, path: str) -> None:
+        if self.law == "table":
+            if len(self.table_time) < 2 or len(self.table_width) != len(self.table_time):
+                raise ConfigError(f"{path}.table_width", list(self.table_width),
+                                  f"table needs at least two times and one width per time ({len(self.table_time)})")
+            if any(b <= a for a, b in zip(self.table_time, self.table_time[1:], strict=False)):
+                raise ConfigError(f"{path}.table_time", list(self.table_time), "must increase")
+            if any(b < a for a, b in zip(self.table_width, self.table_width[1:], strict=False)):
+                raise ConfigError(f"{path}.table_width", list(self.table_width), "must not decrease (a spall "
+                                                                                 "does not heal)")
+        if self.law == "exponential" and self.rate <= 0:
+            raise ConfigError(f"{path}.rate", self.rate, "exponential needs rate > 0 (1/s)")
+        if self.law == "paris" and self.paris_coefficient <= 0:
+            raise ConfigError(f"{path}.paris_coefficient", self.paris_coefficient,
+                              "paris needs paris_coefficient > 0 (m per cycle)")
+
+
 @dataclass(frozen=True)
 class DamageConfig:
     enabled: bool = num(doc="spall present at t = 0 (a service toggles it at run time)")
@@ -342,11 +389,15 @@ class DamageConfig:
         "m", gt=0, le=0.05,
         doc="the velocity source's span along the inner race, 2 r_i φ for a profile over the passing angle ±φ "
             "(Fig. 5(b): ±π/32, ticks at ±π/64; docs/model.md §3.11); pit_geometry ignores it")
+    growth: GrowthConfig
 
     def check(self, path: str) -> None:
         if self.formulation == "velocity_source" and self.location != "inner_race":
             raise ConfigError(f"{path}.formulation", self.formulation,
                               "velocity_source is the paper's inner-race damage: needs location inner_race")
+        if self.growth.law != "none" and self.location == "inner_and_outer_race":
+            raise ConfigError(f"{path}.growth.law", self.growth.law,
+                              "grows one defect site (inner_race, outer_race, ball): two spalls grow at two rates")
 
     @property
     def bearing_index(self) -> int:

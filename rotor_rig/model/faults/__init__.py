@@ -4,7 +4,9 @@ A fault type turns its part of a scenario into :class:`SurfaceDefect` rows of th
 table (:mod:`rotor_rig.model.surface_defects`); the contact kernels read the rows through one
 hook and never learn which type wrote them. A fault type is a module with ``NAME`` (its
 ``damage.location``), ``CODE`` (its tag in data-set file names), ``ANGLE_REFERENCE`` (what
-``damage.phase_deg`` counts from, a data-set label) and ``defects(cfg, index)``; adding one is
+``damage.phase_deg`` counts from, a data-set label) and ``defects(cfg, index)``; a single site
+also has ``over_rolling_per_revolution(cfg)`` (the load cycles per shaft turn that a growing
+defect counts, docs/model.md §3.14); adding one is
 that module and its line in :data:`FAULT_TYPES` (the sweep's ``fault`` axis and the export's labels
 read the registry).
 """

@@ -9,12 +9,20 @@ from ...config import RigConfig
 from ..surface_defects import SURFACE_BALL
 from .surface_defect import SurfaceDefect
 
-__all__ = ["ANGLE_REFERENCE", "CODE", "DEFECTIVE_BALL", "NAME", "defects"]
+__all__ = ["ANGLE_REFERENCE", "CODE", "DEFECTIVE_BALL", "NAME", "defects", "over_rolling_per_revolution"]
 
 NAME = "ball"
 CODE = "B"                                       # in data-set file names (docs/datasets.md)
 ANGLE_REFERENCE = "body angle on the ball"         # what damage.phase_deg counts from
 DEFECTIVE_BALL = 0   # the defect is on ball 1 (0-based index)
+
+
+def over_rolling_per_revolution(cfg: RigConfig) -> float:
+    """Contacts of a point of the ball with either race per shaft turn, 2 (1 − ξ) r_i / r_b (twice
+    BSF per shaft hertz: it meets the inner race and the outer race once each per turn of the ball
+    relative to the cage): the load cycles a growing defect counts (docs/model.md §3.14)."""
+    b = cfg.bearing
+    return 2.0 * (1.0 - b.cage_ratio) * b.inner_race_radius / b.ball_radius
 
 
 def defects(cfg: RigConfig, index: int) -> list[SurfaceDefect]:

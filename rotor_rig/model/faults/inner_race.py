@@ -10,7 +10,7 @@ from ...units import RPM
 from ..surface_defects import PROFILE_VELOCITY_SOURCE, SOURCE_RAMP, SURFACE_INNER_RACE
 from .surface_defect import SurfaceDefect
 
-__all__ = ["ANGLE_REFERENCE", "CODE", "NAME", "defects", "rated_passing_speed"]
+__all__ = ["ANGLE_REFERENCE", "CODE", "NAME", "defects", "over_rolling_per_revolution", "rated_passing_speed"]
 
 NAME = "inner_race"
 CODE = "IR"                                      # in data-set file names (docs/datasets.md)
@@ -21,6 +21,13 @@ def rated_passing_speed(cfg: RigConfig) -> float:
     """ẋ = r_i(α̇ − θ̇) of a ball on the kinematic cage at the rated speed (m/s, < 0)."""
     b = cfg.bearing
     return b.inner_race_radius * (b.cage_ratio - 1.0) * cfg.scenario.target_speed_rpm * RPM
+
+
+def over_rolling_per_revolution(cfg: RigConfig) -> float:
+    """Ball passes over a point of the inner race per shaft turn, Z (1 − ξ) (BPFI per shaft hertz,
+    kinematic cage): the load cycles a growing spall counts (docs/model.md §3.14)."""
+    b = cfg.bearing
+    return b.ball_count * (1.0 - b.cage_ratio)
 
 
 def defects(cfg: RigConfig, index: int) -> list[SurfaceDefect]:

@@ -1,0 +1,150 @@
+"""A defect that grows with running time: the law of ``damage.growth`` (docs/model.md §3.14).
+
+The defect site (``damage.location``: inner race, outer race or ball) is healthy until the
+growth's ``onset``, then carries a defect of ``initial_width`` that grows by one of the laws:
+
+- ``exponential`` — dw/dt = λ w: the spall length's exponential growth with running time
+  reported for run-to-failure tests at a constant condition;
+- ``paris`` — dw/dN = C (w/w₀)^(m/2) (F/F_ref)^(m/3): a Paris law da/dN = C′ ΔK^m on the
+  stress-intensity range ΔK ∝ Δσ √(π w), Δσ the Hertz pressure ∝ F^(1/3) (F the damaged
+  bearing's radial load), N the defect's over-rolling cycles (the fault type's
+  ``over_rolling_per_revolution`` × shaft turns), C the rate at w₀ under F_ref. m > 2 gives the
+  finite-life "late rise" of a crack-like growth; m = 2 is exponential in N;
+- ``table`` — the width at the user's running times, linear between them (a measured curve).
+
+The state (:class:`GrowthState`: running time, width, cycles since initiation) is advanced in
+closed form over an interval at a constant operating point (speed, load) — exact, so the width
+after k intervals is the same whether computed in one pass or resumed from any earlier state.
+Depth and edges stay ``damage.depth`` and the pit's (a spall lengthens along the race at the
+depth of the largest shear stress).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..config import RigConfig
+from .faults import FAULT_TYPES
+from .static_load import static_bearing_loads
+
+__all__ = ["DamageGrowth", "GrowthState", "OperatingPoint"]
+
+
+@dataclass(frozen=True)
+class GrowthState:
+    """Where the defect stands: ``running_time`` (s), ``width`` (m; 0 healthy) and ``cycles``
+    (over-rolling cycles since initiation)."""
+    running_time: float
+    width: float
+    cycles: float
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """The condition over an interval of life: shaft speed (rpm) and the damaged bearing's radial
+    load (N)."""
+    speed_rpm: float
+    bearing_load: float
+
+    @classmethod
+    def of(cls, cfg: RigConfig, speed_rpm: float) -> OperatingPoint:
+        """The point of scenario ``cfg`` (its weight and ``load.*``) at ``speed_rpm``."""
+        fx, fy = static_bearing_loads(cfg)[cfg.damage.bearing_index]
+        return cls(speed_rpm, math.hypot(fx, fy))
+
+
+class DamageGrowth:
+    """The growth law of ``cfg.damage.growth`` for the defect site ``cfg.damage.location``."""
+
+    def __init__(self, cfg: RigConfig) -> None:
+        self.law = cfg.damage.growth
+        site = FAULT_TYPES[cfg.damage.location]
+        self.cycles_per_revolution = site.over_rolling_per_revolution(cfg) if self.law.law != "none" else 0.0
+
+    def start(self) -> GrowthState:
+        """The state at running time 0."""
+        return GrowthState(0.0, self.width_at_onset(0.0), 0.0)
+
+    def width_at_onset(self, t: float) -> float:
+        g = self.law
+        if g.law == "table":
+            return self._table(t)
+        return g.initial_width if g.law != "none" and t >= g.onset else 0.0
+
+    def _table(self, t: float) -> float:
+        ts, ws = self.law.table_time, self.law.table_width
+        if t <= ts[0]:
+            return ws[0]
+        for (t0, w0), (t1, w1) in zip(zip(ts, ws, strict=True), zip(ts[1:], ws[1:], strict=True), strict=False):
+            if t <= t1:
+                return w0 + (w1 - w0) * (t - t0) / (t1 - t0)
+        return ws[-1]
+
+    def _paris_scale(self, point: OperatingPoint) -> tuple[float, float]:
+        """(a = m/2, C·(F/F_ref)^(m/3) in m per cycle)."""
+        g = self.law
+        m = g.paris_exponent
+        return 0.5 * m, g.paris_coefficient * (point.bearing_load / g.reference_load) ** (m / 3.0)
+
+    def advance(self, state: GrowthState, dt: float, point: OperatingPoint) -> GrowthState:
+        """The state ``dt`` s of running at ``point`` later (closed form; a width past every
+        bound — a Paris law's finite life — is ``inf``)."""
+        g, t1 = self.law, state.running_time + dt
+        if g.law == "none":
+            return GrowthState(t1, state.width, state.cycles)
+        if g.law == "table":
+            return GrowthState(t1, self._table(t1), state.cycles + self._cycles(dt, point))
+        w, tau = state.width, dt
+        if w == 0.0:   # healthy: initiates at onset if that comes within dt
+            if t1 < g.onset:
+                return GrowthState(t1, 0.0, 0.0)
+            w, tau = g.initial_width, t1 - max(g.onset, state.running_time)
+        n = self._cycles(tau, point)
+        if g.law == "exponential":
+            w = w * math.exp(g.rate * tau)
+        else:
+            a, c = self._paris_scale(point)
+            w0 = g.initial_width
+            if a == 1.0:
+                w = w * math.exp(c * n / w0)
+            else:
+                u = (w / w0) ** (1.0 - a) + (1.0 - a) * c * n / w0
+                w = math.inf if u <= 0.0 else w0 * u ** (1.0 / (1.0 - a))
+        return GrowthState(t1, w, state.cycles + n)
+
+    def _cycles(self, dt: float, point: OperatingPoint) -> float:
+        return self.cycles_per_revolution * point.speed_rpm / 60.0 * dt
+
+    def time_to_width(self, state: GrowthState, width: float, point: OperatingPoint) -> float:
+        """Running time (s) from ``state`` until the width reaches ``width`` at a constant
+        ``point``; 0 if it has, ``inf`` if it never does."""
+        g = self.law
+        if state.width >= width:
+            return 0.0
+        if g.law == "none":
+            return math.inf
+        if g.law == "table":
+            ts, ws = g.table_time, g.table_width
+            for (t0, w0), (t1, w1) in zip(zip(ts, ws, strict=True), zip(ts[1:], ws[1:], strict=True), strict=False):
+                if w1 >= width and t1 > state.running_time:
+                    tc = t0 + (width - w0) / (w1 - w0) * (t1 - t0) if w1 > w0 else t0
+                    return max(tc, state.running_time) - state.running_time
+            return math.inf
+        wait, w = 0.0, state.width
+        if w == 0.0:
+            wait, w = max(g.onset - state.running_time, 0.0), g.initial_width
+            if w >= width:
+                return wait
+        per_s = self.cycles_per_revolution * point.speed_rpm / 60.0
+        if g.law == "exponential":
+            return wait + math.log(width / w) / g.rate
+        if per_s <= 0.0:
+            return math.inf
+        a, c = self._paris_scale(point)
+        w0 = g.initial_width
+        if a == 1.0:
+            n = w0 / c * math.log(width / w)
+        else:
+            n = w0 / ((1.0 - a) * c) * ((width / w0) ** (1.0 - a) - (w / w0) ** (1.0 - a))
+        return wait + n / per_s
