@@ -22,15 +22,18 @@ from ..config import ConfigError, RigConfig, config_to_dict, read_yaml, with_cha
 from ..config.schema import MAX_RADIAL_LOAD
 from ..model.faults import FAULT_TYPES
 from ..units import RPM
+from .series_plan import series_points
 
-__all__ = ["AXES", "FAULTS", "ExportOptions", "RunSpec", "SweepPlan", "load_sweep", "plan_sweep"]
+__all__ = ["AXES", "FAULTS", "SERIES_LABELS", "ExportOptions", "RunSpec", "SweepPlan", "load_sweep", "plan_sweep"]
 
 FAULTS = ("healthy", *FAULT_TYPES)   # the fault axis: no fault, or a registered fault type (model/faults/)
 FAULT_CODES = {"healthy": "H"} | {name: m.CODE for name, m in FAULT_TYPES.items()}
 SAMPLE_RATES = ("native", 12000, 25600, 48000)
 PROFILES = ("constant", "ramp")
-TOP_KEYS = ("base", "settle", "duration", "profile", "grid", "runs", "set", "export")
+TOP_KEYS = ("base", "settle", "duration", "profile", "grid", "runs", "series", "set", "export")
 EXPORT_KEYS = ("format", "sample_rate")
+SERIES_LABELS = ("snapshot", "running_time", "rul", "over_rolling_cycles", "failure_width", "failure_time",
+                 "growth_law", "series_fault")   # a series snapshot's labels besides the axes (series_plan.py)
 
 # axis: (unit, allowed range or choices, the config key(s) it sets)
 AXES: dict[str, tuple[str, Any]] = {
@@ -68,14 +71,18 @@ class RunSpec:
     @property
     def file_name(self) -> str:
         """Condition-coded name (Paderborn style): fault and size, speed, radial load, brake,
-        seed, then the run id; e.g. ``IR-w1000-d100_N1800_F0100_M0.0_S1_3f2a9c1b7e20.h5``."""
+        seed, then the run id; e.g. ``IR-w1000-d100_N1800_F0100_M0.0_S1_3f2a9c1b7e20.h5``; a
+        series' snapshot first its number and running time (s), ``s0012_t000007200_IR-…``."""
         lab = self.labels
         code = FAULT_CODES[lab["fault"]]
         if lab["fault"] != "healthy":
             code += f"-w{round(lab['fault_width'] * 1e6)}-d{round(lab['fault_depth'] * 1e6)}"
         ext = "h5" if self.export.format == "hdf5" else "mat"
         background = f"_B{lab['background_scale']:g}" if lab.get("background_scale", 1.0) != 1.0 else ""
-        return (f"{code}_N{round(lab['speed_rpm'])}_F{round(lab['radial_load']):04d}_M{lab['brake_torque']:.1f}"
+        snapshot = (f"s{lab['snapshot']:04d}_t{round(lab['running_time']):09d}_"   # a series: in order of time
+                    if "snapshot" in lab else "")
+        return (f"{snapshot}{code}_N{round(lab['speed_rpm'])}_F{round(lab['radial_load']):04d}"
+                f"_M{lab['brake_torque']:.1f}"
                 f"{background}_S{lab['seed']}_{self.run_id}.{ext}")
 
     @property
@@ -136,6 +143,8 @@ def _run_id(cfg: RigConfig, settle: float, duration: float, profile: str, lab: d
             export: ExportOptions) -> str:
     doc = {"config": config_to_dict(cfg), "settle": settle, "duration": duration, "profile": profile,
            "speed_end_rpm": lab["speed_end_rpm"], "export": [export.format, export.sample_rate]}
+    if "snapshot" in lab:   # a series' labels are in its file: the same run in two series is two files
+        doc["series"] = {k: lab[k] for k in SERIES_LABELS}
     return hashlib.sha256(json.dumps(doc, sort_keys=True, default=list).encode()).hexdigest()[:12]
 
 
@@ -193,7 +202,12 @@ def plan_sweep(data: Any, folder: Path, source: Path | None = None) -> SweepPlan
         raise ConfigError("export.sample_rate", export.sample_rate,
                           f"must not exceed simulation.accelerometer_rate ({base.simulation.accelerometer_rate:g} Hz)")
 
-    points: list[tuple[str, dict[str, Any]]] = []
+    points: list[tuple[str, dict[str, Any], dict[str, Any]]] = []
+    if "series" in data:
+        for key in ("grid", "runs"):
+            if key in data:
+                raise ConfigError(key, data[key], "a series sweep has no grid or runs: its snapshots are the runs")
+        points = series_points(data["series"], base, _axis_value)
     grid = data.get("grid")
     if grid is not None:
         if not isinstance(grid, dict) or not grid:
@@ -205,7 +219,7 @@ def plan_sweep(data: Any, folder: Path, source: Path | None = None) -> SweepPlan
                 raise ConfigError(f"grid.{axis}", values, "must be a non-empty list")
         axes = list(grid)
         for combo in itertools.product(*(grid[a] for a in axes)):
-            points.append(("grid", dict(zip(axes, combo, strict=True))))
+            points.append(("grid", dict(zip(axes, combo, strict=True)), {}))
     runs = data.get("runs")
     if runs is not None:
         if not isinstance(runs, list) or not runs:
@@ -216,16 +230,17 @@ def plan_sweep(data: Any, folder: Path, source: Path | None = None) -> SweepPlan
             for axis in run:
                 if axis not in AXES:
                     raise ConfigError(f"runs[{i}].{axis}", run[axis], "unknown axis; allowed axes: " + ", ".join(AXES))
-            points.append((f"runs[{i}]", dict(run)))
+            points.append((f"runs[{i}]", dict(run), {}))
     if not points:
-        raise ConfigError("grid", None, "the sweep has no runs: give a grid and/or a list of runs")
+        raise ConfigError("grid", None, "the sweep has no runs: give a grid and/or a list of runs, or a series")
 
     specs: dict[str, RunSpec] = {}
-    for where, point in points:
+    for where, point, series_labels in points:
         lab = _defaults(base)
         for axis, value in point.items():
             path = f"grid.{axis}" if where == "grid" else f"{where}.{axis}"
             lab[axis] = _axis_value(path, axis, value)
+        lab |= series_labels
         if profile == "ramp" and lab["speed_end_rpm"] is None:
             raise ConfigError("grid.speed_end_rpm", None, "profile ramp needs speed_end_rpm (an axis or in runs)")
         if lab["fault"] == "ball" and base.bearing.ball_model != "dynamic":
