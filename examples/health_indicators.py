@@ -1,0 +1,119 @@
+"""Health indicators over a run-to-failure series (docs/datasets.md §6), as prognostics work
+plots them for IMS or PRONOSTIA: per snapshot the RMS, the kurtosis, the squared envelope's line
+at the fault's frequency and the spectral kurtosis in the resonance band, against running time,
+with the failure time (the series' criterion) and an alarm level per indicator (the healthy
+snapshots' mean + 3 standard deviations); printed per indicator: the trend's monotonicity, noise
+and late rise (``rotor_rig.analysis.health_indicators.trend_shape``), the first alarm and the
+remaining life there.
+
+    python examples/health_indicators.py DIR [--channel bearing1_90deg_radial] [--band 3000 11000]
+        [--out DIR/health_indicators.png] [--json FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from rotor_rig.analysis.health_indicators import INDICATORS, indicators, trend_shape
+from rotor_rig.jobs.series_loader import load_series
+
+FAULT_ORDER = {"inner_race": ("BPFI_per_shaft_hz", 1.0), "outer_race": ("BPFO_per_shaft_hz", 1.0),
+               "ball": ("BSF_per_shaft_hz", 2.0)}   # the line a defect site's impacts put on the envelope
+LABELS = {"rms": "RMS (m/s²)", "kurtosis": "kurtosis (-)", "envelope_line": "envelope line at the fault (m²/s⁴)",
+          "spectral_kurtosis": "spectral kurtosis in band (-)"}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("folder", type=Path)
+    ap.add_argument("--channel", default="bearing1_90deg_radial")
+    ap.add_argument("--band", type=float, nargs=2, default=[3000.0, 11000.0], help="Hz: the resonance band")
+    ap.add_argument("--out", type=Path, default=None, help="figure (PNG); default FOLDER/health_indicators.png")
+    ap.add_argument("--json", type=Path, default=None)
+    args = ap.parse_args()
+    try:
+        s = load_series(args.folder, args.channel)
+    except (OSError, ValueError) as exc:
+        print(f"health_indicators: {exc}", file=sys.stderr)
+        return 2
+    meta = s.metadata[0]
+    key, mult = FAULT_ORDER[meta["series_fault"]]
+    band = (args.band[0], min(args.band[1], 0.45 * s.sample_rate))
+    hi = {name: np.empty(len(s.time)) for name in INDICATORS}
+    for k, x in enumerate(s.signal):
+        f_fault = mult * float(s.metadata[k][key]) * float(s.metadata[k]["speed_rpm"]) / 60.0
+        for name, v in indicators(x, s.sample_rate, f_fault, band).items():
+            hi[name][k] = v
+    healthy = s.width == 0.0
+    onset = float(s.time[healthy].max()) if healthy.any() else float(s.time[0])
+    t_fail = s.failure_time
+    print(f"{args.folder.name}: {len(s.time)} snapshots of {s.signal.shape[1] / s.sample_rate:g} s at "
+          f"{s.sample_rate:g} Hz, {meta['series_fault']} ({meta['growth_law']}), failure at {t_fail / 3600:.2f} h "
+          f"(width {meta['failure_width'] * 1e3:g} mm); channel {s.channel}, band {band[0]:g}-{band[1]:g} Hz")
+    print(f"{'indicator':<18} {'healthy':>10} {'last':>10} {'ratio':>7} {'monot.':>7} {'noise':>6} {'late rise':>9} "
+          f"{'alarm at (h)':>12} {'RUL there (h)':>13}")
+    report = {}
+    for name in INDICATORS:
+        v = hi[name]
+        shape = trend_shape(s.time, v, onset)
+        base = v[healthy] if healthy.sum() >= 2 else v[:2]
+        alarm = float(base.mean() + 3 * base.std())
+        over = np.nonzero((v > alarm) & ~healthy)[0]
+        first = float(s.time[over[0]]) if over.size else float("nan")
+        report[name] = shape | {"alarm_level": alarm, "alarm_time": first, "rul_at_alarm": t_fail - first,
+                                "values": v.tolist()}
+        ratio = f"{shape['last'] / shape['healthy']:7.2f}" if shape["healthy"] > 0 else f"{'-':>7}"
+        print(f"{name:<18} {shape['healthy']:10.4g} {shape['last']:10.4g} {ratio} "
+              f"{shape['monotonicity']:7.2f} {shape['noise']:6.3f} {shape['late_rise']:9.2f} "
+              f"{first / 3600:12.2f} {(t_fail - first) / 3600:13.2f}")
+    out = args.out or args.folder / "health_indicators.png"
+    plot(s, hi, report, onset, t_fail, out)
+    print(f"figure: {out}")
+    if args.json:
+        args.json.write_text(json.dumps({"time_s": s.time.tolist(), "width_m": s.width.tolist(),
+                                         "rul_s": s.rul.tolist(), "failure_time_s": t_fail, "band_hz": band,
+                                         "indicators": report}, indent=1))
+    return 0
+
+
+def plot(s, hi: dict, report: dict, onset: float, t_fail: float, out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(INDICATORS), 1, figsize=(7.5, 9.0), sharex=True)
+    th = s.time / 3600.0
+    for ax, name in zip(axes, INDICATORS, strict=True):
+        ax.plot(th, hi[name], "o-", ms=3, lw=1, color="C0")
+        ax.axhline(report[name]["alarm_level"], color="C1", ls="--", lw=1, label="alarm: healthy mean + 3σ")
+        ax.axvline(t_fail / 3600.0, color="C3", lw=1.2,
+                   label=f"failure: {s.metadata[0]['failure_width'] * 1e3:g} mm spall")
+        ax.axvline(onset / 3600.0, color="0.5", ls=":", lw=1, label="last healthy snapshot")
+        ax.set_ylabel(LABELS[name], fontsize=8)
+        if name in ("envelope_line",):
+            ax.set_yscale("log")
+        ax.grid(alpha=0.3)
+    ax2 = axes[0].twinx()
+    ax2.plot(th, s.width * 1e3, color="0.6", lw=1)
+    ax2.set_ylabel("spall width (mm)", fontsize=8, color="0.4")
+    axes[0].legend(fontsize=7, loc="upper left")
+    axes[-1].set_xlabel("running time (h)")
+    m = s.metadata[0]
+    fig.suptitle(f"run to failure: {m['series_fault'].replace('_', ' ')}, {m['growth_law']} growth, "
+                 f"{s.signal.shape[1] / s.sample_rate:g} s snapshots every {(s.time[1] - s.time[0]) / 60:g} min",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
