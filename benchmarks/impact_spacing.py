@@ -2,8 +2,10 @@
 impacts and its coefficient of variation (CV), from the contact forces and from the
 accelerometer's envelope, for the model's own sources of irregularity.
 
-Per case — the ``--base`` preset as it is, preloaded (P_d 0, 10 N, the paper's damping, dry),
-and each of those without race waviness — the sweep's own start (docs/datasets.md §2: the static
+Per case — the ``--base`` preset as it is (its ball set's diameter scatter included), with
+equal balls, with a set at grade G28's limit (1.4 µm; docs/model.md §3.15), without race
+waviness, preloaded (P_d 0, 10 N, the paper's damping, dry) and that without waviness — the
+sweep's own start (docs/datasets.md §2: the static
 equilibrium under the load, rolling at ``--speed``, ``--settle`` s), then ``--seconds`` recorded
 step by step:
 
@@ -120,17 +122,20 @@ def main() -> None:
            "grid": {"fault": ["inner_race"], "fault_width": [args.width], "fault_depth": [args.depth],
                     "speed_rpm": [args.speed], "radial_load": [args.load]}}
     (spec,) = plan_sweep(doc, ROOT).runs
-    cases = {"preset": spec.cfg, "preset, round races": with_changes(spec.cfg, **ROUND),
+    equal, g28 = {"bearing.ball_diameter_variation": 0.0}, {"bearing.ball_diameter_variation": 1.4e-6}
+    cases = {"preset": spec.cfg, "preset, equal balls": with_changes(spec.cfg, **equal),
+             "preset, G28 set (1.4 um)": with_changes(spec.cfg, **g28),
+             "preset, round races": with_changes(spec.cfg, **ROUND),
              "preloaded": with_changes(spec.cfg, **PRELOADED),
              "preloaded, round races": with_changes(spec.cfg, **PRELOADED, **ROUND)}
     print(f"{args.base}: inner race {args.width * 1e3:.2f} mm, {args.speed:.0f} rpm, {args.load:.0f} N, "
           f"{args.seconds} s after {args.settle} s; {time.strftime('%Y-%m-%d %H:%M')}")
-    print(f"{'case':<24} {'force: n':>9} {'mean/T':>7} {'CV %':>6} | {'accel: n':>8} {'mean/T':>7} {'CV %':>6}")
+    print(f"{'case':<26} {'force: n':>9} {'mean/T':>7} {'CV %':>6} | {'accel: n':>8} {'mean/T':>7} {'CV %':>6}")
     rows = {}
     for name, cfg in cases.items():
         r = case(cfg, args)
         (nf, mf, cf), (na, ma, ca) = r["force"], r["accel"]
-        print(f"{name:<24} {nf:9d} {mf:7.4f} {cf:6.2f} | {na:8d} {ma:7.4f} {ca:6.2f}")
+        print(f"{name:<26} {nf:9d} {mf:7.4f} {cf:6.2f} | {na:8d} {ma:7.4f} {ca:6.2f}")
         rows[name] = r
     if args.json:
         Path(args.json).write_text(json.dumps({"args": vars(args), "rows": rows}, indent=1))

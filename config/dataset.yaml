@@ -5,7 +5,8 @@
 # VG 100 oil across the gaps, its grade fitted: docs/model.md §3.12, §3.13; a healthy run Gaussian in its resonance
 # band at 1800 rpm and at 3000 rpm under 100 N, not yet at 1200 rpm or at 3000 rpm under 50 N:
 # docs/datasets.md §5; under the rotor's weight alone the ball train breaks loose, so the
-# catalogue's loads start at 50 N: docs/model.md §3.12), the inextensional outer ring with orders
+# catalogue's loads start at 50 N: docs/model.md §3.12), its balls an ISO 3290-1 G16 set (diameters
+# spread 0.8 µm: docs/model.md §3.15), the inextensional outer ring with orders
 # 2-4, the second-order Rosenbrock-W step at h = 7.81 µs with the balls' normal damping weak, in
 # contact only (docs/engine.md §2.6: accelerometer RMS within 10 % of the same model at h/8 for
 # every fault type, the resonance band's defect line 0.67-0.78x of it with the preload, 0.69-0.82x
@@ -54,6 +55,8 @@ bearing:
   width: 0.011                          # m
   ball_count: 8                         # -
   ball_diameter: 0.005953               # m
+  ball_diameter_variation: 0.8e-6       # m, the set's diameter spread: ISO 3290-1 grade G16 (V_DwL 0.8 µm; docs/model.md §3.15)
+  ball_set_seed: 1                      # the order of the diameters round the cage
   inner_race_contact_diameter: 0.019347 # m
   outer_race_contact_diameter: 0.031253 # m
   inner_groove_radius: 0.0030465        # m

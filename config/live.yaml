@@ -53,6 +53,8 @@ bearing:
   width: 0.011                          # m
   ball_count: 8                         # -
   ball_diameter: 0.005953               # m
+  ball_diameter_variation: 0.0          # m, the set's diameter spread (ISO 3290-1 V_DwL; 0: equal balls, the paper)
+  ball_set_seed: 1                      # the order of the diameters round the cage
   inner_race_contact_diameter: 0.019347 # m
   outer_race_contact_diameter: 0.031253 # m
   inner_groove_radius: 0.0030465        # m

@@ -39,7 +39,7 @@ def inner_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy
     faults, count = fault_table([bearing.faults])
     table = np.zeros((1, 1, 4, CONTACT_COLS))
     res = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, ct, st, faults,
-                             int(count[0]) if damaged else 0, W, dW, table, 0, 0, 0.0)
+                             int(count[0]) if damaged else 0, W, dW, table, 0, 0, 0.0, float(bearing.ball_size[0]))
     out[:] = table[0, 0, CONTACT_INNER]
     return res
 
@@ -60,7 +60,7 @@ def outer_contact(bearing: Bearing, bx, by, bvx, bvy, bphi, bw, damaged, order, 
     table = np.zeros((1, 1, 4, CONTACT_COLS))
     fx, fy, tq, diss, p_ring, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, faults,
                                                          int(count[0]) if damaged else 0, uR, duR, uRd, uthd,
-                                                         table, 0, 0, 0.0)
+                                                         table, 0, 0, 0.0, float(bearing.ball_size[0]))
     for k in range(m):
         Q[k] += shapes[2 * k] * N - shapes[2 * k + 1] * Ft
     out[:] = table[0, 0, CONTACT_OUTER]

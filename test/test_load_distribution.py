@@ -169,3 +169,45 @@ def test_the_static_start_solves_with_any_clearance_under_a_light_or_a_heavy_loa
         q = contacts[i, :, CONTACT_INNER, OUT_NORMAL]
         carried = (q * np.cos(b.pocket_angle)).sum(), (q * np.sin(b.pocket_angle)).sum()
         assert carried == pytest.approx((fx, fy), abs=0.02 * math.hypot(fx, fy) + 0.05)
+
+
+@pytest.mark.parametrize("force", [50.0, 100.0])
+def test_a_scattered_ball_set_carries_its_load_as_the_closed_form_with_unequal_balls(force):
+    """A set at ISO 3290-1 grade G28's lot limit (1.4 µm, docs/model.md §3.15) in a 10 µm clearance:
+    each ball's load at rest within 0.5 % of Q_max of the closed form with each ball's diameter in
+    its approach (and the ring's shift across the load that balances the unequal set), where the
+    closed form for equal balls is more than 1 % off (the check can tell)."""
+    from rotor_rig.model.assembly import RotorBearingSystem
+    from rotor_rig.model.contact import CONTACT_INNER, OUT_NORMAL
+    from rotor_rig.model.static_load import static_bearing_loads
+
+    clearance, spread = 10e-6, 1.4e-6
+    cfg = with_changes(load_config(default_config_path()), **{
+        "contact.preload": 0.0, "contact.damping_model": "in_contact", "outer_ring.model": "rigid",
+        "load.radial_force": force, "load.direction_deg": -90.0, "bearing.clearance": clearance,
+        "bearing.ball_diameter_variation": spread, "bearing.ball_set_seed": 3})
+    system = RotorBearingSystem(cfg)
+    contacts, _ = system.outputs(0.0, system.static_start())
+    for i, (b, (fx, fy)) in enumerate(zip(system.bearings, static_bearing_loads(cfg), strict=True)):
+        assert np.ptp(2 * b.ball_size) == pytest.approx(spread)
+        loads = contacts[i, :, CONTACT_INNER, OUT_NORMAL]
+        angles = b.pocket_angle - math.atan2(fy, fx)
+        want = solve_load_distribution(math.hypot(fx, fy), angles, K_N, clearance, oversize=2 * b.ball_size)
+        equal = solve_load_distribution(math.hypot(fx, fy), angles, K_N, clearance)
+        assert np.abs(loads - want.loads).max() <= 0.005 * want.max_load
+        assert np.abs(equal.loads - want.loads).max() > 0.01 * want.max_load
+
+
+def test_a_ball_set_spans_its_grade_in_the_order_of_its_seed():
+    from rotor_rig.model.bearing import ball_set_radii
+
+    b = load_config(default_config_path("dataset")).bearing
+    d = 2 * ball_set_radii(b)
+    assert np.ptp(d) == pytest.approx(b.ball_diameter_variation) and abs(d.mean()) < 1e-15
+    assert len(set(np.round(d * 1e9))) == b.ball_count   # evenly spaced: every ball its own size
+    other = 2 * ball_set_radii(with_changes(load_config(default_config_path("dataset")),
+                                            **{"bearing.ball_set_seed": 2}).bearing)
+    assert sorted(other) == pytest.approx(sorted(d)) and not np.allclose(other, d)
+    assert not np.any(ball_set_radii(load_config(default_config_path()).bearing))   # the paper's: equal balls
+    with pytest.raises(ConfigError, match="ball_diameter_variation"):
+        with_changes(load_config(default_config_path()), **{"bearing.ball_diameter_variation": -1e-6})

@@ -46,25 +46,41 @@ class LoadDistribution:
 
 
 def solve_load_distribution(force: float, angles: NDArray[np.float64], k_n: float,
-                            clearance: float) -> LoadDistribution:
+                            clearance: float, oversize: NDArray[np.float64] | None = None) -> LoadDistribution:
     """The ball loads under a radial ``force`` (N, > 0) for balls at ``angles`` ψ_j (rad, from
     the force's direction), contacts in series of stiffness ``k_n`` (N/m^1.5) and diametral
-    ``clearance`` P_d (m, ≥ 0)."""
+    ``clearance`` P_d (m, ≥ 0); ``oversize``: each ball's diameter over the nominal (m; a set's
+    scatter, docs/model.md §3.15), an approach δ_j = δ_r cos ψ_j + δ_t sin ψ_j − P_d/2 + Δd_j with
+    the ring's shift δ_t across the load that balances an unequal set (0 for equal balls placed
+    symmetrically about the load)."""
     psi = np.asarray(angles, dtype=float)
-    c = np.cos(psi)
+    c, s = np.cos(psi), np.sin(psi)
+    extra = np.zeros_like(c) if oversize is None else np.asarray(oversize, dtype=float)
 
-    def loads(dr: float) -> NDArray[np.float64]:
-        return k_n * np.maximum(dr * c - 0.5 * clearance, 0.0) ** 1.5
+    def loads(dr: float, dt: float = 0.0) -> NDArray[np.float64]:
+        return k_n * np.maximum(dr * c + dt * s - 0.5 * clearance + extra, 0.0) ** 1.5
 
-    def residual(dr: float) -> float:
-        return float(loads(dr) @ c) - force
+    def along(dt: float) -> float:   # δ_r that carries the force at a shift δ_t across it
+        def residual(dr: float) -> float:
+            return float(loads(dr, dt) @ c) - force
 
-    lo = 0.5 * clearance / max(c.max(), 1e-12)
-    hi = lo + (force / k_n) ** (2.0 / 3.0) + 1e-12
-    while residual(hi) < 0.0:
-        hi *= 2.0
-    dr = brentq(residual, lo, hi, xtol=1e-16, rtol=1e-13)
-    q = loads(dr)
+        lo = 0.0
+        hi = 0.5 * clearance + abs(dt) + (force / k_n) ** (2.0 / 3.0) + 1e-12
+        while residual(hi) < 0.0:
+            hi *= 2.0
+        while residual(lo) > 0.0:
+            lo -= hi
+        return brentq(residual, lo, hi, xtol=1e-16, rtol=1e-13)
+
+    dt = 0.0
+    if oversize is not None and np.any(extra != 0.0):
+        def across(dt: float) -> float:
+            return float(loads(along(dt), dt) @ s)
+
+        span = float(np.ptp(extra)) + 1e-9
+        dt = brentq(across, -span, span, xtol=1e-16, rtol=1e-12)
+    dr = along(dt)
+    q = loads(dr, dt)
     ratio = min(0.5 * clearance / dr, 1.0)
     return LoadDistribution(psi, q, dr, 0.5 * (1.0 - ratio), math.acos(ratio))
 

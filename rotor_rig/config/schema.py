@@ -194,6 +194,12 @@ class BearingConfig:
         doc="diametral radial clearance P_d = d_o − d_i − 2D of the unmounted bearing (docs/model.md §3.12); 0: none, "
             "the paper's preloaded bearing. A 6202's ISO 5753-1 groups (bore 10–18 mm): C2 0–9 µm, CN 3–18 µm, "
             "C3 11–25 µm, C4 18–33 µm. With P_d > 0 every race contact starts P_d/4 open (contact.preload must be 0)")
+    ball_diameter_variation: float = num(
+        "m", ge=0, le=2e-5,
+        doc="the spread of the ball set's mean diameters, largest − smallest (ISO 3290-1 lot diameter variation "
+            "V_DwL: grade G10 0.5 µm, G16 0.8 µm, G28 1.4 µm); the set's diameters evenly spaced over it, in the order "
+            "of ball_set_seed (docs/model.md §3.15); 0: equal balls")
+    ball_set_seed: int = num("-", ge=0, le=2**31 - 1, doc="the order of the balls' diameters round the cage")
     ball_model: Literal["dynamic", "quasi_static"] = num(
         doc="dynamic: every ball a planar rigid body (the paper); quasi_static: massless balls on a "
             "kinematic cage, one Hertz contact pair in series per ball (the fast preset)")

@@ -160,6 +160,7 @@ def kernel_model(rotor: RotorParams | None, shapes: Array, bearings: list[Bearin
         pockets[b, :, 1] = np.sin(br.pocket_angle)
     return SystemModel(rotor, np.ascontiguousarray(shapes, dtype=float), tuple(br.params for br in bearings),
                        np.array([br.layout.offset for br in bearings], dtype=np.int64), pockets,
+                       np.ascontiguousarray([br.ball_size for br in bearings], dtype=float),
                        stacked_tables([br.wav_inner for br in bearings]),
                        stacked_tables([br.wav_outer for br in bearings]),
                        np.asarray(ring_offsets, dtype=np.int64),

@@ -28,7 +28,7 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from ..config import RaceWavinessConfig, RigConfig
+from ..config import BearingConfig, RaceWavinessConfig, RigConfig
 from .contact import (
     CONTACT_INNER,
     CONTACT_OUTER,
@@ -79,9 +79,20 @@ from .system_model import (
 )
 from .waviness import waviness_at, waviness_table
 
-__all__ = ["Bearing", "bearing_dynamics", "inner_race_surface", "outer_race_surface"]
+__all__ = ["Bearing", "ball_set_radii", "bearing_dynamics", "inner_race_surface", "outer_race_surface"]
 
 Array = NDArray[np.float64]
+
+
+def ball_set_radii(bearing: BearingConfig) -> Array:
+    """Each ball's radius over the nominal r_b (m, one per ball round the cage): the set's
+    diameters evenly spaced over ``ball_diameter_variation`` (a set at its grade's limit, ISO
+    3290-1's V_DwL), their order round the cage drawn by ``ball_set_seed`` (docs/model.md §3.15)."""
+    Z, v = bearing.ball_count, bearing.ball_diameter_variation
+    if v == 0.0:
+        return np.zeros(Z)
+    diameters = np.linspace(-0.5 * v, 0.5 * v, Z)
+    return 0.5 * np.random.default_rng(bearing.ball_set_seed).permutation(diameters)
 
 
 # --------------------------------------------------------------------------- the races at a contact
@@ -158,6 +169,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
     # the tables, taken out of the model once (an array read from a record inside the loop
     # costs a reference-count pair per read)
     pockets, wav_inner, wav_outer, faults = model.pockets, model.wav_inner, model.wav_outer, model.faults
+    ball_size = model.ball_size
     ring_order, ring_coef = model.ring_order, model.ring_coef
     m = model.ring_size[b]
     mc = model.race_size[b]
@@ -213,7 +225,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         # -- inner race
         W, dW = inner_race_surface(p, wav_inner, b, bx, by, rx, ry, ct, st)
         fx, fy, tqb, tq_r, d = inner_race_contact(p, bx, by, bvx, bvy, bphi, bw, rx, ry, rvx, rvy, th, om, ct, st,
-                                                  faults, n_inner, W, dW, contacts, b, j, s_i)
+                                                  faults, n_inner, W, dW, contacts, b, j, s_i, ball_size[b, j])
         f_irx -= fx
         f_iry -= fy
         tq_rotor += tq_r
@@ -224,7 +236,7 @@ def bearing_dynamics(model: SystemModel, b: int, t: float, y: Array, rx: float, 
         uR, duR, uRd, uthd = outer_race_surface(p, ring_order, ring_coef, wav_outer, b, m, mc, y, ro, bx, by, c_ring,
                                                 s_ring, ring_shapes)
         fx, fy, tq_b, d, pr, N, Ft = outer_race_contact(p, bx, by, bvx, bvy, bphi, bw, faults, n_outer, uR, duR, uRd,
-                                                        uthd, contacts, b, j, s_o)
+                                                        uthd, contacts, b, j, s_o, ball_size[b, j])
         ring_load_at(ring_shapes, mc, N, -Ft, ring_forces, b)
         fbx += fx
         fby += fy
@@ -315,6 +327,7 @@ class Bearing:
             wavy_inner=bool(b.waviness.inner.orders), wavy_outer=bool(b.waviness.outer.orders),
             integrated=c.causality == "integrated")
         self.pocket_angle = 2 * np.pi * np.arange(Z) / Z   # ψ_j − θ_c of each pocket (rad)
+        self.ball_size = ball_set_radii(b)   # each ball's radius over r_b (m): the set's scatter
         self.wav_inner = waviness_table(*_race(b.waviness.inner))   # the races' profiles (model/waviness.py)
         self.wav_outer = waviness_table(*_race(b.waviness.outer))
         self.quasi_static = self.params.quasi_static

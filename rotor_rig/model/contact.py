@@ -242,14 +242,15 @@ def _directions(table: Array, b: int, j: int, c: int, gx: float, gy: float, gw: 
 def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
                        rx: float, ry: float, rvx: float, rvy: float, th: float, om: float, ct: float, st: float,
                        faults: Array, n_faults: int, W: float, dW: float, table: Array, b: int, j: int,
-                       d_state: float) -> tuple[float, float, float, float, float]:
+                       d_state: float, dr: float) -> tuple[float, float, float, float, float]:
     """Ball–inner race. Ball (centre, velocity, spin angle/speed), inner ring (centre, velocity,
     spin angle/speed, and ``ct``, ``st`` = cos θ, sin θ); ``W``, ``dW``: the race's waviness W(α − θ)
     and dW/dφ at the contact (m, m/rad; :func:`~rotor_rig.model.waviness.waviness_at`, 0 for a round
     race); ``faults``, ``n_faults``: the fault table and how many of bearing ``b``'s rows are in force
     (:func:`~rotor_rig.model.surface_defects.defects_at_contact`; 0: none); ``d_state``: the contact's δ state
     (m), which replaces the geometric δ in the force when ``p.integrated`` (docs/model.md §3.11;
-    ignored otherwise). Returns (F_x, F_y on the ball, torque on the ball, torque on the rotor,
+    ignored otherwise); ``dr``: the ball's radius over r_b (m, the set's scatter, §3.15). Returns
+    (F_x, F_y on the ball, torque on the ball, torque on the rotor,
     dissipated power); the inner ring gets −F. Writes the contact's row
     ``table[b, j, CONTACT_INNER]`` (its δ̇ the state's rate)."""
     dx = bx - rx
@@ -262,7 +263,7 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     ux = bvx - rvx
     uy = bvy - rvy
     ut = ux * tx + uy * ty
-    delta = p.d0_i + p.r_i + p.r_b - rho
+    delta = p.d0_i + p.r_i + p.r_b + dr - rho
     ddelta = -(ux * nx + uy * ny)
     g_t = 0.0        # tangential share of the normal force, −∂δ/∂α / ρ
     dmg_ball = 0.0   # −∂δ/∂φ_ball per unit N
@@ -305,13 +306,14 @@ def inner_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
 @nb.njit(cache=True, inline="always")
 def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: float, bphi: float, bw: float,
                        faults: Array, n_faults: int, uR: float, duR: float, uRd: float, uthd: float, table: Array,
-                       b: int, j: int, d_state: float) -> tuple[float, float, float, float, float, float, float]:
+                       b: int, j: int, d_state: float, dr: float
+                       ) -> tuple[float, float, float, float, float, float, float]:
     """Ball–outer race (ring centre fixed at O, ring turned by Ωt).
 
     ``uR``, ``duR``, ``uRd``, ``uthd``: the race's radial displacement, ∂u_R/∂θ, ∂u_R/∂t and
     ∂u_θ/∂t at the contact's material angle θ_c = α − Ωt — the ring's deformation
     (:func:`~rotor_rig.model.ring.ring_deformation`) plus the race's waviness (docs/model.md
-    §3.2, §3.10, §4.2); ``faults``, ``n_faults``: as in :func:`inner_race_contact`. Returns (F_x, F_y,
+    §3.2, §3.10, §4.2); ``faults``, ``n_faults``, ``dr``: as in :func:`inner_race_contact`. Returns (F_x, F_y,
     torque on the ball, dissipated power, ring-drive power, N, F_t); the ring's reaction is
     N outward and −F_t along +θ (the caller loads the ring coordinates). The ring-drive power
     Ω (N ∂u_R/∂θ + F_t r_o) is what keeps a loaded ring turning at Ω (0 for Ω = 0). Writes
@@ -324,7 +326,7 @@ def outer_race_contact(p: BearingParams, bx: float, by: float, bvx: float, bvy: 
     ty = nx
     vt = bvx * tx + bvy * ty
     alphad = vt / rho
-    delta = p.d0_o + rho + p.r_b - p.r_o - uR
+    delta = p.d0_o + rho + p.r_b + dr - p.r_o - uR
     ddelta = (bvx * nx + bvy * ny) - uRd - duR * (alphad - p.ring_speed)
     g_t = duR / rho   # the moving-load term (paper MTF2)
     dmg_ball = 0.0

@@ -57,6 +57,7 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
     mc = model.race_size[b]
     ro = model.ring_offsets[b]
     ring_order, ring_coef, wav_inner, wav_outer = model.ring_order, model.ring_coef, model.wav_inner, model.wav_outer
+    ball_size = model.ball_size
     faults = model.faults
     n_faults = model.fault_count[b] if damaged else 0
     ring_angle = p.ring_speed * t
@@ -88,7 +89,7 @@ def quasi_static_bearing(model: SystemModel, b: int, t: float, y: Array, rx: flo
             W, dW = waviness_at(c_r, s_r, wav_outer, b)
             uR += W
             duR += dW
-        delta = d0 + e_n - uR
+        delta = d0 + 2.0 * ball_size[b, j] + e_n - uR   # a ball larger by Δd: Δd more approach (§3.15)
         d_psi = e_t - duR            # ∂δ/∂ψ
         d_th = 0.0                   # ∂δ/∂θ at fixed ψ
         if p.wavy_inner:             # inner race radius r_i + W(ψ − θ), turning with the shaft

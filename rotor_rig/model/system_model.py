@@ -39,6 +39,7 @@ class SystemModel(NamedTuple):
     bearings: tuple                 # BearingParams per bearing (scalars only)
     offsets: NDArray[np.int64]      # (n_b,) state offset of each bearing
     pockets: Array                  # (n_b, Z, 2) cos, sin of each pocket's angle 2πj/Z
+    ball_size: Array                # (n_b, Z) each ball's radius over r_b (m): the set's diameter scatter
     wav_inner: Array                # (n_b, 2, k + 1) inner-race waviness tables (model/waviness.py), zero-padded
     wav_outer: Array                # (n_b, 2, k + 1) outer-race waviness tables
     ring_offsets: NDArray[np.int64]  # (n_b,) state offset of each ring's [q; q̇]
