@@ -108,12 +108,12 @@ def series_points(doc: Any, base: RigConfig, axis_value: Any) -> list[tuple[str,
     # the life, event by event: snapshot times and schedule changes, the growth exact between them
     state, t_fail = law.start(), math.inf
     states: list[GrowthState] = []
-    changes = [t0 for t0, _ in schedule]
-    events = sorted(set([k * interval for k in range(n_snap)] + [t for t in changes if t <= life]))
+    snapshot_times = {k * interval for k in range(n_snap)}
+    events = sorted(snapshot_times | {t0 for t0, _ in schedule if t0 <= life})
     for i, t in enumerate(events):
         if t > t_fail:
             break
-        if t in (k * interval for k in range(n_snap)) and t <= t_fail:
+        if t in snapshot_times:
             states.append(state)
         nxt = events[i + 1] if i + 1 < len(events) else math.inf
         if math.isinf(t_fail):
