@@ -69,7 +69,8 @@ def main() -> int:
         first = float(s.time[over[0]]) if over.size else float("nan")
         report[name] = shape | {"alarm_level": alarm, "alarm_time": first, "rul_at_alarm": t_fail - first,
                                 "values": v.tolist()}
-        ratio = f"{shape['last'] / shape['healthy']:7.2f}" if shape["healthy"] > 0 else f"{'-':>7}"
+        ratio = (f"{shape['last'] / shape['healthy']:7.2f}" if name != "spectral_kurtosis" and shape["healthy"] > 0
+                 else f"{'-':>7}")   # SK is 0 for a healthy band: no ratio
         print(f"{name:<18} {shape['healthy']:10.4g} {shape['last']:10.4g} {ratio} "
               f"{shape['monotonicity']:7.2f} {shape['noise']:6.3f} {shape['late_rise']:9.2f} "
               f"{first / 3600:12.2f} {(t_fail - first) / 3600:13.2f}")
