@@ -35,10 +35,11 @@ ROOT = Path(__file__).resolve().parents[2]
 # the dataset preset as it was recorded: its ring's centre fixed and the sensor on the ring (the
 # preset has since put each ring in a housing, docs/model.md §7.2), the balls' normal damping strong
 # (the preset's is now weak, docs/engine.md §2.6), the bearing preloaded with the paper's damping
-# and dry (the preset's now has a clearance and an oil film, docs/model.md §3.12, §3.13)
+# and dry (the preset's now has a clearance and an oil film, docs/model.md §3.12, §3.13), its balls
+# equal (the preset's are now a G16 set, §3.15)
 RING = {"housing.enabled": False, "simulation.accelerometer_location": "outer_ring",
         "simulation.contact_normal_damping": "strong", "bearing.clearance": 0.0, "contact.preload": 10.0,
-        "contact.damping_model": "paper", "contact.oil_viscosity": 0.0}
+        "contact.damping_model": "paper", "contact.oil_viscosity": 0.0, "bearing.ball_diameter_variation": 0.0}
 CASES = {
     "dataset_inner": ("dataset.yaml", {**RING, "damage.location": "inner_race"}),
     "dataset_source": ("dataset.yaml", {**RING, "damage.location": "inner_race",
