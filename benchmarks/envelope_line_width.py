@@ -47,7 +47,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from rotor_rig.analysis.bearing_frequencies import defect_orders  # noqa: E402
-from rotor_rig.analysis.envelope import squared_envelope_spectrum  # noqa: E402
+from rotor_rig.analysis.envelope import line_to_floor, squared_envelope_spectrum  # noqa: E402
 from rotor_rig.config import default_config_path, load_config  # noqa: E402
 from rotor_rig.jobs.dataset_run import simulate_run  # noqa: E402
 from rotor_rig.jobs.sweep_plan import plan_sweep  # noqa: E402
@@ -72,11 +72,6 @@ def half_power_width(f: np.ndarray, p: np.ndarray, k0: int) -> float:
     return float(f_hi - f_lo)
 
 
-def largest_near(f: np.ndarray, amp: np.ndarray, f0: float) -> float:
-    """The largest bin within ±2 bins of f0."""
-    return float(amp[np.abs(f - f0) <= 2 * (f[1] - f[0])].max())
-
-
 def line_report(sig: np.ndarray, rate: float, bpfi: float, shaft_hz: float, band: tuple[float, float]) -> dict:
     """The SES lines at k·BPFI (k = 1, 2, 3), the load zone's modulation and the impacts' spacing."""
     f, amp = squared_envelope_spectrum(sig, rate, band)
@@ -89,9 +84,9 @@ def line_report(sig: np.ndarray, rate: float, bpfi: float, shaft_hz: float, band
         width = half_power_width(f, p, k0)
         lines.append({"k": k, "hz": float(f[k0]), "width_hz": width, "width_pct": 100 * width / float(f[k0])})
     f1 = lines[0]["hz"]
-    side = 0.5 * (largest_near(f, amp, f1 - shaft_hz) + largest_near(f, amp, f1 + shaft_hz))
+    side = 0.5 * (line_to_floor(f, amp, f1 - shaft_hz)[0] + line_to_floor(f, amp, f1 + shaft_hz)[0])
     modulation = {"sidebands_db": 20 * math.log10(side / amp[np.argmin(np.abs(f - f1))]),
-                  "shaft_line_db": 20 * math.log10(largest_near(f, amp, shaft_hz) / amp[np.argmin(np.abs(f - f1))])}
+                  "shaft_line_db": 20 * math.log10(line_to_floor(f, amp, shaft_hz)[0] / amp[np.argmin(np.abs(f - f1))])}
     env = np.abs(hilbert(sosfiltfilt(butter(4, band, btype="bandpass", fs=rate, output="sos"), sig)))
     return {"seconds": sig.size / rate, "resolution_hz": df, "window_width_hz": HANN_HALF_POWER_BINS * df,
             "lines": lines, **modulation, **impact_times(env, rate, f1)}

@@ -31,19 +31,13 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from rotor_rig.analysis.envelope import squared_envelope_spectrum  # noqa: E402
+from rotor_rig.analysis.envelope import line_to_floor, squared_envelope_spectrum  # noqa: E402
 from rotor_rig.config import default_config_path, load_config  # noqa: E402
 from rotor_rig.jobs.dataset_export import metadata  # noqa: E402
 from rotor_rig.jobs.dataset_run import simulate_run  # noqa: E402
 from rotor_rig.jobs.sweep_plan import plan_sweep  # noqa: E402
 
 SENSOR = "90deg_radial"   # vertical, in line with the load zone
-
-
-def line(f: np.ndarray, spec: np.ndarray, f0: float) -> float:
-    """The largest bin within ±2 bins of ``f0``."""
-    df = f[1] - f[0]
-    return float(spec[np.abs(f - f0) <= 2 * df].max())
 
 
 def case(base: str, changes: dict, args: argparse.Namespace) -> dict:
@@ -65,10 +59,10 @@ def case(base: str, changes: dict, args: argparse.Namespace) -> dict:
     # the measured line: the largest bin within ±1.5 % of the rated BPFI (slip moves it)
     near = np.abs(f - bpfi) <= 0.015 * bpfi
     bpfi = float(f[near][np.argmax(spec_env[near])])
-    a0, lo, hi = line(f, spec_env, bpfi), line(f, spec_env, bpfi - shaft), line(f, spec_env, bpfi + shaft)
+    a0, lo, hi = (line_to_floor(f, spec_env, f0)[0] for f0 in (bpfi, bpfi - shaft, bpfi + shaft))
     return {"changes": changes, "bpfi_hz": bpfi, "line": a0, "lower": lo, "upper": hi,
             "sidebands_db": 20 * math.log10(0.5 * (lo + hi) / a0), "shaft_line_db": 20 * math.log10(
-                line(f, spec_env, shaft) / a0), "wall_s": wall, "rtf": (args.settle + args.duration) / wall}
+                line_to_floor(f, spec_env, shaft)[0] / a0), "wall_s": wall, "rtf": (args.settle + args.duration) / wall}
 
 
 def main() -> None:

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.signal import stft
 
-from .envelope import squared_envelope_spectrum
+from .envelope import line_to_floor, squared_envelope_spectrum
 from .features import block_features
 
 __all__ = ["INDICATORS", "indicators", "spectral_kurtosis", "trend_shape"]
@@ -49,9 +49,7 @@ def indicators(x: NDArray[np.floating], rate: float, fault_hz: float, band: tupl
     largest bin within ±2 bins) and the mean spectral kurtosis over ``band`` (-)."""
     feats = block_features(np.asarray(x, dtype=float)[:, None])[:, 0]
     f, ses = squared_envelope_spectrum(x, rate, band)
-    df = f[1] - f[0]
-    line = float(ses[np.abs(f - fault_hz) <= 2 * df].max())
-    return {"rms": float(feats[0]), "kurtosis": float(feats[3]), "envelope_line": line,
+    return {"rms": float(feats[0]), "kurtosis": float(feats[3]), "envelope_line": line_to_floor(f, ses, fault_hz)[0],
             "spectral_kurtosis": spectral_kurtosis(x, rate, band)}
 
 
