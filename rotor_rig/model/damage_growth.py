@@ -21,8 +21,11 @@ depth of the largest shear stress).
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from ..config import RigConfig
 from .faults import FAULT_TYPES
@@ -64,22 +67,14 @@ class DamageGrowth:
 
     def start(self) -> GrowthState:
         """The state at running time 0."""
-        return GrowthState(0.0, self.width_at_onset(0.0), 0.0)
-
-    def width_at_onset(self, t: float) -> float:
         g = self.law
         if g.law == "table":
-            return self._table(t)
-        return g.initial_width if g.law != "none" and t >= g.onset else 0.0
+            return GrowthState(0.0, self._table(0.0), 0.0)
+        return GrowthState(0.0, g.initial_width if g.law != "none" and g.onset == 0.0 else 0.0, 0.0)
 
     def _table(self, t: float) -> float:
-        ts, ws = self.law.table_time, self.law.table_width
-        if t <= ts[0]:
-            return ws[0]
-        for (t0, w0), (t1, w1) in zip(zip(ts, ws, strict=True), zip(ts[1:], ws[1:], strict=True), strict=False):
-            if t <= t1:
-                return w0 + (w1 - w0) * (t - t0) / (t1 - t0)
-        return ws[-1]
+        """The table's width at ``t``: linear between its points, held before and after them."""
+        return float(np.interp(t, self.law.table_time, self.law.table_width))
 
     def _paris_scale(self, point: OperatingPoint) -> tuple[float, float]:
         """(a = m/2, C·(F/F_ref)^(m/3) in m per cycle)."""
@@ -125,8 +120,7 @@ class DamageGrowth:
         if g.law == "none":
             return math.inf
         if g.law == "table":
-            ts, ws = g.table_time, g.table_width
-            for (t0, w0), (t1, w1) in zip(zip(ts, ws, strict=True), zip(ts[1:], ws[1:], strict=True), strict=False):
+            for (t0, w0), (t1, w1) in itertools.pairwise(zip(g.table_time, g.table_width, strict=True)):
                 if w1 >= width and t1 > state.running_time:
                     tc = t0 + (width - w0) / (w1 - w0) * (t1 - t0) if w1 > w0 else t0
                     return max(tc, state.running_time) - state.running_time
