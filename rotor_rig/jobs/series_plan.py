@@ -60,8 +60,9 @@ def _schedule(doc: Any, base: RigConfig) -> list[tuple[float, dict[str, Any]]]:
     return rows
 
 
-def _condition(schedule: list[tuple[float, dict[str, Any]]], t: float) -> dict[str, Any]:
-    return next(c for t0, c in reversed(schedule) if t0 <= t)
+def _row(schedule: list[tuple[float, dict[str, Any]]], t: float) -> int:
+    """The schedule's row in force at running time ``t`` (its first row is at 0)."""
+    return max(i for i, (t0, _) in enumerate(schedule) if t0 <= t)
 
 
 def series_points(doc: Any, base: RigConfig, axis_value: Any) -> list[tuple[str, dict[str, Any], dict[str, Any]]]:
@@ -96,10 +97,10 @@ def series_points(doc: Any, base: RigConfig, axis_value: Any) -> list[tuple[str,
                                     cond["load_direction_deg"]})
         return OperatingPoint.of(cfg, cond["speed_rpm"])
 
-    points = {i: point(c) for i, (_, c) in enumerate(schedule)}
+    points = [point(c) for _, c in schedule]
 
     def point_at(t: float) -> OperatingPoint:
-        return points[max(i for i, (t0, _) in enumerate(schedule) if t0 <= t)]
+        return points[_row(schedule, t)]
 
     n_snap = math.floor(life / interval + 1e-9) + 1
     if n_snap > MAX_SNAPSHOTS:
@@ -129,7 +130,7 @@ def series_points(doc: Any, base: RigConfig, axis_value: Any) -> list[tuple[str,
                           "a smaller failure_width or a faster law")
     out = []
     for k, st in enumerate(states):
-        cond = _condition(schedule, st.running_time)
+        cond = schedule[_row(schedule, st.running_time)][1]
         where = f"series: snapshot {k} (t = {st.running_time:g} s)"
         axes: dict[str, Any] = {**cond, "seed": seed + k, "fault": "healthy" if st.width == 0 else base.damage.location}
         if st.width > 0:
