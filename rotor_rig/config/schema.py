@@ -313,9 +313,6 @@ class ContactConfig:
         return (self.stiffness_inner ** (-2.0 / 3.0) + self.stiffness_outer ** (-2.0 / 3.0)) ** -1.5
 
 
-GROWTH_LAWS = ("none", "exponential", "paris", "table")
-
-
 @dataclass(frozen=True)
 class GrowthConfig:
     """How the defect's width grows with running time (docs/model.md §3.14,
