@@ -22,6 +22,7 @@ from ..config import RigConfig
 from .bearing import Bearing, bearing_dynamics
 from .contact import CONTACT_COLS, CONTACT_INNER, CONTACT_OUTER, CONTACT_POCKET_PLUS, OUT_DRIFT
 from .faults import fault_table
+from .kernel_entry import KernelEntry
 from .quasi_static_bearing import quasi_static_bearing
 from .ring import OuterRing, ring_accelerations, ring_blocks, ring_point_values
 from .rotor import (
@@ -47,7 +48,7 @@ from .state_layout import (
     work_in_index,
 )
 from .static_load import static_bearing_loads
-from .system_model import DriveInputs, RhsOutputs, SystemModel, rhs_outputs
+from .system_model import DriveInputs, RhsOutputs, SystemModel, kernel_time_state, rhs_outputs
 from .waviness import stacked_tables
 
 __all__ = ["BearingRig", "Drive", "RotorBearingSystem", "assembly_rhs", "bearing_rig_rhs", "kernel_model"]
@@ -216,6 +217,7 @@ class RotorBearingSystem:
         self.operating_load: tuple[float, float, float] = (*cfg.load.force, cfg.load.brake_torque)
         self.damaged = np.array([b.has_damage_site and cfg.damage.enabled for b in self.bearings], dtype=np.bool_)
         self._model: SystemModel | None = None
+        self._assembly_rhs = KernelEntry(assembly_rhs)   # :meth:`rhs`'s call, dispatched once per model
         self.buffers = self.rhs_buffers()
         # the outputs of the last :meth:`rhs` (views of ``buffers``)
         self.contacts = self.buffers.contacts
@@ -239,8 +241,9 @@ class RotorBearingSystem:
         """The inputs in force (:class:`~rotor_rig.model.system_model.DriveInputs`): the spall
         switch, :attr:`drive` and :attr:`operating_load`."""
         d, load = self.drive, self.operating_load
-        return DriveInputs(self.damaged, d.prescribed, d.torque, d.speed_start, d.speed_end, d.ramp_start,
-                           d.ramp_time, load[0], load[1], load[2])
+        return DriveInputs(self.damaged, bool(d.prescribed), float(d.torque), float(d.speed_start),
+                           float(d.speed_end), float(d.ramp_start), float(d.ramp_time), float(load[0]),
+                           float(load[1]), float(load[2]))
 
     def rhs_buffers(self) -> RhsOutputs:
         """Fresh output buffers for :func:`assembly_rhs`, with the accelerometer values at the
@@ -374,30 +377,40 @@ class RotorBearingSystem:
         reach = 50e-6 + self.cfg.bearing.clearance + 2 * max(self.cfg.contact.preload_approach_inner,
                                                              self.cfg.contact.preload_approach_outer)
 
-        def place(y: Array, offset: list[Array]) -> Array:
-            y = y.copy()
-            for (b, c, s_), u in zip(balls, offset, strict=True):
-                r = b.pitch_radius + u
-                y[b.layout.x] = r * c
-                y[b.layout.y] = r * s_
-            return self.with_geometric_contact_states(0.0, y)
+        # every dynamic bearing's balls as one set: their state indices, pocket directions, pitch
+        # radii and masses, concatenated (the same arithmetic per ball as bearing by bearing)
+        every = np.arange(self.size)
+        ball_x, ball_y, ball_vx, ball_vy = (np.concatenate([every[getattr(b.layout, k)] for b, _, _ in balls] or
+                                                           [np.zeros(0, dtype=np.int64)])
+                                            for k in ("x", "y", "vx", "vy"))
+        ball_cos, ball_sin, ball_pitch, ball_mass = (np.concatenate(v or [np.zeros(0)]) for v in (
+            [c for _, c, _ in balls], [s_ for _, _, s_ in balls],
+            [np.full(b.params.Z, b.pitch_radius) for b, _, _ in balls],
+            [np.full(b.params.Z, b.params.m_b) for b, _, _ in balls]))
+        integrated = self.integrated
 
-        def ball_forces(y: Array) -> list[Array]:
+        def place(y: Array, offset: Array) -> Array:
+            y = y.copy()
+            r = ball_pitch + offset
+            y[ball_x] = r * ball_cos
+            y[ball_y] = r * ball_sin
+            return self.with_geometric_contact_states(0.0, y) if integrated else y
+
+        def ball_forces(y: Array) -> Array:
             dy = self.rhs(0.0, y)
-            return [b.params.m_b * (dy[b.layout.vx] * c + dy[b.layout.vy] * s_) for b, c, s_ in balls]
+            return ball_mass * (dy[ball_vx] * ball_cos + dy[ball_vy] * ball_sin)
 
         def settle_balls(y: Array) -> Array:
             # each ball's outward radial force falls monotonically with its outward offset:
             # bisection to the float resolution of the bracket, every ball in one kernel call
-            lo = [np.full(b.params.Z, -reach) for b, _, _ in balls]
-            hi = [np.full(b.params.Z, reach) for b, _, _ in balls]
+            lo = np.full(ball_x.size, -reach)
+            hi = np.full(ball_x.size, reach)
             for _ in range(64):
-                mid = [0.5 * (a + z) for a, z in zip(lo, hi, strict=True)]
-                for a, z, m, f in zip(lo, hi, mid, ball_forces(place(y, mid)), strict=True):
-                    out = f > 0.0           # pushed outward: the root is further out
-                    a[out] = m[out]
-                    z[~out] = m[~out]
-            return place(y, [0.5 * (a + z) for a, z in zip(lo, hi, strict=True)])
+                mid = 0.5 * (lo + hi)
+                out = ball_forces(place(y, mid)) > 0.0   # pushed outward: the root is further out
+                lo[out] = mid[out]
+                hi[~out] = mid[~out]
+            return place(y, 0.5 * (lo + hi))
 
         def unpack(u: Array) -> Array:
             y = y0.copy()
@@ -493,8 +506,11 @@ class RotorBearingSystem:
         return unpack(u)
 
     def rhs(self, t: float, y: Array) -> Array:
-        """dy/dt at (t, y) (a new array); the outputs stay in :attr:`buffers`."""
-        assembly_rhs(t, y, self.kernel_model(), self.kernel_drive(), self.buffers)
+        """dy/dt at (t, y) (a new array); the outputs stay in :attr:`buffers`. ``t`` and ``y`` go
+        to the kernel as a float and a contiguous float array (:func:`kernel_time_state`)."""
+        t, y = kernel_time_state(t, y)
+        model = self.kernel_model()
+        self._assembly_rhs((model, self.buffers), t, y, model, self.kernel_drive(), self.buffers)
         return self.buffers.dy.copy()
 
     def outputs(self, t: float, y: Array) -> tuple[Array, Array]:
@@ -585,21 +601,23 @@ class BearingRig:
             raise ValueError("BearingRig: contact.causality integrated needs the rotor-bearing system's contact states")
         index = cfg.damage.bearing_index if bearing_index is None else bearing_index
         self.bearing = Bearing(cfg, index, gravity=gravity)
-        self.load = load
-        self.m_ir = inner_ring_mass
-        self.c_ir = inner_ring_damping
-        self.gravity = cfg.gravity.vector if gravity else (0.0, 0.0)
+        # floats and a bool, whatever the caller passed: one compiled signature (docs/engine.md §8)
+        self.load = (float(load[0]), float(load[1]))
+        self.m_ir = float(inner_ring_mass)
+        self.c_ir = float(inner_ring_damping)
+        self.gravity = tuple(float(g) for g in cfg.gravity.vector) if gravity else (0.0, 0.0)
         drive = drive or Drive.constant_speed(0.0)
         if not drive.prescribed:
             raise ValueError("BearingRig needs a prescribed spin (Drive mode 'speed')")
         self.drive = drive
-        self.damaged = cfg.damage.enabled if damaged is None else damaged
+        self.damaged = bool(cfg.damage.enabled if damaged is None else damaged)
         self.ir = self.bearing.layout.size
         self.size = self.ir + 8
         Z = cfg.bearing.ball_count
         self.model = kernel_model(None, np.zeros((1, 0)), [self.bearing], [None], np.zeros(1, dtype=np.int64),
                                   np.zeros(0), np.zeros((0, 0)))
         self.buffers = rhs_outputs(self.size, 1, Z, 0, 0, 1, CONTACT_COLS)
+        self._rhs = KernelEntry(bearing_rig_rhs)   # :meth:`rhs`'s call, dispatched once per model
         self.contacts = self.buffers.contacts[0]   # (Z, 4, CONTACT_COLS) of the last rhs
 
     def paper_start(self) -> Array:
@@ -609,10 +627,12 @@ class BearingRig:
         return y
 
     def rhs(self, t: float, y: Array) -> Array:
+        """dy/dt at (t, y) (a new array); the outputs stay in :attr:`buffers`."""
+        t, y = kernel_time_state(t, y)
         d = self.drive
-        bearing_rig_rhs(t, y, self.model, self.m_ir, self.c_ir, self.load[0], self.load[1],
-                        self.gravity[0], self.gravity[1], d.speed_start, d.speed_end, d.ramp_start, d.ramp_time,
-                        self.damaged, self.buffers)
+        self._rhs((self.model, self.buffers), t, y, self.model, self.m_ir, self.c_ir, self.load[0], self.load[1],
+                  self.gravity[0], self.gravity[1], float(d.speed_start), float(d.speed_end), float(d.ramp_start),
+                  float(d.ramp_time), bool(self.damaged), self.buffers)
         return self.buffers.dy.copy()
 
     def state_scale(self) -> Array:

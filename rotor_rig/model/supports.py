@@ -14,6 +14,7 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
+from .kernel_entry import KernelEntry
 from .rotor import (
     Drive,
     Rotor,
@@ -23,6 +24,7 @@ from .rotor import (
     section_kinematics,
 )
 from .state_layout import ROTOR_X, ROTOR_Y, rotor_rate, rotor_speed, work_dissipated_index, work_in_index
+from .system_model import kernel_time_state
 
 __all__ = ["Drive", "LinearSupports", "RotorOnSupports", "rotor_on_supports_rhs"]  # Drive re-exported
 
@@ -68,6 +70,7 @@ class RotorOnSupports:
         self.rotor, self.supports, self.drive = rotor, supports, drive or Drive()
         self.size = rotor.layout.size + 2
         self._shapes = np.ascontiguousarray(rotor.bearing_shapes)
+        self._rhs = KernelEntry(rotor_on_supports_rhs)   # :meth:`rhs`'s call, dispatched once per model
 
     def initial_state(self, omega: float = 0.0) -> Array:
         y = np.zeros(self.size)
@@ -75,11 +78,12 @@ class RotorOnSupports:
         return y
 
     def rhs(self, t: float, y: Array) -> Array:
+        t, y = kernel_time_state(t, y)
         dy = np.empty_like(y)
-        d = self.drive
-        rotor_on_supports_rhs(t, y, self.rotor.params, self._shapes, self.supports.stiffness,
-                              self.supports.damping, d.mode == "speed", d.torque, d.speed_start,
-                              d.speed_end, d.ramp_start, d.ramp_time, dy)
+        d, p = self.drive, self.rotor.params
+        self._rhs((p, self._shapes), t, y, p, self._shapes, float(self.supports.stiffness),
+                  float(self.supports.damping), d.mode == "speed", float(d.torque), float(d.speed_start),
+                  float(d.speed_end), float(d.ramp_start), float(d.ramp_time), dy)
         return dy
 
     def energy(self, y: Array) -> float:

@@ -7,6 +7,7 @@
   :meth:`~rotor_rig.model.assembly.RotorBearingSystem.kernel_model`.
 - :class:`DriveInputs` — what may change between chunks: the spall switch and the drive.
 - :class:`RhsOutputs` — the right-hand side's outputs and scratch.
+- :func:`kernel_time_state` — the time and state as the kernels' one signature takes them.
 
 Why groups of flat arrays: in numba an array held in a tuple indexed at run time, an array
 view, or an array handed to a helper costs an atomic reference-count pair; a table stacked by
@@ -27,7 +28,8 @@ from .ring import RingBlocks
 from .rotor import RotorParams
 
 __all__ = ["HELD_CAGE_TORQUE", "HELD_CAGE_X", "HELD_CAGE_Y", "HELD_DISS", "HELD_FX", "HELD_FY", "HELD_POWER",
-           "HELD_RING", "HELD_TORQUE", "DriveInputs", "RhsOutputs", "SystemModel", "rhs_outputs"]
+           "HELD_RING", "HELD_TORQUE", "DriveInputs", "RhsOutputs", "SystemModel", "kernel_time_state",
+           "rhs_outputs"]
 
 Array = NDArray[np.float64]
 
@@ -111,3 +113,15 @@ def rhs_outputs(n_state: int, n_bearings: int, Z: int, n_sensors: int, n_rotor: 
     return RhsOutputs(np.zeros(n_state), np.zeros((n_bearings, Z, 4, contact_cols)), np.zeros((n_bearings, 4)),
                       np.zeros((n_bearings, n_sensors, 2)), np.zeros((n_bearings, m)), np.zeros(8 * n_rotor + 2 * m),
                       np.zeros((n_bearings, Z), dtype=np.bool_), np.zeros((n_bearings, HELD_RING + m)))
+
+
+def kernel_time_state(t: float, y: Array) -> tuple[float, Array]:
+    """``(float(t), y)`` with ``y`` a C-contiguous float64 array (itself when it is one).
+
+    A jitted kernel is compiled once per type signature, and the right-hand sides inline the
+    whole model (minutes to compile, docs/engine.md §5): a state handed over as a column of a
+    solution (``res.y[:, i]``, a strided view) or a time as an ``int`` would make numba compile
+    a second and a third copy of each in the process that asks — neither in the compiled
+    cache that ``rotor-rig compile`` fills nor shared between checkouts. Copying the column
+    (a few hundred bytes) costs microseconds."""
+    return float(t), np.ascontiguousarray(y, dtype=np.float64)
