@@ -207,3 +207,14 @@ def test_a_bad_format_names_the_formats_and_a_signals_file_is_one_line(tmp_path)
     assert proc.stderr.strip().splitlines() == [f"rotor-rig: error: --out {out}: signals is not a folder (a file or a "
                                                 "link); the bearing_datasets export keeps its runs there: move it "
                                                 "away"]
+
+
+def test_fault_sizes_are_the_millimetres_a_scenario_states():
+    """``fault_size_mm`` is compared as a catalogue's users compare it (``== 0.18``): CWRU's
+    0.007, 0.014, 0.021 in and 1 mm come out as those decimals, not as their binary products
+    with 1e3; a grown width keeps its nine decimals."""
+    assert [bdx.millimetres(w) for w in (0.18e-3, 0.36e-3, 0.53e-3, 1.0e-3)] == [0.18, 0.36, 0.53, 1.0]
+    assert 0.18e-3 * 1e3 != 0.18   # what the row held before
+    grown = 0.2e-3 * math.exp(0.6)
+    assert bdx.millimetres(grown) == pytest.approx(grown * 1e3, abs=1e-9)
+

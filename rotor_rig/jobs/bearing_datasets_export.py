@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["LAYOUT_FILES", "PART_PREFIX", "SCHEMA_VERSION", "SIGNALS_DIR", "layout_rows", "read_part",
+__all__ = ["LAYOUT_FILES", "PART_PREFIX", "SCHEMA_VERSION", "SIGNALS_DIR", "layout_rows", "millimetres", "read_part",
            "read_part_metadata", "write_layout", "write_part"]
 
 SCHEMA_VERSION = 2   # of the bearing-datasets metadata table (its schema.SCHEMA_VERSION in 0.3)
@@ -284,6 +284,12 @@ def _at_fault(sensor: str, fault_location: str) -> bool:
                                        for f in fault_location.split("+") if f not in ("none", "unknown"))
 
 
+def millimetres(metres: float) -> float:
+    """A width in m as mm, rounded to 1e-9 mm: the decimal a scenario states (0.18e-3 m is
+    0.18 mm, not 0.18000000000000002), so that ``fault_size_mm == 0.18`` selects CWRU's size."""
+    return round(float(metres) * 1e3, 9)
+
+
 def _run_rows(part: Path, doc: dict[str, Any], dataset: str) -> list[dict[str, Any]]:
     """The metadata rows of one part (``fault_severity_level`` filled later, across the folder)."""
     meta = doc["metadata"]
@@ -302,7 +308,7 @@ def _run_rows(part: Path, doc: dict[str, Any], dataset: str) -> list[dict[str, A
         "operating_condition": f"N{round(meta['speed_rpm'])}_F{round(meta['radial_load']):04d}"
                                f"_M{meta['brake_torque']:.1f}",
         "fault_origin": "none" if healthy else "artificial",
-        "fault_size_mm": 0.0 if healthy else float(meta["fault_width"]) * 1e3,
+        "fault_size_mm": 0.0 if healthy else millimetres(meta["fault_width"]),
         "fault_severity": "none" if healthy else (f"width {meta['fault_width'] * 1e3:.4g} mm, "
                                                    f"depth {meta['fault_depth'] * 1e3:.4g} mm"),
         "bearing_id": f"series-{meta['series_id']}" if series and meta.get("series_id")
