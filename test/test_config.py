@@ -194,29 +194,6 @@ def test_every_scenario_file_loads():
         load_config(f)
 
 
-def test_a_config_as_plain_data_is_what_dataclasses_asdict_makes():
-    """The loader's own conversion (run ids and edits are hashed and built from it) gives
-    ``dataclasses.asdict``'s dicts, lists and tuples, value for value and type for type, for
-    every committed scenario and an edited one."""
-    import dataclasses
-
-    from rotor_rig.config.loader import _plain_data, with_changes
-
-    files = sorted((REPO / "config").glob("*.yaml")) + sorted((REPO / "config" / "study").glob("*.yaml"))
-    configs = [load_config(f) for f in files]
-    configs.append(with_changes(configs[0], **{"damage.enabled": True, "load.radial_force": 12.5}))
-
-    def typed(x):   # the value with the type of every node, so that 1 == 1.0 == True cannot pass
-        if isinstance(x, dict):
-            return ("dict", sorted((k, typed(v)) for k, v in x.items()))
-        if isinstance(x, list | tuple):
-            return (type(x).__name__, [typed(v) for v in x])
-        return (type(x).__name__, repr(x))
-
-    for cfg in configs:
-        assert typed(_plain_data(cfg)) == typed(dataclasses.asdict(cfg))
-
-
 def test_stationary_ring_cannot_spin(config_dict):
     config_dict["outer_ring"]["variant"] = "stationary"
     config_dict["outer_ring"]["angular_velocity"] = 10.0

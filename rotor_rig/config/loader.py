@@ -4,7 +4,6 @@
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import re
 import sys
@@ -46,33 +45,8 @@ def config_to_dict(cfg: RigConfig, sources: bool = True) -> dict[str, Any]:
     stated, with ``bearing.geometry: stated`` and ``contact.stiffness_model: stated``
     (``sources``; False leaves those two keys out — the numbers alone, as a run's identity is
     hashed)."""
-    data = _plain_data(cfg)
+    data = dataclasses.asdict(cfg)
     return stated_form(data) if sources else data
-
-
-_FIELD_NAMES: dict[type, tuple[str, ...]] = {}   # a config section's field names, by its class
-_IMMUTABLE = frozenset((int, float, str, bool, type(None)))
-
-
-def _plain_data(obj: Any) -> Any:
-    """``dataclasses.asdict(obj)`` — the same dicts, lists, tuples and values — without its
-    per-call field lookups: a sweep's plan converts each of its runs' configs twice (its edits,
-    its run id), 10 000 configs in a large grid, where ``asdict`` took half of the plan's time."""
-    kind = type(obj)
-    if kind in _IMMUTABLE:
-        return obj
-    names = _FIELD_NAMES.get(kind)
-    if names is None and dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        names = _FIELD_NAMES[kind] = tuple(f.name for f in dataclasses.fields(obj))
-    if names is not None:
-        return {name: _plain_data(getattr(obj, name)) for name in names}
-    if isinstance(obj, tuple) and hasattr(obj, "_fields"):   # a named tuple
-        return kind(*[_plain_data(v) for v in obj])
-    if isinstance(obj, list | tuple):
-        return kind(_plain_data(v) for v in obj)
-    if isinstance(obj, dict):
-        return kind((_plain_data(k), _plain_data(v)) for k, v in obj.items())
-    return copy.deepcopy(obj)
 
 
 def with_changes(cfg: RigConfig, **changes: Any) -> RigConfig:
