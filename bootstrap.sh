@@ -44,7 +44,7 @@ export PATH="$venv/bin:$PATH"
 "$venv/bin/rotor-rig" compile
 case "$job" in
   main) exec "$venv/bin/rotor-rig" run --config config/paper.yaml "$@" ;;
-  # one BLAS thread per process: the suite's two workers share the cores (test/conftest.py)
+  # one BLAS thread per process: the suite's workers share the cores (test/conftest.py)
   test) "$venv/bin/ruff" check --no-cache . && OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 \
           exec "$venv/bin/python" -m pytest "$@" ;;
 esac

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from helpers import PAPER_YAML, REPO, installed_env
 
-# one BLAS thread per process: the suite runs on two workers (pyproject.toml), and two
+# one BLAS thread per process: the suite runs on several workers (pyproject.toml), and two
 # processes each spinning a BLAS thread per core on a 2-core machine made the stiff reference
 # solves (an LU every Radau step) 5-20x slower. The test command (bootstrap.sh) sets these
 # before Python starts (pytest has loaded NumPy by the time it reads this file, for its warning
@@ -78,6 +78,19 @@ def share_compiled_kernels(install: Path) -> None:
                     for root in (REPO / "rotor_rig", installed))
         if src.is_dir():
             shutil.copytree(src, dst, dirs_exist_ok=True)
+
+
+def pytest_xdist_auto_num_workers(config: pytest.Config) -> int:
+    """``-n auto``: one worker more than the cores this process may use (its CPU affinity), at
+    most one per two of :data:`TEST_DOMAINS`' ids; ``PYTEST_XDIST_AUTO_NUM_WORKERS`` overrides.
+    A worker waits for a fifth of its time (on the processes it started, on ROS discovery, on
+    conditions with deadlines): with two workers on this project's two cores the suite used 165 %
+    of them and took 540 s; with three, 178 % and 454–470 s (2026-12-25, idle)."""
+    given = os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS")
+    if given:
+        return int(given)
+    lo, hi = TEST_DOMAINS
+    return min(len(os.sched_getaffinity(0)) + 1, (hi - lo) // 2)
 
 
 COLCON_INSTALL_BUDGET = 300 + 900   # s: the colcon build's and the installed copy's compile's own limits below

@@ -3,15 +3,20 @@ ROS 2 command lines of an installed package (docs/ros2.md §2)."""
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import dataclasses as dc
+import io
 import os
 import shlex
+import subprocess
 import sys
+import traceback
+from collections.abc import Callable
 from pathlib import Path
 
 __all__ = ["PAPER_YAML", "REPO", "TAG_VARIABLE", "fast_and_reference", "installed_env", "make_config",
-           "power_balance_error", "radau", "ros2_run_command", "tagged_processes", "with_damage"]
+           "power_balance_error", "radau", "ros2_run_command", "run_in_process", "tagged_processes", "with_damage"]
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER_YAML = REPO / "config" / "paper.yaml"
@@ -119,3 +124,33 @@ def fast_and_reference(engine, window: float, n_out: int = 40):
     ref = integrate_reference(lambda t, y: sysm.rhs(t0 + t, y), y0, t_eval[-1], method="Radau", rtol=1e-8,
                               atol=1e-8 * sc, scale=sc, t_eval=t_eval)
     return np.array(fast).T, ref
+
+
+def run_in_process(main: Callable[[], int | None], program: str, *args: str | Path) -> subprocess.CompletedProcess:
+    """``main()`` of a program as its command line would run it, in this process: ``sys.argv``
+    set, stdout and stderr captured, an exit (a return value or ``SystemExit``) as the exit
+    code, an uncaught exception as the traceback on stderr and exit 1, as the interpreter ends a
+    program. For a program's many bad-input cases, whose cost as subprocesses is the interpreter
+    and its imports each time; each program keeps one case as a real subprocess."""
+    out, err = io.StringIO(), io.StringIO()
+    argv = [program, *map(str, args)]
+    saved = sys.argv
+    sys.argv = argv
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                code = main()
+            except SystemExit as exc:
+                code = exc.code
+            except Exception:   # what the interpreter prints for an uncaught exception
+                traceback.print_exc()
+                code = 1
+    finally:
+        sys.argv = saved
+    if code is None:
+        code = 0
+    elif not isinstance(code, int):   # SystemExit("message"): the message on stderr, exit 1
+        print(code, file=err)
+        code = 1
+    return subprocess.CompletedProcess(argv, code, out.getvalue(), err.getvalue())
+

@@ -1,23 +1,28 @@
-"""``examples/health_indicators.py`` on bad input, as a user runs it (a subprocess): a series of
-one snapshot, an ``--out`` or ``--json`` that cannot be written, a foreign file, a snapshot
-without a label or stream it reads — one line on stderr naming the file and what is wrong, exit
-2, and the outputs checked before the indicators are computed (docs/datasets.md §6).
+"""``examples/health_indicators.py`` on bad input, as a user runs it: a series of one snapshot,
+an ``--out`` or ``--json`` that cannot be written, a foreign file, a snapshot without a label or
+stream it reads — one line on stderr naming the file and what is wrong, exit 2, and the outputs
+checked before the indicators are computed (docs/datasets.md §6). The example runs as a
+subprocess in the baseline and the one-snapshot case; the others call its ``main()`` with its
+command line in this process (:func:`helpers.run_in_process`: the same exit code and streams, a
+second each saved).
 
 The snapshots are made without a simulation: the series' plan, its labels and metadata as the
 sweep writes them (:func:`~rotor_rig.jobs.dataset_export.write_run`), and noise for streams."""
 
 from __future__ import annotations
 
+import importlib.util
 import shutil
 import subprocess
 import sys
+from functools import cache
 from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 import yaml
-from helpers import REPO
+from helpers import REPO, run_in_process
 
 from rotor_rig.jobs.dataset_export import write_run
 from rotor_rig.jobs.sweep_plan import load_sweep
@@ -69,9 +74,23 @@ def copy_of(series: Path, tmp_path: Path) -> tuple[Path, list[Path]]:
     return folder, sorted(folder.glob("*.h5"))
 
 
-def example(*args: str | Path) -> subprocess.CompletedProcess:
+def example_process(*args: str | Path) -> subprocess.CompletedProcess:
+    """The example as a user runs it: its own interpreter."""
     return subprocess.run([sys.executable, str(EXAMPLE), *map(str, args)], capture_output=True, text=True,
                           timeout=300)
+
+
+@cache
+def _example_main():
+    spec = importlib.util.spec_from_file_location("health_indicators_example", EXAMPLE)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.main
+
+
+def example(*args: str | Path) -> subprocess.CompletedProcess:
+    """The example's ``main()`` on this command line, in this process."""
+    return run_in_process(_example_main(), str(EXAMPLE), *args)
 
 
 def one_line(proc: subprocess.CompletedProcess, *words: str) -> None:
@@ -83,7 +102,7 @@ def one_line(proc: subprocess.CompletedProcess, *words: str) -> None:
 
 def test_the_synthetic_series_runs_through_the_example(series, tmp_path):
     """The baseline the cases below spoil: the figure and the JSON written, exit 0."""
-    proc = example(series, "--out", tmp_path / "hi.png", "--json", tmp_path / "hi.json")
+    proc = example_process(series, "--out", tmp_path / "hi.png", "--json", tmp_path / "hi.json")
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert (tmp_path / "hi.png").stat().st_size > 0 and (tmp_path / "hi.json").stat().st_size > 0
 
@@ -118,7 +137,7 @@ def test_a_series_of_one_snapshot_is_one_line(series, tmp_path):
     folder, files = copy_of(series, tmp_path)
     for p in files[1:]:
         p.unlink()
-    one_line(example(folder), files[0].name, "at least 2")
+    one_line(example_process(folder), files[0].name, "at least 2")
     assert not (folder / "health_indicators.png").exists()
 
 
