@@ -47,6 +47,10 @@
 #   the contact ellipse's long axis, the ball rides the rim and the hole takes the Hertz pressure it
 #   covers), damage.width its diameter, 0.18 mm; `--set damage.width=0.36e-3` or `0.53e-3` for the
 #   others.
+# - a ball's hole off the rolling track (docs/model.md §3.5): damage.track_drift 0, the ball's spin
+#   axis fixed in it. A wandering track (0.01 and 0.1 rad per radian the ball turns, CHOSEN values)
+#   brought the ball faults' RMS and envelope line to CWRU's but their kurtosis to 23-155 against
+#   CWRU's 3-9, and the sim-to-real benchmark from 62.5 % to 40-50 % (docs/datasets.md §7).
 # - duration 10 s: a CWRU 12 kHz record's length (≈ 121 000 samples).
 # SI units throughout (angles in degrees where the key ends in _deg). Every key is required unless
 # its source (bearing.geometry, contact.stiffness_model) fills it.
@@ -129,6 +133,8 @@ damage:
   width: 0.18e-3                # m: CWRU's 0.007 in (0.18 mm; 0.36, 0.53 mm the larger ones), the EDM hole's diameter
   pit_shape: round              # across_track (a spall across the race: the ball falls in) | round (an EDM hole inside the contact ellipse, docs/model.md §3.5)
   phase_deg: 50.0               # deg
+  track_offset_deg: 0.0         # deg, ball: the round pit's angle from the ball's rolling track at spin angle 0
+  track_drift: 0.0              # rad/rad, ball: the track's drift over the ball per radian of its spin (0: axis fixed in the ball; header)
   formulation: pit_geometry     # pit_geometry (the pit in the contact geometry) | velocity_source (paper §3.5)
   source_speed: passing         # velocity_source's ẋ: passing (the ball's own) | rated (nominal at the target speed)
   source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up: Fig. 5(b)) | one_lobe (one sign)

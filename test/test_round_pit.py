@@ -16,9 +16,17 @@ from rotor_rig.config import ConfigError, default_config_path, load_config, with
 from rotor_rig.config.hertz_contact import contact_semi_axes, curvature_radii, effective_modulus, hertz_constant
 from rotor_rig.engine.engine import Engine
 from rotor_rig.model.assembly import RotorBearingSystem
-from rotor_rig.model.contact import CONTACT_INNER, OUT_NORMAL, OUT_PIT_SHARE
+from rotor_rig.model.contact import CONTACT_INNER, CONTACT_OUTER, OUT_NORMAL, OUT_PIT_SHARE
 from rotor_rig.model.contact_ellipse import ellipse_scales
-from rotor_rig.model.surface_defects import FAULT_PHASE, round_pit_share, wrap_angle
+from rotor_rig.model.faults import fault_table
+from rotor_rig.model.faults.ball import DEFECTIVE_BALL
+from rotor_rig.model.surface_defects import (
+    FAULT_PHASE,
+    FAULT_TRACK_OFFSET,
+    round_pit_share,
+    round_pits_at_contact,
+    wrap_angle,
+)
 from rotor_rig.units import RPM
 
 
@@ -27,38 +35,49 @@ def dataset_cfg():
     return load_config(default_config_path("dataset"))
 
 
-def pressure_share(x: float, radius: float, a: float, b: float) -> float:
-    """The share by adaptive quadrature of the Hertz pressure itself (the reference)."""
-    def p(y: float, s: float) -> float:
-        v = 1.0 - s * s / (b * b) - y * y / (a * a)
+def pressure_share(x: float, radius: float, a: float, b: float, y: float = 0.0) -> float:
+    """The share by adaptive quadrature of the Hertz pressure itself (the reference): a disc
+    centred ``x`` along and ``y`` across the rolling direction."""
+    def p(yy: float, s: float) -> float:
+        v = 1.0 - s * s / (b * b) - yy * yy / (a * a)
         return math.sqrt(v) if v > 0.0 else 0.0
     lo, hi = max(-b, x - radius), min(b, x + radius)
     if hi <= lo:
         return 0.0
     def chord(s: float) -> float:
         return math.sqrt(max(radius * radius - (s - x) ** 2, 0.0))
-    val, _ = dblquad(p, lo, hi, lambda s: -chord(s), chord, epsabs=1e-13, epsrel=1e-11)
+    val, _ = dblquad(p, lo, hi, lambda s: max(-a, y - chord(s)), lambda s: min(a, y + chord(s)), epsabs=1e-13,
+                     epsrel=1e-11)
     return val / (2.0 * math.pi * a * b / 3.0)
 
 
-@pytest.mark.parametrize(("x", "radius"), [(0.0, 0.09e-3), (0.05e-3, 0.09e-3), (0.1e-3, 0.09e-3), (0.0, 0.265e-3),
-                                           (0.2e-3, 0.265e-3), (0.15e-3, 0.04e-3), (-0.07e-3, 0.18e-3)])
-def test_the_share_is_the_hertz_pressure_over_the_disc(x, radius):
+@pytest.mark.parametrize(("x", "radius", "y"), [
+    (0.0, 0.09e-3, 0.0), (0.05e-3, 0.09e-3, 0.0), (0.1e-3, 0.09e-3, 0.0), (0.0, 0.265e-3, 0.0),
+    (0.2e-3, 0.265e-3, 0.0), (0.15e-3, 0.04e-3, 0.0), (-0.07e-3, 0.18e-3, 0.0),
+    # beside the middle of the track: a pit on a ball whose rolling track has wandered off it
+    (0.0, 0.09e-3, 0.3e-3), (0.03e-3, 0.18e-3, -0.5e-3), (0.0, 0.265e-3, 0.6e-3), (0.0, 0.265e-3, 0.8e-3),
+    (-0.05e-3, 0.09e-3, 0.7e-3)])
+def test_the_share_is_the_hertz_pressure_over_the_disc(x, radius, y):
     """Against the pressure integrated by adaptive quadrature, for CWRU's pit radii in a 6205's
     inner contact ellipse at ≈ 60 N (a = 0.675 mm across, b = 0.072 mm along the rolling
-    direction): within 1.5e-3 of the load (the 8-point rule's error where a chord is clipped by
-    the ellipse)."""
+    direction), on the track and beside it: within 1.5e-3 of the load on the track and 2e-3 beside
+    it (the 8-point rule's error where a chord is clipped by the ellipse; largest, 1.8e-3, with the
+    disc's centre outside the ellipse)."""
     a, b = 0.675e-3, 0.072e-3
-    assert round_pit_share(x, radius, a, b) == pytest.approx(pressure_share(x, radius, a, b), abs=1.5e-3)
+    tolerance = 1.5e-3 if y == 0.0 else 2e-3
+    assert round_pit_share(x, y, radius, a, b) == pytest.approx(pressure_share(x, radius, a, b, y), abs=tolerance)
 
 
 def test_the_share_has_its_limits():
-    """A disc over the whole ellipse takes all of the load, one outside it none, a small disc at
-    the centre 3r²/(2ab) (the peak pressure over πr² of the load (2/3)πab p₀)."""
+    """A disc over the whole ellipse takes all of the load, one outside it none (ahead of it or
+    beside it), a small disc at the centre 3r²/(2ab) (the peak pressure over πr² of the load
+    (2/3)πab p₀), and the share is even in the offset across the track."""
     a, b = 1e-3, 1e-4
-    assert round_pit_share(0.0, 5e-3, a, b) == pytest.approx(1.0, abs=1e-6)
-    assert round_pit_share(2.1e-4, 1e-4, a, b) == 0.0
-    assert round_pit_share(0.0, 1e-6, a, b) == pytest.approx(1.5e-12 / (a * b), rel=1e-3)
+    assert round_pit_share(0.0, 0.0, 5e-3, a, b) == pytest.approx(1.0, abs=1e-6)
+    assert round_pit_share(2.1e-4, 0.0, 1e-4, a, b) == 0.0
+    assert round_pit_share(0.0, 1.11e-3, 1e-4, a, b) == 0.0
+    assert round_pit_share(0.0, 0.0, 1e-6, a, b) == pytest.approx(1.5e-12 / (a * b), rel=1e-3)
+    assert round_pit_share(3e-5, 4e-4, 2e-4, a, b) == round_pit_share(3e-5, -4e-4, 2e-4, a, b) > 0.0
 
 
 def test_the_ellipse_grows_as_hertz_says_with_the_approach():
@@ -120,6 +139,96 @@ def test_the_power_balance_holds_while_a_round_pit_passes_a_loaded_ball(dataset_
     worst = power_balance_error(system, y0, res)
     print(f"\n2 ms with a round pit passing: largest share {max(shares):.3f}, balance error {worst:.2e}")
     assert worst < 1e-6
+
+
+def _ball_pit_passing_its_outer_contact(cfg, drift: float, y_at_pass: float, t_pass: float = 1e-3):
+    """``cfg`` with a round pit on ball 1 that meets the ball's outer-race contact at ``t_pass``
+    (s) of the rolling start at 1800 rpm, ``y_at_pass`` (m) across the ball's rolling track then,
+    the track drifting by ``drift`` (rad/rad); the radial load toward ball 1 (it is loaded)."""
+    w = 1800 * RPM
+    probe = RotorBearingSystem(cfg)
+    y0 = probe.rolling(probe.paper_start(), w)
+    lay = probe.bearings[0].layout
+    j = DEFECTIVE_BALL
+    alpha = math.atan2(y0[lay.y][j], y0[lay.x][j])
+    cfg = with_changes(cfg, **{"load.direction_deg": math.degrees(alpha)})
+    system = RotorBearingSystem(cfg)
+    y0 = system.rolling(system.paper_start(), w)
+    dy0 = system.rhs(0.0, y0)
+    lay, r_b = system.bearings[0].layout, system.bearings[0].params.r_b
+    x, yb, phi = y0[lay.x][j], y0[lay.y][j], y0[lay.phi][j]
+    vx, vy, phid = dy0[lay.x][j], dy0[lay.y][j], dy0[lay.phi][j]
+    alpha = math.atan2(yb, x)
+    alphad = (x * vy - yb * vx) / (x * x + yb * yb)
+    # the outer contact at x = r_b wrap(α − φ − θ_D) = 0 at t_pass (docs/model.md §3.5)
+    theta_d = alpha - phi + (alphad - phid) * t_pass
+    psi = math.asin(y_at_pass / r_b) - drift * (phi + phid * t_pass)
+    return with_changes(cfg, **{"damage.phase_deg": math.degrees(wrap_angle(theta_d)),
+                                "damage.track_offset_deg": math.degrees(math.asin(math.sin(psi))),
+                                "damage.track_drift": drift}), psi
+
+
+def test_a_pit_on_a_ball_meets_the_races_only_near_the_rolling_track_and_keeps_the_power_balance(dataset_cfg):
+    """A round 0.5 mm pit on ball 1 of the dataset preset's 6202 (200 N toward the ball) passing
+    its outer-race contact while the rolling track drifts over it (ε = 0.5: y = r_b sin ψ moves
+    by ≈ 0.3 mm during the passage): 2 ms against Radau, E(t) − E(0) = W_in − W_diss to 1e-6 —
+    the share's dependence on the ball's spin through y (∂f/∂y ∂y/∂φ) is part of the one potential.
+    The same pit 1.5 mm beside the track (60° off it at the passage, fixed axis) takes nothing."""
+    base = with_changes(dataset_cfg, **{"damage.enabled": True, "damage.location": "ball", "damage.pit_shape": "round",
+                                         "damage.width": 0.5e-3, "load.radial_force": 200.0})
+    largest = {}
+    for name, drift, y_pass in (("drifting", 0.5, 0.15e-3), ("beside", 0.0, 1.5e-3)):
+        cfg, _ = _ball_pit_passing_its_outer_contact(base, drift, y_pass)
+        system = RotorBearingSystem(cfg)
+        y0 = system.rolling(system.paper_start(), 1800 * RPM)
+        t_eval = np.linspace(0.0, 0.002, 41)
+        res = radau(system, y0, 0.002, t_eval)
+        shares = []
+        for k in range(res.y.shape[1]):
+            system.rhs(res.t[k], res.y[:, k])
+            shares.append(system.outputs(res.t[k], res.y[:, k])[0][0, DEFECTIVE_BALL, CONTACT_OUTER, OUT_PIT_SHARE])
+        largest[name] = max(shares)
+        if name == "drifting":
+            worst = power_balance_error(system, y0, res)
+    print(f"\n2 ms, a ball's pit passing its outer contact: largest share {largest}, balance error {worst:.2e}")
+    assert largest["drifting"] > 0.05   # the pit did pass under the contact
+    assert largest["beside"] == 0.0
+    assert worst < 1e-6
+
+
+def test_a_drifting_ball_pit_pushes_the_balls_spin_by_the_shares_whole_dependence_on_it(dataset_cfg):
+    """With the track drifting, the share depends on the ball's spin through the pit's place
+    across the track too: the hook's ∂f/∂φ_ball is the share's central difference over φ. The pit
+    centred along the outer contact (x = 0, so nothing through x) and 0.2 mm across the track, ε
+    = 0.5, δ = 5 µm: all of ∂f/∂φ comes from y (without ∂f/∂y ∂y/∂φ the hook gives 0)."""
+    cfg = with_changes(dataset_cfg, **{"damage.enabled": True, "damage.location": "ball", "damage.pit_shape": "round",
+                                        "damage.width": 0.5e-3, "damage.track_drift": 0.5})
+    bearing = RotorBearingSystem(cfg).bearings[0]
+    p = bearing.params
+    faults, count = fault_table([bearing.faults])
+    alpha, delta, drift = 0.3, 5e-6, 0.5
+    phi = alpha - faults[0, 0, FAULT_PHASE]               # x = r_b wrap(α − φ − θ_D) = 0
+    faults[0, 0, FAULT_TRACK_OFFSET] = math.asin(0.2e-3 / p.r_b) - drift * phi
+
+    def hook(ph: float):
+        return round_pits_at_contact(faults, int(count[0]), 0, DEFECTIVE_BALL, True, p, math.cos(alpha),
+                                     math.sin(alpha), 1.0, 0.0, 0.0, ph, delta)
+
+    f, _, _, _, f_ph = hook(phi)
+    h = 1e-5
+    numeric = (hook(phi + h)[0] - hook(phi - h)[0]) / (2.0 * h)
+    print(f"\nshare {f:.4f}, ∂f/∂φ hook {f_ph:.5f}, central difference {numeric:.5f}")
+    assert f > 0.05
+    assert abs(numeric) > 0.05 * f
+    assert f_ph == pytest.approx(numeric, rel=1e-3)
+
+
+def test_a_ball_pit_off_the_track_needs_a_round_pit(dataset_cfg):
+    """A pit across the track spans it: its place across the track is refused, named by key."""
+    for key, value in (("track_drift", 0.1), ("track_offset_deg", 30.0)):
+        with pytest.raises(ConfigError, match=rf"damage\.{key} = {value}: a round pit's place on a ball"):
+            with_changes(dataset_cfg, **{"damage.location": "ball", "damage.pit_shape": "across_track",
+                                         f"damage.{key}": value})
 
 
 def _passage(cfg, lead_deg: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -92,6 +92,8 @@ damage:
   width: 3.0e-3                 # m
   pit_shape: across_track       # across_track (a spall across the race: the ball falls in) | round (an EDM hole inside the contact ellipse, docs/model.md §3.5)
   phase_deg: 50.0               # deg
+  track_offset_deg: 0.0         # deg, ball: the round pit's angle from the ball's rolling track at spin angle 0
+  track_drift: 0.0              # rad/rad, ball: the track's drift over the ball per radian of its spin (0: axis fixed in the ball)
   formulation: velocity_source  # study: the paper's modulated flow source on δ̇ (§3.5)
   source_speed: passing         # the study: the ball's own passing speed (reading i)
   source_profile: two_lobes     # velocity_source's v_D over the spall: two_lobes (down, then up: Fig. 5(b)) | one_lobe (one sign)

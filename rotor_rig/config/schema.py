@@ -381,6 +381,17 @@ class DamageConfig:
     phase_deg: float = num("deg", ge=-360, le=360,
                            doc="inner race, ball: body angle θ_D; outer race: angle from the load-zone centre "
                                "(the direction of the bearing's static load, docs/model.md §3.5)")
+    track_offset_deg: float = num(
+        "deg", ge=-90, le=90,
+        doc="ball, round pit: the pit's angle ψ₀ from the ball's rolling track at the ball's spin angle 0 (0: on "
+            "the track, where the races meet it); the races' pits ignore it, a ball's across the track refuses it "
+            "(docs/model.md §3.5)")
+    track_drift: float = num(
+        "rad/rad", ge=0, le=0.5,
+        doc="ball, round pit: ε = ∂ψ/∂φ_ball, how fast the rolling track wanders over the ball as its spin axis "
+            "turns in it (ψ = ψ₀ + ε φ_ball: the pit meets the races only while it is within the contact "
+            "ellipse's reach of the track); 0: the spin axis fixed in the ball, the planar model's ball. CHOSEN, "
+            "not measured (docs/model.md §3.5); the races' pits ignore it (a ball's pit across the track refuses it)")
     formulation: Literal["pit_geometry", "velocity_source"] = num(
         doc="pit_geometry: the pit's depth in the contact geometry, its normal force turned with the "
             "pit's slope (conservative); velocity_source: the paper's §3.5 / Fig. 5 modulated flow source, a "
@@ -407,6 +418,11 @@ class DamageConfig:
     growth: GrowthConfig
 
     def check(self, path: str) -> None:
+        for key in ("track_offset_deg", "track_drift"):
+            if getattr(self, key) != 0.0 and self.location == "ball" and self.pit_shape != "round":
+                raise ConfigError(f"{path}.{key}", getattr(self, key),
+                                  "a round pit's place on a ball: needs pit_shape round (a pit across the track "
+                                  "spans it)")
         if self.formulation == "velocity_source" and self.location != "inner_race":
             raise ConfigError(f"{path}.formulation", self.formulation,
                               "velocity_source is the paper's inner-race damage: needs location inner_race")

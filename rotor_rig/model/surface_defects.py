@@ -36,6 +36,8 @@ __all__ = [
     "FAULT_SOURCE_LOBE",
     "FAULT_SOURCE_RATE",
     "FAULT_SURFACE",
+    "FAULT_TRACK_DRIFT",
+    "FAULT_TRACK_OFFSET",
     "FAULT_WIDTH",
     "PROFILE_PIT",
     "PROFILE_ROUND",
@@ -70,10 +72,13 @@ PROFILE_PIT, PROFILE_VELOCITY_SOURCE, PROFILE_ROUND = 0, 1, 2
 # the profile; the source's fixed passing speed (m/s; 0: the ball's own) and its one-lobe step (m; 0:
 # two lobes); a round pit's (its diameter the width) four contact-ellipse scales A_i, B_i, A_o, B_o (m^½): the
 # semi-axes across and along the rolling direction of the inner and the outer race contact are A √δ and
-# B √δ (docs/model.md §3.5; zero for the other profiles)
+# B √δ (docs/model.md §3.5; zero for the other profiles); a round pit on a ball: its angle ψ₀ (rad) from the
+# ball's rolling track at the ball's spin angle 0 and the track's drift over it, ∂ψ/∂φ_ball (rad/rad), so that
+# the pit sits r_b sin(ψ₀ + ε φ_ball) across the track (docs/model.md §3.5; zero: on the track)
 (FAULT_SURFACE, FAULT_BALL, FAULT_PHASE, FAULT_COS, FAULT_SIN, FAULT_REACH, FAULT_DEPTH, FAULT_WIDTH, FAULT_PROFILE,
  FAULT_SOURCE_RATE, FAULT_SOURCE_LOBE, FAULT_ELLIPSE) = range(12)
-FAULT_COLS = 16
+FAULT_TRACK_OFFSET, FAULT_TRACK_DRIFT = FAULT_ELLIPSE + 4, FAULT_ELLIPSE + 5
+FAULT_COLS = 18
 
 
 # --------------------------------------------------------------------------- profiles
@@ -163,24 +168,35 @@ _GL_W = (0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.362683783
          0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763)
 
 
+@nb.njit(cache=True, inline="always")
+def _pressure_chord(eta: float, c: float, c2: float) -> float:
+    """∫₀^η √(c² − s²) ds times 2: η√(c² − η²) + c² asin(η/c), for |η| ≤ c."""
+    return eta * math.sqrt(max(c2 - eta * eta, 0.0)) + c2 * math.asin(max(-1.0, min(1.0, eta / c)))
+
+
 @nb.njit(cache=True)
-def round_pit_share(x: float, radius: float, a: float, b: float) -> float:
+def round_pit_share(x: float, y: float, radius: float, a: float, b: float) -> float:
     """The share of a Hertz contact's load that a round pit takes away (docs/model.md §3.5): the
     integral of the Hertz pressure p₀√(1 − X²/b² − Y²/a²) over a disc of radius ``radius`` (m)
-    centred ``x`` (m) from the ellipse's centre along the rolling direction, over the load
-    (2/3)πab p₀. ``a``, ``b``: the ellipse's semi-axes across and along the rolling direction (m).
+    centred ``x`` (m) from the ellipse's centre along the rolling direction and ``y`` (m) across
+    it, over the load (2/3)πab p₀. ``a``, ``b``: the ellipse's semi-axes across and along the
+    rolling direction (m).
 
-    In the ellipse's units (ξ = X/b, η = Y/a) the pressure over a chord of the disc at ξ
-    integrates in closed form, u√(c² − u²) + c² asin(u/c) (c² = 1 − ξ², u the chord's half
-    length clipped to c); the chords are summed by 8-point Gauss–Legendre in θ with
-    ξ = mid + half·sin θ, which takes the square-root ends of both the disc and the ellipse
-    smoothly. 1 for a disc over the whole ellipse, 3r²/(2ab) for a small one at its centre.
+    In the ellipse's units (ξ = X/b, η = Y/a) the pressure over a chord of the disc at ξ, from
+    η₁ to η₂ (the chord's ends clipped to ±c, c² = 1 − ξ²), integrates in closed form,
+    ½[F(η₂) − F(η₁)] with F(η) = η√(c² − η²) + c² asin(η/c); the chords are summed by 8-point
+    Gauss–Legendre in θ with ξ = mid + half·sin θ, which takes the square-root ends of both the
+    disc and the ellipse smoothly. 1 for a disc over the whole ellipse, 3r²/(2ab) for a small one
+    at its centre, 0 for one beside it across the track (|y| ≥ a + r).
     """
     if a <= 0.0 or b <= 0.0:
         return 0.0
     xc = x / b
+    yc = y / a
     rx = radius / b
     ry = radius / a
+    if abs(yc) >= 1.0 + ry:
+        return 0.0
     lo = max(-1.0, xc - rx)
     hi = min(1.0, xc + rx)
     if hi <= lo:
@@ -197,11 +213,12 @@ def round_pit_share(x: float, radius: float, a: float, b: float) -> float:
         if c2 <= 0.0 or h2 <= 0.0:
             continue
         u = ry * math.sqrt(h2)
-        if u * u >= c2:
-            g = 0.5 * math.pi * c2
-        else:
-            c = math.sqrt(c2)
-            g = u * math.sqrt(c2 - u * u) + c2 * math.asin(u / c)
+        c = math.sqrt(c2)
+        e1 = max(-c, yc - u)
+        e2 = min(c, yc + u)
+        if e2 <= e1:
+            continue
+        g = 0.5 * (_pressure_chord(e2, c, c2) - _pressure_chord(e1, c, c2))
         total += _GL_W[i] * math.cos(th) * g
     return 1.5 / math.pi * total * half * 0.5 * math.pi
 
@@ -355,7 +372,10 @@ def round_pits_at_contact(faults: Array, n_faults: int, b: int, j: int, outer: b
     grow with the approach). The contact's elastic energy is V = (2/5) κ δ^2.5 (1 − f(x, δ)),
     so its normal force is ∂V/∂δ = κ δ^1.5 (1 − f − (2/5) δ ∂f/∂δ) and the pit's position on
     the surface (x = a wrap(α + π_c − β − θ_D)) puts −∂V/∂q = (2/5) κ δ^2.5 ∂f/∂q on the ball's
-    angle α, the ring's spin θ and the ball's spin φ.
+    angle α, the ring's spin θ and the ball's spin φ. A pit on a ball sits y = r_b sin ψ across the
+    ball's rolling track, ψ = ψ₀ + ε φ_ball (the track wandering over the ball as its spin axis
+    does; ``FAULT_TRACK_OFFSET``, ``FAULT_TRACK_DRIFT``), so it meets the races only while the
+    ellipse reaches it (|y| < A√δ + r), and ∂f/∂y ∂y/∂φ joins the force on φ.
 
     Returns (f, s ∂f/∂s, ∂f/∂α, ∂f/∂θ, ∂f/∂φ_ball): the share, its logarithmic derivative over
     the ellipse's scale s = √δ (2 δ ∂f/∂δ) and its derivatives over the three angles (1/rad);
@@ -389,14 +409,28 @@ def round_pits_at_contact(faults: Array, n_faults: int, b: int, j: int, outer: b
         a_e = faults[b, k, col] * scale
         b_e = faults[b, k, col + 1] * scale
         radius = 0.5 * faults[b, k, FAULT_WIDTH]
-        f += round_pit_share(x, radius, a_e, b_e)
+        y = 0.0
+        dy = 0.0   # ∂y/∂φ_ball
+        if surface == SURFACE_BALL:
+            drift = faults[b, k, FAULT_TRACK_DRIFT]
+            psi = faults[b, k, FAULT_TRACK_OFFSET] + drift * bphi
+            y = p.r_b * math.sin(psi)
+            dy = p.r_b * math.cos(psi) * drift
+            if abs(y) >= a_e + radius:   # beside the track: the ellipse does not reach it
+                continue
+        f += round_pit_share(x, y, radius, a_e, b_e)
         step = 1e-3 * b_e
-        dfx = (round_pit_share(x + step, radius, a_e, b_e) - round_pit_share(x - step, radius, a_e, b_e)) / (2.0 * step)
-        f_s += (round_pit_share(x, radius, a_e * 1.001, b_e * 1.001)
-                - round_pit_share(x, radius, a_e * 0.999, b_e * 0.999)) / 2e-3
+        dfx = (round_pit_share(x + step, y, radius, a_e, b_e)
+               - round_pit_share(x - step, y, radius, a_e, b_e)) / (2.0 * step)
+        f_s += (round_pit_share(x, y, radius, a_e * 1.001, b_e * 1.001)
+                - round_pit_share(x, y, radius, a_e * 0.999, b_e * 0.999)) / 2e-3
         f_a += dfx * arm
         if surface == SURFACE_INNER_RACE:
             f_th -= dfx * arm
         elif surface == SURFACE_BALL:
             f_ph -= dfx * arm
+            if dy != 0.0:
+                step_y = 1e-3 * a_e
+                f_ph += (round_pit_share(x, y + step_y, radius, a_e, b_e)
+                         - round_pit_share(x, y - step_y, radius, a_e, b_e)) / (2.0 * step_y) * dy
     return f, f_s, f_a, f_th, f_ph

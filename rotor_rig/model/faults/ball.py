@@ -26,7 +26,10 @@ def over_rolling_per_revolution(cfg: RigConfig) -> float:
 
 
 def defects(cfg: RigConfig, index: int) -> list[SurfaceDefect]:
-    """The defect of ``cfg.damage`` on ball 1 of bearing ``index``, at body angle ``damage.phase_deg``."""
+    """The defect of ``cfg.damage`` on ball 1 of bearing ``index``, at body angle ``damage.phase_deg``;
+    a round pit ``damage.track_offset_deg`` from the ball's rolling track, which drifts over the
+    ball by ``damage.track_drift`` per radian of its spin (docs/model.md §3.5)."""
     dmg = cfg.damage
     return [SurfaceDefect(SURFACE_BALL, math.radians(dmg.phase_deg), dmg.depth, dmg.width, cfg.bearing.ball_radius,
-                          ball=DEFECTIVE_BALL, **pit_shape(cfg))]
+                          ball=DEFECTIVE_BALL, track_offset=math.radians(dmg.track_offset_deg),
+                          track_drift=dmg.track_drift, **pit_shape(cfg))]

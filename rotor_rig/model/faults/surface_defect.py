@@ -23,6 +23,8 @@ from ..surface_defects import (
     FAULT_SOURCE_LOBE,
     FAULT_SOURCE_RATE,
     FAULT_SURFACE,
+    FAULT_TRACK_DRIFT,
+    FAULT_TRACK_OFFSET,
     FAULT_WIDTH,
     PROFILE_PIT,
     PROFILE_ROUND,
@@ -49,7 +51,9 @@ class SurfaceDefect:
     ``PROFILE_VELOCITY_SOURCE`` or ``PROFILE_ROUND`` (a round pit of diameter ``width``);
     ``source_rate``: the source's fixed passing speed (m/s; 0: the ball's own); ``source_lobe``:
     its one-lobe step per passage (m; 0: two lobes); ``ellipse``: a round pit's contact-ellipse
-    scales (A_i, B_i, A_o, B_o) in m^½ (:func:`~rotor_rig.model.contact_ellipse.ellipse_scales`).
+    scales (A_i, B_i, A_o, B_o) in m^½ (:func:`~rotor_rig.model.contact_ellipse.ellipse_scales`);
+    ``track_offset``, ``track_drift``: a round pit on a ball, its angle ψ₀ from the ball's rolling
+    track (rad) and the track's drift ∂ψ/∂φ_ball (rad/rad; docs/model.md §3.5).
     """
     surface: int
     phase: float
@@ -61,6 +65,8 @@ class SurfaceDefect:
     source_rate: float = 0.0
     source_lobe: float = 0.0
     ellipse: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    track_offset: float = 0.0
+    track_drift: float = 0.0
 
     def row(self) -> NDArray[np.float64]:
         """The defect's row of the fault table (columns ``FAULT_*``)."""
@@ -81,6 +87,8 @@ class SurfaceDefect:
         r[FAULT_SOURCE_RATE] = self.source_rate
         r[FAULT_SOURCE_LOBE] = self.source_lobe
         r[FAULT_ELLIPSE:FAULT_ELLIPSE + 4] = self.ellipse
+        r[FAULT_TRACK_OFFSET] = self.track_offset
+        r[FAULT_TRACK_DRIFT] = self.track_drift
         return r
 
 
