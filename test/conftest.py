@@ -5,6 +5,7 @@ functions the tests import live in ``helpers.py`` (on the path through pytest's
 from __future__ import annotations
 
 import copy
+import fcntl
 import hashlib
 import os
 import shutil
@@ -126,9 +127,27 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 @pytest.fixture(scope="session")
 def colcon_install(tmp_path_factory) -> Path:
-    """``colcon build`` of this package into a temporary workspace; returns its install/."""
+    """``colcon build`` of this package into a temporary workspace; returns its install/. One
+    install for the whole run: the first worker that needs it builds it under a lock in the
+    run's own temporary folder (pytest-xdist's workers share its parent), the others wait for it
+    and use it — the tests only read it (those that compile start with a cache of their own)."""
+    base = tmp_path_factory.getbasetemp()
+    shared = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+    ws = shared / "colcon_ws"
+    with open(shared / "colcon_ws.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        ready = ws / "install.ready"
+        if not ready.is_file():
+            shutil.rmtree(ws, ignore_errors=True)   # a worker's build that failed part-way
+            ws.mkdir()
+            _build_install(ws)
+            ready.write_text("")
+    return ws / "install"
+
+
+def _build_install(ws: Path) -> None:
+    """The colcon build into ``ws`` and its kernels, as :func:`colcon_install` documents."""
     colcon = shutil.which("colcon") or str(Path(sys.executable).parent / "colcon")
-    ws = tmp_path_factory.mktemp("ws")
     proc = subprocess.run([colcon, "--log-base", str(ws / "log"), "build", "--paths", str(REPO),
                            "--build-base", str(ws / "build"), "--install-base", str(ws / "install")],
                           cwd=ws, capture_output=True, text=True, timeout=300)
@@ -146,4 +165,3 @@ def colcon_install(tmp_path_factory) -> Path:
     proc = subprocess.run(["bash", "-c", f'source "{install}/setup.bash" && {line}'],
                           cwd="/", env=installed_env(install), capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    return install

@@ -217,6 +217,10 @@ def test_torque_timeout_sets_zero_and_warns():
         t_cmd = sim.last_command_time
         h.spin_until(lambda: sim.engine.t > t_cmd + 0.1, 60)
         drain(h)
+        # the joint states the sim published past the timeout reach the probe (a loaded machine
+        # can hold them back longer than the drain's spin)
+        h.spin_until(lambda: any(to_seconds(m.header.stamp) > t_cmd + 0.1 for m in rec.msgs["joint"]), 60,
+                     "the joint states past the timeout")
         assert sim.applied_torque == 0.0
         after = [m.effort[0] for m in rec.msgs["joint"] if to_seconds(m.header.stamp) > t_cmd + 0.07]
         assert after and max(after) == 0.0
