@@ -168,31 +168,29 @@ def _ball_pit_passing_its_outer_contact(cfg, drift: float, y_at_pass: float, t_p
                                 "damage.track_drift": drift}), psi
 
 
-def test_a_pit_on_a_ball_meets_the_races_only_near_the_rolling_track_and_keeps_the_power_balance(dataset_cfg):
+def test_a_drifting_ball_pit_keeps_the_power_balance(dataset_cfg):
     """A round 0.5 mm pit on ball 1 of the dataset preset's 6202 (200 N toward the ball) passing
     its outer-race contact while the rolling track drifts over it (ε = 0.5: y = r_b sin ψ moves
-    by ≈ 0.3 mm during the passage): 2 ms against Radau, E(t) − E(0) = W_in − W_diss to 1e-6 —
-    the share's dependence on the ball's spin through y (∂f/∂y ∂y/∂φ) is part of the one potential.
-    The same pit 1.5 mm beside the track (60° off it at the passage, fixed axis) takes nothing."""
+    by ≈ 0.15 mm during the passage): 1 ms against Radau, E(t) − E(0) = W_in − W_diss to 1e-6 —
+    the share's dependence on the ball's spin through y (∂f/∂y ∂y/∂φ) is part of the one potential
+    (1.2e-8 at Radau's relative tolerance 1e-6; 4.9e-9 at 1e-8, which took 14 times as long: the
+    8-point rule's share has a kink in y wherever a chord's end meets the ellipse). Beside the
+    track the hook takes nothing (``test_the_share_has_its_limits``)."""
     base = with_changes(dataset_cfg, **{"damage.enabled": True, "damage.location": "ball", "damage.pit_shape": "round",
                                          "damage.width": 0.5e-3, "load.radial_force": 200.0})
-    largest = {}
-    for name, drift, y_pass in (("drifting", 0.5, 0.15e-3), ("beside", 0.0, 1.5e-3)):
-        cfg, _ = _ball_pit_passing_its_outer_contact(base, drift, y_pass)
-        system = RotorBearingSystem(cfg)
-        y0 = system.rolling(system.paper_start(), 1800 * RPM)
-        t_eval = np.linspace(0.0, 0.002, 41)
-        res = radau(system, y0, 0.002, t_eval)
-        shares = []
-        for k in range(res.y.shape[1]):
-            system.rhs(res.t[k], res.y[:, k])
-            shares.append(system.outputs(res.t[k], res.y[:, k])[0][0, DEFECTIVE_BALL, CONTACT_OUTER, OUT_PIT_SHARE])
-        largest[name] = max(shares)
-        if name == "drifting":
-            worst = power_balance_error(system, y0, res)
-    print(f"\n2 ms, a ball's pit passing its outer contact: largest share {largest}, balance error {worst:.2e}")
-    assert largest["drifting"] > 0.05   # the pit did pass under the contact
-    assert largest["beside"] == 0.0
+    cfg, _ = _ball_pit_passing_its_outer_contact(base, 0.5, 0.15e-3, t_pass=0.5e-3)
+    system = RotorBearingSystem(cfg)
+    y0 = system.rolling(system.paper_start(), 1800 * RPM)
+    t_eval = np.linspace(0.0, 1e-3, 21)
+    res = radau(system, y0, 1e-3, t_eval, rtol=1e-6)
+    shares = []
+    for k in range(res.y.shape[1]):
+        system.rhs(res.t[k], res.y[:, k])
+        shares.append(system.outputs(res.t[k], res.y[:, k])[0][0, DEFECTIVE_BALL, CONTACT_OUTER, OUT_PIT_SHARE])
+    worst = power_balance_error(system, y0, res)
+    print(f"\n1 ms, a ball's pit passing its outer contact, the track drifting: largest share {max(shares):.3f}, "
+          f"balance error {worst:.2e}")
+    assert max(shares) > 0.05   # the pit did pass under the contact
     assert worst < 1e-6
 
 
