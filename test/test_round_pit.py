@@ -141,7 +141,7 @@ def test_the_power_balance_holds_while_a_round_pit_passes_a_loaded_ball(dataset_
     assert worst < 1e-6
 
 
-def _ball_pit_passing_its_outer_contact(cfg, drift: float, y_at_pass: float, t_pass: float = 1e-3):
+def _ball_pit_passing_its_outer_contact(cfg, drift: float, y_at_pass: float, t_pass: float):
     """``cfg`` with a round pit on ball 1 that meets the ball's outer-race contact at ``t_pass``
     (s) of the rolling start at 1800 rpm, ``y_at_pass`` (m) across the ball's rolling track then,
     the track drifting by ``drift`` (rad/rad); the radial load toward ball 1 (it is loaded)."""
@@ -165,7 +165,7 @@ def _ball_pit_passing_its_outer_contact(cfg, drift: float, y_at_pass: float, t_p
     psi = math.asin(y_at_pass / r_b) - drift * (phi + phid * t_pass)
     return with_changes(cfg, **{"damage.phase_deg": math.degrees(wrap_angle(theta_d)),
                                 "damage.track_offset_deg": math.degrees(math.asin(math.sin(psi))),
-                                "damage.track_drift": drift}), psi
+                                "damage.track_drift": drift})
 
 
 def test_a_drifting_ball_pit_keeps_the_power_balance(dataset_cfg):
@@ -178,7 +178,7 @@ def test_a_drifting_ball_pit_keeps_the_power_balance(dataset_cfg):
     track the hook takes nothing (``test_the_share_has_its_limits``)."""
     base = with_changes(dataset_cfg, **{"damage.enabled": True, "damage.location": "ball", "damage.pit_shape": "round",
                                          "damage.width": 0.5e-3, "load.radial_force": 200.0})
-    cfg, _ = _ball_pit_passing_its_outer_contact(base, 0.5, 0.15e-3, t_pass=0.5e-3)
+    cfg = _ball_pit_passing_its_outer_contact(base, 0.5, 0.15e-3, t_pass=0.5e-3)
     system = RotorBearingSystem(cfg)
     y0 = system.rolling(system.paper_start(), 1800 * RPM)
     t_eval = np.linspace(0.0, 1e-3, 21)
