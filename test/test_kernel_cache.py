@@ -1,7 +1,8 @@
 """numba's on-disk cache of the engine's kernels, across processes (docs/engine.md §5): "ready"
 only once a child loaded every kernel from the cache, the stamp void when a file it came from is
 removed or changed; a damaged cache, or one holding another kernel's code, said and compiled
-again in the stoppable child; one compile at a time per cache; a start that compiles nothing in
+again in the stoppable child; one compile at a time per package copy (another copy
+of the same sources never waits for it); a start that compiles nothing in
 its own process; ``rotor-rig compile --force``; a compiling child that cannot start; the child
 importing its caller's copy of the package whatever the working folder holds; no writable home.
 
@@ -68,7 +69,7 @@ def compiled_cache(tmp_path_factory) -> Path:
     dst = tmp_path_factory.mktemp("kernels") / "numba"
     src = Path(numba.config.CACHE_DIR)
     own = own_subfolders()
-    skipped = shutil.ignore_patterns(".compile.lock", ".ready-*", "*.tmp.*")
+    skipped = shutil.ignore_patterns(".compile*.lock", ".ready-*", "*.tmp.*")
 
     def ignore(folder: str, names: list[str]) -> set[str]:
         """Another's compile may be writing there (its temporary files, a file gone: skipped), and
@@ -174,8 +175,21 @@ def test_a_stamp_without_its_cache_files_is_not_ready(cache_copy):
 
 @pytest.mark.timeout(300)
 def test_compile_force_clears_the_cache_and_compiles_in_a_stoppable_child(cache_copy):
-    """``rotor-rig compile --force``: this version's kernels and stamps removed, the compile under
-    way in its child (said), and a Ctrl-C then ends it, exit 0."""
+    """``rotor-rig compile --force``: this copy's kernels and stamps of this version removed,
+    another copy's kept (its kernels in a subfolder of their own, its stamp naming it), the compile
+    under way in its child (said), and a Ctrl-C then ends it, exit 0."""
+    import json
+
+    from numba.core.caching import _CacheLocator
+
+    theirs = cache_copy / _CacheLocator.get_suitable_cache_subpath("/elsewhere/rotor_rig/engine/x.py")
+    theirs.mkdir()
+    (theirs / "steppers.step-1.py311.nbi").write_bytes(b"another copy's index")
+    (cache_copy / "ready-linearly_implicit_euler-0123456789abcdef").write_text(
+        json.dumps({"package": "/elsewhere/rotor_rig", "files": {}}))
+    stamps = {p: json.loads(p.read_text())["package"] for p in cache_copy.glob("ready-*")}
+    ours = [p for p, package in stamps.items() if package == str(REPO / "rotor_rig")]
+    assert ours and any(cache_copy.rglob("*.nbc"))
     proc = subprocess.Popen([sys.executable, "-m", "rotor_rig", "compile", "--force", "--config", FAST],
                             env=env_with(cache_copy), cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, start_new_session=True)
@@ -186,7 +200,9 @@ def test_compile_force_clears_the_cache_and_compiles_in_a_stoppable_child(cache_
         assert time.monotonic() < deadline, "".join(lines)
         time.sleep(0.1)
     assert any("--force:" in line and "files removed" in line for line in lines), lines
-    assert not any(cache_copy.glob("ready-*"))
+    assert not any(p.exists() for p in ours)
+    assert set(cache_copy.glob("ready-*")) == set(stamps) - set(ours)   # other copies' (one planted here)
+    assert (theirs / "steppers.step-1.py311.nbi").read_bytes() == b"another copy's index"
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 0 and "Traceback" not in err, err[-2000:]
@@ -290,7 +306,7 @@ def test_an_index_that_lost_its_entry_is_compiled_again_in_the_child(cache_copy)
 @pytest.mark.timeout(600)
 def test_two_compiles_at_once_take_turns_and_the_start_compiles_nothing(cache_copy):
     """Two ``rotor-rig compile`` on one cache at once, the decimator to compile, while a third
-    compile holds the cache folder's lock (here: this test): both wait, saying so, then take
+    compile holds this package copy's compile lock (here: this test): both wait, saying so, then take
     turns, both say ready, and the start then compiles nothing in its own process (before: no
     lock, the compiles ran at once, each reading and writing back numba's index files, and the
     next rig compiled in its own process)."""
@@ -298,7 +314,9 @@ def test_two_compiles_at_once_take_turns_and_the_start_compiles_nothing(cache_co
 
     for path in [*cache_copy.rglob(FIR + ".nb?"), *cache_copy.glob("ready-*")]:
         path.unlink()
-    fd = os.open(cache_copy / ".compile.lock", os.O_RDWR | os.O_CREAT, 0o600)
+    from rotor_rig.engine.kernels import compile_lock_path
+
+    fd = os.open(compile_lock_path(cache_copy), os.O_RDWR | os.O_CREAT, 0o600)
     fcntl.flock(fd, fcntl.LOCK_EX)
     procs = [subprocess.Popen([sys.executable, "-m", "rotor_rig", "compile", "--config", FAST],
                               env=env_with(cache_copy), cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -322,6 +340,72 @@ def test_two_compiles_at_once_take_turns_and_the_start_compiles_nothing(cache_co
         assert proc.returncode == 0 and "Traceback" not in err, "".join(seen) + err[-3000:]
         assert any(f"{LIE}: ready" in line for line in seen), seen
     assert compiled_here(start(cache_copy)) == (True, 0)
+
+
+# takes this package copy's compile lock in the cache folder (NUMBA_CACHE_DIR) and says so;
+# holds it until its stdin closes
+HOLD_LOCK = """
+import sys
+from rotor_rig.engine import kernels
+with kernels.compile_lock() as path:
+    print("locked", path, flush=True)
+    sys.stdin.read()
+"""
+
+
+def lock_taker(package_parent: Path, cache: Path) -> subprocess.Popen:
+    """A process of the package copy under ``package_parent`` taking its compile lock in ``cache``
+    (``python -P``: that copy, whatever the working folder)."""
+    env = {**env_with(cache), "PYTHONPATH": str(package_parent)}
+    return subprocess.Popen([sys.executable, "-P", "-c", HOLD_LOCK], env=env, cwd=package_parent,
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def said(proc: subprocess.Popen, deadline_s: float = 120.0) -> str:
+    """The first line ``proc`` says that names a lock ("locked …" or "waiting …"), or "" if it
+    ends or the deadline passes first."""
+    lines: list[str] = []
+    threading.Thread(target=lambda: lines.extend(iter(proc.stdout.readline, "")), daemon=True).start()
+    deadline = time.monotonic() + deadline_s
+    while time.monotonic() < deadline and proc.poll() is None:
+        for line in list(lines):
+            if line.startswith(("locked", "waiting")):
+                return line
+        time.sleep(0.05)
+    return next((line for line in lines if line.startswith(("locked", "waiting"))), "")
+
+
+def test_a_second_copy_of_the_package_compiles_beside_a_compile_of_the_first(tmp_path):
+    """One cache folder, two copies of the same sources (two checkouts, or a checkout and its colcon
+    install; numba files each copy's kernels under folders of its own): while this checkout's
+    compile holds its lock, the other copy takes its own at once, and a second compile of this
+    checkout waits (before: one lock per cache folder, so three fresh clones' compiles ran one
+    after another, 7–30 min each under load, and their tests' fixtures timed out queued)."""
+    cache = tmp_path / "numba"
+    cache.mkdir()
+    other = tmp_path / "other"
+    shutil.copytree(REPO / "rotor_rig", other / "rotor_rig", ignore=shutil.ignore_patterns("__pycache__"))
+    first = lock_taker(REPO, cache)
+    takers = [first]
+    try:
+        held = said(first)
+        assert held.startswith("locked"), first.stderr.read() if first.poll() is not None else ""
+        beside = lock_taker(other, cache)
+        takers.append(beside)
+        line = said(beside)
+        assert line.startswith("locked") and line != held, (held, line)
+        again = lock_taker(REPO, cache)
+        takers.append(again)
+        assert said(again).startswith("waiting for the compile under way"), "a second compile of one copy must wait"
+        locks = sorted(p.name for p in cache.glob(".compile-*.lock"))
+        assert len(locks) == 2, locks
+    finally:
+        for proc in takers:
+            proc.stdin.close()
+            proc.wait(timeout=60)
+            proc.stdout.close()
+            proc.stderr.close()
+    assert all(proc.returncode == 0 for proc in takers), [proc.returncode for proc in takers]
 
 
 @pytest.mark.parametrize("command", ["compile", "sim"])

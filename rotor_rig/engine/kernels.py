@@ -4,9 +4,11 @@ numba compiles a kernel on its first call and keeps it in its on-disk cache; on 
 install that first call takes a minute or more per integrator, and it cannot be interrupted:
 numba's compiler swallows the ``KeyboardInterrupt`` that Ctrl-C raises and carries on. So the
 compiling is done by a child process (``python -m rotor_rig.engine.kernels CONFIG``), which the
-caller logs and stops (and itself) on a stop request. The child takes the cache folder's lock
-(one compile at a time per cache: numba's index files are read, changed and written back, so
-two compiles at once lose each other's entries), builds the configured rig and advances it one
+caller logs and stops (and itself) on a stop request. The child takes this package copy's
+compile lock in the cache folder (one compile of a copy at a time: numba's index files are
+read, changed and written back, so two compiles at once lose each other's entries; numba files
+each source folder's kernels apart, so another copy of the same sources — a second checkout, a
+colcon install — compiles beside it, never waiting for it), builds the configured rig and advances it one
 step, then runs itself again in a fresh process (``exec``, the lock kept) until a pass loads
 every kernel from the cache with nothing compiled and every loaded kernel the one its file is
 named for. Only that pass writes the ready stamp, which records a digest of each cache file the
@@ -41,19 +43,20 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numba
 
 __all__ = ["CompileFailed", "CompilerNotStarted", "cache_problems", "clear_cache", "compile_kernels",
-           "ensure_compiled", "kernels_ready"]
+           "compile_lock", "compile_lock_path", "ensure_compiled", "kernels_ready"]
 
 POLL = 0.1        # s (wall): how often the caller looks at its stop request while a child compiles
 PROGRESS = 15.0   # s (wall): how often it says that the compile is still running
 PACKAGE_MARK = "ROTOR_RIG_COMPILE_PACKAGE"   # the package folder the compiling child must import
 CACHE_SUFFIXES = (".nbi", ".nbc")            # numba's index and data files
-LOCK_NAME = ".compile.lock"                  # in the cache folder: one compile at a time
+LOCK_PATTERN = ".compile-{key}.lock"         # in the cache folder: one compile of a package copy at a time
 PASSES = 6        # a child's passes at most: compile, check; after a cache that did not load, again
 MODULE = __spec__.name if __spec__ is not None else __name__   # this module's name, also as ``-m`` main
 COMPILED, LOADED = "compiled", "loaded"      # what a pass did
@@ -76,9 +79,33 @@ def _cache_dir() -> Path:
     return Path(numba.config.CACHE_DIR)
 
 
+def _copy_key() -> str:
+    """A short hash of this package copy's location (its compile lock's and ready stamps' key)."""
+    return hashlib.sha1(str(_package()).encode()).hexdigest()[:16]
+
+
+def _own_subfolders() -> set[str]:
+    """The cache subfolders that numba gives this package copy's kernels: one per source folder,
+    named by the folder's name and a hash of its absolute path (numba's cache locator), for the
+    path as imported and as resolved. Another copy's kernels, in the same cache folder, are in
+    folders of their own."""
+    from numba.core.caching import _CacheLocator
+
+    names = set()
+    for top in {Path(os.path.abspath(__file__)).parents[1], _package()}:
+        for folder in {top, *(p for p in top.rglob("*") if p.is_dir())}:
+            names.add(_CacheLocator.get_suitable_cache_subpath(str(folder / "x.py")))
+    return names
+
+
 def _cache_files() -> list[Path]:
+    """This package copy's kernel cache files (index and data) in this version's cache folder."""
     root = _cache_dir()
-    return sorted(p for p in root.rglob("*") if p.suffix in CACHE_SUFFIXES) if root.is_dir() else []
+    if not root.is_dir():
+        return []
+    own = _own_subfolders()
+    return sorted(p for p in root.rglob("*")
+                  if p.suffix in CACHE_SUFFIXES and p.relative_to(root).parts[0] in own)
 
 
 def _walk_pickles(data: bytes, count: int) -> None:
@@ -93,7 +120,7 @@ def _walk_pickles(data: bytes, count: int) -> None:
 
 
 def cache_problems() -> dict[Path, str]:
-    """The damaged files of this version's kernel cache (path → what is wrong): an index
+    """The damaged files of this package copy's kernel cache (path → what is wrong): an index
     (``.nbi``: numba's version, then the source stamp and overloads) or a data file (``.nbc``)
     whose pickle streams do not read whole."""
     problems = {}
@@ -106,21 +133,26 @@ def cache_problems() -> dict[Path, str]:
 
 
 def clear_cache() -> int:
-    """Remove this version's compiled kernels and ready stamps (``rotor-rig compile --force``);
-    returns how many files went."""
-    gone = 0
-    for path in [*_cache_files(), *_cache_dir().glob("ready-*")]:
-        path.unlink(missing_ok=True)
-        gone += 1
-    return gone
+    """Remove this package copy's compiled kernels and ready stamps of this version
+    (``rotor-rig compile --force``), under its compile lock (a compile of this copy under way is
+    waited for; another copy's kernels are left); returns how many files went."""
+    with compile_lock():
+        gone = 0
+        for path in [*_cache_files(), *_cache_dir().glob(f"ready-*-{_stamp_key()}")]:
+            path.unlink(missing_ok=True)
+            gone += 1
+        return gone
+
+
+def _stamp_key() -> str:
+    from .. import KERNEL_SOURCE_DIGEST
+
+    return hashlib.sha1(f"{_package()}\0{KERNEL_SOURCE_DIGEST}".encode()).hexdigest()[:16]
 
 
 def _stamp(integrator: str) -> Path:
     """The file that says ``integrator``'s kernels of this package copy load from the cache."""
-    from .. import KERNEL_SOURCE_DIGEST
-
-    key = hashlib.sha1(f"{_package()}\0{KERNEL_SOURCE_DIGEST}".encode()).hexdigest()[:16]
-    return _cache_dir() / f"ready-{integrator}-{key}"
+    return _cache_dir() / f"ready-{integrator}-{_stamp_key()}"
 
 
 def _digest(path: Path) -> str | None:
@@ -267,14 +299,35 @@ def compile_kernels(config_path: str) -> tuple[str, float]:
     return _step(config_path), time.monotonic() - t0
 
 
+def compile_lock_path(cache: Path | None = None) -> Path:
+    """This package copy's compile lock in the cache folder ``cache`` (default: numba's, this
+    version's): ``.compile-<hash of the copy's location>.lock``. The lock is per copy, not per
+    cache folder: a copy's kernels live in cache subfolders of their own (numba names them by
+    their source folder's path), so two copies' compiles never touch one file, and a second
+    checkout or install of the same sources compiles without waiting for the first."""
+    return (_cache_dir() if cache is None else cache) / LOCK_PATTERN.format(key=_copy_key())
+
+
+@contextmanager
+def compile_lock() -> Iterator[Path]:
+    """Hold this package copy's compile lock (:func:`compile_lock_path`) for the ``with`` block,
+    waiting, said, while another compile of this copy holds it; yields the lock's path."""
+    fd = _lock(None)
+    try:
+        yield compile_lock_path()
+    finally:
+        os.close(fd)
+
+
 def _lock(fd: int | None) -> int:
-    """The cache folder's compile lock (``flock`` on ``LOCK_NAME``, opened without following a
-    link and checked to be this user's regular file), waited for if another compile holds it."""
+    """This package copy's compile lock (``flock`` on :func:`compile_lock_path`, opened without
+    following a link and checked to be this user's regular file), waited for if another compile
+    of this copy holds it."""
     if fd is not None:
         return fd
     root = _cache_dir()
     root.mkdir(parents=True, exist_ok=True)
-    path = root / LOCK_NAME
+    path = compile_lock_path(root)
     try:
         fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC, 0o600)
     except OSError as exc:
@@ -288,7 +341,7 @@ def _lock(fd: int | None) -> int:
     except OSError as exc:
         if exc.errno not in (errno.EAGAIN, errno.EACCES):
             raise
-        _say(f"waiting for the compile under way in {root} to finish")
+        _say(f"waiting for the compile under way in {root} to finish (this package copy's, {_package()})")
         fcntl.flock(fd, fcntl.LOCK_EX)
     return fd
 
