@@ -31,6 +31,7 @@ LIE = "linearly_implicit_euler"   # the fast preset's integrator
 STEPS = "linearly_implicit_euler.linearly_implicit_euler_steps-*"   # the fast preset's stepper's cache files
 FIR = "sensors.fir_decimate-*"                                        # the decimators' (quick to compile)
 REC = "recording.record_step-*"                                       # the recorder's (quick too)
+BIQUAD = "sensors.biquad_filter-*"                                    # the sensor resonance's and background's
 
 
 def own_subfolders() -> set[str]:
@@ -45,15 +46,15 @@ def own_subfolders() -> set[str]:
 
 # a start as the sim node makes one: the kernels made ready, then an engine built and stepped
 # here; prints how many kernels this process compiled (numba's compile events)
-START = f"""
+START = """
 import sys
 from numba.core import event
 from rotor_rig.config import load_config
 from rotor_rig.engine.engine import Engine
 from rotor_rig.engine.kernels import ensure_compiled
-cfg = load_config({FAST!r})
+cfg = load_config({config!r})
 with event.install_recorder("numba:compile") as rec:
-    ready = ensure_compiled({{cfg.simulation.integrator: {FAST!r}}}, lambda line: print("log:", line, flush=True))
+    ready = ensure_compiled({{cfg.simulation.integrator: {config!r}}}, lambda line: print("log:", line, flush=True))
     engine = Engine(cfg)
     engine.advance(10 * engine.h)
 print("ready", ready, "compiled_here", sum(1 for _, ev in rec.buffer if ev.is_start))
@@ -116,9 +117,9 @@ def compile_fast(cache: Path, *flags: str) -> subprocess.CompletedProcess:
                           env=env_with(cache), cwd=REPO, capture_output=True, text=True, timeout=500)
 
 
-def start(cache: Path) -> subprocess.CompletedProcess:
-    """:data:`START` in a process of its own; asserts that it ran."""
-    proc = python(START, cache, timeout=500)
+def start(cache: Path, config: str = FAST) -> subprocess.CompletedProcess:
+    """:data:`START` of ``config`` in a process of its own; asserts that it ran."""
+    proc = python(START.format(config=config), cache, timeout=500)
     assert proc.returncode == 0, proc.stdout + proc.stderr[-3000:]
     return proc
 
@@ -160,6 +161,27 @@ def test_damaged_cache_files_are_said_removed_and_compiled_again_and_the_start_r
                    f"e = Engine(load_config({FAST!r}))\ne.advance(10 * e.h)\nprint('stepped')", cache_copy)
     assert check.returncode == 0, check.stderr[-3000:]
     assert check.stdout.split() == ["0", "True", "stepped"]
+
+
+def test_a_rig_with_the_streams_its_compile_did_not_run_compiles_nothing_in_its_own_process(cache_copy, tmp_path):
+    """The fast preset with the sensor's resonance and the broadband background on (both off in
+    the preset that ``rotor-rig compile`` makes ready), their filter kernel compiled by nothing
+    yet (its cache files removed): the compile makes it ready too, and the start loads it from
+    the cache, compiling nothing in its own process (before: the stamp did not cover it, and the
+    live preset, the sim node's default, compiled it at its first start after ``rotor-rig
+    compile``, in its own process, deaf to Ctrl-C)."""
+    import yaml
+
+    data = yaml.safe_load(Path(FAST).read_text())
+    data["simulation"]["accelerometer_resonance"] = 0.25 * data["simulation"]["accelerometer_rate"]
+    data["background"]["broadband_rms"] = 0.5
+    variant = tmp_path / "fast_with_streams.yaml"
+    variant.write_text(yaml.safe_dump(data))
+    for path in cache_copy.rglob(BIQUAD + ".nb?"):   # as on a fresh install: compiled by nothing yet
+        path.unlink()
+    proc = compile_fast(cache_copy)
+    assert proc.returncode == 0 and f"{LIE}: ready" in proc.stdout, proc.stdout + proc.stderr[-3000:]
+    assert compiled_here(start(cache_copy, str(variant))) == (True, 0)
 
 
 def test_a_stamp_without_its_cache_files_is_not_ready(cache_copy):

@@ -156,7 +156,9 @@ def moving_load_run(cfg, with_coupling: bool):
     s0 = np.zeros(2 * m + 2)
     t_end = 0.01
     sc = np.r_[np.full(m, 1e-7), np.full(m, 1e-3), 1.0, 1.0]
-    sol = solve_ivp(rhs, (0, t_end), s0, method="Radau", rtol=1e-9, atol=1e-9 * sc,
+    # rtol 1e-8: the residual with the coupling 1.5e-11 (1.5e-12 at 1e-9, in twice the time), without
+    # it 0.35 at either: the integration error is five decades below the test's 1e-6
+    sol = solve_ivp(rhs, (0, t_end), s0, method="Radau", rtol=1e-8, atol=1e-8 * sc,
                     jac=scaled_fd_jacobian(rhs, sc), t_eval=np.linspace(0, t_end, 21))
     assert sol.success
     worst = 0.0

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..config.schema import BackgroundConfig
+from .butterworth import butterworth_sos, sos_filter, sos_response
 from .streams import ACC_N_PER_SENSOR, ACC_RADIAL, ACC_TANGENTIAL
 
 __all__ = ["MachineBackground"]
@@ -49,9 +50,6 @@ class MachineBackground:
 
     def __init__(self, config: BackgroundConfig, rate: float, n_bearings: int,
                  sensor_angles_deg: tuple[float, ...], seed: int) -> None:
-        # SciPy's signal package costs a second to import: only a rig with a background pays it
-        from scipy.signal import butter
-
         self.config, self.rate, self.seed = config, float(rate), int(seed)
         angles = np.radians(np.asarray(sensor_angles_deg, dtype=float))
         self.channels = n_bearings * angles.size * ACC_N_PER_SENSOR
@@ -63,11 +61,9 @@ class MachineBackground:
                 self._alpha[base + ACC_RADIAL] = self._alpha[base + ACC_TANGENTIAL] = a
                 self._radial[base + ACC_RADIAL] = True
         self._w_ref = config.reference_speed_rpm * math.pi / 30.0
-        self._sos = butter(BAND_ORDER // 2, list(config.broadband_band), btype="bandpass", fs=self.rate,
-                           output="sos")
+        self._sos = butterworth_sos(BAND_ORDER // 2, tuple(config.broadband_band), self.rate, "bandpass")
         if config.broadband_corner > 0.0:
-            self._sos = np.vstack([self._sos, butter(1, config.broadband_corner, btype="lowpass", fs=self.rate,
-                                                     output="sos")])
+            self._sos = np.vstack([self._sos, butterworth_sos(1, config.broadband_corner, self.rate, "lowpass")])
         self._gain = 1.0 / math.sqrt(_noise_power(self._sos, self.rate, config.broadband_band[0]))
         self.reset()
 
@@ -111,10 +107,8 @@ class MachineBackground:
             out += (math.sqrt(2.0) * cfg.electrical_amplitude * np.cos(2.0 * math.pi * cfg.electrical_frequency
                                                                         * t))[:, None]
         if cfg.broadband_rms > 0.0:
-            from scipy.signal import sosfilt  # imported by __init__ already: a lookup
-
             white = self._rng.standard_normal((n, self.channels))
-            band, self._zi = sosfilt(self._sos, white, axis=0, zi=self._zi)
+            band, self._zi = sos_filter(self._sos, white, self._zi)
             out += (cfg.broadband_rms * self._gain) * np.abs(r)[:, None] * band
         return out
 
@@ -124,10 +118,8 @@ def _noise_power(sos: Array, rate: float, low: float) -> float:
     (2/rate) ∫₀^{rate/2} |H(f)|² df over a grid geometric from low/1000 (dense where a low band
     edge is narrow) joined with a linear one to Nyquist: no buffer of the impulse response
     (which a low edge of 0.001 Hz would make 10¹¹ samples long)."""
-    from scipy.signal import sosfreqz
-
     nyquist = 0.5 * rate
     f = np.unique(np.concatenate(([0.0], np.geomspace(min(low, nyquist) * 1e-3, nyquist, 40001),
                                   np.linspace(0.0, nyquist, 8193))))
-    _, resp = sosfreqz(sos, worN=f, fs=rate)
+    resp = sos_response(sos, f, rate)
     return float(2.0 / rate * np.trapezoid(np.abs(resp) ** 2, f))

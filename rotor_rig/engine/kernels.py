@@ -224,9 +224,17 @@ def _remove(files: Iterable[Path]) -> None:
 
 
 def _step(config_path: str) -> str:
-    """Build a rig from ``config_path``, advance it one step and take the step back."""
+    """Build a rig from ``config_path``, advance it one step and take the step back; then call
+    the kernel of the streams a scenario may switch on whatever this one does (the sensor's
+    resonance and the background's filters: :func:`~rotor_rig.engine.sensors.biquad_filter`),
+    so that the stamp of one integrator vouches for every rig on it (a start of the live
+    preset after ``rotor-rig compile`` of the paper and fast presets compiled it in its own
+    process)."""
+    import numpy as np
+
     from ..config import load_config
     from .engine import Engine
+    from .sensors import biquad_filter
 
     cfg = load_config(config_path)
     engine = Engine(cfg)
@@ -234,6 +242,7 @@ def _step(config_path: str) -> str:
     engine.advance(engine.h)
     engine.energy()
     engine.restore(snap)
+    biquad_filter(np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), np.zeros((1, 1)), np.zeros((2, 1)))
     return cfg.simulation.integrator
 
 
