@@ -95,6 +95,13 @@ def pytest_xdist_auto_num_workers(config: pytest.Config) -> int:
 
 
 COLCON_INSTALL_BUDGET = 300 + 900   # s: the colcon build's and the installed copy's compile's own limits below
+# s: the first compile of the stiff reference's Jacobians (:func:`reference_jacobians`): 5 min for the
+# bearing rig's beside one CPU-bound process in a fresh clone, over 10 min with three suites at once
+# (2026-12-25, 2 cores)
+REFERENCE_JACOBIANS_BUDGET = 1200
+# the session fixtures that build something once per run, and the seconds a test that takes one
+# may spend on it beyond its own timeout (the first test of a worker that needs it builds or waits)
+SESSION_BUILD_BUDGETS = {"colcon_install": COLCON_INSTALL_BUDGET, "reference_jacobians": REFERENCE_JACOBIANS_BUDGET}
 
 
 # the suite's longest files, longest first (by their CPU and, for the Ray sweeps, their wall time
@@ -109,9 +116,11 @@ LONGEST_FIRST = ("test_rig_robustness.py", "test_sweep.py", "test_ring.py", "tes
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     """A test's timeout is for its own work: pytest-timeout counts the fixtures' set-up too, and
-    the first test of a worker that takes :func:`colcon_install` builds it (a colcon build and a
-    compile of the installed copy's kernels: minutes on a loaded machine), so such a test gets the
-    fixture's own limits on top of its timeout (the global one or its mark).
+    the first test of a worker that takes a fixture of :data:`SESSION_BUILD_BUDGETS` builds it
+    (:func:`colcon_install`: a colcon build and a compile of the installed copy's kernels;
+    :func:`reference_jacobians`: a compile; minutes on a loaded machine) or waits for another
+    worker's build, so such a test gets the fixture's budget on top of its timeout (the global
+    one or its mark).
 
     The files of :data:`LONGEST_FIRST` first, in that order, then the rest in theirs (each file's
     tests in theirs: ``--dist loadfile --no-loadscope-reorder`` hands them out in this order)."""
@@ -119,10 +128,12 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
     default = float(config.getini("timeout") or 0)
     for item in items:
-        if "colcon_install" in getattr(item, "fixturenames", ()):
+        extra = sum(budget for name, budget in SESSION_BUILD_BUDGETS.items()
+                    if name in getattr(item, "fixturenames", ()))
+        if extra:
             mark = item.get_closest_marker("timeout")
             own = float(mark.args[0]) if mark and mark.args else default
-            item.add_marker(pytest.mark.timeout(own + COLCON_INSTALL_BUDGET), append=False)
+            item.add_marker(pytest.mark.timeout(own + extra), append=False)
 
 
 @pytest.fixture(scope="session")
@@ -143,6 +154,40 @@ def colcon_install(tmp_path_factory) -> Path:
             _build_install(ws)
             ready.write_text("")
     return ws / "install"
+
+
+@pytest.fixture(scope="session")
+def reference_jacobians(tmp_path_factory) -> None:
+    """The stiff reference's compiled Jacobians (``reference_jacobian.py``) and right-hand sides
+    of both assembled systems, compiled or loaded from numba's cache before this worker's first
+    test that integrates one (a module that integrates one takes this fixture). In a fresh
+    clone the first compile takes minutes on a loaded machine — the bearing rig's 5 min beside
+    one CPU-bound process — which is set-up, not the test's own work; the workers take turns
+    under a lock in the run's temporary folder (as :func:`colcon_install`), so one compiles and
+    the others load what it cached instead of compiling the same code at once."""
+    base = tmp_path_factory.getbasetemp()
+    shared = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+    with open(shared / "reference_jacobians.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        _call_reference_jacobians()
+
+
+def _call_reference_jacobians() -> None:
+    """One Jacobian and one right-hand side of each assembled system (the paper's rig; the
+    bearing rig as the bearing tests build it): whatever numba has not cached, it compiles."""
+    import dataclasses as dc
+
+    from reference_jacobian import compiled_fd_jacobian
+
+    from rotor_rig.config import load_config
+    from rotor_rig.model.assembly import BearingRig, RotorBearingSystem
+
+    cfg = load_config(PAPER_YAML)
+    rigid = dc.replace(cfg, outer_ring=dc.replace(cfg.outer_ring, model="rigid"))
+    for system in (RotorBearingSystem(cfg), BearingRig(rigid, inner_ring_mass=0.5, inner_ring_damping=3000.0)):
+        y0 = system.paper_start()
+        compiled_fd_jacobian(system, system.state_scale())(0.0, y0)
+        system.rhs(0.0, y0)
 
 
 def _build_install(ws: Path) -> None:

@@ -34,6 +34,9 @@ from rotor_rig.model.ring import ring_deformation
 from rotor_rig.model.surface_defects import SOURCE_RAMP, pit_depth, source_depth
 from rotor_rig.units import RPM
 
+# the stiff reference's compiled Jacobians, compiled once per run before the first test (conftest)
+pytestmark = pytest.mark.usefixtures("reference_jacobians")
+
 
 @pytest.fixture(scope="module")
 def cfg():

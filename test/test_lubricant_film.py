@@ -18,6 +18,9 @@ from rotor_rig.model.contact import damping_coefficient
 from rotor_rig.model.lubricant_film import ball_pocket_film, ball_race_film, ball_wall_film, pocket_film
 from rotor_rig.units import RPM
 
+# the stiff reference's compiled Jacobians, compiled once per run before the first test (conftest)
+pytestmark = pytest.mark.usefixtures("reference_jacobians")
+
 C = 36.0        # N s/m, the contact's damping
 FILM = 1.5e-4   # N s, 6πηR_xR_y of the paper's inner race in VG 32 at 40 °C
 

@@ -29,6 +29,9 @@ from rotor_rig.model.contact import (
 from rotor_rig.model.static_load import load_zone_angle, static_bearing_loads
 from rotor_rig.units import RPM
 
+# the stiff reference's compiled Jacobians, compiled once per run before the first test (conftest)
+pytestmark = pytest.mark.usefixtures("reference_jacobians")
+
 FAST = REPO / "config" / "fast.yaml"
 DATASET = REPO / "config" / "dataset.yaml"
 

@@ -21,6 +21,9 @@ from rotor_rig.model.contact import CONTACT_INNER, OUT_DELTA
 from rotor_rig.model.ring import OuterRing
 from rotor_rig.units import RPM
 
+# the stiff reference's compiled Jacobians, compiled once per run before the first test (conftest)
+pytestmark = pytest.mark.usefixtures("reference_jacobians")
+
 FAST = REPO / "config" / "fast.yaml"
 
 

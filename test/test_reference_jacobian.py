@@ -13,6 +13,9 @@ from rotor_rig.engine.reference import integrate_reference, scaled_fd_jacobian
 from rotor_rig.model.assembly import BearingRig, Drive, RotorBearingSystem
 from rotor_rig.units import RPM
 
+# the stiff reference's compiled Jacobians, compiled once per run before the first test (conftest)
+pytestmark = pytest.mark.usefixtures("reference_jacobians")
+
 
 @pytest.fixture(scope="module")
 def cfg():

@@ -20,6 +20,9 @@ from rotor_rig.model.contact import CONTACT_COLS, OUT_NORMAL
 from rotor_rig.model.ring import OuterRing, ring_deformation, ring_load
 from rotor_rig.units import RPM
 
+# the stiff reference's compiled Jacobians, compiled once per run before the first test (conftest)
+pytestmark = pytest.mark.usefixtures("reference_jacobians")
+
 
 @pytest.fixture(scope="module")
 def cfg():

@@ -29,6 +29,9 @@ from rotor_rig.model.surface_defects import (
 )
 from rotor_rig.units import RPM
 
+# the stiff reference's compiled Jacobians, compiled once per run before the first test (conftest)
+pytestmark = pytest.mark.usefixtures("reference_jacobians")
+
 
 @pytest.fixture(scope="module")
 def dataset_cfg():
