@@ -3,6 +3,7 @@ with the key path named."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import subprocess
 import sys
@@ -11,7 +12,7 @@ import pytest
 from helpers import PAPER_YAML, REPO, make_config
 
 from rotor_rig.analysis.envelope import fault_frequencies
-from rotor_rig.config import ConfigError, config_from_dict, load_config
+from rotor_rig.config import ConfigError, config_from_dict, config_to_dict, load_config
 
 
 def test_bearing_kinematic_frequencies():
@@ -192,6 +193,18 @@ def test_every_scenario_file_loads():
     assert len(files) >= 4
     for f in files:
         load_config(f)
+
+
+def test_a_config_s_plain_data_is_dataclasses_asdict_and_reads_back_as_itself():
+    """``config_to_dict`` (``plain_data``, made without ``asdict``'s deep copies) gives what
+    ``dataclasses.asdict`` gives — the same mapping, the same types down to tuples, so the same
+    run ids — for every committed scenario, and reads back as the same config."""
+    files = sorted((REPO / "config").glob("*.yaml")) + sorted((REPO / "config" / "study").glob("*.yaml"))
+    for f in files:
+        cfg = load_config(f)
+        plain = config_to_dict(cfg, sources=False)
+        assert plain == dataclasses.asdict(cfg) and repr(plain) == repr(dataclasses.asdict(cfg)), f.name
+        assert config_from_dict(config_to_dict(cfg)) == cfg, f.name
 
 
 def test_stationary_ring_cannot_spin(config_dict):

@@ -4,7 +4,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import re
 import sys
 from pathlib import Path
@@ -14,7 +13,7 @@ import yaml
 
 from .scenario_expansion import expand, stated_form
 from .schema import RigConfig
-from .validation import ConfigError, build
+from .validation import ConfigError, build, plain_data
 
 __all__ = ["config_from_dict", "config_to_dict", "default_config_path", "load_config", "parse_changes", "read_yaml",
            "with_changes"]
@@ -45,7 +44,7 @@ def config_to_dict(cfg: RigConfig, sources: bool = True) -> dict[str, Any]:
     stated, with ``bearing.geometry: stated`` and ``contact.stiffness_model: stated``
     (``sources``; False leaves those two keys out — the numbers alone, as a run's identity is
     hashed)."""
-    data = dataclasses.asdict(cfg)
+    data = plain_data(cfg)
     return stated_form(data) if sources else data
 
 
