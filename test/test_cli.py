@@ -144,17 +144,20 @@ def test_an_interrupted_run_leaves_readable_recordings_and_no_process():
     (["--duration", "0.001"], "--duration 0.001: must be ≥ 0.1 s"),
     (["--config", "{blob}"], "config error: <file> = '{blob}': is not a text file"),
     (["--jobs", "0"], "argument --jobs: must be 1 … 64 processes, got 0"),
+    (["--config", "{cycle}"], "config error: base (in {cycle}) = 'cycle.yaml': the bases make a cycle"),
 ])
 def test_run_rejects_bad_options_with_one_line(tmp_path, args, words):
     file = tmp_path / "a_file"
     file.write_text("x")
     blob = tmp_path / "blob.yaml"
     blob.write_bytes(bytes(range(256)) * 4)
-    args = [a.format(file=file, blob=blob) for a in args]
+    cycle = tmp_path / "cycle.yaml"
+    cycle.write_text("base: cycle.yaml\n")
+    args = [a.format(file=file, blob=blob, cycle=cycle) for a in args]
     proc = run("run", "--config", str(PAPER_YAML.parent / "fast.yaml"), *args)
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr, proc.stderr
-    assert words.format(file=file, blob=blob) in proc.stderr
+    assert words.format(file=file, blob=blob, cycle=cycle) in proc.stderr
 
 
 def test_signatures_bad_input_is_one_line_exit_2(tmp_path):

@@ -4,15 +4,18 @@ with the key path named."""
 from __future__ import annotations
 
 import dataclasses
+import dataclasses as dc
 import math
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from helpers import PAPER_YAML, REPO, make_config
 
 from rotor_rig.analysis.envelope import fault_frequencies
-from rotor_rig.config import ConfigError, config_from_dict, config_to_dict, load_config
+from rotor_rig.config import ConfigError, config_from_dict, config_to_dict, load_config, read_scenario, read_yaml
 
 
 def test_bearing_kinematic_frequencies():
@@ -205,6 +208,70 @@ def test_a_config_s_plain_data_is_dataclasses_asdict_and_reads_back_as_itself():
         plain = config_to_dict(cfg, sources=False)
         assert plain == dataclasses.asdict(cfg) and repr(plain) == repr(dataclasses.asdict(cfg)), f.name
         assert config_from_dict(config_to_dict(cfg)) == cfg, f.name
+
+
+def _relative(target: Path, folder: Path) -> str:
+    return os.path.relpath(target, folder)
+
+
+def test_a_scenario_is_its_base_with_its_own_keys_merged_over_it_and_bases_chain(tmp_path):
+    """README, Configuration: ``base:`` relative to the file's folder, chained; a section merges
+    key by key, a list replaces the base's whole; validated once, after the merge."""
+    (tmp_path / "sub").mkdir()
+    mid = tmp_path / "sub" / "mid.yaml"
+    mid.write_text(f"base: {_relative(PAPER_YAML, mid.parent)}\n"
+                   "rotor: {shaft: {modal_damping: 0.05}}\ngravity: {direction: [1.0, 0.0]}\n")
+    top = tmp_path / "top.yaml"
+    top.write_text("base: sub/mid.yaml\ncontact: {preload: 5.0}\n")
+    paper, cfg = load_config(PAPER_YAML), load_config(top)
+    assert cfg.rotor.shaft.modal_damping == 0.05 and cfg.contact.preload == 5.0
+    assert cfg.gravity.direction == (1.0, 0.0)
+    shaft = dc.replace(paper.rotor.shaft, modal_damping=0.05)
+    assert cfg == dc.replace(paper, rotor=dc.replace(paper.rotor, shaft=shaft),
+                             contact=dc.replace(paper.contact, preload=5.0),
+                             gravity=dc.replace(paper.gravity, direction=(1.0, 0.0)))
+    assert "base" not in read_scenario(top) and read_scenario(top)["material"] == read_yaml(PAPER_YAML)["material"]
+    # a merged value is validated as any other, named by its key
+    top.write_text("base: sub/mid.yaml\ncontact: {preload: -5.0}\n")
+    with pytest.raises(ConfigError, match=r"^contact\.preload = -5\.0: must be"):
+        load_config(top)
+
+
+@pytest.mark.parametrize("case, words", [
+    ("cycle", "the bases make a cycle: {a} → {b} → {a}"),
+    ("self", "the bases make a cycle: {a} → {a}"),
+    ("missing", "{folder}/nowhere.yaml cannot be read (No such file or directory)"),
+    ("number", "must be the path of a scenario file"),
+    ("list", "is not a scenario (a mapping of sections)"),
+])
+def test_a_bad_base_is_one_error_naming_the_file_that_says_it(tmp_path, case, words):
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    b.write_text("base: a.yaml\n" if case == "cycle" else "- 1\n- 2\n")
+    a.write_text({"cycle": "base: b.yaml\n", "self": "base: a.yaml\n", "missing": "base: nowhere.yaml\n",
+                  "number": "base: 3\n", "list": "base: b.yaml\n"}[case] + "contact: {preload: 5.0}\n")
+    with pytest.raises(ConfigError) as err:
+        load_config(a)
+    message = str(err.value)
+    said_by = b.resolve() if case == "cycle" else a   # the file whose base closes the cycle
+    assert message.startswith(f"base (in {said_by})")
+    assert words.format(a=a.resolve(), b=b.resolve(), folder=tmp_path.resolve()) in message
+    assert "\n" not in message
+
+
+def test_every_study_file_is_a_base_and_what_it_changes():
+    """The study variants (config/study/) name a base and state only what they change: no
+    file repeats a key with its base's value."""
+    for f in sorted((REPO / "config" / "study").glob("*.yaml")):
+        own = read_yaml(f)
+        assert isinstance(own.get("base"), str), f.name
+        base = read_scenario((f.parent / own["base"]).resolve())
+
+        def repeated(mine: dict, theirs: dict, path: str = "") -> list[str]:
+            return [p for k, v in mine.items() if k != "base" for p in (
+                repeated(v, theirs[k], f"{path}{k}.") if isinstance(v, dict) else
+                ([f"{path}{k}"] if theirs.get(k) == v else []))]
+
+        assert not repeated(own, base), (f.name, repeated(own, base))
 
 
 def test_stationary_ring_cannot_spin(config_dict):

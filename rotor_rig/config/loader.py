@@ -15,8 +15,8 @@ from .scenario_expansion import expand, stated_form
 from .schema import RigConfig
 from .validation import ConfigError, build, plain_data
 
-__all__ = ["config_from_dict", "config_to_dict", "default_config_path", "load_config", "parse_changes", "read_yaml",
-           "with_changes"]
+__all__ = ["config_from_dict", "config_to_dict", "default_config_path", "load_config", "parse_changes", "read_scenario",
+           "read_yaml", "with_changes"]
 
 
 class _Loader(yaml.SafeLoader):
@@ -82,7 +82,8 @@ def parse_changes(items: list[str]) -> dict[str, Any]:
 
 
 def read_yaml(path: str | Path) -> Any:
-    """Parse a scenario file into plain Python data (no validation); ConfigError if unreadable."""
+    """Parse one YAML file into plain Python data (no validation, no ``base:`` composed: see
+    :func:`read_scenario`); ConfigError if unreadable."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -97,9 +98,55 @@ def read_yaml(path: str | Path) -> Any:
     return data
 
 
+def read_scenario(path: str | Path) -> Any:
+    """A scenario file's document with its ``base:`` composed (no validation): a file that
+    names ``base: OTHER.yaml`` (a path relative to its own folder) is that file's document —
+    itself composed, so bases chain — with this file's keys merged over it, section into
+    section; a value that is not a section (a number, a string, a list) replaces the base's
+    whole. ConfigError, naming the file that says ``base``, for a base that is not a path,
+    cannot be read, is not a scenario, or leads back to a file of the chain (README,
+    Configuration)."""
+    return _compose(Path(path), ())
+
+
+def _compose(path: Path, chain: tuple[Path, ...]) -> Any:
+    data = read_yaml(path)
+    if not isinstance(data, dict) or "base" not in data:
+        return data
+    own = dict(data)
+    ref = own.pop("base")
+    where = f"base (in {path})"
+    if not isinstance(ref, str) or not ref.strip():
+        raise ConfigError(where, ref, "must be the path of a scenario file, relative to this file's folder")
+    here = path.resolve()
+    target = (here.parent / ref).resolve()
+    seen = (*chain, here)
+    if target in seen:
+        cycle = " → ".join(str(p) for p in (*seen[seen.index(target):], target))
+        raise ConfigError(where, ref, f"the bases make a cycle: {cycle}")
+    try:
+        base = _compose(target, seen)
+    except ConfigError as exc:
+        if exc.path != "<file>":
+            raise
+        raise ConfigError(where, ref, f"{exc.value} {exc.allowed}") from None
+    if not isinstance(base, dict):
+        raise ConfigError(where, ref, f"{target} is not a scenario (a mapping of sections)")
+    return _merged(base, own)
+
+
+def _merged(base: dict[str, Any], own: dict[str, Any]) -> dict[str, Any]:
+    """``own`` over ``base``: sections merged key by key, any other value replacing the base's."""
+    out = dict(base)
+    for key, value in own.items():
+        out[key] = _merged(base[key], value) if isinstance(value, dict) and isinstance(base.get(key), dict) else value
+    return out
+
+
 def load_config(path: str | Path) -> RigConfig:
-    """Read and validate a scenario file; raises :class:`ConfigError` on any bad value."""
-    return config_from_dict(read_yaml(path))
+    """Read a scenario file, its ``base:`` composed (:func:`read_scenario`), and validate it
+    once; raises :class:`ConfigError` on any bad value."""
+    return config_from_dict(read_scenario(path))
 
 
 def default_config_path(preset: str = "paper") -> Path:
