@@ -14,7 +14,7 @@ import yaml
 from scipy.integrate import solve_ivp
 
 from rotor_rig.analysis.bearing_frequencies import defect_orders
-from rotor_rig.config import ConfigError, default_config_path, load_config, with_changes
+from rotor_rig.config import ConfigError, default_config_path, load_config, read_scenario, with_changes
 from rotor_rig.jobs.sweep_plan import plan_sweep
 from rotor_rig.model.damage_growth import DamageGrowth, GrowthState, OperatingPoint
 from rotor_rig.model.faults import FAULT_TYPES
@@ -309,7 +309,7 @@ def test_impossible_series_input_names_the_users_key(edit, series, words):
 
 
 def test_a_growth_key_in_the_base_file_is_named_there(tmp_path):
-    scenario = yaml.safe_load((ROOT / "config" / "dataset.yaml").read_text())
+    scenario = read_scenario(ROOT / "config" / "dataset.yaml")
     scenario["damage"].setdefault("growth", {})["initial_width"] = 5e-7
     base = tmp_path / "base.yaml"
     base.write_text(yaml.safe_dump(scenario))

@@ -260,9 +260,9 @@ def test_presets_exist_and_load():
 def test_a_step_beyond_the_ball_models_limit_is_rejected_with_the_key(preset):
     """The integrator step h = 1/(rate · oversampling) is bounded by the ball model's
     stiffest modes: a step 1 % above the bound is rejected, naming the key; 1 % below loads."""
-    from rotor_rig.config import MAX_STEP, ConfigError, config_from_dict, read_yaml
+    from rotor_rig.config import MAX_STEP, ConfigError, config_from_dict, read_scenario
 
-    data = read_yaml(REPO / "config" / f"{preset}.yaml")
+    data = read_scenario(REPO / "config" / f"{preset}.yaml")
     sim = data["simulation"]
     h_max = MAX_STEP[(data["bearing"]["ball_model"], sim["integrator"])]
     sim["oversampling"] = 2

@@ -172,7 +172,9 @@ def test_a_rig_with_the_streams_its_compile_did_not_run_compiles_nothing_in_its_
     compile``, in its own process, deaf to Ctrl-C)."""
     import yaml
 
-    data = yaml.safe_load(Path(FAST).read_text())
+    from rotor_rig.config import read_scenario
+
+    data = read_scenario(FAST)
     data["simulation"]["accelerometer_resonance"] = 0.25 * data["simulation"]["accelerometer_rate"]
     data["background"]["broadband_rms"] = 0.5
     variant = tmp_path / "fast_with_streams.yaml"

@@ -11,7 +11,7 @@ from helpers import REPO
 from rosutil import Harness, start_node, stop_all, stop_node
 from sensor_msgs.msg import JointState, PointCloud2
 
-from rotor_rig.config import read_yaml
+from rotor_rig.config import read_scenario, read_yaml
 from rotor_rig.nodes.blocks import block_array, to_seconds
 
 
@@ -34,7 +34,7 @@ def test_executables_run_across_processes_and_stop_on_sigint(colcon_install):
 
 
 def test_bad_config_exits_with_one_line_naming_the_key(colcon_install, tmp_path):
-    data = read_yaml(REPO / "config" / "fast.yaml")
+    data = read_scenario(REPO / "config" / "fast.yaml")
     data["bearing"]["ball_count"] = 2
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(data))
@@ -52,7 +52,7 @@ def test_no_block_dropped_at_the_default_rates_over_10_s(colcon_install, tmp_pat
     """The fast model at the paper preset's rates (accelerometers 51.2 kHz, displacements
     10.24 kHz, joint states 1.024 kHz), pacing ``max``: a subscriber in another process gets
     every block of 10 s of simulated time."""
-    data = read_yaml(REPO / "config" / "fast.yaml")
+    data = read_scenario(REPO / "config" / "fast.yaml")
     paper = read_yaml(REPO / "config" / "paper.yaml")["simulation"]
     data["simulation"].update(accelerometer_rate=paper["accelerometer_rate"], oversampling=2,
                               displacement_decimation=paper["displacement_decimation"],

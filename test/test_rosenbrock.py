@@ -10,7 +10,7 @@ from helpers import REPO, fast_and_reference
 from kernel_calls import inner_contact
 from kernel_calls import pocket as pocket_wall
 
-from rotor_rig.config import ConfigError, config_from_dict, load_config, read_yaml, with_changes
+from rotor_rig.config import ConfigError, config_from_dict, load_config, read_scenario, read_yaml, with_changes
 from rotor_rig.engine.engine import Engine, NumericalFailure
 from rotor_rig.model.bearing import Bearing
 from rotor_rig.model.contact import (
@@ -233,7 +233,7 @@ def test_the_integrator_is_validated_with_its_key():
     data["simulation"]["integrator"] = "rk4"
     with pytest.raises(ConfigError, match=r"^simulation\.integrator = 'rk4'"):
         config_from_dict(data)
-    data = read_yaml(REPO / "config" / "fast.yaml")
+    data = read_scenario(REPO / "config" / "fast.yaml")
     data["simulation"]["integrator"] = "rosenbrock_w2"
     with pytest.raises(ConfigError, match=r"^simulation\.integrator = 'rosenbrock_w2': needs bearing\.ball_model"):
         config_from_dict(data)

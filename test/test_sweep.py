@@ -25,6 +25,7 @@ import pytest
 import yaml
 from helpers import REPO, TAG_VARIABLE, tagged_processes
 
+from rotor_rig.config import read_scenario
 from rotor_rig.jobs.dataset_export import metadata, read_run
 from rotor_rig.jobs.dataset_run import execute_run
 from rotor_rig.jobs.sweep_plan import load_sweep, plan_sweep
@@ -121,7 +122,7 @@ def test_the_background_axis_scales_the_bases_background_and_is_recorded(tmp_pat
     """background_scale: 0 silences the base's background, 2 doubles every level (its shape
     kept); the file name and the metadata say so, with the background's RMS at the run's speed."""
     base = tmp_path / "loud.yaml"
-    cfg = yaml.safe_load(Path(FAST).read_text())
+    cfg = read_scenario(FAST)
     cfg["background"].update(shaft_harmonics=[0.3, 0.1], shaft_harmonic_phases_deg=[0.0, 0.0],
                              electrical_amplitude=0.05, broadband_rms=0.4)
     base.write_text(yaml.safe_dump(cfg))
