@@ -3,19 +3,20 @@ with the key path named."""
 
 from __future__ import annotations
 
-import dataclasses
 import dataclasses as dc
 import math
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 from helpers import PAPER_YAML, REPO, make_config
 
 from rotor_rig.analysis.envelope import fault_frequencies
 from rotor_rig.config import ConfigError, config_from_dict, config_to_dict, load_config, read_scenario, read_yaml
+
+# every committed scenario: the presets and the study's variants
+SCENARIO_FILES = sorted((REPO / "config").glob("*.yaml")) + sorted((REPO / "config" / "study").glob("*.yaml"))
 
 
 def test_bearing_kinematic_frequencies():
@@ -192,9 +193,8 @@ def test_velocity_source_damage_rules(config_dict):
 
 def test_every_scenario_file_loads():
     """Every committed scenario (config/ and the study's config/study/) passes validation."""
-    files = sorted((REPO / "config").glob("*.yaml")) + sorted((REPO / "config" / "study").glob("*.yaml"))
-    assert len(files) >= 4
-    for f in files:
+    assert len(SCENARIO_FILES) >= 4
+    for f in SCENARIO_FILES:
         load_config(f)
 
 
@@ -202,16 +202,11 @@ def test_a_config_s_plain_data_is_dataclasses_asdict_and_reads_back_as_itself():
     """``config_to_dict`` (``plain_data``, made without ``asdict``'s deep copies) gives what
     ``dataclasses.asdict`` gives — the same mapping, the same types down to tuples, so the same
     run ids — for every committed scenario, and reads back as the same config."""
-    files = sorted((REPO / "config").glob("*.yaml")) + sorted((REPO / "config" / "study").glob("*.yaml"))
-    for f in files:
+    for f in SCENARIO_FILES:
         cfg = load_config(f)
-        plain = config_to_dict(cfg, sources=False)
-        assert plain == dataclasses.asdict(cfg) and repr(plain) == repr(dataclasses.asdict(cfg)), f.name
+        plain, asdict = config_to_dict(cfg, sources=False), dc.asdict(cfg)
+        assert plain == asdict and repr(plain) == repr(asdict), f.name
         assert config_from_dict(config_to_dict(cfg)) == cfg, f.name
-
-
-def _relative(target: Path, folder: Path) -> str:
-    return os.path.relpath(target, folder)
 
 
 def test_a_scenario_is_its_base_with_its_own_keys_merged_over_it_and_bases_chain(tmp_path):
@@ -219,7 +214,7 @@ def test_a_scenario_is_its_base_with_its_own_keys_merged_over_it_and_bases_chain
     key by key, a list replaces the base's whole; validated once, after the merge."""
     (tmp_path / "sub").mkdir()
     mid = tmp_path / "sub" / "mid.yaml"
-    mid.write_text(f"base: {_relative(PAPER_YAML, mid.parent)}\n"
+    mid.write_text(f"base: {os.path.relpath(PAPER_YAML, mid.parent)}\n"
                    "rotor: {shaft: {modal_damping: 0.05}}\ngravity: {direction: [1.0, 0.0]}\n")
     top = tmp_path / "top.yaml"
     top.write_text("base: sub/mid.yaml\ncontact: {preload: 5.0}\n")
@@ -258,20 +253,24 @@ def test_a_bad_base_is_one_error_naming_the_file_that_says_it(tmp_path, case, wo
     assert "\n" not in message
 
 
+def _repeated(own: dict, base: dict, path: str = "") -> list[str]:
+    """The keys of ``own`` (``base:`` aside) whose value is the one ``base`` has."""
+    return [p for k, v in own.items() if k != "base" for p in (
+        _repeated(v, base[k], f"{path}{k}.") if isinstance(v, dict) else
+        ([f"{path}{k}"] if base.get(k) == v else []))]
+
+
 def test_every_study_file_is_a_base_and_what_it_changes():
-    """The study variants (config/study/) name a base and state only what they change: no
+    """The study variants (config/study/) name a base, and every file that names one (the
+    study's and the presets that are another preset but …) states only what it changes: no
     file repeats a key with its base's value."""
-    for f in sorted((REPO / "config" / "study").glob("*.yaml")):
+    for f in SCENARIO_FILES:
         own = read_yaml(f)
-        assert isinstance(own.get("base"), str), f.name
-        base = read_scenario((f.parent / own["base"]).resolve())
-
-        def repeated(mine: dict, theirs: dict, path: str = "") -> list[str]:
-            return [p for k, v in mine.items() if k != "base" for p in (
-                repeated(v, theirs[k], f"{path}{k}.") if isinstance(v, dict) else
-                ([f"{path}{k}"] if theirs.get(k) == v else []))]
-
-        assert not repeated(own, base), (f.name, repeated(own, base))
+        if f.parent.name == "study":
+            assert isinstance(own.get("base"), str), f.name
+        if "base" in own:
+            repeated = _repeated(own, read_scenario((f.parent / own["base"]).resolve()))
+            assert not repeated, (f.name, repeated)
 
 
 def test_stationary_ring_cannot_spin(config_dict):
